@@ -2,8 +2,8 @@
 //! vortex to ground impact (rk4, dt 0.0035 s), and a small turbulent ensemble.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
-use debristrack::sim::newton::flight::{Flight, FlightModel};
 use debristrack::sim::{Integrator, RunConfig, SampleMode, TurbulenceSpec};
 use debristrack::wind::VortexConfig;
 use std::hint::black_box;

@@ -2,7 +2,7 @@
 //! on a seeded synthetic scene (k1 = -0.08, 1920x1080, f = 1700 px).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use debristrack::grid::{GridMapper, MapMode};
+use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::synth::score::sample_pixel_pairs;
 use debristrack::synth::{generate_scene, SceneSpec};
 use debristrack::triangulate::{triangulate, GridHit, Method};

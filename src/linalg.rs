@@ -1,7 +1,7 @@
 //! Small dense linear algebra on `f64`: 3-vectors and a Gaussian-elimination
 //! solver for the few-unknown systems of homography fitting and ray geometry.
 //!
-//! No thesis equations live here; this is plumbing for [`crate::grid`] and
+//! No thesis equations live here; this is plumbing for [`crate::gridmap`] and
 //! [`crate::triangulate`]. Callers own conditioning (normalise coordinates
 //! before fitting).
 

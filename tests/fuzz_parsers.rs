@@ -1,7 +1,7 @@
 //! Every parser gets random bytes and random CSV shapes: it must return an
 //! error (or, for the rare valid input, a value), never panic.
 
-use debristrack::grid::{GridDot, GridMapper, MapMode};
+use debristrack::gridmap::{GridDot, GridMapper, MapMode};
 use debristrack::io::grid_csv::parse_grid_dots;
 use debristrack::io::pixel_log::PixelLogReader;
 use debristrack::io::rig_file::parse_rig;

@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Subcommand, ValueEnum};
-use debristrack::grid::{GridMapper, MapMode};
+use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::PixelLogReader;
 use debristrack::synth::score::sample_pixel_pairs;
 use debristrack::synth::{generate_scene, SceneSpec};

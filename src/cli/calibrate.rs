@@ -3,7 +3,7 @@
 use super::format::TableFormat as Format;
 use super::track::load_grid;
 use anyhow::Result;
-use debristrack::grid::CalibrationReport;
+use debristrack::gridmap::CalibrationReport;
 use debristrack::io::read_rig;
 use std::fmt::Write as _;
 use std::path::PathBuf;

@@ -68,12 +68,12 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
 /// The rendered sample from images: grid dots, object and sync light found
 /// in the pictures, then tracked and scored against the scene's truth.
 fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
+    use debristrack::detect::dots::{detect_grid, GridDetectOptions};
     use debristrack::detect::frames::{
         brightness_trace, detect_objects, find_switch_off, list_frames, median_background,
         ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
     };
-    use debristrack::detect::grid::{detect_grid, GridDetectOptions};
-    use debristrack::grid::GridDot;
+    use debristrack::gridmap::GridDot;
     use debristrack::io::{write_grid_dots, write_pixel_log, PixelObs};
     let dir = samples.join("rendered");
     let setup_path = dir.join("setup.toml");

@@ -3,8 +3,8 @@
 use super::detect_args::parse_anchor;
 use super::exit::usage;
 use anyhow::Result;
-use debristrack::detect::grid::{detect_grid, draw_overlay, GridDetectOptions};
-use debristrack::grid::GridDot;
+use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
+use debristrack::gridmap::GridDot;
 use debristrack::io::{ensure_not_input, write_grid_dots, Output};
 use std::path::PathBuf;
 

@@ -3,7 +3,7 @@
 
 use debristrack::aero::AeroError;
 use debristrack::compare::CompareError;
-use debristrack::grid::GridError;
+use debristrack::gridmap::GridError;
 use debristrack::io::case_toml::CaseError;
 use debristrack::io::{CsvError, OutputError, RigFileError};
 use debristrack::scaling::ScalingError;
@@ -55,7 +55,7 @@ pub fn code_for(e: &anyhow::Error) -> u8 {
             || cause.is::<AeroError>()
             || cause.is::<CaseError>()
             || cause.is::<super::detect_args::ImageReadError>()
-            || cause.is::<debristrack::detect::grid::DetectGridError>()
+            || cause.is::<debristrack::detect::dots::DetectGridError>()
             || cause.is::<debristrack::detect::frames::FramesError>()
             || cause
                 .downcast_ref::<CompareError>()

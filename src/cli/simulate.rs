@@ -7,9 +7,9 @@ use super::model_args::{
     vortex_from_args, EnsembleArgs, ModelArgs, ObjectArgs, StartArgs,
 };
 use anyhow::Result;
+use debristrack::flight::Air;
+use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::{ensure_not_input, write_track_header, write_track_row, Output, TrackRow};
-use debristrack::sim::newton::flight::{Flight, FlightModel};
-use debristrack::sim::newton::Air;
 use debristrack::sim::{RunConfig, SampleMode};
 use std::io::IsTerminal;
 use std::path::PathBuf;

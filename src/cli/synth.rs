@@ -158,8 +158,8 @@ pub const SIMULATED_PATH_RATE_HZ: f64 = 1000.0;
 
 /// The simulator's flight of a case, sampled finely, as a known path.
 fn simulated_path(case_path: &std::path::Path, vortex: &std::path::Path) -> Result<PathSpec> {
+    use debristrack::flight::{Flight, FlightModel};
     use debristrack::io::case_toml::read_case;
-    use debristrack::sim::newton::flight::{Flight, FlightModel};
     use debristrack::sim::{RunConfig, SampleMode};
     let case = read_case(case_path)?;
     let wind = debristrack::wind::VortexConfig::read(vortex)?.build()?;

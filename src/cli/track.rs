@@ -3,7 +3,7 @@
 use super::exit::usage;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use debristrack::grid::{GridMapper, MapMode};
+use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::{
     ensure_not_input, read_grid_dots, read_rig, write_track_header, write_track_row, Output,
     PixelLogReader,

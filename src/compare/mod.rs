@@ -10,12 +10,12 @@
 //! distance between the last two frames times the frame rate). With an
 //! ensemble, each row also carries the 5-95 % band and the summary the share
 //! of experimental points inside it. Reading files is [`experiment`];
-//! flying is [`crate::sim::newton::flight`]; rendering is the caller's.
+//! flying is [`crate::flight`]; rendering is the caller's.
 
 pub mod experiment;
 pub mod format;
-pub mod interpolate;
 pub mod run;
+pub mod table;
 
 use crate::io::CsvError;
 use crate::sim::SimError;
@@ -23,8 +23,8 @@ use std::path::PathBuf;
 use thiserror::Error;
 
 pub use experiment::{read_experiment, Experiment};
-pub use interpolate::{compare, Comparison, ComparisonRow, FinalFigure, SimulatedPath};
 pub use run::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
+pub use table::{compare, Comparison, ComparisonRow, FinalFigure, SimulatedPath};
 
 /// Why a comparison cannot be made.
 #[derive(Debug, Error)]

@@ -3,8 +3,8 @@
 //! times, and the comparison made.
 
 use super::{compare, read_experiment, CompareError, Comparison, Experiment, SimulatedPath};
+use crate::flight::Flight;
 use crate::io::case_toml::{ObjectSpec, StartSpec};
-use crate::sim::newton::flight::Flight;
 use crate::sim::EnsembleSummary;
 use std::path::Path;
 

@@ -16,5 +16,5 @@
 //! on decoded 8-bit grayscale images; reading files and writing the CSV
 //! contracts of NOTES §3 is the command line's job.
 
+pub mod dots;
 pub mod frames;
-pub mod grid;

@@ -21,9 +21,9 @@ pub mod table;
 
 use crate::aero::cylinder::{cylinder_loads, cylinder_volume, CylinderCoefficients};
 use crate::aero::{sphere_drag, sphere_volume, DragCurve, Mat3, SphereQuadrature};
+use crate::flight::pressure::PressureForce;
+use crate::flight::Air;
 use crate::io::case_toml::{ObjectKind, ObjectSpec};
-use crate::sim::newton::pressure::PressureForce;
-use crate::sim::newton::Air;
 use crate::wind::WindField;
 use solve::{solve_string_angle, Equilibrium, PlaneForces, SolveError};
 

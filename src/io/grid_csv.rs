@@ -2,7 +2,7 @@
 
 use super::csv::{CsvError, CsvReader};
 use super::output::Output;
-use crate::grid::GridDot;
+use crate::gridmap::GridDot;
 use std::io::BufRead;
 use std::path::Path;
 

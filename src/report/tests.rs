@@ -3,8 +3,8 @@
 use super::plots::{emptiest_corner, render_all};
 use super::*;
 use crate::compare::{compare, run_comparison, Experiment, SimulatedPath, StartChoice};
+use crate::flight::{Flight, FlightModel};
 use crate::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
-use crate::sim::newton::flight::{Flight, FlightModel};
 use crate::sim::EnsembleSummary;
 use crate::wind::VortexConfig;
 use plotters::chart::SeriesLabelPosition;

@@ -31,7 +31,6 @@ pub mod ensemble;
 pub mod error;
 pub mod events;
 pub mod integrate;
-pub mod newton;
 pub mod output;
 pub mod quantiles;
 pub mod quaternion;

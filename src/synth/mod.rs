@@ -19,7 +19,7 @@ pub mod render;
 pub mod score;
 pub mod write;
 
-use crate::grid::GridDot;
+use crate::gridmap::GridDot;
 use crate::io::PixelObs;
 use crate::linalg::Vec3;
 use crate::rig::Rig;

@@ -5,7 +5,7 @@
 //! camera-2 frame `f - sync1 + sync2`. Time zero is the first paired frame;
 //! with a stride `K` only every `K`-th frame from there is kept (the study
 //! used every 5th). Each kept pair is mapped to grid coordinates
-//! ([`crate::grid`]), triangulated ([`crate::triangulate`]), moved to the
+//! ([`crate::gridmap`]), triangulated ([`crate::triangulate`]), moved to the
 //! vortex frame ([`crate::rig::Rig::rig_to_vortex`]) and given a velocity by
 //! central differences ([`velocity`]).
 //!
@@ -15,7 +15,7 @@
 pub mod pairing;
 pub mod velocity;
 
-use crate::grid::{GridError, GridMapper, MapMode};
+use crate::gridmap::{GridError, GridMapper, MapMode};
 use crate::io::{CsvError, PixelLogReader, StereoCols, TrackRow};
 use crate::rig::Rig;
 use crate::triangulate::{triangulate, GridHit, Method, TriangulateError};

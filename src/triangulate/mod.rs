@@ -13,7 +13,7 @@
 //!
 //! Both report the rays' closest distance (`miss`); the closed form also
 //! reports `z1 - z2`. Near-parallel rays and rays that meet behind a camera are
-//! errors. Mapping pixels to grid points is [`crate::grid`]'s job; frames and
+//! errors. Mapping pixels to grid points is [`crate::gridmap`]'s job; frames and
 //! vortex coordinates are [`crate::track`]'s.
 
 pub mod midpoint;

@@ -10,18 +10,21 @@
 //! object's own motion, which the tests check (`r'' - r theta'^2 = a_r`).
 //!
 //! [`sphere::SphereDynamics`] and [`cylinder::CylinderDynamics`] implement
-//! [`super::Dynamics`]; the wind comes from [`crate::wind`], the coefficients
-//! from [`crate::aero`], turbulence from [`super::turbulence`]. Building them
-//! from a case and running them is [`flight`].
+//! [`crate::sim::Dynamics`]; the wind comes from [`crate::wind`], the coefficients
+//! from [`crate::aero`], turbulence from [`crate::sim::turbulence`]. Building them
+//! from a case and running them is [`fly`] ([`Flight`]). The generic
+//! machinery (state, integrators, run loop, ensembles) is [`crate::sim`].
 
 pub mod cylinder;
-pub mod flight;
+pub mod fly;
 pub mod pressure;
 pub mod sphere;
 
-use super::turbulence::TurbulentWind;
+pub use fly::{Flight, FlightModel};
+
 use crate::aero::{AIR_DENSITY_KGPM3, AIR_KINEMATIC_VISCOSITY_M2PS, GRAVITY_MPS2};
 use crate::linalg::{norm, Vec3};
+use crate::sim::turbulence::TurbulentWind;
 use crate::wind::WindField;
 
 /// Properties of the air and of gravity.
