@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use debristrack::flight::{Flight, FlightModel};
-use debristrack::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
+use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::{Integrator, RunConfig, SampleMode, TurbulenceSpec};
 use debristrack::wind::VortexConfig;
 use std::hint::black_box;

@@ -17,6 +17,7 @@
 //! | synthetic cameras, grids and paths with known truth | [`synth`] |
 //! | the CSV and TOML file contracts | [`io`] |
 //! | the rig description | [`rig`] |
+//! | the debris object and its start | [`object`] |
 //! | Tachikawa scaling, swirl ratio | [`scaling`] |
 //!
 //! # Conventions
@@ -60,6 +61,7 @@ pub mod flight;
 pub mod gridmap;
 pub mod io;
 pub mod linalg;
+pub mod object;
 pub mod report;
 pub mod rig;
 pub mod rng;

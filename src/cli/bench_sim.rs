@@ -4,7 +4,7 @@ use super::bench::peak_rss_mb;
 use super::model_args::{DEFAULT_TURBULENCE, DEFAULT_TURBULENCE_TIME_S};
 use anyhow::Result;
 use debristrack::flight::{Flight, FlightModel};
-use debristrack::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
+use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::{Integrator, RunConfig, SampleMode, TurbulenceSpec};
 use debristrack::wind::VortexConfig;
 use std::hint::black_box;

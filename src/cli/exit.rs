@@ -6,6 +6,7 @@ use debristrack::compare::CompareError;
 use debristrack::gridmap::GridError;
 use debristrack::io::case_toml::CaseError;
 use debristrack::io::{CsvError, OutputError, RigFileError};
+use debristrack::object::ObjectError;
 use debristrack::scaling::ScalingError;
 use debristrack::sim::SimError;
 use debristrack::synth::SynthError;
@@ -54,6 +55,7 @@ pub fn code_for(e: &anyhow::Error) -> u8 {
             || cause.is::<WindError>()
             || cause.is::<AeroError>()
             || cause.is::<CaseError>()
+            || cause.is::<ObjectError>()
             || cause.is::<super::detect_args::ImageReadError>()
             || cause.is::<debristrack::detect::dots::DetectGridError>()
             || cause.is::<debristrack::detect::frames::FramesError>()

@@ -7,9 +7,8 @@ use clap::ValueEnum;
 use debristrack::aero::{
     read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,
 };
-use debristrack::io::case_toml::{
-    read_case, CaseSpec, ObjectKind, ObjectSpec, RotationMode, StartSpec,
-};
+use debristrack::io::case_toml::{read_case, CaseSpec};
+use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
 use debristrack::sim::{Integrator, TurbulenceSpec};
 use debristrack::units::{parse_length_m, parse_mass_kg};

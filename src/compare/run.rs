@@ -4,7 +4,7 @@
 
 use super::{compare, read_experiment, CompareError, Comparison, Experiment, SimulatedPath};
 use crate::flight::Flight;
-use crate::io::case_toml::{ObjectSpec, StartSpec};
+use crate::object::{ObjectSpec, StartSpec};
 use crate::sim::EnsembleSummary;
 use std::path::Path;
 

@@ -23,7 +23,7 @@ use crate::aero::cylinder::{cylinder_loads, cylinder_volume, CylinderCoefficient
 use crate::aero::{sphere_drag, sphere_volume, DragCurve, Mat3, SphereQuadrature};
 use crate::flight::pressure::PressureForce;
 use crate::flight::Air;
-use crate::io::case_toml::{ObjectKind, ObjectSpec};
+use crate::object::{ObjectKind, ObjectSpec};
 use crate::wind::WindField;
 use solve::{solve_string_angle, Equilibrium, PlaneForces, SolveError};
 

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::aero::StandardDragCurve;
-use crate::io::case_toml::RotationMode;
+use crate::object::RotationMode;
 use crate::wind::{ModelKind, VortexConfig};
 use approx::assert_relative_eq;
 

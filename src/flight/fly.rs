@@ -9,7 +9,7 @@ use super::{Air, Flow};
 use crate::aero::cylinder::cylinder_volume;
 use crate::aero::drag_fast::FastDragCurve;
 use crate::aero::{CylinderCoefficients, DragCurve, SphereQuadrature, StandardDragCurve};
-use crate::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
+use crate::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::sim::{
     run_ensemble, simulate, EnsembleSummary, Outcome, RunConfig, Sample, SimError, State,
     TurbulenceSpec, TurbulentWind,

@@ -14,61 +14,18 @@
 //! theta0_rad = 0.0                # optional
 //! ```
 //!
-//! Unknown keys are errors; sizes and masses must be positive; the object
-//! must start clear of the floor.
+//! Unknown keys are errors. The values are checked by [`ObjectSpec::new`]
+//! and [`StartSpec::new`] (sizes and masses positive, the object clear of
+//! the floor), whose errors [`CaseError`] passes on unchanged. What the
+//! object and start are lives in [`crate::object`]; flying them is left to
+//! the callers.
 
 use crate::io::rig_file::line_col;
+use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
-
-/// The shape of a debris object.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ObjectKind {
-    /// A smooth sphere.
-    Sphere,
-    /// A solid circular cylinder.
-    Cylinder,
-}
-
-/// How a cylinder's attitude evolves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RotationMode {
-    /// Axis held along global x, as the study flew it.
-    #[default]
-    Fixed,
-    /// Rigid-body rotation driven by the aerodynamic moments.
-    Free,
-}
-
-/// A checked debris object.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ObjectSpec {
-    /// Shape.
-    pub kind: ObjectKind,
-    /// Diameter, m.
-    pub diameter_m: f64,
-    /// Length, m (cylinders).
-    pub length_m: Option<f64>,
-    /// Mass, kg.
-    pub mass_kg: f64,
-    /// Cylinder attitude mode.
-    pub rotation: RotationMode,
-}
-
-/// A checked start: at rest at this place.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StartSpec {
-    /// Radius from the vortex axis, m.
-    pub r0_m: f64,
-    /// Height of the centre above the floor, m.
-    pub h0_m: f64,
-    /// Azimuth, rad.
-    pub theta0_rad: f64,
-}
 
 /// A whole case.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,19 +69,9 @@ pub enum CaseError {
         /// Cause.
         source: UnitError,
     },
-    /// A value out of range.
-    #[error("{what} = {value} {why}")]
-    Invalid {
-        /// Which value.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// The rule.
-        why: &'static str,
-    },
-    /// A length given for a sphere or missing for a cylinder.
-    #[error("{0}")]
-    Shape(&'static str),
+    /// An object or start whose values break a rule.
+    #[error(transparent)]
+    Object(#[from] ObjectError),
 }
 
 /// A number in SI units or a text with a unit suffix.
@@ -180,123 +127,6 @@ fn mass(q: &Quantity, context: &str) -> Result<f64, CaseError> {
             context: context.to_string(),
             source,
         }),
-    }
-}
-
-fn positive(what: &'static str, value: f64) -> Result<f64, CaseError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(CaseError::Invalid {
-            what,
-            value,
-            why: "must be a finite number greater than zero",
-        })
-    }
-}
-
-impl ObjectSpec {
-    /// Check an object's values.
-    pub fn new(
-        kind: ObjectKind,
-        diameter_m: f64,
-        length_m: Option<f64>,
-        mass_kg: f64,
-        rotation: RotationMode,
-    ) -> Result<ObjectSpec, CaseError> {
-        let length_m = match (kind, length_m) {
-            (ObjectKind::Sphere, Some(_)) => {
-                return Err(CaseError::Shape("a sphere has no length; drop the length"))
-            }
-            (ObjectKind::Cylinder, None) => {
-                return Err(CaseError::Shape("a cylinder needs a length"))
-            }
-            (_, l) => l.map(|l| positive("length", l)).transpose()?,
-        };
-        if kind == ObjectKind::Sphere && rotation == RotationMode::Free {
-            return Err(CaseError::Shape(
-                "free rotation applies to cylinders only (a non-spinning sphere has no moments)",
-            ));
-        }
-        Ok(ObjectSpec {
-            kind,
-            diameter_m: positive("diameter", diameter_m)?,
-            length_m,
-            mass_kg: positive("mass", mass_kg)?,
-            rotation,
-        })
-    }
-
-    /// Height of the lowest point below the centre at the start attitude
-    /// (sphere: radius; cylinder with axis horizontal: radius).
-    pub fn start_half_height_m(&self) -> f64 {
-        self.diameter_m / 2.0
-    }
-
-    /// A short description (`sphere D 25.4 mm, m 0.190 g`).
-    pub fn describe(&self) -> String {
-        let shape = match self.kind {
-            ObjectKind::Sphere => "sphere".to_string(),
-            ObjectKind::Cylinder => format!(
-                "cylinder ({} rotation), L {:.1} mm,",
-                match self.rotation {
-                    RotationMode::Fixed => "fixed",
-                    RotationMode::Free => "free",
-                },
-                self.length_m.unwrap_or(0.0) * 1e3
-            ),
-        };
-        format!(
-            "{shape} D {:.1} mm, m {:.3} g",
-            self.diameter_m * 1e3,
-            self.mass_kg * 1e3
-        )
-    }
-}
-
-impl StartSpec {
-    /// Check a start for `object`: finite, radius >= 0, clear of the floor.
-    pub fn new(
-        object: &ObjectSpec,
-        r0_m: f64,
-        h0_m: f64,
-        theta0_rad: f64,
-    ) -> Result<StartSpec, CaseError> {
-        if !(r0_m.is_finite() && r0_m >= 0.0) {
-            return Err(CaseError::Invalid {
-                what: "r0",
-                value: r0_m,
-                why: "must be a finite radius >= 0",
-            });
-        }
-        if !theta0_rad.is_finite() {
-            return Err(CaseError::Invalid {
-                what: "theta0",
-                value: theta0_rad,
-                why: "must be finite",
-            });
-        }
-        if !(h0_m.is_finite() && h0_m >= object.start_half_height_m()) {
-            return Err(CaseError::Invalid {
-                what: "h0",
-                value: h0_m,
-                why: "puts the object below the floor: the centre must be at least half a diameter up",
-            });
-        }
-        Ok(StartSpec {
-            r0_m,
-            h0_m,
-            theta0_rad,
-        })
-    }
-
-    /// Start position in the vortex frame, m.
-    pub fn position_m(&self) -> [f64; 3] {
-        [
-            self.r0_m * self.theta0_rad.cos(),
-            self.r0_m * self.theta0_rad.sin(),
-            self.h0_m,
-        ]
     }
 }
 

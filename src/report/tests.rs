@@ -4,7 +4,7 @@ use super::plots::{emptiest_corner, render_all};
 use super::*;
 use crate::compare::{compare, run_comparison, Experiment, SimulatedPath, StartChoice};
 use crate::flight::{Flight, FlightModel};
-use crate::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
+use crate::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::sim::EnsembleSummary;
 use crate::wind::VortexConfig;
 use plotters::chart::SeriesLabelPosition;
