@@ -5,7 +5,7 @@
 //! these values, and they check them: sizes and masses finite and positive,
 //! a length exactly for cylinders, free rotation only for cylinders, a
 //! finite start with `r0 >= 0` and the object clear of the floor. The start
-//! is at rest, given in the vortex frame's cylindrical coordinates (NOTES §1);
+//! is at rest, given in the vortex frame's cylindrical coordinates (docs/design.md §2);
 //! [`StartSpec::position_m`] turns it into Cartesian vortex-frame metres.
 //!
 //! No thesis equation is implemented here. Reading these values from a file
