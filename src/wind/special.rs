@@ -2,24 +2,38 @@
 //! [`erf`]/[`erfc`] (the radial-velocity profiles of Eq. 3.4) and the
 //! exponential integral [`e1`] (the Burgers-Rott cyclostrophic pressure).
 //!
-//! * `erf` and `erfc` are the `libm` crate's (a port of the FreeBSD/musl
-//!   routines, accurate to about one unit in the last place, `erfc` also in
-//!   relative terms far into its tail). They are re-exported here so the wind
-//!   models have one place to take them from.
-//! * `E1` is written out, because no permissively licensed crate the project
-//!   uses provides it: its power series for `x <= E1_SERIES_LIMIT` and its
-//!   continued fraction (modified Lentz) above, to about 1e-15 relative (the
-//!   tests check 1e-13 against reference values). [`e1_minus_e1_double`]
-//!   gives `E1(s) - E1(2 s)` without the cancellation of the two logarithms
-//!   at small `s`.
+//! All are written out here and evaluated to about 1e-15 relative accuracy
+//! (the tests check 1e-13 against reference values, and `erf`/`erfc`
+//! against the `libm` crate's to 1e-14). They run only while a field is
+//! built (tables, constants), never per [`super::WindField::velocity`] call,
+//! so they favour accuracy and simplicity over speed:
 //!
-//! These run only while a field is built (tables, constants), never per
-//! [`super::WindField::velocity`] call, so `E1` favours accuracy and
-//! simplicity over speed. Callers choose the arguments (the scaling of `z`
-//! or `r` by the core radius) and handle the physical meaning of NaN.
+//! * `erf` for `|x| < ERF_SERIES_LIMIT` (0.5) by the all-positive series
+//!   `erf x = 2/sqrt(pi) exp(-x^2) sum_k (2x^2)^k x / (1*3*...*(2k+1))`
+//!   (no cancellation), and `erfc = 1 - erf` there (>= 0.48, so no loss);
+//! * `erfc` for `|x| >= ERF_SERIES_LIMIT` by Laplace's continued fraction
+//!   `erfc x = exp(-x^2)/sqrt(pi) / (x + (1/2)/(x + 1/(x + (3/2)/(x + ...))))`,
+//!   evaluated with the modified Lentz method (some 700 terms at 0.5, 60 at
+//!   2), accurate in relative terms far into the tail; `erf = 1 - erfc`;
+//! * `E1(x)` by its power series for `x <= E1_SERIES_LIMIT` and by its
+//!   continued fraction above. No permissively licensed crate the project
+//!   uses provides `E1`.
+//!
+//! Why `erf`/`erfc` are not simply `libm::erf`/`libm::erfc`: the two agree
+//! to about 7e-15 relative, but not bit for bit (in about half of all
+//! arguments). The study's vortex builds its height tables from `erfc`, and
+//! a last-digit change there moves the adaptive integrator's accept/reject
+//! decisions, so simulated paths shift at the 1e-6 m level and the seeded
+//! ensemble bands and the demo report change in their printed digits.
+//! Swapping in `libm` is a one-line change (`pub use libm::{erf, erfc};`)
+//! for the day those outputs are regenerated on purpose.
+//!
+//! Callers choose the arguments (the scaling of `z` or `r` by the core
+//! radius) and handle the physical meaning of NaN.
 
-pub use libm::{erf, erfc};
-
+/// Below this `|x|` the error function uses its power series; from it on the
+/// complementary function uses the continued fraction.
+pub const ERF_SERIES_LIMIT: f64 = 0.5;
 /// Below or at this `x` the exponential integral uses its power series.
 pub const E1_SERIES_LIMIT: f64 = 1.0;
 /// Relative size of the last term (or continued-fraction update) at which the
@@ -30,8 +44,93 @@ const SERIES_TOLERANCE: f64 = 1e-17;
 const MAX_ITERATIONS: usize = 2000;
 /// Tiny number that keeps the modified Lentz recursion away from 0/0.
 const LENTZ_TINY: f64 = 1e-300;
+/// `2 / sqrt(pi)`.
+const TWO_OVER_SQRT_PI: f64 = std::f64::consts::FRAC_2_SQRT_PI;
+/// `1 / sqrt(pi)`.
+const ONE_OVER_SQRT_PI: f64 = std::f64::consts::FRAC_2_SQRT_PI * 0.5;
 /// Euler-Mascheroni constant.
 const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
+/// `erfc` of arguments above this is below the smallest normal `f64`.
+const ERFC_UNDERFLOW: f64 = 27.0;
+
+/// The error function `erf(x) = 2/sqrt(pi) * int_0^x exp(-t^2) dt`.
+/// NaN in, NaN out.
+pub fn erf(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    let a = x.abs();
+    let v = if a < ERF_SERIES_LIMIT {
+        erf_series(a)
+    } else {
+        1.0 - erfc_fraction(a)
+    };
+    v.copysign(x)
+}
+
+/// The complementary error function `erfc(x) = 1 - erf(x)`, accurate in
+/// relative terms also where it is tiny (large `x`). NaN in, NaN out.
+pub fn erfc(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    let a = x.abs();
+    let upper = if a < ERF_SERIES_LIMIT {
+        1.0 - erf_series(a)
+    } else {
+        erfc_fraction(a)
+    };
+    if x < 0.0 {
+        2.0 - upper
+    } else {
+        upper
+    }
+}
+
+/// `erf(a)` for `0 <= a < ERF_SERIES_LIMIT` by the all-positive series.
+fn erf_series(a: f64) -> f64 {
+    let two_a2 = 2.0 * a * a;
+    let mut term = a;
+    let mut sum = a;
+    for k in 1..MAX_ITERATIONS {
+        term *= two_a2 / (2 * k + 1) as f64;
+        sum += term;
+        if term <= sum * SERIES_TOLERANCE {
+            break;
+        }
+    }
+    TWO_OVER_SQRT_PI * (-a * a).exp() * sum
+}
+
+/// `erfc(a)` for `a >= ERF_SERIES_LIMIT` by Laplace's continued fraction
+/// `1/(a + (1/2)/(a + (2/2)/(a + (3/2)/(a + ...))))`, modified Lentz.
+fn erfc_fraction(a: f64) -> f64 {
+    if a.is_infinite() || a > ERFC_UNDERFLOW {
+        return 0.0;
+    }
+    // f = b0 + a1/(b1 + a2/(b2 + ...)) with b_k = a, a_k = k/2.
+    let mut f = a;
+    let mut c = a;
+    let mut d = 0.0;
+    for k in 1..MAX_ITERATIONS {
+        let ak = k as f64 * 0.5;
+        d = a + ak * d;
+        if d.abs() < LENTZ_TINY {
+            d = LENTZ_TINY;
+        }
+        c = a + ak / c;
+        if c.abs() < LENTZ_TINY {
+            c = LENTZ_TINY;
+        }
+        d = 1.0 / d;
+        let delta = c * d;
+        f *= delta;
+        if (delta - 1.0).abs() < SERIES_TOLERANCE {
+            break;
+        }
+    }
+    ONE_OVER_SQRT_PI * (-a * a).exp() / f
+}
 
 /// The exponential integral `E1(x) = int_x^inf exp(-t)/t dt` for `x > 0`
 /// (`+inf` at 0, NaN for negative or NaN `x`).
@@ -157,14 +256,20 @@ mod tests {
     }
 
     #[test]
-    fn erf_and_erfc_are_complementary_and_smooth() {
-        for x in [-2.5, -0.84375, -0.3, 0.0, 0.3, 0.84375, 1.25, 2.857, 6.0] {
-            assert_relative_eq!(erf(x) + erfc(x), 1.0, max_relative = 1e-15);
+    fn erf_and_erfc_agree_with_libm() {
+        let mut x = -6.0;
+        while x < 27.0 {
+            assert_relative_eq!(erf(x), libm::erf(x), max_relative = 1e-14);
+            assert_relative_eq!(erfc(x), libm::erfc(x), max_relative = 1e-14);
+            x += 0.013_7;
         }
-        // No step where the library switches between its approximations.
-        for x in [0.84375, 1.25, 1.0 / 0.35, 6.0] {
-            assert_relative_eq!(erfc(x - 1e-12), erfc(x), max_relative = 1e-10);
-        }
+    }
+
+    #[test]
+    fn erf_is_smooth_across_the_method_switch() {
+        let below = erfc(ERF_SERIES_LIMIT - 1e-12);
+        let above = erfc(ERF_SERIES_LIMIT);
+        assert_relative_eq!(below, above, max_relative = 1e-11);
     }
 
     #[test]
