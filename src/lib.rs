@@ -58,6 +58,7 @@ pub mod detect;
 pub mod equilibrium;
 pub mod flight;
 pub mod gridmap;
+pub mod interp;
 pub mod io;
 pub mod linalg;
 pub mod report;

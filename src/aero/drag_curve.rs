@@ -8,6 +8,7 @@
 
 use super::csv;
 use super::error::{AeroError, TableFault};
+use crate::interp::{find_bracket, interpolate_linear};
 use std::path::Path;
 
 /// A sphere drag coefficient `C_D(Re)`.
@@ -110,25 +111,13 @@ impl DragCurve for TableDragCurve {
         if re.is_nan() {
             return f64::NAN;
         }
-        let n = self.log_re.len();
-        let (Some(&first), Some(&last)) = (self.cd.first(), self.cd.last()) else {
-            return f64::NAN;
-        };
-        if re <= 0.0 {
-            return first;
+        // `Re <= 0` gives log10 = -inf or NaN, which both take the first value.
+        let (i, t) = find_bracket(&self.log_re, re.log10());
+        match (self.cd.get(i), self.cd.get(i + 1)) {
+            (Some(&a), Some(&b)) => interpolate_linear(a, b, t),
+            (Some(&a), None) => a,
+            _ => f64::NAN,
         }
-        let x = re.log10();
-        if x <= self.log_re[0] {
-            return first;
-        }
-        if x >= self.log_re[n - 1] {
-            return last;
-        }
-        // First index with log_re > x; 1 <= i <= n-1 here.
-        let i = self.log_re.partition_point(|&v| v <= x).clamp(1, n - 1);
-        let (x0, x1) = (self.log_re[i - 1], self.log_re[i]);
-        let t = (x - x0) / (x1 - x0);
-        self.cd[i - 1] + t * (self.cd[i] - self.cd[i - 1])
     }
 
     fn describe(&self) -> String {

@@ -3,6 +3,7 @@
 //! derivative), % differences, final rows and summary figures.
 
 use super::{CompareError, Experiment};
+use crate::interp::{eval_hermite_basis, find_bracket, interpolate_hermite};
 use crate::linalg::{norm, Vec3};
 use crate::sim::{EnsembleSummary, Sample};
 
@@ -41,25 +42,16 @@ impl SimulatedPath {
         if n == 0 || t < self.times_s[0] || t > self.times_s[n - 1] {
             return None;
         }
-        let k = self
-            .times_s
-            .partition_point(|x| *x <= t)
-            .clamp(1, n.max(2) - 1);
         if n == 1 {
             return Some(self.positions_m[0]);
         }
-        let (t0, t1) = (self.times_s[k - 1], self.times_s[k]);
-        let h = t1 - t0;
-        let s = if h > 0.0 { (t - t0) / h } else { 0.0 };
-        let (p0, p1) = (self.positions_m[k - 1], self.positions_m[k]);
-        let (v0, v1) = (self.velocities_mps[k - 1], self.velocities_mps[k]);
-        let (s2, s3) = (s * s, s * s * s);
-        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-        let h10 = s3 - 2.0 * s2 + s;
-        let h01 = -2.0 * s3 + 3.0 * s2;
-        let h11 = s3 - s2;
+        let (k, s) = find_bracket(&self.times_s, t);
+        let h = self.times_s[k + 1] - self.times_s[k];
+        let (p0, p1) = (self.positions_m[k], self.positions_m[k + 1]);
+        let (v0, v1) = (self.velocities_mps[k], self.velocities_mps[k + 1]);
+        let w = eval_hermite_basis(s);
         Some(std::array::from_fn(|i| {
-            h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i]
+            interpolate_hermite(w, p0[i], v0[i], p1[i], v1[i], h)
         }))
     }
 }

@@ -174,33 +174,6 @@ impl<W: WindField + ?Sized> WindField for Box<W> {
     }
 }
 
-impl<W: WindField + ?Sized> WindField for std::sync::Arc<W> {
-    fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
-        (**self).velocity(p, t)
-    }
-    fn pressure(&self, p: Vec3, t: f64) -> f64 {
-        (**self).pressure(p, t)
-    }
-    fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
-        (**self).pressure_gradient(p, t)
-    }
-    fn core_radius_m(&self) -> f64 {
-        (**self).core_radius_m()
-    }
-    fn centre_m(&self, t: f64) -> Vec3 {
-        (**self).centre_m(t)
-    }
-    fn describe(&self) -> Vec<String> {
-        (**self).describe()
-    }
-    fn is_axisymmetric_steady(&self) -> bool {
-        (**self).is_axisymmetric_steady()
-    }
-    fn pressure_is_radial(&self) -> bool {
-        (**self).pressure_is_radial()
-    }
-}
-
 /// Central-difference gradient of `f` at `p` with step `h` on each axis.
 pub fn central_gradient(f: impl Fn(Vec3) -> f64, p: Vec3, h: f64) -> Vec3 {
     let mut g = [0.0; 3];

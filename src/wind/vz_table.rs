@@ -20,6 +20,7 @@
 
 use super::error::WindError;
 use super::{height_above_floor, WindField};
+use crate::interp::{find_bracket, interpolate_bilinear};
 use crate::linalg::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -262,31 +263,13 @@ impl VzTable {
 
     /// Bilinear `Vz` (m/s) at radius `r` and height `z`, clamped to the grid.
     pub fn vz(&self, r: f64, z: f64) -> f64 {
-        let (i, tr) = bracket(&self.radii, r);
-        let (j, tz) = bracket(&self.heights, z);
+        let (i, tr) = find_bracket(&self.radii, r);
+        let (j, tz) = find_bracket(&self.heights, z);
         let nz = self.heights.len();
         let at = |a: usize, b: usize| self.values.get(a * nz + b).copied().unwrap_or(0.0);
-        let lo = at(i, j) * (1.0 - tz) + at(i, j + 1) * tz;
-        let hi = at(i + 1, j) * (1.0 - tz) + at(i + 1, j + 1) * tz;
-        lo * (1.0 - tr) + hi * tr
+        let corners = [[at(i, j), at(i, j + 1)], [at(i + 1, j), at(i + 1, j + 1)]];
+        interpolate_bilinear(corners, tr, tz)
     }
-}
-
-/// Cell `i` (`axis[i] <= v <= axis[i + 1]`) and position in it, clamped;
-/// `axis` has at least two increasing entries. NaN lands on the first node.
-fn bracket(axis: &[f64], v: f64) -> (usize, f64) {
-    let n = axis.len();
-    if n < 2 || v.is_nan() || v <= axis[0] {
-        return (0, 0.0);
-    }
-    if v >= axis[n - 1] {
-        return (n - 2, 1.0);
-    }
-    let i = axis
-        .partition_point(|&a| a <= v)
-        .saturating_sub(1)
-        .min(n - 2);
-    (i, (v - axis[i]) / (axis[i + 1] - axis[i]))
 }
 
 /// What replaces a model's own vertical velocity.

@@ -6,6 +6,7 @@
 use super::model::CrossflowModel;
 use crate::aero::csv;
 use crate::aero::error::{AeroError, TableFault};
+use crate::interp::{find_bracket, interpolate_bilinear};
 use crate::linalg::Vec3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -199,8 +200,8 @@ impl CylinderCoefficients {
     }
 
     fn bilinear(&self, p: f64, y: f64) -> [f64; 6] {
-        let (ip, tp) = cell(&self.pitch_rad, p);
-        let (iy, ty) = cell(&self.yaw_rad, y);
+        let (ip, tp) = find_bracket(&self.pitch_rad, p);
+        let (iy, ty) = find_bracket(&self.yaw_rad, y);
         let ny = self.yaw_rad.len();
         let at = |i: usize, j: usize| {
             self.values
@@ -214,13 +215,7 @@ impl CylinderCoefficients {
             at(ip + 1, iy),
             at(ip + 1, iy + 1),
         );
-        let mut out = [0.0; 6];
-        for k in 0..6 {
-            let a = v00[k] + ty * (v01[k] - v00[k]);
-            let b = v10[k] + ty * (v11[k] - v10[k]);
-            out[k] = a + tp * (b - a);
-        }
-        out
+        std::array::from_fn(|k| interpolate_bilinear([[v00[k], v01[k]], [v10[k], v11[k]]], tp, ty))
     }
 }
 
@@ -235,18 +230,6 @@ fn octant_signs(u: Vec3) -> [f64; 3] {
         },
         if u[2] > SYMMETRY_PLANE_TOL { -1.0 } else { 1.0 },
     ]
-}
-
-/// `(i, t)` with `grid[i] <= x <= grid[i+1]`, `t` the fraction, clamped to
-/// the grid (`grid` has at least two increasing values).
-fn cell(grid: &[f64], x: f64) -> (usize, f64) {
-    let n = grid.len();
-    if n < 2 {
-        return (0, 0.0);
-    }
-    let i = grid.partition_point(|&g| g <= x).clamp(1, n - 1) - 1;
-    let t = ((x - grid[i]) / (grid[i + 1] - grid[i])).clamp(0.0, 1.0);
-    (i, t)
 }
 
 fn pack(c: Coeffs) -> [f64; 6] {

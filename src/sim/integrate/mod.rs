@@ -15,7 +15,8 @@ pub use adaptive::{MAX_FACTOR, MIN_FACTOR, MIN_STEP_REL, MIN_STEP_S, SAFETY};
 pub(crate) use rk4::Rk4;
 pub(crate) use thesis::{thesis_partial_step, ThesisStep};
 
-use super::state::{N, Y};
+use super::state::Y;
+use crate::interp::{eval_hermite_basis, interpolate_hermite};
 use super::{Dynamics, SimError};
 
 /// The study's time step (Eq. 3.5-3.6, taken from Thampi 2010), s.
@@ -219,17 +220,10 @@ impl Step<'_> {
             Dense::Hermite => {
                 let h = self.t1 - self.t0;
                 let th = if h > 0.0 { (t - self.t0) / h } else { 1.0 };
-                let th2 = th * th;
-                let th3 = th2 * th;
-                let h00 = 2.0 * th3 - 3.0 * th2 + 1.0;
-                let h10 = (th3 - 2.0 * th2 + th) * h;
-                let h01 = -2.0 * th3 + 3.0 * th2;
-                let h11 = (th3 - th2) * h;
-                let mut y = [0.0; N];
-                for (i, yi) in y.iter_mut().enumerate() {
-                    *yi = h00 * self.y0[i] + h10 * self.f0[i] + h01 * self.y1[i] + h11 * self.f1[i];
-                }
-                y
+                let w = eval_hermite_basis(th);
+                std::array::from_fn(|i| {
+                    interpolate_hermite(w, self.y0[i], self.f0[i], self.y1[i], self.f1[i], h)
+                })
             }
         }
     }
@@ -297,7 +291,7 @@ pub(crate) fn renormalise(y: &mut Y) {
     }
 }
 
-/// Components a stepper integrates: all [`N`] for a rotating body, only
+/// Components a stepper integrates: all [`N`](super::state::N) for a rotating body, only
 /// position and velocity otherwise (attitude and spin are then constant, so
 /// the remaining components are copied unchanged).
 pub(crate) const N_TRANSLATION: usize = 6;
