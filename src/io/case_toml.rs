@@ -17,7 +17,7 @@
 //! Unknown keys are errors; sizes and masses must be positive; the object
 //! must start clear of the floor.
 
-use crate::io::rig_file::line_col;
+use crate::io::toml_error::parse_toml;
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -311,14 +311,11 @@ pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
 
 /// Parse case TOML text (named `path` in errors).
 pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
-    let t: CaseToml = toml::from_str(text).map_err(|e| {
-        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
-        CaseError::Parse {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: e.message().to_string(),
-        }
+    let t: CaseToml = parse_toml(text).map_err(|f| CaseError::Parse {
+        path: path.to_path_buf(),
+        line: f.line,
+        column: f.column,
+        message: f.message,
     })?;
     let ctx = |k: &str| format!("{}: [object] {k}", path.display());
     let object = ObjectSpec::new(

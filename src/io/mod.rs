@@ -16,6 +16,7 @@ pub mod grid_csv;
 pub mod output;
 pub mod pixel_log;
 pub mod rig_file;
+pub mod toml_error;
 pub mod track_csv;
 
 pub use csv::{CsvError, CsvReader};

@@ -1,6 +1,8 @@
 //! Reading `rig.toml` (NOTES §3). Missing keys, unknown keys and bad values
 //! are errors naming the file, and for syntax faults the line and column.
 
+pub use super::toml_error::line_col;
+use super::toml_error::parse_toml;
 use crate::rig::{Rig, RigError, RigToml};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -49,32 +51,16 @@ pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
 
 /// Parse and validate rig TOML text (named `path` in errors).
 pub fn parse_rig(path: &Path, text: &str) -> Result<Rig, RigFileError> {
-    let t: RigToml = toml::from_str(text).map_err(|e| {
-        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
-        RigFileError::Parse {
-            path: path.to_path_buf(),
-            line,
-            column,
-            message: e.message().to_string(),
-        }
+    let t: RigToml = parse_toml(text).map_err(|f| RigFileError::Parse {
+        path: path.to_path_buf(),
+        line: f.line,
+        column: f.column,
+        message: f.message,
     })?;
     Rig::from_toml(&t).map_err(|source| RigFileError::Invalid {
         path: path.to_path_buf(),
         source,
     })
-}
-
-/// 1-based line and column (in characters) of byte offset `at` in `text`;
-/// an offset inside a multi-byte character counts as that character.
-pub fn line_col(text: &str, at: usize) -> (usize, usize) {
-    let mut at = at.min(text.len());
-    while at > 0 && !text.is_char_boundary(at) {
-        at -= 1;
-    }
-    let before = text.get(..at).unwrap_or("");
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
 }
 
 #[cfg(test)]

@@ -94,8 +94,6 @@ fn location(path: &Path, line: usize, column: usize) -> String {
     }
 }
 
-pub(crate) use crate::io::rig_file::line_col;
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,15 +116,5 @@ mod tests {
             reason: "must be > 0".into(),
         };
         assert_eq!(e.to_string(), "v.toml: core_radius_m = -1: must be > 0");
-    }
-
-    #[test]
-    fn line_col_counts_characters() {
-        let t = "a = 1\nbé = 2\n";
-        assert_eq!(line_col(t, 0), (1, 1));
-        assert_eq!(line_col(t, 6), (2, 1));
-        assert_eq!(line_col(t, 9), (2, 3));
-        assert_eq!(line_col(t, 8), (2, 2));
-        assert_eq!(line_col(t, 1000), (3, 1));
     }
 }

@@ -2,6 +2,7 @@
 //! fuzzing of the TOML and CSV readers.
 
 use super::*;
+use crate::wind::vz_table::VzTable;
 use crate::wind::to_cylindrical;
 use approx::assert_relative_eq;
 
@@ -232,13 +233,44 @@ fn relative_table_paths_follow_the_toml() {
 }
 
 #[test]
-fn key_location_finds_keys_in_tables() {
-    let t = "a = 1\n[radial]\n  c2 = [1]\n[pressure]\nmodel = \"x\"\n";
-    assert_eq!(key_location(t, "a"), (1, 1));
-    assert_eq!(key_location(t, "radial.c2[0]"), (3, 3));
-    assert_eq!(key_location(t, "pressure.cubic"), (4, 1));
-    assert_eq!(key_location(t, "nothing.here"), (0, 0));
-    assert_eq!(key_location(t, "radial"), (2, 1));
+fn every_table_spelling_locates_a_bad_value_alike() {
+    // The same bad `n` as a `[radial]` table, dotted keys and an inline
+    // table, laid out so that the key `n` sits at line 5, column 9 in each.
+    let rest = ["r_over_rc = [1, 2]", "c1 = [1, 1]", "c2 = [1, 1]"];
+    let table = format!(
+        "{MINIMAL}[radial]\n        n = [1, -1]\n{}\n",
+        rest.join("\n")
+    );
+    let dotted = format!(
+        "{MINIMAL}# radial\n radial.n = [1, -1]\n{}\n",
+        rest.map(|r| format!("radial.{r}")).join("\n")
+    );
+    let inline = format!(
+        "{MINIMAL}# radial\nradial={{n = [1, -1], {}}}\n",
+        rest.join(", ")
+    );
+    for text in [table, dotted, inline] {
+        let s = parse(&text).unwrap_err().to_string();
+        assert_eq!(
+            s, "dir/v.toml:5:9: radial.n[1] = -1: must be finite and >= 0",
+            "{text}"
+        );
+    }
+    // Keys keep their position in a table, whatever their indentation; a
+    // defaulted key falls back to its table's header; a whole section
+    // points at its header.
+    let t = format!("{MINIMAL}[pressure]\n  cubic_clamp_m = -1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:4:1: pressure.model"), "{s}");
+    let t = format!("{MINIMAL}[pressure]\nmodel = \"cubic\"\n  cubic_clamp_m = -1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:6:3: pressure.cubic_clamp_m"), "{s}");
+    let t = format!("{MINIMAL}\n[rankine]\ninflow_per_s = 1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:5:1: rankine = [rankine]"), "{s}");
+    let t = format!("{MINIMAL}rankine.inflow_per_s = 1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:4:1: rankine = [rankine]"), "{s}");
 }
 
 #[test]

@@ -1,0 +1,77 @@
+//! Deserialising TOML files with the fault located: the one helper behind
+//! the rig, case and vortex readers ([`parse_toml`]) and the byte offset to
+//! line and column conversion ([`line_col`]).
+//!
+//! Left to callers: naming the file and wrapping a [`TomlFault`] in their
+//! own error type, and checking the ranges of the values.
+
+use serde::de::DeserializeOwned;
+
+/// A TOML text that does not deserialise: syntax, an unknown or missing key,
+/// or a value of the wrong type.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TomlFault {
+    /// 1-based line (0 if the parser gives no position).
+    pub line: usize,
+    /// 1-based column, in characters (0 if the parser gives no position).
+    pub column: usize,
+    /// The parser's message.
+    pub message: String,
+}
+
+/// Deserialise TOML `text` into `T`, locating a fault at the start of the
+/// span the parser reports.
+pub fn parse_toml<T: DeserializeOwned>(text: &str) -> Result<T, TomlFault> {
+    toml::from_str(text).map_err(|e| {
+        let (line, column) = e.span().map_or((0, 0), |s| line_col(text, s.start));
+        TomlFault {
+            line,
+            column,
+            message: e.message().to_string(),
+        }
+    })
+}
+
+/// 1-based line and column (in characters) of byte offset `at` in `text`;
+/// an offset inside a multi-byte character counts as that character.
+pub fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while at > 0 && !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = text.get(..at).unwrap_or("");
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn faults_are_located() {
+        #[derive(Debug, serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct T {
+            a: f64,
+        }
+        let f = parse_toml::<T>("a = 1\nb = 2\n").unwrap_err();
+        assert_eq!((f.line, f.column), (2, 1));
+        assert!(f.message.contains("unknown field `b`"), "{f:?}");
+        let f = parse_toml::<T>("a = \"x\"\n").unwrap_err();
+        assert_eq!((f.line, f.column), (1, 5));
+        assert!(parse_toml::<T>("a = 1\n").is_ok());
+    }
+
+    #[test]
+    fn line_col_counts_characters() {
+        let t = "a = 1\nbé = 2\n";
+        assert_eq!(line_col(t, 0), (1, 1));
+        assert_eq!(line_col(t, 6), (2, 1));
+        assert_eq!(line_col(t, 9), (2, 3));
+        assert_eq!(line_col(t, 8), (2, 2));
+        assert_eq!(line_col(t, 1000), (3, 1));
+    }
+}

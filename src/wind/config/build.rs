@@ -1,0 +1,126 @@
+//! Building the wind field a vortex configuration describes: the model,
+//! then the wrappers for a replaced Vz, a cubic pressure (Eq. 3.18 by
+//! default) and translation, and the header lines naming where it came from.
+//!
+//! The models and their equations are in the sibling modules of
+//! [`crate::wind`]. Left to callers: using the field.
+
+use super::schema::{ModelKind, PressureModel, VerticalSource, VortexConfig};
+use crate::linalg::Vec3;
+use crate::wind::baker_sterling::BakerSterlingVortex;
+use crate::wind::burgers_rott::BurgersRottVortex;
+use crate::wind::cubic::WithCubicPressure;
+use crate::wind::error::{ParamError, WindError};
+use crate::wind::rankine::RankineVortex;
+use crate::wind::thesis::ThesisVortex;
+use crate::wind::translating::{Translating, Translation};
+use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
+use crate::wind::WindField;
+
+impl VortexConfig {
+    /// Validate and build the wind field: the model, then any Vz override,
+    /// cubic pressure and translation. Reads the Vz table if one is named.
+    pub fn build(&self) -> Result<Box<dyn WindField>, WindError> {
+        self.validate()?;
+        let rho = self.air_density_kgpm3;
+        let (rc, vmax) = (self.core_radius_m, self.v_theta_max_mps);
+        let inv = |e: ParamError| self.invalid(e);
+        let mut field: Box<dyn WindField> = match self.model {
+            ModelKind::Thesis => Box::new(
+                ThesisVortex::new(rc, vmax, &self.thesis_stations().map_err(inv)?, rho)
+                    .map_err(inv)?,
+            ),
+            ModelKind::Rankine => {
+                let alpha = self.rankine.as_ref().map_or(0.0, |r| r.inflow_per_s);
+                Box::new(RankineVortex::new(rc, vmax, alpha, rho).map_err(inv)?)
+            }
+            ModelKind::BurgersRott => {
+                let a = self.burgers_rott.as_ref().map_or(0.0, |b| b.inflow_per_s);
+                Box::new(BurgersRottVortex::new(rc, vmax, a, rho).map_err(inv)?)
+            }
+            ModelKind::BakerSterling => {
+                let (zm, s) = self
+                    .baker_sterling
+                    .as_ref()
+                    .map_or((0.0, 0.0), |b| (b.height_m, b.swirl));
+                Box::new(BakerSterlingVortex::new(rc, vmax, zm, s, rho).map_err(inv)?)
+            }
+        };
+        match (self.vertical.source, &self.vertical.table) {
+            (VerticalSource::Zero, _) => {
+                field = Box::new(WithVertical::new(field, VerticalOverride::Zero))
+            }
+            (VerticalSource::Table, Some(path)) => {
+                let table = VzTable::read(path)?;
+                field = Box::new(WithVertical::new(field, VerticalOverride::Table(table)));
+            }
+            _ => {}
+        }
+        if self.pressure.model == PressureModel::Cubic {
+            field = Box::new(WithCubicPressure::new(field, self.cubic().map_err(inv)?));
+        }
+        if let Some(t) = &self.translation {
+            field = Box::new(Translating::new(
+                field,
+                Translation::new(t.start_m, t.velocity_mps).map_err(inv)?,
+            ));
+        }
+        let mut header = vec![match &self.origin.path {
+            Some(p) => format!("vortex file: {}", p.display()),
+            None => format!(
+                "vortex: {}",
+                self.origin.built_in.unwrap_or("built in code")
+            ),
+        }];
+        if !self.origin.overridden.is_empty() {
+            header.push(format!(
+                "changed by the caller: {}",
+                self.origin.overridden.join(", ")
+            ));
+        }
+        if let Some(s) = self.swirl_ratio {
+            header.push(format!("swirl ratio (informational): {s}"));
+        }
+        Ok(Box::new(Labelled {
+            inner: field,
+            header,
+        }))
+    }
+}
+
+/// Adds header lines (source file, caller changes, swirl ratio) to a field's
+/// description; everything else passes through.
+#[derive(Debug)]
+struct Labelled {
+    inner: Box<dyn WindField>,
+    header: Vec<String>,
+}
+
+impl WindField for Labelled {
+    fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
+        self.inner.velocity(p, t)
+    }
+    fn pressure(&self, p: Vec3, t: f64) -> f64 {
+        self.inner.pressure(p, t)
+    }
+    fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
+        self.inner.pressure_gradient(p, t)
+    }
+    fn core_radius_m(&self) -> f64 {
+        self.inner.core_radius_m()
+    }
+    fn centre_m(&self, t: f64) -> Vec3 {
+        self.inner.centre_m(t)
+    }
+    fn describe(&self) -> Vec<String> {
+        let mut lines = self.header.clone();
+        lines.extend(self.inner.describe());
+        lines
+    }
+    fn is_axisymmetric_steady(&self) -> bool {
+        self.inner.is_axisymmetric_steady()
+    }
+    fn pressure_is_radial(&self) -> bool {
+        self.inner.pressure_is_radial()
+    }
+}
