@@ -162,8 +162,9 @@ impl WindField for BakerSterlingVortex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::testutil::{cyclostrophic_residual, divergence, Lcg};
-    use crate::wind::{central_gradient, PRESSURE_GRADIENT_STEP_M};
+    use crate::wind::checks::{
+        assert_cyclostrophic, assert_divergence_free, assert_gradient_matches_difference, Sampling,
+    };
     use approx::assert_relative_eq;
 
     fn vortex() -> BakerSterlingVortex {
@@ -186,36 +187,24 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let w = vortex();
-        let mut rng = Lcg(11);
-        for _ in 0..300 {
-            let r = 0.01 + 2.0 * rng.next();
-            let phi = std::f64::consts::TAU * rng.next();
-            let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
-            assert!(d.abs() < 1e-5, "{d}");
-        }
+        let s = Sampling {
+            seed: 11,
+            count: 300,
+            r_min_m: 0.01,
+            r_span_m: 2.0,
+            z_min_m: 0.01,
+            z_span_m: 1.5,
+        };
+        assert_divergence_free(&vortex(), &s, &|_| false, 1e-5);
     }
 
     #[test]
     fn pressure_is_cyclostrophic_and_gradient_analytic() {
         let w = vortex();
-        for z in [0.05, 0.15, 0.8] {
-            for r in [0.05, 0.4, 1.0, 3.0] {
-                let res = cyclostrophic_residual(&w, 1.2, r, z, 0.4);
-                assert!(res.abs() < 1e-4, "r {r} z {z}: {res}");
-            }
-        }
-        for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.05], [1.5, 0.1, 1.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
-            for c in 0..3 {
-                assert!(
-                    (a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()),
-                    "{a:?} {n:?}"
-                );
-            }
-        }
+        let (radii, heights) = ([0.05, 0.4, 1.0, 3.0], [0.05, 0.15, 0.8]);
+        assert_cyclostrophic(&w, 1.2, &radii, &heights, 0.4, 1e-4);
+        let points = [[0.1, 0.2, 0.3], [0.5, -0.4, 0.05], [1.5, 0.1, 1.0]];
+        assert_gradient_matches_difference(&w, &points, 1e-5);
     }
 
     #[test]

@@ -167,8 +167,9 @@ impl WindField for BurgersRottVortex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::testutil::{cyclostrophic_residual, divergence, Lcg};
-    use crate::wind::{central_gradient, PRESSURE_GRADIENT_STEP_M};
+    use crate::wind::checks::{
+        assert_cyclostrophic, assert_divergence_free, assert_gradient_matches_difference, Sampling,
+    };
     use approx::assert_relative_eq;
 
     fn vortex() -> BurgersRottVortex {
@@ -188,24 +189,22 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let w = vortex();
-        let mut rng = Lcg(5);
-        for _ in 0..300 {
-            let r = 0.01 + 2.0 * rng.next();
-            let phi = std::f64::consts::TAU * rng.next();
-            let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
-            assert!(d.abs() < 1e-6, "{d}");
-        }
+        let s = Sampling {
+            seed: 5,
+            count: 300,
+            r_min_m: 0.01,
+            r_span_m: 2.0,
+            z_min_m: 0.01,
+            z_span_m: 1.5,
+        };
+        assert_divergence_free(&vortex(), &s, &|_| false, 1e-6);
     }
 
     #[test]
     fn pressure_is_cyclostrophic_and_matches_the_limits() {
         let w = vortex();
-        for r in [1e-3, 0.1, 0.4, 0.45, 0.9, 2.0, 5.0] {
-            let res = cyclostrophic_residual(&w, 1.2, r, 0.3, 0.2);
-            assert!(res.abs() < 1e-5 * 1.2 * 9.7 * 9.7 / 0.4, "r {r}: {res}");
-        }
+        let radii = [1e-3, 0.1, 0.4, 0.45, 0.9, 2.0, 5.0];
+        assert_cyclostrophic(&w, 1.2, &radii, &[0.3], 0.2, 1e-5 * 1.2 * 9.7 * 9.7 / 0.4);
         let k_over_delta = w.kappa / w.delta;
         assert_relative_eq!(
             w.pressure([0.0; 3], 0.0),
@@ -219,16 +218,8 @@ mod tests {
             -1.2 * w.kappa * w.kappa / (2.0 * r * r),
             max_relative = 1e-9
         );
-        for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.0], [1.5, 0.1, 0.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
-            for c in 0..3 {
-                assert!(
-                    (a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()),
-                    "{a:?} {n:?}"
-                );
-            }
-        }
+        let points = [[0.1, 0.2, 0.3], [0.5, -0.4, 0.0], [1.5, 0.1, 0.0]];
+        assert_gradient_matches_difference(&w, &points, 1e-5);
     }
 
     #[test]

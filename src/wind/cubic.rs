@@ -266,7 +266,8 @@ impl<W: WindField> WindField for WithCubicPressure<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::{central_gradient, PRESSURE_GRADIENT_STEP_M};
+    use crate::wind::checks::assert_gradient_matches_difference;
+    use crate::wind::uniform::still_air;
     use approx::assert_relative_eq;
 
     #[test]
@@ -314,16 +315,9 @@ mod tests {
     #[test]
     fn gradient_is_analytic() {
         let c = CubicPressure::eq_3_18();
-        for p in [[0.3, 0.4, 0.1], [-1.0, 0.2, 1.0], [2.0, 1.0, 0.0]] {
-            let a = c.gradient(p);
-            let n = central_gradient(|q| c.at(q), p, PRESSURE_GRADIENT_STEP_M);
-            for k in 0..3 {
-                assert!(
-                    (a[k] - n[k]).abs() < 1e-5 * (1.0 + a[k].abs()),
-                    "{a:?} {n:?}"
-                );
-            }
-        }
+        let w = WithCubicPressure::new(still_air(), c.clone());
+        let points = [[0.3, 0.4, 0.1], [-1.0, 0.2, 1.0], [2.0, 1.0, 0.0]];
+        assert_gradient_matches_difference(&w, &points, 1e-5);
         assert_eq!(c.gradient([0.0, 0.0, 1.0]), [0.0; 3]);
     }
 }

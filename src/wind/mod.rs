@@ -81,6 +81,8 @@ use crate::linalg::Vec3;
 
 pub mod baker_sterling;
 pub mod burgers_rott;
+#[cfg(test)]
+pub(crate) mod checks;
 pub mod config;
 pub mod cubic;
 pub mod error;
@@ -217,50 +219,6 @@ pub(crate) fn from_cylindrical(p: Vec3, vr: f64, vtheta: f64, vz: f64) -> Vec3 {
 /// for points below it (and for NaN).
 pub(crate) fn height_above_floor(z: f64) -> f64 {
     z.max(0.0)
-}
-
-#[cfg(test)]
-pub(crate) mod testutil {
-    //! Numerical checks shared by the model tests.
-    use super::*;
-
-    /// Step of the finite-difference divergence and cyclostrophic checks, m.
-    pub const FD_STEP_M: f64 = 1e-5;
-
-    /// Central-difference divergence of the velocity of `w` at `p`.
-    pub fn divergence(w: &dyn WindField, p: Vec3) -> f64 {
-        let mut d = 0.0;
-        for axis in 0..3 {
-            let mut a = p;
-            let mut b = p;
-            a[axis] += FD_STEP_M;
-            b[axis] -= FD_STEP_M;
-            d += (w.velocity(a, 0.0)[axis] - w.velocity(b, 0.0)[axis]) / (2.0 * FD_STEP_M);
-        }
-        d
-    }
-
-    /// `dP/dr - rho Vtheta^2 / r` at radius `r`, height `z` along azimuth `phi`.
-    pub fn cyclostrophic_residual(w: &dyn WindField, rho: f64, r: f64, z: f64, phi: f64) -> f64 {
-        let at = |rr: f64| [rr * phi.cos(), rr * phi.sin(), z];
-        let dpdr = (w.pressure(at(r + FD_STEP_M), 0.0) - w.pressure(at(r - FD_STEP_M), 0.0))
-            / (2.0 * FD_STEP_M);
-        let vt = to_cylindrical(at(r), w.velocity(at(r), 0.0))[1];
-        dpdr - rho * vt * vt / r
-    }
-
-    /// A small deterministic pseudo-random sequence in [0, 1) (tests only).
-    pub struct Lcg(pub u64);
-    impl Lcg {
-        /// Next value in [0, 1).
-        pub fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
 }
 
 #[cfg(test)]

@@ -146,8 +146,9 @@ impl WindField for RankineVortex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::testutil::{cyclostrophic_residual, divergence, Lcg};
-    use crate::wind::{central_gradient, PRESSURE_GRADIENT_STEP_M};
+    use crate::wind::checks::{
+        assert_cyclostrophic, assert_divergence_free, assert_gradient_matches_difference, Sampling,
+    };
     use approx::assert_relative_eq;
 
     fn vortex() -> RankineVortex {
@@ -167,35 +168,25 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let w = vortex();
-        let mut rng = Lcg(3);
-        for _ in 0..300 {
-            let r = 0.01 + 2.0 * rng.next();
-            if (r - 0.4).abs() < 1e-3 {
-                continue;
-            }
-            let phi = std::f64::consts::TAU * rng.next();
-            let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
-            assert!(d.abs() < 1e-6, "r {r} z {z}: {d}");
-        }
+        let s = Sampling {
+            seed: 3,
+            count: 300,
+            r_min_m: 0.01,
+            r_span_m: 2.0,
+            z_min_m: 0.01,
+            z_span_m: 1.5,
+        };
+        // The core edge is a kink: the stencil straddles it.
+        assert_divergence_free(&vortex(), &s, &|r| (r - 0.4).abs() < 1e-3, 1e-6);
     }
 
     #[test]
     fn pressure_is_cyclostrophic() {
         let w = vortex();
-        for r in [0.05, 0.3, 0.5, 1.0, 3.0] {
-            let res = cyclostrophic_residual(&w, 1.2, r, 0.2, 1.1);
-            assert!(res.abs() < 1e-5 * 1.2 * 9.7 * 9.7 / 0.4, "r {r}: {res}");
-        }
+        let radii = [0.05, 0.3, 0.5, 1.0, 3.0];
+        assert_cyclostrophic(&w, 1.2, &radii, &[0.2], 1.1, 1e-5 * 1.2 * 9.7 * 9.7 / 0.4);
         assert_relative_eq!(w.pressure([0.0, 0.0, 0.0], 0.0), -1.2 * 9.7 * 9.7);
-        for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
-            for c in 0..3 {
-                assert!((a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()));
-            }
-        }
+        assert_gradient_matches_difference(&w, &[[0.1, 0.2, 0.3], [0.5, -0.4, 0.0]], 1e-5);
     }
 
     #[test]

@@ -2,7 +2,9 @@
 //! continuity, pressure, parameters and edge cases.
 
 use super::*;
-use crate::wind::testutil::{cyclostrophic_residual, divergence, Lcg};
+use crate::wind::checks::{
+    assert_cyclostrophic, assert_gradient_matches_difference, worst_divergence, Sampling,
+};
 use crate::wind::to_cylindrical;
 use approx::assert_relative_eq;
 
@@ -93,20 +95,17 @@ fn vertical_is_zero_on_the_floor_and_below() {
 
 /// Largest continuity residual over random points, in units of Vmax/rc.
 fn worst_residual(w: &ThesisVortex, seed: u64) -> f64 {
-    let mut rng = Lcg(seed);
-    let mut worst = 0.0f64;
-    for _ in 0..400 {
-        let r = 0.005 + 2.5 * rng.next();
-        let phi = std::f64::consts::TAU * rng.next();
-        let z = 0.005 + 1.5 * rng.next();
-        let x = r / 0.4;
-        if [1.0, FLAT_END_OVER_RC].iter().any(|k| (x - k).abs() < 1e-3) {
-            continue; // Vtheta kinks: the Cartesian stencil straddles them.
-        }
-        let d = divergence(w, [r * phi.cos(), r * phi.sin(), z]);
-        worst = worst.max(d.abs() / (9.7 / 0.4));
-    }
-    worst
+    let s = Sampling {
+        seed,
+        count: 400,
+        r_min_m: 0.005,
+        r_span_m: 2.5,
+        z_min_m: 0.005,
+        z_span_m: 1.5,
+    };
+    // Vtheta kinks: the Cartesian stencil straddles them.
+    let kink = |r: f64| [1.0, FLAT_END_OVER_RC].iter().any(|k| (r / 0.4 - k).abs() < 1e-3);
+    worst_divergence(w, &s, &kink) / (9.7 / 0.4)
 }
 
 #[test]
@@ -121,10 +120,8 @@ fn continuity_holds_and_improves_with_the_table() {
 #[test]
 fn cyclostrophic_pressure_balances_the_swirl() {
     let w = vane5();
-    for r in [0.05, 0.3, 0.45, 0.7, 1.2, 2.5] {
-        let res = cyclostrophic_residual(&w, 1.2, r, 0.3, 0.7);
-        assert!(res.abs() < 1e-5 * 1.2 * 9.7 * 9.7 / 0.4, "r {r}: {res}");
-    }
+    let radii = [0.05, 0.3, 0.45, 0.7, 1.2, 2.5];
+    assert_cyclostrophic(&w, 1.2, &radii, &[0.3], 0.7, 1e-5 * 1.2 * 9.7 * 9.7 / 0.4);
     assert!(w.pressure([50.0, 0.0, 0.0], 0.0).abs() < 0.1);
     let p0 = -1.2 * 9.7 * 9.7 * (0.5 + FLAT_END_OVER_RC.ln() + 1.0 / 1.8);
     assert_relative_eq!(w.pressure([0.0, 0.0, 0.7], 0.0), p0, max_relative = 1e-12);
@@ -132,21 +129,8 @@ fn cyclostrophic_pressure_balances_the_swirl() {
 
 #[test]
 fn analytic_gradient_matches_the_difference_default() {
-    let w = vane5();
-    for p in [[0.1, 0.2, 0.3], [0.5, -0.1, 0.0], [-1.0, 1.3, 2.0]] {
-        let a = w.pressure_gradient(p, 0.0);
-        let n = crate::wind::central_gradient(
-            |q| w.pressure(q, 0.0),
-            p,
-            crate::wind::PRESSURE_GRADIENT_STEP_M,
-        );
-        for c in 0..3 {
-            assert!(
-                (a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()),
-                "{p:?}: {a:?} vs {n:?}"
-            );
-        }
-    }
+    let points = [[0.1, 0.2, 0.3], [0.5, -0.1, 0.0], [-1.0, 1.3, 2.0]];
+    assert_gradient_matches_difference(&vane5(), &points, 1e-5);
 }
 
 #[test]
