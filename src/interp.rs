@@ -108,14 +108,9 @@ mod tests {
             let x = x0 + t * h;
             let v = interpolate_hermite(eval_hermite_basis(t), p(x0), dp(x0), p(x1), dp(x1), h);
             assert_relative_eq!(v, p(x), epsilon = 1e-12);
-            let s = interpolate_hermite(
-                eval_hermite_basis_slope(t),
-                p(x0),
-                dp(x0),
-                p(x1),
-                dp(x1),
-                h,
-            ) / h;
+            let s =
+                interpolate_hermite(eval_hermite_basis_slope(t), p(x0), dp(x0), p(x1), dp(x1), h)
+                    / h;
             assert_relative_eq!(s, dp(x), epsilon = 1e-12);
         }
         assert_eq!(eval_hermite_basis(0.0), [1.0, 0.0, 0.0, 0.0]);
@@ -146,7 +141,10 @@ mod tests {
         // f(x, y) = 1 + 2 x - 3 y on [1, 2] x [0, 4].
         let f = |x: f64, y: f64| 1.0 + 2.0 * x - 3.0 * y;
         let (xs, ys) = ([1.0, 2.0], [0.0, 4.0]);
-        let v = [[f(xs[0], ys[0]), f(xs[0], ys[1])], [f(xs[1], ys[0]), f(xs[1], ys[1])]];
+        let v = [
+            [f(xs[0], ys[0]), f(xs[0], ys[1])],
+            [f(xs[1], ys[0]), f(xs[1], ys[1])],
+        ];
         for (x, y) in [(1.0, 0.0), (1.5, 2.0), (1.25, 3.5), (2.0, 4.0)] {
             let (_, t0) = find_bracket(&xs, x);
             let (_, t1) = find_bracket(&ys, y);

@@ -16,8 +16,8 @@ pub(crate) use rk4::Rk4;
 pub(crate) use thesis::{thesis_partial_step, ThesisStep};
 
 use super::state::Y;
-use crate::interp::{eval_hermite_basis, interpolate_hermite};
 use super::{Dynamics, SimError};
+use crate::interp::{eval_hermite_basis, interpolate_hermite};
 
 /// The study's time step (Eq. 3.5-3.6, taken from Thampi 2010), s.
 pub const THESIS_DT_S: f64 = 0.0035;

@@ -54,10 +54,9 @@
 //! [`VortexConfig::parse`], a relative `vertical.table` has been resolved
 //! against the TOML's folder.
 //!
-//! The parts: [`schema`] (the serde structs), [`validate`] (ranges, messages,
-//! locations) and [`build`] (the wind field). Left to callers: choosing the
+//! The parts: `schema` (the serde structs), `validate` (ranges, messages,
+//! locations) and `build` (the wind field). Left to callers: choosing the
 //! file, and any override of its values (the setters here record them).
-
 
 mod build;
 mod schema;
@@ -187,7 +186,6 @@ impl VortexConfig {
             .clone()
             .unwrap_or_else(|| PathBuf::from(BUILT_IN_NAME))
     }
-
 }
 
 #[cfg(test)]

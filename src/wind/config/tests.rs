@@ -2,8 +2,8 @@
 //! fuzzing of the TOML and CSV readers.
 
 use super::*;
-use crate::wind::vz_table::VzTable;
 use crate::wind::to_cylindrical;
+use crate::wind::vz_table::VzTable;
 use approx::assert_relative_eq;
 
 fn calibration(name: &str) -> PathBuf {
@@ -264,7 +264,10 @@ fn every_table_spelling_locates_a_bad_value_alike() {
     assert!(s.starts_with("dir/v.toml:4:1: pressure.model"), "{s}");
     let t = format!("{MINIMAL}[pressure]\nmodel = \"cubic\"\n  cubic_clamp_m = -1\n");
     let s = parse(&t).unwrap_err().to_string();
-    assert!(s.starts_with("dir/v.toml:6:3: pressure.cubic_clamp_m"), "{s}");
+    assert!(
+        s.starts_with("dir/v.toml:6:3: pressure.cubic_clamp_m"),
+        "{s}"
+    );
     let t = format!("{MINIMAL}\n[rankine]\ninflow_per_s = 1\n");
     let s = parse(&t).unwrap_err().to_string();
     assert!(s.starts_with("dir/v.toml:5:1: rankine = [rankine]"), "{s}");

@@ -5,7 +5,7 @@
 //! The ranges are those of the models (Eq. 3.1-3.4 and Table 3.1 for the
 //! thesis vortex, Eq. 3.18 for the cubic pressure); the models' constructors
 //! check them again. Key locations come from the TOML parser's spans
-//! ([`toml::Spanned`] keys and values of [`toml::de::DeTable`]), so every
+//! ([`toml::Spanned`] keys and values of a `toml::de::DeTable`), so every
 //! spelling of a table gives the position of the key itself.
 //!
 //! Left to callers: reading the file and building the field.

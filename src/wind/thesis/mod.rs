@@ -45,11 +45,10 @@
 //!   away, in closed form per Vtheta segment; constant with height.
 //!
 //! Below the floor (`z < 0`) the field is that at `z = 0`.
-
 //!
-//! The parts are one file each: [`tangential`] (Eq. 3.1-3.3 and the
-//! pressure), [`radial`] (Eq. 3.4, Table 3.1, the station slopes) and
-//! [`vertical`] (the height tables behind Vz); this file joins them into
+//! The parts are one file each: `tangential` (Eq. 3.1-3.3 and the
+//! pressure), `radial` (Eq. 3.4, Table 3.1, the station slopes) and
+//! `vertical` (the height tables behind Vz); this file joins them into
 //! [`ThesisVortex`]. Left to callers: any Vz or pressure other than these
 //! ([`super::WithVertical`], [`super::WithCubicPressure`]) and translation.
 
@@ -57,15 +56,17 @@ mod radial;
 mod tangential;
 mod vertical;
 
-pub use radial::{RadialStation, MAX_STATIONS, TABLE_3_1};
 pub(crate) use radial::validate_stations;
+pub use radial::{RadialStation, MAX_STATIONS, TABLE_3_1};
 pub use tangential::{
     v_theta_shape, FLAT_END_OVER_RC, FLAT_END_PRINTED_OVER_RC, OUTER_COEFFICIENT, OUTER_EXPONENT,
 };
 pub use vertical::{ERFC_NEGLIGIBLE_ARG, MIN_TABLE_CELLS, TABLE_CELLS, Z_OVER_RC_TABLE_CAP};
 
 use super::{from_cylindrical, height_above_floor, ParamError, WindField};
-use crate::interp::{eval_hermite_basis, eval_hermite_basis_slope, find_bracket, interpolate_hermite};
+use crate::interp::{
+    eval_hermite_basis, eval_hermite_basis_slope, find_bracket, interpolate_hermite,
+};
 use crate::linalg::Vec3;
 use radial::{build_node_slopes, NodeSlope};
 use tangential::{pressure_deficit_shape, x_v_slope};

@@ -104,7 +104,11 @@ fn worst_residual(w: &ThesisVortex, seed: u64) -> f64 {
         z_span_m: 1.5,
     };
     // Vtheta kinks: the Cartesian stencil straddles them.
-    let kink = |r: f64| [1.0, FLAT_END_OVER_RC].iter().any(|k| (r / 0.4 - k).abs() < 1e-3);
+    let kink = |r: f64| {
+        [1.0, FLAT_END_OVER_RC]
+            .iter()
+            .any(|k| (r / 0.4 - k).abs() < 1e-3)
+    };
     worst_divergence(w, &s, &kink) / (9.7 / 0.4)
 }
 
