@@ -59,6 +59,7 @@ pub mod detect;
 pub mod equilibrium;
 pub mod flight;
 pub mod gridmap;
+pub mod interp;
 pub mod io;
 pub mod linalg;
 pub mod object;

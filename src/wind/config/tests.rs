@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::wind::to_cylindrical;
+use crate::wind::vz_table::VzTable;
 use approx::assert_relative_eq;
 
 fn calibration(name: &str) -> PathBuf {
@@ -232,13 +233,47 @@ fn relative_table_paths_follow_the_toml() {
 }
 
 #[test]
-fn key_location_finds_keys_in_tables() {
-    let t = "a = 1\n[radial]\n  c2 = [1]\n[pressure]\nmodel = \"x\"\n";
-    assert_eq!(key_location(t, "a"), (1, 1));
-    assert_eq!(key_location(t, "radial.c2[0]"), (3, 3));
-    assert_eq!(key_location(t, "pressure.cubic"), (4, 1));
-    assert_eq!(key_location(t, "nothing.here"), (0, 0));
-    assert_eq!(key_location(t, "radial"), (2, 1));
+fn every_table_spelling_locates_a_bad_value_alike() {
+    // The same bad `n` as a `[radial]` table, dotted keys and an inline
+    // table, laid out so that the key `n` sits at line 5, column 9 in each.
+    let rest = ["r_over_rc = [1, 2]", "c1 = [1, 1]", "c2 = [1, 1]"];
+    let table = format!(
+        "{MINIMAL}[radial]\n        n = [1, -1]\n{}\n",
+        rest.join("\n")
+    );
+    let dotted = format!(
+        "{MINIMAL}# radial\n radial.n = [1, -1]\n{}\n",
+        rest.map(|r| format!("radial.{r}")).join("\n")
+    );
+    let inline = format!(
+        "{MINIMAL}# radial\nradial={{n = [1, -1], {}}}\n",
+        rest.join(", ")
+    );
+    for text in [table, dotted, inline] {
+        let s = parse(&text).unwrap_err().to_string();
+        assert_eq!(
+            s, "dir/v.toml:5:9: radial.n[1] = -1: must be finite and >= 0",
+            "{text}"
+        );
+    }
+    // Keys keep their position in a table, whatever their indentation; a
+    // defaulted key falls back to its table's header; a whole section
+    // points at its header.
+    let t = format!("{MINIMAL}[pressure]\n  cubic_clamp_m = -1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:4:1: pressure.model"), "{s}");
+    let t = format!("{MINIMAL}[pressure]\nmodel = \"cubic\"\n  cubic_clamp_m = -1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(
+        s.starts_with("dir/v.toml:6:3: pressure.cubic_clamp_m"),
+        "{s}"
+    );
+    let t = format!("{MINIMAL}\n[rankine]\ninflow_per_s = 1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:5:1: rankine = [rankine]"), "{s}");
+    let t = format!("{MINIMAL}rankine.inflow_per_s = 1\n");
+    let s = parse(&t).unwrap_err().to_string();
+    assert!(s.starts_with("dir/v.toml:4:1: rankine = [rankine]"), "{s}");
 }
 
 #[test]
@@ -288,115 +323,4 @@ fn time_built_fields() {
     }
 }
 
-mod fuzz {
-    use super::*;
-    use proptest::prelude::*;
-
-    fn value() -> impl Strategy<Value = String> {
-        prop_oneof![
-            Just("0.4".to_string()),
-            Just("-1".to_string()),
-            Just("nan".to_string()),
-            Just("inf".to_string()),
-            Just("1e308".to_string()),
-            Just("0".to_string()),
-            Just("\"thesis\"".to_string()),
-            Just("\"cubic\"".to_string()),
-            Just("\"table\"".to_string()),
-            Just("\"zero\"".to_string()),
-            Just("[1, 2, 3, 4]".to_string()),
-            Just("[0.0, 0.0]".to_string()),
-            Just("[]".to_string()),
-            Just("true".to_string()),
-            any::<f64>().prop_map(|v| format!("{v:?}")),
-            "[a-z\"\\[\\]0-9., -]{0,12}",
-        ]
-    }
-
-    fn key() -> impl Strategy<Value = String> {
-        prop_oneof![
-            Just("model"),
-            Just("core_radius_m"),
-            Just("v_theta_max_mps"),
-            Just("swirl_ratio"),
-            Just("air_density_kgpm3"),
-            Just("r_over_rc"),
-            Just("c1"),
-            Just("c2"),
-            Just("n"),
-            Just("source"),
-            Just("table"),
-            Just("cubic"),
-            Just("cubic_clamp_m"),
-            Just("inflow_per_s"),
-            Just("height_m"),
-            Just("swirl"),
-            Just("velocity_mps"),
-            Just("start_m"),
-            Just("[radial]"),
-            Just("[vertical]"),
-            Just("[pressure]"),
-            Just("[rankine]"),
-            Just("[burgers_rott]"),
-            Just("[baker_sterling]"),
-            Just("[translation]"),
-            Just("bogus"),
-        ]
-        .prop_map(str::to_string)
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
-
-        #[test]
-        fn random_text_never_panics(text in "\\PC{0,300}") {
-            let _ = parse(&text);
-        }
-
-        #[test]
-        fn random_key_values_never_panic(pairs in prop::collection::vec((key(), value()), 0..14)) {
-            let mut text = String::from(MINIMAL);
-            for (k, v) in pairs {
-                if k.starts_with('[') {
-                    text.push_str(&format!("{k}\n"));
-                } else {
-                    text.push_str(&format!("{k} = {v}\n"));
-                }
-            }
-            if let Ok(c) = parse(&text) {
-                let _ = c.build().map(|w| w.velocity([0.3, 0.1, 0.2], 0.0));
-            }
-        }
-
-        #[test]
-        fn random_csv_never_panics(
-            rows in prop::collection::vec(
-                prop::collection::vec(
-                    prop_oneof![
-                        Just("0".to_string()),
-                        Just("1".to_string()),
-                        Just("0.5".to_string()),
-                        Just("-1".to_string()),
-                        Just("nan".to_string()),
-                        Just("".to_string()),
-                        "[0-9.eE+-]{0,6}",
-                        "\\PC{0,4}",
-                    ],
-                    0..5,
-                ),
-                0..12,
-            ),
-            header in prop::bool::ANY,
-        ) {
-            let mut text = if header { String::from("r_m,z_m,vz_mps\n") } else { String::new() };
-            for r in rows {
-                text.push_str(&r.join(","));
-                text.push('\n');
-            }
-            if let Ok(t) = VzTable::parse(Path::new("vz.csv"), &text) {
-                let _ = t.vz(0.3, 0.2);
-                let _ = t.vz(-5.0, 1e9);
-            }
-        }
-    }
-}
+mod fuzz;
