@@ -116,44 +116,5 @@ fn band_csv(item: &ReportItem) -> Option<String> {
 
 /// One row per experiment: the results table across a batch.
 pub fn summary_csv(items: &[ReportItem]) -> String {
-    let mut t = String::from(
-        "name,rows,rows_after_landing,mean_abs_percent_difference,max_abs_percent_difference,rms_error_m,\
-thesis_mean_abs_percent_difference,final_time_experimental_s,final_time_numerical_s,final_time_percent_difference,\
-final_velocity_experimental_mps,final_velocity_numerical_mps,final_velocity_percent_difference,band_coverage,ensemble_members\n",
-    );
-    for it in items {
-        let c = &it.comparison;
-        let v = c.final_velocity.as_ref();
-        let _ = writeln!(
-            t,
-            "{},{},{},{:.4},{:.4},{:.6},{},{:.6},{:.6},{:.4},{},{},{},{},{}",
-            csv_text(&it.name),
-            c.rows.len(),
-            c.rows_after_landing,
-            c.mean_abs_percent,
-            c.max_abs_percent,
-            c.rms_m,
-            cell(c.thesis_mean_abs_percent, 4),
-            c.final_time.experimental,
-            c.final_time.numerical,
-            c.final_time.percent,
-            cell(v.map(|v| v.experimental), 6),
-            cell(v.map(|v| v.numerical), 6),
-            cell(v.map(|v| v.percent), 4),
-            cell(c.band_coverage, 4),
-            it.band
-                .as_ref()
-                .map_or(String::new(), |b| b.members.to_string()),
-        );
-    }
-    t
-}
-
-/// A CSV text cell, quoted when it holds a comma, quote or line break.
-pub fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+    super::summary::summary_csv(&super::summary::summary_rows(items))
 }

@@ -87,37 +87,7 @@ fn pct(v: Option<f64>) -> String {
 
 /// The summary table across experiments.
 fn summary(items: &[ReportItem], slugs: &[String]) -> String {
-    let mut s = String::from(
-        "<table id=\"summary-table\"><thead><tr><th rowspan=\"2\">experiment</th><th rowspan=\"2\">rows</th>\
-<th colspan=\"3\">radial location</th><th rowspan=\"2\">study's mean |% diff|</th><th colspan=\"3\">final time (s)</th>\
-<th colspan=\"3\">final velocity (m/s)</th><th rowspan=\"2\">inside 5-95 % band</th></tr>\
-<tr><th>mean |% diff|</th><th>max |% diff|</th><th>RMS error (m)</th><th>exp.</th><th>sim.</th><th>% diff</th>\
-<th>exp.</th><th>sim.</th><th>% diff</th></tr></thead><tbody>\n",
-    );
-    for (it, slug) in items.iter().zip(slugs) {
-        let c = &it.comparison;
-        let v = c.final_velocity.as_ref();
-        let _ = writeln!(
-            s,
-            "<tr><td><a href=\"#{}\">{}</a></td><td class=\"num\">{}</td>{}{}{}<td class=\"num\">{}</td>{}{}{}<td class=\"num\">{}</td><td class=\"num\">{}</td>{}<td class=\"num\">{}</td></tr>",
-            escape(slug),
-            escape(&it.name),
-            c.rows.len(),
-            num(c.mean_abs_percent, 1),
-            num(c.max_abs_percent, 1),
-            num(c.rms_m, 4),
-            opt(c.thesis_mean_abs_percent, 1),
-            num(c.final_time.experimental, 3),
-            num(c.final_time.numerical, 3),
-            pct(Some(c.final_time.percent)),
-            opt(v.map(|v| v.experimental), 3),
-            opt(v.map(|v| v.numerical), 3),
-            pct(v.map(|v| v.percent)),
-            c.band_coverage.map_or("-".into(), |b| format!("{:.0} %", b * 100.0)),
-        );
-    }
-    s.push_str("</tbody></table>\n");
-    s
+    super::summary::summary_html(&super::summary::summary_rows(items), slugs, escape)
 }
 
 fn cards(it: &ReportItem) -> String {

@@ -21,40 +21,9 @@ pub(crate) fn opt_pct(v: Option<f64>) -> String {
     }
 }
 
-/// Text safe inside a Markdown table cell.
-fn cell(s: &str) -> String {
-    s.replace('|', "\\|").replace(['\n', '\r'], " ")
-}
-
 /// The results table across experiments, one row each (Markdown).
 pub fn summary_table(items: &[ReportItem]) -> String {
-    let mut s = String::from(
-        "| experiment | rows | mean abs % diff | max abs % diff | RMS error (m) | study's mean abs % diff | final time exp / sim (s) | % diff | final velocity exp / sim (m/s) | % diff | inside 5-95 % band |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for it in items {
-        let c = &it.comparison;
-        let v = c.final_velocity.as_ref();
-        let _ = writeln!(
-            s,
-            "| {} | {} | {:.1} | {:.1} | {:.4} | {} | {:.3} / {:.3} | {:+.1} | {} / {} | {} | {} |",
-            cell(&it.name),
-            c.rows.len(),
-            c.mean_abs_percent,
-            c.max_abs_percent,
-            c.rms_m,
-            opt(c.thesis_mean_abs_percent, 1),
-            c.final_time.experimental,
-            c.final_time.numerical,
-            c.final_time.percent,
-            opt(v.map(|v| v.experimental), 3),
-            opt(v.map(|v| v.numerical), 3),
-            opt_pct(v.map(|v| v.percent)),
-            c.band_coverage
-                .map_or("-".into(), |b| format!("{:.0} %", b * 100.0)),
-        );
-    }
-    s
+    super::summary::summary_markdown(&super::summary::summary_rows(items))
 }
 
 /// The whole `report.md`: title, summary, and per experiment its tables,

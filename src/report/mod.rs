@@ -24,6 +24,7 @@ mod csv;
 mod html;
 mod markdown;
 mod plots;
+pub mod summary;
 #[cfg(test)]
 mod tests;
 

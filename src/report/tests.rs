@@ -58,7 +58,7 @@ fn band(times: &[f64]) -> EnsembleSummary {
 }
 
 /// A hand-made item: a bare series with the study's column, and a band.
-fn item(name: &str, with_band: bool) -> ReportItem {
+pub(super) fn item(name: &str, with_band: bool) -> ReportItem {
     let times = vec![0.0, 0.1, 0.2, 0.25, 0.35];
     let experiment = Experiment {
         source: "e.csv".into(),

@@ -1,0 +1,508 @@
+//! The summary table across a report's experiments, said once (NOTES §8).
+//!
+//! One row struct, [`SummaryRow`], holds an experiment's results (the
+//! study's section 4.1 figures: mean and largest |% difference| of the
+//! radial location, final time and final velocity with their % difference,
+//! and the share of points inside the ensemble band). One column list,
+//! [`SUMMARY_COLUMNS`], says for every column its CSV/JSON key, header
+//! text, unit, header group and formatting. The Markdown
+//! ([`summary_markdown`]), HTML ([`summary_html`]), CSV ([`summary_csv`],
+//! through `csv::Writer` and `Serialize`) and JSON ([`summary_json`], the
+//! row struct's derived `Serialize`) tables are all written from these two.
+//!
+//! Conventions: a value that is absent or not finite is an empty CSV cell,
+//! `-` in Markdown and HTML, and `null` in JSON. In Markdown a header's
+//! `|x|` is written `abs x` (a bare `|` would split the cell). Escaping of
+//! the experiment names is the writers' job here; the caller gives the
+//! HTML anchors (slugs).
+
+use super::ReportItem;
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+use std::fmt::Write as _;
+
+/// One experiment's line of the summary table.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SummaryRow {
+    /// The experiment's name.
+    pub name: String,
+    /// Compared rows (before the simulated landing).
+    pub rows: usize,
+    /// Experimental points after the simulated landing.
+    pub rows_after_landing: usize,
+    /// Mean |% difference| of the radial location.
+    pub mean_abs_percent_difference: f64,
+    /// Largest |% difference| of the radial location.
+    pub max_abs_percent_difference: f64,
+    /// RMS error of the radial location, m.
+    pub rms_error_m: f64,
+    /// The study's own mean |% difference| over the same rows.
+    pub thesis_mean_abs_percent_difference: Option<f64>,
+    /// The experiment's final time, s.
+    pub final_time_experimental_s: f64,
+    /// The simulation's final time, s.
+    pub final_time_numerical_s: f64,
+    /// % difference of the final time.
+    pub final_time_percent_difference: f64,
+    /// The experiment's final speed, m/s.
+    pub final_velocity_experimental_mps: Option<f64>,
+    /// The simulation's final speed, m/s.
+    pub final_velocity_numerical_mps: Option<f64>,
+    /// % difference of the final speed.
+    pub final_velocity_percent_difference: Option<f64>,
+    /// Share of experimental points inside the 5-95 % band (0..1).
+    pub band_coverage: Option<f64>,
+    /// Members of the ensemble behind the band.
+    pub ensemble_members: Option<usize>,
+}
+
+impl From<&ReportItem> for SummaryRow {
+    fn from(it: &ReportItem) -> Self {
+        let c = &it.comparison;
+        let v = c.final_velocity.as_ref();
+        SummaryRow {
+            name: it.name.clone(),
+            rows: c.rows.len(),
+            rows_after_landing: c.rows_after_landing,
+            mean_abs_percent_difference: c.mean_abs_percent,
+            max_abs_percent_difference: c.max_abs_percent,
+            rms_error_m: c.rms_m,
+            thesis_mean_abs_percent_difference: c.thesis_mean_abs_percent,
+            final_time_experimental_s: c.final_time.experimental,
+            final_time_numerical_s: c.final_time.numerical,
+            final_time_percent_difference: c.final_time.percent,
+            final_velocity_experimental_mps: v.map(|v| v.experimental),
+            final_velocity_numerical_mps: v.map(|v| v.numerical),
+            final_velocity_percent_difference: v.map(|v| v.percent),
+            band_coverage: c.band_coverage,
+            ensemble_members: it.band.as_ref().map(|b| b.members),
+        }
+    }
+}
+
+/// The rows of `items`, in order.
+pub fn summary_rows(items: &[ReportItem]) -> Vec<SummaryRow> {
+    items.iter().map(SummaryRow::from).collect()
+}
+
+/// One cell's value, before formatting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell<'a> {
+    /// Text (the experiment's name).
+    Text(&'a str),
+    /// A count, or absent.
+    Count(Option<usize>),
+    /// A real number, or absent.
+    Real(Option<f64>),
+}
+
+/// How a cell is written. Texts and counts are written as they are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// As given (texts and counts).
+    Plain,
+    /// Fixed decimals.
+    Fixed(usize),
+    /// Fixed decimals with a sign.
+    Signed(usize),
+    /// A share (0..1) as a percentage with these decimals and ` %`.
+    Percent(usize),
+}
+
+/// A spanning header over neighbouring columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Group {
+    /// What the columns measure.
+    pub label: &'static str,
+    /// Their unit, shown after the label.
+    pub unit: Option<&'static str>,
+    /// Markdown writes the group's first two columns (experiment, simulation)
+    /// as one `a / b` cell headed `label exp / sim (unit)`.
+    pub joins_pair: bool,
+}
+
+/// One column of the summary.
+#[derive(Debug, Clone, Copy)]
+pub struct Column {
+    /// CSV header and JSON key (the [`SummaryRow`] field).
+    pub key: &'static str,
+    /// Header text of the human tables.
+    pub header: &'static str,
+    /// Unit, shown after the header.
+    pub unit: Option<&'static str>,
+    /// The spanning header the column sits under, if any.
+    pub group: Option<Group>,
+    /// Formatting in the CSV.
+    pub csv: Format,
+    /// Formatting in Markdown and HTML; `None`: the column is CSV/JSON only.
+    pub shown: Option<Format>,
+    /// The column's value in a row.
+    pub value: fn(&SummaryRow) -> Cell<'_>,
+}
+
+const RADIAL: Group = Group {
+    label: "radial location",
+    unit: None,
+    joins_pair: false,
+};
+const FINAL_TIME: Group = Group {
+    label: "final time",
+    unit: Some("s"),
+    joins_pair: true,
+};
+const FINAL_VELOCITY: Group = Group {
+    label: "final velocity",
+    unit: Some("m/s"),
+    joins_pair: true,
+};
+
+/// The summary's columns, in order.
+pub const SUMMARY_COLUMNS: &[Column] = &[
+    Column {
+        key: "name",
+        header: "experiment",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: Some(Format::Plain),
+        value: |r| Cell::Text(&r.name),
+    },
+    Column {
+        key: "rows",
+        header: "rows",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: Some(Format::Plain),
+        value: |r| Cell::Count(Some(r.rows)),
+    },
+    Column {
+        key: "rows_after_landing",
+        header: "rows after landing",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: None,
+        value: |r| Cell::Count(Some(r.rows_after_landing)),
+    },
+    Column {
+        key: "mean_abs_percent_difference",
+        header: "mean |% diff|",
+        unit: None,
+        group: Some(RADIAL),
+        csv: Format::Fixed(4),
+        shown: Some(Format::Fixed(1)),
+        value: |r| Cell::Real(Some(r.mean_abs_percent_difference)),
+    },
+    Column {
+        key: "max_abs_percent_difference",
+        header: "max |% diff|",
+        unit: None,
+        group: Some(RADIAL),
+        csv: Format::Fixed(4),
+        shown: Some(Format::Fixed(1)),
+        value: |r| Cell::Real(Some(r.max_abs_percent_difference)),
+    },
+    Column {
+        key: "rms_error_m",
+        header: "RMS error",
+        unit: Some("m"),
+        group: Some(RADIAL),
+        csv: Format::Fixed(6),
+        shown: Some(Format::Fixed(4)),
+        value: |r| Cell::Real(Some(r.rms_error_m)),
+    },
+    Column {
+        key: "thesis_mean_abs_percent_difference",
+        header: "study's mean |% diff|",
+        unit: None,
+        group: None,
+        csv: Format::Fixed(4),
+        shown: Some(Format::Fixed(1)),
+        value: |r| Cell::Real(r.thesis_mean_abs_percent_difference),
+    },
+    Column {
+        key: "final_time_experimental_s",
+        header: "exp.",
+        unit: None,
+        group: Some(FINAL_TIME),
+        csv: Format::Fixed(6),
+        shown: Some(Format::Fixed(3)),
+        value: |r| Cell::Real(Some(r.final_time_experimental_s)),
+    },
+    Column {
+        key: "final_time_numerical_s",
+        header: "sim.",
+        unit: None,
+        group: Some(FINAL_TIME),
+        csv: Format::Fixed(6),
+        shown: Some(Format::Fixed(3)),
+        value: |r| Cell::Real(Some(r.final_time_numerical_s)),
+    },
+    Column {
+        key: "final_time_percent_difference",
+        header: "% diff",
+        unit: None,
+        group: Some(FINAL_TIME),
+        csv: Format::Fixed(4),
+        shown: Some(Format::Signed(1)),
+        value: |r| Cell::Real(Some(r.final_time_percent_difference)),
+    },
+    Column {
+        key: "final_velocity_experimental_mps",
+        header: "exp.",
+        unit: None,
+        group: Some(FINAL_VELOCITY),
+        csv: Format::Fixed(6),
+        shown: Some(Format::Fixed(3)),
+        value: |r| Cell::Real(r.final_velocity_experimental_mps),
+    },
+    Column {
+        key: "final_velocity_numerical_mps",
+        header: "sim.",
+        unit: None,
+        group: Some(FINAL_VELOCITY),
+        csv: Format::Fixed(6),
+        shown: Some(Format::Fixed(3)),
+        value: |r| Cell::Real(r.final_velocity_numerical_mps),
+    },
+    Column {
+        key: "final_velocity_percent_difference",
+        header: "% diff",
+        unit: None,
+        group: Some(FINAL_VELOCITY),
+        csv: Format::Fixed(4),
+        shown: Some(Format::Signed(1)),
+        value: |r| Cell::Real(r.final_velocity_percent_difference),
+    },
+    Column {
+        key: "band_coverage",
+        header: "inside 5-95 % band",
+        unit: None,
+        group: None,
+        csv: Format::Fixed(4),
+        shown: Some(Format::Percent(0)),
+        value: |r| Cell::Real(r.band_coverage),
+    },
+    Column {
+        key: "ensemble_members",
+        header: "ensemble members",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: None,
+        value: |r| Cell::Count(r.ensemble_members),
+    },
+];
+
+/// `text (unit)`, or `text`.
+fn with_unit(text: &str, unit: Option<&str>) -> String {
+    match unit {
+        Some(u) => format!("{text} ({u})"),
+        None => text.to_string(),
+    }
+}
+
+/// A cell as text; `missing` stands for an absent or non-finite value.
+fn format_cell(cell: Cell<'_>, format: Format, missing: &str) -> String {
+    match cell {
+        Cell::Text(t) => t.to_string(),
+        Cell::Count(Some(n)) => n.to_string(),
+        Cell::Real(Some(v)) if v.is_finite() => match format {
+            Format::Plain => v.to_string(),
+            Format::Fixed(d) => format!("{v:.d$}"),
+            Format::Signed(d) => format!("{v:+.d$}"),
+            Format::Percent(d) => format!("{:.d$} %", v * 100.0),
+        },
+        Cell::Count(None) | Cell::Real(_) => missing.to_string(),
+    }
+}
+
+impl Column {
+    /// The header with its unit.
+    pub fn title(&self) -> String {
+        with_unit(self.header, self.unit)
+    }
+
+    /// The cell of `row` as the CSV writes it.
+    pub fn csv_cell(&self, row: &SummaryRow) -> String {
+        format_cell((self.value)(row), self.csv, "")
+    }
+
+    /// The cell of `row` as Markdown and HTML show it (`-` when absent).
+    pub fn shown_cell(&self, row: &SummaryRow) -> String {
+        format_cell((self.value)(row), self.shown.unwrap_or(self.csv), "-")
+    }
+}
+
+/// The columns that Markdown and HTML show.
+fn shown_columns() -> impl Iterator<Item = &'static Column> {
+    SUMMARY_COLUMNS.iter().filter(|c| c.shown.is_some())
+}
+
+/// Markdown spells a header's `|x|` as `abs x`.
+fn markdown_header(text: &str) -> String {
+    text.split('|')
+        .enumerate()
+        .map(|(k, part)| {
+            if k % 2 == 1 {
+                format!("abs {part}")
+            } else {
+                part.to_string()
+            }
+        })
+        .collect()
+}
+
+/// Text safe inside a Markdown table cell.
+fn markdown_text(s: &str) -> String {
+    s.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// The shown columns as Markdown cells: (header, cell of each row), with a
+/// joined pair as one cell.
+fn markdown_cells(rows: &[SummaryRow]) -> Vec<(String, Vec<String>)> {
+    let cols: Vec<&Column> = shown_columns().collect();
+    let mut out = Vec::with_capacity(cols.len());
+    let mut k = 0;
+    while k < cols.len() {
+        let c = cols[k];
+        let pair = c.group.filter(|g| g.joins_pair).and_then(|g| {
+            let first = k == 0 || cols[k - 1].group != Some(g);
+            let next = cols.get(k + 1).filter(|n| n.group == Some(g))?;
+            first.then_some((g, *next))
+        });
+        let cells = |col: &Column| -> Vec<String> {
+            rows.iter()
+                .map(|r| match (col.value)(r) {
+                    Cell::Text(t) => markdown_text(t),
+                    _ => col.shown_cell(r),
+                })
+                .collect()
+        };
+        match pair {
+            Some((g, next)) => {
+                let (a, b) = (c.header.trim_end_matches('.'), next.header);
+                let header = with_unit(
+                    &format!("{} {a} / {}", g.label, b.trim_end_matches('.')),
+                    g.unit,
+                );
+                let joined = cells(c)
+                    .into_iter()
+                    .zip(cells(next))
+                    .map(|(x, y)| format!("{x} / {y}"))
+                    .collect();
+                out.push((header, joined));
+                k += 2;
+            }
+            None => {
+                out.push((markdown_header(&c.title()), cells(c)));
+                k += 1;
+            }
+        }
+    }
+    out
+}
+
+/// The summary as a Markdown table, one row per experiment.
+pub fn summary_markdown(rows: &[SummaryRow]) -> String {
+    let cols = markdown_cells(rows);
+    let mut s = String::from("|");
+    for (h, _) in &cols {
+        let _ = write!(s, " {h} |");
+    }
+    s.push('\n');
+    s.push_str(&"|---".repeat(cols.len()));
+    s.push_str("|\n");
+    for k in 0..rows.len() {
+        s.push('|');
+        for (_, cells) in &cols {
+            let _ = write!(s, " {} |", cells[k]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The summary as an HTML table (`id="summary-table"`), grouped headers
+/// spanning their columns; `slugs[i]` is row `i`'s section anchor, which
+/// its name links to. `escape` makes text safe for HTML.
+pub fn summary_html(rows: &[SummaryRow], slugs: &[String], escape: fn(&str) -> String) -> String {
+    let cols: Vec<&Column> = shown_columns().collect();
+    let mut top = String::new();
+    let mut sub = String::new();
+    for (k, c) in cols.iter().enumerate() {
+        match c.group {
+            None => {
+                let _ = write!(top, "<th rowspan=\"2\">{}</th>", c.title());
+            }
+            Some(g) => {
+                if k == 0 || cols[k - 1].group != Some(g) {
+                    let span = cols[k..].iter().take_while(|n| n.group == Some(g)).count();
+                    let _ = write!(
+                        top,
+                        "<th colspan=\"{span}\">{}</th>",
+                        with_unit(g.label, g.unit)
+                    );
+                }
+                let _ = write!(sub, "<th>{}</th>", c.title());
+            }
+        }
+    }
+    let mut s = format!(
+        "<table id=\"summary-table\"><thead><tr>{top}</tr><tr>{sub}</tr></thead><tbody>\n"
+    );
+    for (r, slug) in rows.iter().zip(slugs) {
+        s.push_str("<tr>");
+        for c in &cols {
+            match (c.value)(r) {
+                Cell::Text(t) => {
+                    let _ = write!(s, "<td><a href=\"#{}\">{}</a></td>", escape(slug), escape(t));
+                }
+                _ => {
+                    let _ = write!(s, "<td class=\"num\">{}</td>", c.shown_cell(r));
+                }
+            }
+        }
+        s.push_str("</tr>\n");
+    }
+    s.push_str("</tbody></table>\n");
+    s
+}
+
+/// A row as the CSV writes it: every column's key and formatted cell.
+struct CsvRecord<'a>(&'a SummaryRow);
+
+impl Serialize for CsvRecord<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut st = serializer.serialize_struct("SummaryRow", SUMMARY_COLUMNS.len())?;
+        for c in SUMMARY_COLUMNS {
+            st.serialize_field(c.key, &c.csv_cell(self.0))?;
+        }
+        st.end()
+    }
+}
+
+/// The summary as CSV: a header of the column keys, one row per experiment.
+pub fn summary_csv(rows: &[SummaryRow]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let written = if rows.is_empty() {
+        w.write_record(SUMMARY_COLUMNS.iter().map(|c| c.key))
+    } else {
+        rows.iter().try_for_each(|r| w.serialize(CsvRecord(r)))
+    };
+    // Writing into memory fails only on a serializer bug; the text so far
+    // is then returned, as with the other in-memory writers.
+    let _ = written;
+    let bytes = w.into_inner().unwrap_or_else(|e| e.into_inner().get_ref().clone());
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// The summary as pretty JSON: an array of rows keyed as the CSV's header
+/// (absent and non-finite values are `null`).
+pub fn summary_json(rows: &[SummaryRow]) -> String {
+    serde_json::to_string_pretty(rows).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")) + "\n"
+}
+
+#[cfg(test)]
+#[path = "summary_tests.rs"]
+mod tests;
