@@ -106,7 +106,7 @@ pub fn build_run(
 
 /// Run `compare`.
 pub fn run(a: Args) -> Result<()> {
-    if a.object.case.is_none() && a.object.object.is_none() {
+    if !a.object.is_given() {
         return Err(usage(
             "give the object: --case FILE, or --object with --diameter and --mass",
         ));

@@ -88,10 +88,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
             .map(str::to_string)
             .ok_or_else(|| usage(format!("{}: no `{k}`", setup_path.display())))
     };
-    let roi = |k: &str| -> Result<Roi> {
-        let [x, y, w, h] = super::detect_args::parse_roi(&get(k)?)?;
-        Ok(Roi::new(x, y, w, h))
-    };
+    let roi = |k: &str| -> Result<Roi> { super::detect_args::parse_region(&get(k)?) };
     let work = out.join("images");
     std::fs::create_dir_all(&work).with_context(|| format!("cannot create {}", work.display()))?;
     let mut syncs = Vec::new();
@@ -108,16 +105,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
             },
         )?;
         placed.push(det.dots.len());
-        let dots: Vec<GridDot> = det
-            .dots
-            .iter()
-            .map(|d| GridDot {
-                d_m: d.d_m,
-                h_m: d.h_m,
-                u_px: d.u_px,
-                v_px: d.v_px,
-            })
-            .collect();
+        let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
         let mut o = Output::create(Some(&work.join(format!("grid{cam}.csv"))))?;
         write_grid_dots(&mut o, &dots)?;
         o.finish()?;
@@ -128,16 +116,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
             ..ObjectOptions::default()
         };
         let run = detect_objects(&frames, &background, &opts, false, &|_| {})?;
-        let obs: Vec<PixelObs> = run
-            .hits
-            .iter()
-            .map(|(frame, [u, v])| PixelObs {
-                frame: *frame,
-                u_px: *u,
-                v_px: *v,
-                line: 0,
-            })
-            .collect();
+        let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
         let mut o = Output::create(Some(&work.join(format!("log{cam}.csv"))))?;
         write_pixel_log(&mut o, &obs)?;
         o.finish()?;
@@ -271,9 +250,10 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
         let table = samples.join("thesis").join(format!("{name}.csv"));
         let f = HangFlags::try_parse_from(["hang", "--table", &table.display().to_string()])
             .map_err(|e| usage(e.to_string()))?;
-        let (solved, header) = super::hang::solve_rows(&f.hang)?;
+        let run = super::hang::solve_args(&f.hang)?;
+        let solved = &run.solved;
         let path = out.join(format!("{name}.md"));
-        write_text(&path, &super::hang::markdown_of(&solved, &header))?;
+        write_text(&path, &super::hang::markdown_of(solved, &run.models))?;
         let worst = solved.iter().map(|s| s.percent().abs()).fold(0.0, f64::max);
         lines.push(format!(
             "{name}: {} rows, largest |% diff| of the equilibrium radius {worst:.1} % (study: 7.4 %; see README) -> {}",

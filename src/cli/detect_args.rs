@@ -1,8 +1,13 @@
 //! Parsing of the image front end's small argument forms: an anchor
-//! `U,V=D,H` and a region `X,Y,W,H`.
+//! `U,V=D,H` (D and H lengths, with units or bare metres) and a region
+//! `X,Y,W,H`. The parsers serve both as clap value parsers (a malformed form
+//! is a clap usage error naming its flag) and for the forms in the demo's
+//! `setup.toml`.
 
 use super::exit::usage;
 use anyhow::Result;
+use debristrack::detect::frames::Roi;
+use debristrack::units::parse_length_m;
 
 /// An anchor: the dot nearest pixel `(u, v)` has grid coordinates `(d, h)`, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,6 +25,21 @@ fn numbers(text: &str, n: usize, what: &str) -> Result<Vec<f64>> {
         .collect::<Result<_, _>>()
         .map_err(|_| usage(format!("cannot read {what} {text:?}")))?;
     if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+        return Err(usage(format!(
+            "{what} {text:?} needs {n} finite numbers separated by commas"
+        )));
+    }
+    Ok(v)
+}
+
+/// `n` lengths separated by commas (units allowed; a bare number is metres).
+fn lengths(text: &str, n: usize, what: &str) -> Result<Vec<f64>> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(parse_length_m)
+        .collect::<Result<_, _>>()
+        .map_err(|_| usage(format!("cannot read {what} {text:?}")))?;
+    if v.len() != n {
         return Err(usage(format!(
             "{what} {text:?} needs {n} finite numbers separated by commas"
         )));
@@ -56,7 +76,7 @@ pub fn parse_anchor(text: &str) -> Result<Anchor> {
         )));
     };
     let p = numbers(px, 2, "anchor pixel")?;
-    let g = numbers(grid, 2, "anchor grid coordinates")?;
+    let g = lengths(grid, 2, "anchor grid coordinates")?;
     Ok(Anchor {
         px: [p[0], p[1]],
         grid_m: [g[0], g[1]],
@@ -74,6 +94,12 @@ pub fn parse_roi(text: &str) -> Result<[u32; 4]> {
     Ok([v[0] as u32, v[1] as u32, v[2] as u32, v[3] as u32])
 }
 
+/// Parse `X,Y,W,H` into a region.
+pub fn parse_region(text: &str) -> Result<Roi> {
+    let [x, y, w, h] = parse_roi(text)?;
+    Ok(Roi::new(x, y, w, h))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,6 +111,10 @@ mod tests {
         assert_eq!(a.grid_m, [0.254, 0.381]);
         assert!(parse_anchor("1,2").is_err());
         assert!(parse_anchor("1,2=3").is_err());
+        let mm = parse_anchor("1,2=762mm,38.1cm").unwrap();
+        assert!((mm.grid_m[0] - 0.762).abs() < 1e-12 && (mm.grid_m[1] - 0.381).abs() < 1e-12);
+        assert!(parse_anchor("1,2=0.3xx,0.4").is_err());
+        assert_eq!(parse_region("1,2,3,4").unwrap(), Roi::new(1, 2, 3, 4));
         assert_eq!(parse_roi("10,20,30,40").unwrap(), [10, 20, 30, 40]);
         assert!(parse_roi("10,20,0,40").is_err());
         assert!(parse_roi("-1,2,3,4").is_err());

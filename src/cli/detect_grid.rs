@@ -1,11 +1,12 @@
 //! `debristrack detect-grid`: a camera's grid dots found in its grid picture.
 
-use super::detect_args::parse_anchor;
+use super::detect_args::{parse_anchor, Anchor};
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
 use debristrack::gridmap::GridDot;
 use debristrack::io::{ensure_not_input, write_grid_dots, Output};
+use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
 /// Find the dark dots of a grid picture, order them into columns and rows,
@@ -28,11 +29,11 @@ pub struct Args {
     #[arg(long, value_name = "IMG")]
     pub image: PathBuf,
     /// Dot spacing, m.
-    #[arg(long, default_value_t = 0.127)]
+    #[arg(long, default_value = "0.127", value_parser = parse_length_m)]
     pub spacing: f64,
     /// Anchor: the dot nearest pixel U,V has grid coordinates D,H m.
-    #[arg(long, value_name = "U,V=D,H")]
-    pub anchor: String,
+    #[arg(long, value_name = "U,V=D,H", value_parser = parse_anchor)]
+    pub anchor: Anchor,
     /// Smallest dot area, px (default: from the median dot).
     #[arg(long)]
     pub min_area: Option<f64>,
@@ -52,7 +53,7 @@ pub fn run(a: Args) -> Result<()> {
     if !(a.spacing.is_finite() && a.spacing > 0.0) {
         return Err(usage("--spacing must be a positive length in m"));
     }
-    let anchor = parse_anchor(&a.anchor)?;
+    let anchor = a.anchor;
     for o in a.output.iter().chain(a.overlay.iter()) {
         ensure_not_input(o, &[a.image.as_path()])?;
     }
@@ -66,16 +67,7 @@ pub fn run(a: Args) -> Result<()> {
         ..GridDetectOptions::default()
     };
     let det = detect_grid(&img, &opts)?;
-    let dots: Vec<GridDot> = det
-        .dots
-        .iter()
-        .map(|d| GridDot {
-            d_m: d.d_m,
-            h_m: d.h_m,
-            u_px: d.u_px,
-            v_px: d.v_px,
-        })
-        .collect();
+    let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
     if let Some(p) = &a.overlay {
         let overlay = draw_overlay(&img, &det);
         let mut bytes = Vec::new();

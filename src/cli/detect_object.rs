@@ -1,7 +1,7 @@
 //! `debristrack detect-object` and `debristrack detect-sync`: the object and
 //! the sync light found in a camera's frames.
 
-use super::detect_args::parse_roi;
+use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
@@ -40,11 +40,11 @@ pub struct ObjectArgs {
     #[arg(long, value_name = "IMG")]
     pub background: Option<PathBuf>,
     /// Search only inside X,Y,W,H (pixels).
-    #[arg(long, value_name = "X,Y,W,H")]
-    pub roi: Option<String>,
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
+    pub roi: Option<Roi>,
     /// Leave X,Y,W,H out of the search (e.g. the sync light); repeatable.
-    #[arg(long, value_name = "X,Y,W,H")]
-    pub exclude: Vec<String>,
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
+    pub exclude: Vec<Roi>,
     /// Smallest object area, px.
     #[arg(long, value_name = "A")]
     pub min_area: Option<usize>,
@@ -78,8 +78,8 @@ pub struct SyncArgs {
     #[arg(long, value_name = "DIR")]
     pub frames: PathBuf,
     /// The light's region X,Y,W,H (pixels).
-    #[arg(long, value_name = "X,Y,W,H")]
-    pub roi: String,
+    #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
+    pub roi: Roi,
     /// Also write the brightness trace (CSV frame,brightness).
     #[arg(long, value_name = "OUT.csv")]
     pub trace: Option<PathBuf>,
@@ -150,15 +150,11 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         Some(p) => load_background(p)?,
         None => median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?,
     };
-    let mut opts = ObjectOptions::default();
-    if let Some(r) = &a.roi {
-        let [x, y, w, h] = parse_roi(r)?;
-        opts.roi = Some(Roi::new(x, y, w, h));
-    }
-    for e in &a.exclude {
-        let [x, y, w, h] = parse_roi(e)?;
-        opts.exclude.push(Roi::new(x, y, w, h));
-    }
+    let mut opts = ObjectOptions {
+        roi: a.roi,
+        ..ObjectOptions::default()
+    };
+    opts.exclude.extend(a.exclude.iter().copied());
     if let Some(m) = a.min_area {
         opts.min_area = m;
     }
@@ -173,16 +169,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         bar.set_position(n as u64)
     })?;
     bar.finish_and_clear();
-    let obs: Vec<PixelObs> = run
-        .hits
-        .iter()
-        .map(|(frame, [u, v])| PixelObs {
-            frame: *frame,
-            u_px: *u,
-            v_px: *v,
-            line: 0,
-        })
-        .collect();
+    let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
     let mut out = Output::create(a.output.as_deref())?;
     write_pixel_log(&mut out, &obs)?;
     out.finish()?;
@@ -212,8 +199,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
     let frames = list_frames(&a.frames)?;
-    let [x, y, w, h] = parse_roi(&a.roi)?;
-    let trace = brightness_trace(&frames, Roi::new(x, y, w, h))?;
+    let trace = brightness_trace(&frames, a.roi)?;
     let sync = find_switch_off(&trace)?;
     if let Some(t) = &a.trace {
         let mut out = Output::create(Some(t))?;

@@ -3,6 +3,7 @@
 
 use debristrack::aero::AeroError;
 use debristrack::compare::CompareError;
+use debristrack::equilibrium::rows::HangRowsError;
 use debristrack::gridmap::GridError;
 use debristrack::io::case_toml::CaseError;
 use debristrack::io::{CsvError, OutputError, RigFileError};
@@ -54,6 +55,9 @@ pub fn code_for(e: &anyhow::Error) -> u8 {
             || cause.is::<WindError>()
             || cause.is::<AeroError>()
             || cause.is::<CaseError>()
+            || cause
+                .downcast_ref::<HangRowsError>()
+                .is_some_and(HangRowsError::is_usage)
             || cause.is::<super::detect_args::ImageReadError>()
             || cause.is::<debristrack::detect::dots::DetectGridError>()
             || cause.is::<debristrack::detect::frames::FramesError>()

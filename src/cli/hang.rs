@@ -1,25 +1,19 @@
 //! `debristrack hang`: hanging-object equilibria, the study's Tables 3.2 and
-//! 3.3.
+//! 3.3. The flags are parsed once into a checked
+//! [`HangRowsConfig`] ([`config_from_args`]); the library's
+//! [`debristrack::equilibrium::rows::solve_rows`] solves it, and this file
+//! prints the table.
 
 use super::exit::usage;
 use super::format::TableFormat;
-use super::model_args::ObjectArg;
-use anyhow::{Context, Result};
-use debristrack::aero::drag_fast::FastDragCurve;
-use debristrack::aero::DragCurve;
+use super::model_args::{ForceArgs, ObjectArg, ObjectShapeArgs};
+use anyhow::Result;
+use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
-use debristrack::equilibrium::{solve_hang, HangSetup, DEFAULT_SUSPENSION_HEIGHT_M};
-use debristrack::flight::Air;
-use debristrack::io::case_toml::{ObjectKind, ObjectSpec, RotationMode};
 use debristrack::io::{ensure_not_input, Output};
-use debristrack::units::{parse_length_m, parse_mass_kg};
-use debristrack::wind::VortexConfig;
+use debristrack::units::parse_length_m;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-
-/// Largest difference between a row's swirl ratio and a vortex file's for
-/// the file to be chosen.
-pub const SWIRL_MATCH_TOL: f64 = 0.01;
+use std::path::PathBuf;
 
 /// Solve hanging-object equilibria: the radius at which an object on a
 /// string from the vortex axis circles steadily.
@@ -35,30 +29,29 @@ pub const SWIRL_MATCH_TOL: f64 = 0.01;
 /// string_length_mm[,measured_r_mm][,thesis_calculated_r_mm].
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  debristrack hang --table ../shared/reference/table_3_2_sphere_hanging_validation.csv\n  debristrack hang --object sphere --diameter 25.4mm --mass 0.26g --string-length 889mm --drop 749mm --swirl 0.08 --vmax 2.04"
+    after_help = "Examples:\n  debristrack hang --table ../shared/reference/table_3_2_sphere_hanging_validation.csv\n  debristrack hang --object sphere --diameter 25.4mm --mass 0.26g --string-length 889mm --drop 749mm --swirl 0.08 --vmax 2.04",
+    // The shared object flags, worded for the single case; --length is
+    // listed before --mass here (equal display order, then by name).
+    mut_arg("object", |a| a.help("Single case: object shape")),
+    mut_arg("diameter", |a| a.help("Single case: diameter (e.g. 25.4mm)")),
+    mut_arg("length", |a| a.help("Single case: length, cylinders (e.g. 133.4mm)")),
+    mut_arg("mass", |a| {
+        let after_length = a.get_display_order() + 1;
+        a.help("Single case: mass (e.g. 0.26g)").display_order(after_length)
+    })
 )]
 pub struct Args {
     /// A table of cases (CSV).
     #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["object", "string_length", "drop"])]
     pub table: Option<PathBuf>,
-    /// Single case: object shape.
-    #[arg(long, value_enum)]
-    pub object: Option<ObjectArg>,
-    /// Single case: diameter (e.g. 25.4mm).
-    #[arg(long)]
-    pub diameter: Option<String>,
-    /// Single case: length, cylinders (e.g. 133.4mm).
-    #[arg(long)]
-    pub length: Option<String>,
-    /// Single case: mass (e.g. 0.26g).
-    #[arg(long)]
-    pub mass: Option<String>,
+    #[command(flatten)]
+    pub shape: ObjectShapeArgs,
     /// Single case: string length l.
-    #[arg(long)]
-    pub string_length: Option<String>,
+    #[arg(long, value_parser = parse_length_m)]
+    pub string_length: Option<f64>,
     /// Single case: measured vertical drop h from the suspension point (gives the measured r).
-    #[arg(long)]
-    pub drop: Option<String>,
+    #[arg(long, value_parser = parse_length_m)]
+    pub drop: Option<f64>,
     /// Single case: swirl ratio (picks the vortex file).
     #[arg(long)]
     pub swirl: Option<f64>,
@@ -69,17 +62,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR", default_value = "calibration")]
     pub vortex_dir: PathBuf,
     /// Height of the suspension point above the floor (the study does not give it).
-    #[arg(long, default_value = "1.7m")]
-    pub suspension_height: String,
-    /// Leave out the pressure force.
-    #[arg(long)]
-    pub no_pressure_force: bool,
-    /// Sphere drag curve from a CSV reynolds,cd (default: Clift & Gauvin 1970).
-    #[arg(long, value_name = "FILE")]
-    pub drag_table: Option<PathBuf>,
-    /// Cylinder coefficient table (default: the shipped model).
-    #[arg(long, value_name = "FILE")]
-    pub coefficients: Option<PathBuf>,
+    #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
+    pub suspension_height: f64,
+    #[command(flatten)]
+    pub forces: ForceArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Md)]
     pub format: TableFormat,
@@ -88,81 +74,17 @@ pub struct Args {
     pub output: Option<PathBuf>,
 }
 
-/// The vortex file in `dir` whose swirl ratio is within [`SWIRL_MATCH_TOL`] of `swirl`.
-pub fn vortex_for_swirl(dir: &Path, swirl: f64) -> Result<VortexConfig> {
-    let entries = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot list vortex folder {}", dir.display()))?;
-    let mut names: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("vortex-") && n.ends_with(".toml"))
-        })
-        .collect();
-    names.sort();
-    let mut seen = Vec::new();
-    for p in names {
-        let v = VortexConfig::read(&p)?;
-        if let Some(s) = v.swirl_ratio {
-            if (s - swirl).abs() <= SWIRL_MATCH_TOL {
-                return Ok(v);
-            }
-            seen.push(format!("{} ({s})", p.display()));
-        }
-    }
-    Err(usage(format!(
-        "no vortex file in {} has swirl ratio {swirl} (within {SWIRL_MATCH_TOL}); found: {}",
-        dir.display(),
-        if seen.is_empty() {
-            "none".to_string()
-        } else {
-            seen.join(", ")
-        }
-    )))
-}
-
-/// One solved row.
-pub struct Solved {
-    /// The input row.
-    pub row: HangRow,
-    /// The equilibrium radius, m.
-    pub calculated_r_m: f64,
-    /// The vortex file used.
-    pub vortex: String,
-}
-
-impl Solved {
-    /// `100 (calculated - measured) / measured`.
-    pub fn percent(&self) -> f64 {
-        100.0 * (self.calculated_r_m - self.row.measured_r_m) / self.row.measured_r_m
-    }
-}
-
-fn object_of(row: &HangRow) -> Result<ObjectSpec> {
-    let kind = if row.length_m.is_some() {
-        ObjectKind::Cylinder
-    } else {
-        ObjectKind::Sphere
-    };
-    Ok(ObjectSpec::new(
-        kind,
-        row.diameter_m,
-        row.length_m,
-        row.mass_kg,
-        RotationMode::Fixed,
-    )?)
-}
-
+/// The single case of the flags as a row.
 fn single_row(a: &Args) -> Result<HangRow> {
-    let need = |v: &Option<String>, flag: &str| -> Result<String> {
-        v.clone().ok_or_else(|| {
+    let need = |v: Option<f64>, flag: &str| -> Result<f64> {
+        v.ok_or_else(|| {
             usage(format!(
                 "{flag} is required for a single case (or give --table)"
             ))
         })
     };
-    let is_cyl = match a.object {
+    let o = &a.shape;
+    let is_cyl = match o.object {
         Some(ObjectArg::Cylinder) => true,
         Some(ObjectArg::Sphere) => false,
         None => {
@@ -171,24 +93,24 @@ fn single_row(a: &Args) -> Result<HangRow> {
             ))
         }
     };
-    let l = parse_length_m(&need(&a.string_length, "--string-length")?)?;
-    let h = parse_length_m(&need(&a.drop, "--drop")?)?;
+    let l = need(a.string_length, "--string-length")?;
+    let h = need(a.drop, "--drop")?;
     if !(h > 0.0 && h < l) {
         return Err(usage(
             "--drop must be positive and shorter than --string-length",
         ));
     }
-    let length_m = match (is_cyl, &a.length) {
-        (true, Some(s)) => Some(parse_length_m(s)?),
+    let length_m = match (is_cyl, o.length) {
+        (true, Some(v)) => Some(v),
         (true, None) => return Err(usage("--length is required for a cylinder")),
         (false, Some(_)) => return Err(usage("a sphere has no --length")),
         (false, None) => None,
     };
     Ok(HangRow {
         line: 0,
-        diameter_m: parse_length_m(&need(&a.diameter, "--diameter")?)?,
+        diameter_m: need(o.diameter, "--diameter")?,
         length_m,
-        mass_kg: parse_mass_kg(&need(&a.mass, "--mass")?)?,
+        mass_kg: need(o.mass, "--mass")?,
         swirl_ratio: a
             .swirl
             .ok_or_else(|| usage("--swirl is required for a single case"))?,
@@ -200,6 +122,31 @@ fn single_row(a: &Args) -> Result<HangRow> {
         measured_r_m: (l * l - h * h).sqrt(),
         thesis_r_m: None,
     })
+}
+
+/// The flags as a checked run: the rows (the table, or the single case),
+/// the models and the vortex folder. Refuses an output that is the table.
+pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
+    let rows = match &a.table {
+        Some(t) => read_hang_table(t)?,
+        None => vec![single_row(a)?],
+    };
+    if let (Some(o), Some(t)) = (&a.output, &a.table) {
+        ensure_not_input(o, &[t.as_path()])?;
+    }
+    Ok(HangRowsConfig::new(
+        rows,
+        a.vortex_dir.clone(),
+        a.suspension_height,
+        a.forces.drag_curve()?.as_ref(),
+        a.forces.cylinder_table()?,
+        !a.forces.no_pressure_force,
+    ))
+}
+
+/// Parse the flags and solve every row they name.
+pub fn solve_args(a: &Args) -> Result<HangRun> {
+    Ok(solve_rows(&config_from_args(a)?)?)
 }
 
 fn markdown(rows: &[Solved], header: &[String]) -> String {
@@ -221,7 +168,7 @@ fn markdown(rows: &[Solved], header: &[String]) -> String {
     let (mut worst, mut worst_thesis): (f64, f64) = (0.0, 0.0);
     for r in rows {
         let w = &r.row;
-        let pct = 100.0 * (r.calculated_r_m - w.measured_r_m) / w.measured_r_m;
+        let pct = r.percent();
         worst = worst.max(pct.abs());
         let _ = write!(s, "| {:.1} |", w.diameter_m * 1e3);
         if cyl {
@@ -275,7 +222,7 @@ fn csv(rows: &[Solved]) -> String {
     let mut s = String::from("line,diameter_mm,length_mm,mass_g,swirl_ratio,v_theta_max_mps,h_mm,string_length_mm,measured_r_mm,calculated_r_mm,percent_difference,thesis_calculated_r_mm,thesis_percent_difference,vortex\n");
     for r in rows {
         let w = &r.row;
-        let pct = 100.0 * (r.calculated_r_m - w.measured_r_m) / w.measured_r_m;
+        let pct = r.percent();
         let (tr, tp) = match w.thesis_r_m {
             Some(t) => (
                 format!("{:.1}", t * 1e3),
@@ -308,69 +255,15 @@ fn csv(rows: &[Solved]) -> String {
 
 /// Run `hang`.
 pub fn run(a: Args) -> Result<()> {
-    let (solved, header) = solve_rows(&a)?;
+    let run = solve_args(&a)?;
     let text = match a.format {
-        TableFormat::Md => markdown(&solved, &header),
-        TableFormat::Csv => csv(&solved),
+        TableFormat::Md => markdown(&run.solved, &run.models),
+        TableFormat::Csv => csv(&run.solved),
     };
     let mut out = Output::create(a.output.as_deref())?;
     std::io::Write::write_all(out.writer(), text.as_bytes())?;
     out.finish()?;
     Ok(())
-}
-
-/// Solve every row the arguments name; returns the rows and the model lines.
-pub fn solve_rows(a: &Args) -> Result<(Vec<Solved>, Vec<String>)> {
-    let rows = match &a.table {
-        Some(t) => read_hang_table(t)?,
-        None => vec![single_row(a)?],
-    };
-    if let (Some(o), Some(t)) = (&a.output, &a.table) {
-        ensure_not_input(o, &[t.as_path()])?;
-    }
-    let suspension = parse_length_m(&a.suspension_height)?;
-    let drag = FastDragCurve::new(super::model_args::drag_curve(a.drag_table.as_deref())?.as_ref());
-    let coefficients = super::model_args::cylinder_table(a.coefficients.as_deref())?;
-    let setup = HangSetup {
-        suspension_height_m: suspension,
-        air: Air::default(),
-        drag: &drag,
-        coefficients: &coefficients,
-        pressure_force: !a.no_pressure_force,
-    };
-    let mut solved = Vec::new();
-    let mut header = vec![
-        format!("suspension point {:.3} m above the floor (an input: the study does not state it; default {DEFAULT_SUSPENSION_HEIGHT_M} m)", suspension),
-        "relative wind (Vr, 0, Vz): the object moves with the wind tangentially; centrifugal m Vtheta^2 / r".into(),
-        format!("sphere drag: {}", drag.describe()),
-        format!("cylinder: axis along the string; coefficients {}", coefficients.describe()),
-        if a.no_pressure_force { "pressure force: off".into() } else { "pressure force: sphere surface quadrature; cylinder -V grad P".into() },
-        "buoyancy of the object's own volume, rho = 1.2 kg/m^3, g = 9.81 m/s^2".into(),
-    ];
-    let mut described: Vec<PathBuf> = Vec::new();
-    for row in rows {
-        let mut vortex = vortex_for_swirl(&a.vortex_dir, row.swirl_ratio)?;
-        let path = vortex
-            .source_path()
-            .map(Path::to_path_buf)
-            .unwrap_or_default();
-        vortex.set_v_theta_max(row.v_theta_max_mps);
-        let wind = vortex.build()?;
-        if !described.contains(&path) {
-            header.push(format!("swirl {}: {}", row.swirl_ratio, path.display()));
-            header.extend(wind.describe().into_iter().map(|l| format!("  {l}")));
-            described.push(path.clone());
-        }
-        let object = object_of(&row)?;
-        let eq = solve_hang(&object, row.string_length_m, wind.as_ref(), &setup)
-            .map_err(|e| usage(format!("line {}: {e}", row.line)))?;
-        solved.push(Solved {
-            row,
-            calculated_r_m: eq.r_m,
-            vortex: path.display().to_string(),
-        });
-    }
-    Ok((solved, header))
 }
 
 /// The Markdown table of solved rows.

@@ -1,5 +1,9 @@
-//! The model flags shared by `simulate`, `hang`, `compare` and `report`, and
-//! their checking into library values.
+//! The model flags shared by `simulate`, `hang`, `compare` and `report`
+//! (flattened into each: [`ObjectArgs`] with its [`ObjectShapeArgs`],
+//! [`StartArgs`], [`ModelArgs`] with its [`ForceArgs`], [`EnsembleArgs`]),
+//! and their checking into library values. Lengths and masses are parsed
+//! with their units by clap (`debristrack::units`), so a malformed one is a
+//! usage error naming its flag.
 
 use super::exit::usage;
 use anyhow::{Context, Result};
@@ -74,41 +78,84 @@ pub enum PressureArg {
     Cyclostrophic,
 }
 
+/// The object's shape, size and mass, as flags: part of [`ObjectArgs`]
+/// (`simulate`, `compare`, `report`) and of `hang`'s single case. Lengths
+/// and masses are parsed (with their units) by clap.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ObjectShapeArgs {
+    /// Object shape.
+    #[arg(long, value_enum)]
+    pub object: Option<ObjectArg>,
+    /// Diameter (e.g. 25.4mm).
+    #[arg(long, value_parser = parse_length_m)]
+    pub diameter: Option<f64>,
+    /// Mass (e.g. 0.19g).
+    #[arg(long, value_parser = parse_mass_kg)]
+    pub mass: Option<f64>,
+    /// Length, cylinders only (e.g. 38.1mm).
+    #[arg(long, value_parser = parse_length_m)]
+    pub length: Option<f64>,
+}
+
 /// The object, given on the command line or in a case file.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ObjectArgs {
     /// Object and start from a TOML case file instead of the flags below.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["object", "diameter", "mass", "length"])]
     pub case: Option<PathBuf>,
-    /// Object shape.
-    #[arg(long, value_enum)]
-    pub object: Option<ObjectArg>,
-    /// Diameter (e.g. 25.4mm).
-    #[arg(long)]
-    pub diameter: Option<String>,
-    /// Mass (e.g. 0.19g).
-    #[arg(long)]
-    pub mass: Option<String>,
-    /// Length, cylinders only (e.g. 38.1mm).
-    #[arg(long)]
-    pub length: Option<String>,
+    #[command(flatten)]
+    pub shape: ObjectShapeArgs,
     /// Cylinder attitude.
     #[arg(long, value_enum, default_value_t = RotationArg::Fixed)]
     pub rotation: RotationArg,
+}
+
+impl ObjectArgs {
+    /// Whether the object is named at all (a case file or `--object`).
+    pub fn is_given(&self) -> bool {
+        self.case.is_some() || self.shape.object.is_some()
+    }
 }
 
 /// The start, overriding a case file's.
 #[derive(Debug, Clone, clap::Args)]
 pub struct StartArgs {
     /// Start radius from the vortex axis (e.g. 305mm).
-    #[arg(long)]
-    pub r0: Option<String>,
+    #[arg(long, value_parser = parse_length_m)]
+    pub r0: Option<f64>,
     /// Start height of the centre above the floor (e.g. 279.5mm).
-    #[arg(long)]
-    pub h0: Option<String>,
+    #[arg(long, value_parser = parse_length_m)]
+    pub h0: Option<f64>,
     /// Start azimuth, rad (default 0).
     #[arg(long, allow_negative_numbers = true)]
     pub theta0: Option<f64>,
+}
+
+/// The force-model files and switches shared by the flight commands (in
+/// [`ModelArgs`]) and `hang`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ForceArgs {
+    /// Leave out the pressure force.
+    #[arg(long)]
+    pub no_pressure_force: bool,
+    /// Sphere drag curve from a CSV reynolds,cd (default: Clift & Gauvin 1970).
+    #[arg(long, value_name = "FILE")]
+    pub drag_table: Option<PathBuf>,
+    /// Cylinder coefficient table (default: the shipped model).
+    #[arg(long, value_name = "FILE")]
+    pub coefficients: Option<PathBuf>,
+}
+
+impl ForceArgs {
+    /// The sphere drag curve: the `--drag-table`, or the standard curve.
+    pub fn drag_curve(&self) -> Result<Box<dyn DragCurve>> {
+        drag_curve(self.drag_table.as_deref())
+    }
+
+    /// The cylinder coefficients: the `--coefficients` table, or the shipped model.
+    pub fn cylinder_table(&self) -> Result<CylinderCoefficients> {
+        cylinder_table(self.coefficients.as_deref())
+    }
 }
 
 /// Vortex and force-model choices.
@@ -126,15 +173,8 @@ pub struct ModelArgs {
     /// Pressure: as the vortex file says, or override.
     #[arg(long, value_enum, default_value_t = PressureArg::File)]
     pub pressure: PressureArg,
-    /// Leave out the pressure force.
-    #[arg(long)]
-    pub no_pressure_force: bool,
-    /// Sphere drag curve from a CSV reynolds,cd (default: Clift & Gauvin 1970).
-    #[arg(long, value_name = "FILE")]
-    pub drag_table: Option<PathBuf>,
-    /// Cylinder coefficient table (default: the shipped model).
-    #[arg(long, value_name = "FILE")]
-    pub coefficients: Option<PathBuf>,
+    #[command(flatten)]
+    pub forces: ForceArgs,
     /// Integrator.
     #[arg(long, value_enum, default_value_t = IntegratorArg::Adaptive)]
     pub integrator: IntegratorArg,
@@ -170,36 +210,27 @@ pub struct EnsembleArgs {
     pub turbulence_time: Option<Vec<f64>>,
 }
 
-fn opt_length(s: &Option<String>) -> Result<Option<f64>> {
-    Ok(s.as_deref().map(parse_length_m).transpose()?)
-}
-
 /// The case from the flags (or the case file), with start overrides.
 pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result<CaseSpec> {
     let mut case = match &o.case {
         Some(path) => read_case(path)?,
         None => {
             let kind =
-                match o.object {
+                match o.shape.object {
                     Some(ObjectArg::Sphere) => ObjectKind::Sphere,
                     Some(ObjectArg::Cylinder) => ObjectKind::Cylinder,
                     None => return Err(usage(
                         "give --object sphere|cylinder with --diameter and --mass, or --case FILE",
                     )),
                 };
-            let d = opt_length(&o.diameter)?.ok_or_else(|| usage("--diameter is required"))?;
-            let m = o
-                .mass
-                .as_deref()
-                .map(parse_mass_kg)
-                .transpose()?
-                .ok_or_else(|| usage("--mass is required"))?;
+            let d = o.shape.diameter.ok_or_else(|| usage("--diameter is required"))?;
+            let m = o.shape.mass.ok_or_else(|| usage("--mass is required"))?;
             let rotation = match o.rotation {
                 RotationArg::Fixed => RotationMode::Fixed,
                 RotationArg::Free => RotationMode::Free,
             };
-            let object = ObjectSpec::new(kind, d, opt_length(&o.length)?, m, rotation)?;
-            let (r0, h0) = match (opt_length(&s.r0)?, opt_length(&s.h0)?) {
+            let object = ObjectSpec::new(kind, d, o.shape.length, m, rotation)?;
+            let (r0, h0) = match (s.r0, s.h0) {
                 (Some(r), Some(h)) => (r, h),
                 _ if !need_start => (0.0, object.start_half_height_m()),
                 _ => return Err(usage("--r0 and --h0 are required (or give --case FILE)")),
@@ -213,8 +244,8 @@ pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result
         }
     };
     if s.r0.is_some() || s.h0.is_some() || s.theta0.is_some() {
-        let r0 = opt_length(&s.r0)?.unwrap_or(case.start.r0_m);
-        let h0 = opt_length(&s.h0)?.unwrap_or(case.start.h0_m);
+        let r0 = s.r0.unwrap_or(case.start.r0_m);
+        let h0 = s.h0.unwrap_or(case.start.h0_m);
         let th = s.theta0.unwrap_or(case.start.theta0_rad);
         case.start = StartSpec::new(&case.object, r0, h0, th)?;
     }

@@ -158,7 +158,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let mut items: Vec<ReportItem> = Vec::with_capacity(jobs.len());
     for job in &jobs {
-        if job.object.case.is_none() && job.object.object.is_none() {
+        if !job.object.is_given() {
             return Err(usage(format!(
                 "{}: give the object: --case FILE, or --object with --diameter and --mass (or `case` in the batch file)",
                 job.file.display()
@@ -231,10 +231,7 @@ mod tests {
     fn no_object() -> ObjectArgs {
         ObjectArgs {
             case: None,
-            object: None,
-            diameter: None,
-            mass: None,
-            length: None,
+            shape: Default::default(),
             rotation: RotationArg::Fixed,
         }
     }

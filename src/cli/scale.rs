@@ -19,14 +19,14 @@ use debristrack::units::{parse_length_m, parse_mass_kg};
 )]
 pub struct ScaleArgs {
     /// Model diameter (e.g. 12.7mm).
-    #[arg(long)]
-    pub diameter: String,
+    #[arg(long, value_parser = parse_length_m)]
+    pub diameter: f64,
     /// Model length, for a cylinder (omit for a sphere).
-    #[arg(long)]
-    pub length: Option<String>,
+    #[arg(long, value_parser = parse_length_m)]
+    pub length: Option<f64>,
     /// Model mass (e.g. 0.09g).
-    #[arg(long)]
-    pub mass: String,
+    #[arg(long, value_parser = parse_mass_kg)]
+    pub mass: f64,
     /// Length scale model/prototype (e.g. 1/6).
     #[arg(long)]
     pub length_scale: String,
@@ -45,8 +45,8 @@ pub struct ScaleArgs {
 )]
 pub struct SwirlArgs {
     /// Core radius (e.g. 0.30 or 300mm).
-    #[arg(long)]
-    pub core_radius: String,
+    #[arg(long, value_parser = parse_length_m)]
+    pub core_radius: f64,
     /// Maximum tangential speed, m/s.
     #[arg(long)]
     pub vmax: f64,
@@ -58,9 +58,9 @@ pub struct SwirlArgs {
 /// Run `scale`.
 pub fn run_scale(a: ScaleArgs) -> Result<()> {
     let model = DebrisSize::new(
-        parse_length_m(&a.diameter)?,
-        a.length.as_deref().map(parse_length_m).transpose()?,
-        parse_mass_kg(&a.mass)?,
+        a.diameter,
+        a.length,
+        a.mass,
     )
     .map_err(|e| usage(e.to_string()))?;
     let ll = parse_ratio(&a.length_scale).map_err(|e| usage(e.to_string()))?;
@@ -113,7 +113,7 @@ pub fn run_scale(a: ScaleArgs) -> Result<()> {
 
 /// Run `swirl`.
 pub fn run_swirl(a: SwirlArgs) -> Result<()> {
-    let rc = parse_length_m(&a.core_radius)?;
+    let rc = a.core_radius;
     let s = swirl_ratio(rc, a.vmax, a.flow_rate).map_err(|e| usage(e.to_string()))?;
     println!(
         "S = pi rc^2 Vmax / Q = pi x {rc}^2 x {} / {} = {s:.4}",

@@ -3,7 +3,7 @@
 
 use super::exit::usage;
 use super::model_args::{
-    case_from_args, cylinder_table, drag_curve, integrator_from_args, turbulence_from_args,
+    case_from_args, integrator_from_args, turbulence_from_args,
     vortex_from_args, EnsembleArgs, ModelArgs, ObjectArgs, StartArgs,
 };
 use anyhow::Result;
@@ -59,9 +59,9 @@ pub fn model_from_args(m: &ModelArgs, e: &EnsembleArgs, sample: SampleMode) -> R
             t_max_s: m.t_max,
             sample,
         },
-        drag: drag_curve(m.drag_table.as_deref())?,
-        coefficients: cylinder_table(m.coefficients.as_deref())?,
-        pressure_force: !m.no_pressure_force,
+        drag: m.forces.drag_curve()?,
+        coefficients: m.forces.cylinder_table()?,
+        pressure_force: !m.forces.no_pressure_force,
         turbulence: turbulence_from_args(e)?,
         tabulate_wind: !m.exact_wind,
     })

@@ -23,11 +23,11 @@ pub struct Args {
     #[arg(long, value_name = "T.csv")]
     pub track: PathBuf,
     /// Measured height off the floor (e.g. 965mm; a bare number is metres).
-    #[arg(long, value_name = "H")]
-    pub measured_height: String,
+    #[arg(long, value_name = "H", value_parser = parse_length_m)]
+    pub measured_height: f64,
     /// Measured radius (e.g. 363mm; a bare number is metres).
-    #[arg(long, value_name = "R")]
-    pub measured_radius: String,
+    #[arg(long, value_name = "R", value_parser = parse_length_m)]
+    pub measured_radius: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Md)]
     pub format: Format,
@@ -72,8 +72,7 @@ pub fn csv(c: &StereoCheck) -> String {
 
 /// Run `validate-stereo`.
 pub fn run(a: Args) -> Result<()> {
-    let h = parse_length_m(&a.measured_height)?;
-    let r = parse_length_m(&a.measured_radius)?;
+    let (h, r) = (a.measured_height, a.measured_radius);
     if let Some(o) = &a.output {
         ensure_not_input(o, &[a.track.as_path()])?;
     }

@@ -9,13 +9,15 @@
 //! `theta_G = alpha`), the pressure force, buoyancy and weight, the balance
 //! along the string's arc (Eq. 3.27 / 3.57) is solved for the string angle
 //! with a bracketed root finder ([`solve`]), on the circle
-//! `r^2 + h^2 = l^2`. Rows come from [`table`].
+//! `r^2 + h^2 = l^2`. Rows come from [`table`]; [`rows`] solves a list of
+//! them, each in the vortex file matching its swirl ratio.
 //!
 //! The study does not give the suspension height (the object's height sets
 //! `Vr` and `Vz`) nor the low-swirl vortices' profiles; both are inputs
 //! (`HangSetup::suspension_height_m`, `calibration/vortex-vane*.toml`).
-//! Choosing the vortex file for a row is the caller's job.
+//! Choosing the vortex file for a single [`solve_hang`] is the caller's job.
 
+pub mod rows;
 pub mod solve;
 pub mod table;
 

@@ -112,3 +112,16 @@ pub fn write_pixel_log(out: &mut Output, obs: &[PixelObs]) -> std::io::Result<()
     }
     Ok(())
 }
+
+/// A detector hit `(frame, [u, v])` (pixel-log convention) as a pixel-log
+/// row; `line` is 0, as for every row not read from a file.
+impl From<(i64, [f64; 2])> for PixelObs {
+    fn from((frame, [u_px, v_px]): (i64, [f64; 2])) -> Self {
+        PixelObs {
+            frame,
+            u_px,
+            v_px,
+            line: 0,
+        }
+    }
+}

@@ -220,3 +220,15 @@ pub enum DetectGridError {
         max_px: f64,
     },
 }
+
+/// A placed dot is a row of the grid-dot file (`d_m,h_m,u_px,v_px`).
+impl From<DetectedDot> for crate::gridmap::GridDot {
+    fn from(d: DetectedDot) -> Self {
+        crate::gridmap::GridDot {
+            d_m: d.d_m,
+            h_m: d.h_m,
+            u_px: d.u_px,
+            v_px: d.v_px,
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! Solving a list of hanging-object rows (the study's Tables 3.2 and 3.3;
+//! Eq. 3.27 / 3.57 through [`super::solve_hang`]; NOTES §9).
+//!
+//! [`solve_rows`] takes a checked [`HangRowsConfig`]: the rows (from
+//! [`super::table`] or one case built by the caller), a folder of vortex
+//! files, the suspension height, the drag curve, the cylinder coefficients
+//! and the pressure-force switch. Each row's vortex is the file in the folder
+//! whose `swirl_ratio` is within [`SWIRL_MATCH_TOL`] of the row's, with
+//! `Vmax` taken from the row. It returns every row's equilibrium radius and
+//! the model lines that describe the run. Reading flags and files, checking
+//! the output path and formatting the tables are left to callers.
+
+use super::{solve_hang, HangSetup, SolveError, DEFAULT_SUSPENSION_HEIGHT_M};
+use crate::aero::cylinder::CylinderCoefficients;
+use crate::aero::drag_fast::FastDragCurve;
+use crate::aero::DragCurve;
+use crate::equilibrium::table::HangRow;
+use crate::flight::Air;
+use crate::io::case_toml::{CaseError, ObjectKind, ObjectSpec, RotationMode};
+use crate::wind::{VortexConfig, WindError};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Largest difference between a row's swirl ratio and a vortex file's for
+/// the file to be chosen.
+pub const SWIRL_MATCH_TOL: f64 = 0.01;
+
+/// Everything a run of hanging-object rows needs, checked by the caller.
+pub struct HangRowsConfig {
+    /// The cases.
+    pub rows: Vec<HangRow>,
+    /// Folder of vortex files (`vortex-*.toml` with a `swirl_ratio`).
+    pub vortex_dir: PathBuf,
+    /// Height of the suspension point above the floor, m.
+    pub suspension_height_m: f64,
+    /// Sphere drag curve (tabulated once here).
+    pub drag: FastDragCurve,
+    /// Cylinder coefficients.
+    pub coefficients: CylinderCoefficients,
+    /// Include the pressure force.
+    pub pressure_force: bool,
+}
+
+impl HangRowsConfig {
+    /// A config for `rows` with the drag curve tabulated from `drag`.
+    pub fn new(
+        rows: Vec<HangRow>,
+        vortex_dir: PathBuf,
+        suspension_height_m: f64,
+        drag: &dyn DragCurve,
+        coefficients: CylinderCoefficients,
+        pressure_force: bool,
+    ) -> Self {
+        HangRowsConfig {
+            rows,
+            vortex_dir,
+            suspension_height_m,
+            drag: FastDragCurve::new(drag),
+            coefficients,
+            pressure_force,
+        }
+    }
+}
+
+/// Why a list of rows could not be solved.
+#[derive(Debug, Error)]
+pub enum HangRowsError {
+    /// The vortex folder cannot be listed.
+    #[error("cannot list vortex folder {}", dir.display())]
+    ListVortexDir {
+        /// The folder.
+        dir: PathBuf,
+        /// The failure.
+        #[source]
+        source: std::io::Error,
+    },
+    /// No vortex file matches a row's swirl ratio.
+    #[error("no vortex file in {} has swirl ratio {swirl} (within {SWIRL_MATCH_TOL}); found: {}", dir.display(), if seen.is_empty() { "none".to_string() } else { seen.join(", ") })]
+    NoVortexForSwirl {
+        /// The folder.
+        dir: PathBuf,
+        /// The row's swirl ratio.
+        swirl: f64,
+        /// The files seen, with their swirl ratios.
+        seen: Vec<String>,
+    },
+    /// A vortex file is bad.
+    #[error("{0}")]
+    Wind(#[source] WindError),
+    /// A row's object is impossible.
+    #[error("{0}")]
+    Object(#[source] CaseError),
+    /// A row has no equilibrium.
+    #[error("line {line}: {source}")]
+    Solve {
+        /// The row's line in its table (0: a single case).
+        line: usize,
+        /// Why.
+        source: SolveError,
+    },
+}
+
+impl HangRowsError {
+    /// Whether the fault is in the input (a usage error, exit code 2).
+    pub fn is_usage(&self) -> bool {
+        !matches!(self, HangRowsError::ListVortexDir { .. })
+    }
+}
+
+/// One solved row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solved {
+    /// The input row.
+    pub row: HangRow,
+    /// The equilibrium radius, m.
+    pub calculated_r_m: f64,
+    /// The vortex file used.
+    pub vortex: String,
+}
+
+impl Solved {
+    /// `100 (calculated - measured) / measured`.
+    pub fn percent(&self) -> f64 {
+        100.0 * (self.calculated_r_m - self.row.measured_r_m) / self.row.measured_r_m
+    }
+}
+
+/// The solved rows and the model lines of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HangRun {
+    /// Every row, in order.
+    pub solved: Vec<Solved>,
+    /// What the run assumed (suspension, forces, vortex files).
+    pub models: Vec<String>,
+}
+
+/// The vortex file in `dir` whose swirl ratio is within [`SWIRL_MATCH_TOL`] of `swirl`.
+pub fn vortex_for_swirl(dir: &Path, swirl: f64) -> Result<VortexConfig, HangRowsError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| HangRowsError::ListVortexDir {
+        dir: dir.to_path_buf(),
+        source,
+    })?;
+    let mut names: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("vortex-") && n.ends_with(".toml"))
+        })
+        .collect();
+    names.sort();
+    let mut seen = Vec::new();
+    for p in names {
+        let v = VortexConfig::read(&p).map_err(HangRowsError::Wind)?;
+        if let Some(s) = v.swirl_ratio {
+            if (s - swirl).abs() <= SWIRL_MATCH_TOL {
+                return Ok(v);
+            }
+            seen.push(format!("{} ({s})", p.display()));
+        }
+    }
+    Err(HangRowsError::NoVortexForSwirl {
+        dir: dir.to_path_buf(),
+        swirl,
+        seen,
+    })
+}
+
+/// The object of a row: a cylinder when it has a length.
+pub fn object_of(row: &HangRow) -> Result<ObjectSpec, CaseError> {
+    let kind = if row.length_m.is_some() {
+        ObjectKind::Cylinder
+    } else {
+        ObjectKind::Sphere
+    };
+    ObjectSpec::new(
+        kind,
+        row.diameter_m,
+        row.length_m,
+        row.mass_kg,
+        RotationMode::Fixed,
+    )
+}
+
+/// Solve every row of `cfg`.
+pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
+    let setup = HangSetup {
+        suspension_height_m: cfg.suspension_height_m,
+        air: Air::default(),
+        drag: &cfg.drag,
+        coefficients: &cfg.coefficients,
+        pressure_force: cfg.pressure_force,
+    };
+    let mut models = vec![
+        format!("suspension point {:.3} m above the floor (an input: the study does not state it; default {DEFAULT_SUSPENSION_HEIGHT_M} m)", cfg.suspension_height_m),
+        "relative wind (Vr, 0, Vz): the object moves with the wind tangentially; centrifugal m Vtheta^2 / r".into(),
+        format!("sphere drag: {}", cfg.drag.describe()),
+        format!("cylinder: axis along the string; coefficients {}", cfg.coefficients.describe()),
+        if cfg.pressure_force { "pressure force: sphere surface quadrature; cylinder -V grad P".into() } else { "pressure force: off".into() },
+        "buoyancy of the object's own volume, rho = 1.2 kg/m^3, g = 9.81 m/s^2".into(),
+    ];
+    let mut solved = Vec::with_capacity(cfg.rows.len());
+    let mut described: Vec<PathBuf> = Vec::new();
+    for row in &cfg.rows {
+        let mut vortex = vortex_for_swirl(&cfg.vortex_dir, row.swirl_ratio)?;
+        let path = vortex
+            .source_path()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        vortex.set_v_theta_max(row.v_theta_max_mps);
+        let wind = vortex.build().map_err(HangRowsError::Wind)?;
+        if !described.contains(&path) {
+            models.push(format!("swirl {}: {}", row.swirl_ratio, path.display()));
+            models.extend(wind.describe().into_iter().map(|l| format!("  {l}")));
+            described.push(path.clone());
+        }
+        let object = object_of(row).map_err(HangRowsError::Object)?;
+        let eq = solve_hang(&object, row.string_length_m, wind.as_ref(), &setup).map_err(
+            |source| HangRowsError::Solve {
+                line: row.line,
+                source,
+            },
+        )?;
+        solved.push(Solved {
+            row: *row,
+            calculated_r_m: eq.r_m,
+            vortex: path.display().to_string(),
+        });
+    }
+    Ok(HangRun { solved, models })
+}
