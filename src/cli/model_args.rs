@@ -223,7 +223,10 @@ pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result
                         "give --object sphere|cylinder with --diameter and --mass, or --case FILE",
                     )),
                 };
-            let d = o.shape.diameter.ok_or_else(|| usage("--diameter is required"))?;
+            let d = o
+                .shape
+                .diameter
+                .ok_or_else(|| usage("--diameter is required"))?;
             let m = o.shape.mass.ok_or_else(|| usage("--mass is required"))?;
             let rotation = match o.rotation {
                 RotationArg::Fixed => RotationMode::Fixed,

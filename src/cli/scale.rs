@@ -57,12 +57,7 @@ pub struct SwirlArgs {
 
 /// Run `scale`.
 pub fn run_scale(a: ScaleArgs) -> Result<()> {
-    let model = DebrisSize::new(
-        a.diameter,
-        a.length,
-        a.mass,
-    )
-    .map_err(|e| usage(e.to_string()))?;
+    let model = DebrisSize::new(a.diameter, a.length, a.mass).map_err(|e| usage(e.to_string()))?;
     let ll = parse_ratio(&a.length_scale).map_err(|e| usage(e.to_string()))?;
     let lv = parse_ratio(&a.velocity_scale).map_err(|e| usage(e.to_string()))?;
     if !(a.speed.is_finite() && a.speed > 0.0) {

@@ -3,8 +3,8 @@
 
 use super::exit::usage;
 use super::model_args::{
-    case_from_args, integrator_from_args, turbulence_from_args,
-    vortex_from_args, EnsembleArgs, ModelArgs, ObjectArgs, StartArgs,
+    case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
+    ModelArgs, ObjectArgs, StartArgs,
 };
 use anyhow::Result;
 use debristrack::flight::Air;

@@ -215,12 +215,13 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
             described.push(path.clone());
         }
         let object = object_of(row).map_err(HangRowsError::Object)?;
-        let eq = solve_hang(&object, row.string_length_m, wind.as_ref(), &setup).map_err(
-            |source| HangRowsError::Solve {
-                line: row.line,
-                source,
-            },
-        )?;
+        let eq =
+            solve_hang(&object, row.string_length_m, wind.as_ref(), &setup).map_err(|source| {
+                HangRowsError::Solve {
+                    line: row.line,
+                    source,
+                }
+            })?;
         solved.push(Solved {
             row: *row,
             calculated_r_m: eq.r_m,

@@ -35,7 +35,9 @@ fn reference_csv(items: &[ReportItem]) -> String {
             cell(v.map(|v| v.numerical), 6),
             cell(v.map(|v| v.percent), 4),
             cell(c.band_coverage, 4),
-            it.band.as_ref().map_or(String::new(), |b| b.members.to_string()),
+            it.band
+                .as_ref()
+                .map_or(String::new(), |b| b.members.to_string()),
         );
     }
     t

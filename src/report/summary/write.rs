@@ -120,15 +120,19 @@ pub fn summary_html(rows: &[SummaryRow], slugs: &[String], escape: fn(&str) -> S
             }
         }
     }
-    let mut s = format!(
-        "<table id=\"summary-table\"><thead><tr>{top}</tr><tr>{sub}</tr></thead><tbody>\n"
-    );
+    let mut s =
+        format!("<table id=\"summary-table\"><thead><tr>{top}</tr><tr>{sub}</tr></thead><tbody>\n");
     for (r, slug) in rows.iter().zip(slugs) {
         s.push_str("<tr>");
         for c in &cols {
             match (c.value)(r) {
                 Cell::Text(t) => {
-                    let _ = write!(s, "<td><a href=\"#{}\">{}</a></td>", escape(slug), escape(t));
+                    let _ = write!(
+                        s,
+                        "<td><a href=\"#{}\">{}</a></td>",
+                        escape(slug),
+                        escape(t)
+                    );
                 }
                 _ => {
                     let _ = write!(s, "<td class=\"num\">{}</td>", c.shown_cell(r));
@@ -165,7 +169,9 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
     // Writing into memory fails only on a serializer bug; the text so far
     // is then returned, as with the other in-memory writers.
     let _ = written;
-    let bytes = w.into_inner().unwrap_or_else(|e| e.into_inner().get_ref().clone());
+    let bytes = w
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner().get_ref().clone());
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
@@ -174,4 +180,3 @@ pub fn summary_csv(rows: &[SummaryRow]) -> String {
 pub fn summary_json(rows: &[SummaryRow]) -> String {
     serde_json::to_string_pretty(rows).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")) + "\n"
 }
-
