@@ -65,6 +65,7 @@ pub mod rig;
 pub mod rng;
 pub mod scaling;
 pub mod sim;
+pub mod stats;
 pub mod synth;
 pub mod track;
 pub mod triangulate;

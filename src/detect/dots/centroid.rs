@@ -2,12 +2,14 @@
 //! dilated bounding box, weights `max(bg(x, y) - I, 0)`, where the background
 //! `bg` is a plane fitted to a ring of pixels around that box. The plane (not a
 //! constant) keeps an illumination gradient from pulling the centre toward
-//! the darker side; using grey levels (not the binary mask) lets the partly
+//! the darker side (the plane is a 3x3 least-squares solve, nalgebra's LU);
+//! using grey levels (not the binary mask) lets the partly
 //! covered, anti-aliased edge pixels count by how much of them is dark.
 
 use image::GrayImage;
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
-use super::components::Component;
+use super::blobs::{Component, Labels, DARK};
 
 /// Margin added around the component's bounding box for the weighted sum, px.
 pub(crate) const CENTROID_MARGIN_PX: usize = 2;
@@ -23,26 +25,22 @@ pub(crate) struct Centre {
     pub v: f64,
 }
 
-/// Solves a 3x3 symmetric system by Cramer's rule; `None` if singular.
-pub(crate) fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&a);
-    if !d.is_finite() || d.abs() < 1e-9 {
+/// Smallest `|det|` of a 3x3 normal-equation matrix taken as solvable.
+pub(crate) const MIN_DETERMINANT: f64 = 1e-9;
+
+/// Solves `a x = b` for a 3x3 system by LU decomposition (one or more
+/// right-hand sides as the columns of `b`); `None` when `|det a|` is below
+/// [`MIN_DETERMINANT`] or not finite.
+pub(crate) fn solve3<const C: usize>(
+    a: &Matrix3<f64>,
+    b: &SMatrix<f64, 3, C>,
+) -> Option<SMatrix<f64, 3, C>> {
+    let lu = a.lu();
+    let d = lu.determinant();
+    if !d.is_finite() || d.abs() < MIN_DETERMINANT {
         return None;
     }
-    let mut out = [0.0; 3];
-    for (k, o) in out.iter_mut().enumerate() {
-        let mut m = a;
-        for r in 0..3 {
-            m[r][k] = b[r];
-        }
-        *o = det(&m) / d;
-    }
-    Some(out)
+    lu.solve(b)
 }
 
 /// Weighted centre of `comp`. `labels`/`mask` are the label image and dark
@@ -50,12 +48,13 @@ pub(crate) fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
 /// the background ring, dark pixels from the ring.
 pub(crate) fn weighted_centre(
     img: &GrayImage,
-    labels: &[u32],
-    mask: &[bool],
+    labels: &Labels,
+    mask: &GrayImage,
     comp: &Component,
 ) -> Option<Centre> {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let raw = img.as_raw();
+    let (labels, mask) = (labels.as_raw(), mask.as_raw());
     let [bx0, by0, bx1, by1] = comp.bbox;
     let x0 = bx0.saturating_sub(CENTROID_MARGIN_PX);
     let y0 = by0.saturating_sub(CENTROID_MARGIN_PX);
@@ -68,8 +67,8 @@ pub(crate) fn weighted_centre(
     let ry0 = y0.saturating_sub(RING_WIDTH_PX);
     let rx1 = (x1 + RING_WIDTH_PX).min(w - 1);
     let ry1 = (y1 + RING_WIDTH_PX).min(h - 1);
-    let mut ata = [[0.0f64; 3]; 3];
-    let mut atb = [0.0f64; 3];
+    let mut ata = Matrix3::<f64>::zeros();
+    let mut atb = Vector3::<f64>::zeros();
     let mut n = 0usize;
     for y in ry0..=ry1 {
         let inner_row = y >= y0 && y <= y1;
@@ -78,18 +77,13 @@ pub(crate) fn weighted_centre(
                 continue;
             }
             let i = y * w + x;
-            if mask[i] || labels[i] != 0 {
+            if mask[i] == DARK || labels[i] != 0 {
                 continue;
             }
             let (dx, dy) = (x as f64 + 0.5 - cx, y as f64 + 0.5 - cy);
-            let row = [1.0, dx, dy];
-            let val = f64::from(raw[i]);
-            for r in 0..3 {
-                for c in 0..3 {
-                    ata[r][c] += row[r] * row[c];
-                }
-                atb[r] += row[r] * val;
-            }
+            let row = Vector3::new(1.0, dx, dy);
+            ata += row * row.transpose();
+            atb += row * f64::from(raw[i]);
             n += 1;
         }
     }
@@ -97,11 +91,11 @@ pub(crate) fn weighted_centre(
         return None;
     }
     let plane = if n >= MIN_RING_PIXELS_FOR_PLANE {
-        solve3(ata, atb)
+        solve3(&ata, &atb)
     } else {
         None
     };
-    let plane = plane.unwrap_or([atb[0] / ata[0][0], 0.0, 0.0]);
+    let plane = plane.unwrap_or(Vector3::new(atb[0] / ata[(0, 0)], 0.0, 0.0));
 
     let (mut sw, mut swx, mut swy) = (0.0f64, 0.0f64, 0.0f64);
     for y in y0..=y1 {

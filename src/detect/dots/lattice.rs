@@ -18,9 +18,12 @@
 
 use std::collections::{HashMap, VecDeque};
 
+use nalgebra::{Matrix3, Matrix3x2, RowVector2, Vector3};
+
 use super::centroid::solve3;
 use super::neighbours::{add, knn, norm, scale, sub, Buckets, V2};
 use super::DetectGridError;
+use crate::stats::median;
 
 /// Accept a dot within this fraction of the local spacing of the prediction.
 pub(crate) const MATCH_TOLERANCE: f64 = 0.3;
@@ -61,14 +64,6 @@ pub(crate) struct Lattice {
     pub status: Vec<Status>,
     /// Median distance between placed lattice neighbours, px.
     pub spacing_px: f64,
-}
-
-fn median(v: &mut [f64]) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    Some(v[v.len() / 2])
 }
 
 const DIRS: [(i32, i32); 4] = [(1, 0), (-1, 0), (0, 1), (0, -1)];
@@ -207,8 +202,9 @@ impl Grower<'_> {
 fn inconsistent(g: &Grower) -> Vec<usize> {
     let mut bad = Vec::new();
     for (&(i, j), &k) in &g.cell_of {
-        let mut ata = [[0.0f64; 3]; 3];
-        let (mut bu, mut bv) = ([0.0f64; 3], [0.0f64; 3]);
+        // affine fit p = c0 + c1 di + c2 dj (u and v as two right-hand sides)
+        let mut ata = Matrix3::<f64>::zeros();
+        let mut atb = Matrix3x2::<f64>::zeros();
         let mut cnt = 0;
         for di in -1..=1 {
             for dj in -1..=1 {
@@ -218,26 +214,21 @@ fn inconsistent(g: &Grower) -> Vec<usize> {
                 let Some(p) = g.pos((i + di, j + dj)) else {
                     continue;
                 };
-                let row = [1.0, f64::from(di), f64::from(dj)];
-                for r in 0..3 {
-                    for c in 0..3 {
-                        ata[r][c] += row[r] * row[c];
-                    }
-                    bu[r] += row[r] * p[0];
-                    bv[r] += row[r] * p[1];
-                }
+                let row = Vector3::new(1.0, f64::from(di), f64::from(dj));
+                ata += row * row.transpose();
+                atb += row * RowVector2::new(p[0], p[1]);
                 cnt += 1;
             }
         }
         if cnt < MIN_AFFINE_NEIGHBOURS {
             continue;
         }
-        let (Some(fu), Some(fv)) = (solve3(ata, bu), solve3(ata, bv)) else {
+        let Some(fit) = solve3(&ata, &atb) else {
             continue;
         };
-        let spacing = 0.5 * (fu[1].hypot(fv[1]) + fu[2].hypot(fv[2]));
+        let spacing = 0.5 * (fit.row(1).norm() + fit.row(2).norm());
         let p = g.pts[k];
-        if (p[0] - fu[0]).hypot(p[1] - fv[0]) > MATCH_TOLERANCE * spacing {
+        if (p[0] - fit[(0, 0)]).hypot(p[1] - fit[(0, 1)]) > MATCH_TOLERANCE * spacing {
             bad.push(k);
         }
     }

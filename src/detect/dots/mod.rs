@@ -4,9 +4,10 @@
 //! anchor dot.
 //!
 //! Pipeline ([`detect_grid`]):
-//! 1. adaptive threshold against a local mean (integral image), window chosen
-//!    from the data unless [`GridDetectOptions::threshold_window_px`] is set;
-//! 2. 8-connected component labelling (union-find, O(pixels));
+//! 1. adaptive threshold against a local mean (`imageproc`'s integral image,
+//!    in bands above [`MAX_INTEGRAL_PIXELS`]), window chosen from the data
+//!    (Otsu pre-pass) unless [`GridDetectOptions::threshold_window_px`] is set;
+//! 2. 8-connected component labelling (`imageproc::region_labelling`);
 //! 3. filters: area (relative to the median blob by default), roundness,
 //!    not touching the image border; every rejected blob is reported;
 //! 4. intensity-weighted sub-pixel centre against a fitted background plane;
@@ -24,15 +25,14 @@
 //! and rows are numbered from 0 at the left-most column / bottom-most row
 //! reached. [`draw_overlay`] makes a picture to check the result by eye.
 
+mod blobs;
 mod centroid;
-mod components;
 mod lattice;
+mod mask;
 mod neighbours;
 mod overlay;
 #[cfg(test)]
 mod tests;
-mod threshold;
-
 mod types;
 
 use image::GrayImage;
@@ -45,6 +45,13 @@ fn check_inputs(img: &GrayImage, opts: &GridDetectOptions) -> Result<(), DetectG
         return Err(DetectGridError::ImageTooSmall {
             width: img.width(),
             height: img.height(),
+        });
+    }
+    if u64::from(img.width()) * u64::from(img.height()) >= MAX_IMAGE_PIXELS {
+        return Err(DetectGridError::ImageTooLarge {
+            width: img.width(),
+            height: img.height(),
+            max_px: MAX_IMAGE_PIXELS - 1,
         });
     }
     let bad = |why: &str| {
@@ -102,11 +109,10 @@ fn find_dots_inner(img: &GrayImage, opts: &GridDetectOptions) -> Result<DotScan,
     let (w, h) = (img.width() as usize, img.height() as usize);
     let window = opts
         .threshold_window_px
-        .unwrap_or_else(|| threshold::auto_window(img))
+        .unwrap_or_else(|| mask::auto_window(img))
         | 1;
-    let integral = threshold::Integral::new(img);
-    let mask = threshold::dark_mask(img, &integral, window, opts.threshold_offset);
-    let (labels, comps) = components::label(&mask, w, h);
+    let mask = mask::dark_mask(img, window, opts.threshold_offset)?;
+    let (labels, comps) = blobs::label(&mask);
     let components = comps.len();
 
     let mut rejected = Vec::new();
@@ -133,8 +139,7 @@ fn find_dots_inner(img: &GrayImage, opts: &GridDetectOptions) -> Result<DotScan,
         candidates.push((c, r));
     }
     let mut areas: Vec<f64> = candidates.iter().map(|(c, _)| f64::from(c.area)).collect();
-    areas.sort_by(f64::total_cmp);
-    let median = areas.get(areas.len() / 2).copied().unwrap_or(0.0);
+    let median = crate::stats::median(&mut areas).unwrap_or(0.0);
     let min_a = opts
         .min_area_px
         .unwrap_or(DEFAULT_MIN_AREA_FRACTION * median);

@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+pub use super::mask::MAX_INTEGRAL_PIXELS;
+
 /// Default lattice spacing, m (the study's grid: 0.127 m = 5 in).
 pub const DEFAULT_SPACING_M: f64 = 0.127;
 /// Default minimum roundness (see [`Blob::roundness`]).
@@ -19,6 +21,8 @@ pub const NOISE_AREA_PX: u32 = 5;
 pub const MIN_DOTS: usize = 4;
 /// Smallest image side accepted, px.
 pub const MIN_IMAGE_SIDE_PX: u32 = 8;
+/// Most pixels accepted in one image (the label image counts in `u32`).
+pub const MAX_IMAGE_PIXELS: u64 = u32::MAX as u64;
 
 /// Settings of [`detect_grid`] / [`find_dot_centres`].
 #[derive(Debug, Clone, PartialEq)]
@@ -186,6 +190,27 @@ pub enum DetectGridError {
         width: u32,
         /// Height, px.
         height: u32,
+    },
+    /// The image has 2^32 pixels or more (the label image counts in `u32`).
+    #[error("image too large ({width}x{height} px): at most {max_px} px")]
+    ImageTooLarge {
+        /// Width, px.
+        width: u32,
+        /// Height, px.
+        height: u32,
+        /// Largest accepted pixel count.
+        max_px: u64,
+    },
+    /// The picture is so wide that one threshold band (a row padded by the
+    /// window) exceeds the integral-image limit, [`MAX_INTEGRAL_PIXELS`].
+    #[error("threshold window of {window_px} px too large for a {width} px wide image: one band would exceed {max_px} px")]
+    WindowTooLarge {
+        /// Image width, px.
+        width: u32,
+        /// Threshold window side, px.
+        window_px: u32,
+        /// Most pixels thresholded in one piece.
+        max_px: u64,
     },
     /// An option is out of range.
     #[error("invalid option: {why}")]

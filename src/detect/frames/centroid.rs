@@ -2,6 +2,7 @@
 
 use super::object::{ObjectOptions, Polarity, Run};
 use super::Roi;
+use crate::stats::median;
 
 /// Weighted centroid over the dilated blob; returns `([u, v], contrast)`.
 pub(super) fn centroid(
@@ -95,14 +96,14 @@ pub(super) fn centroid(
     }
     let mut blob_vals: Vec<f64> = Vec::new();
     let contrast = if core_vals.len() >= 5 {
-        median(&mut core_vals)
+        median(&mut core_vals).unwrap_or(0.0)
     } else {
         for r in blob {
             for x in r.x0 as usize..r.x1 as usize {
                 blob_vals.push(s * diff(x, r.y as usize));
             }
         }
-        median(&mut blob_vals)
+        median(&mut blob_vals).unwrap_or(0.0)
     };
     let use_core = core_vals.len() >= 5;
     // Object gray level (median of the frame over the core), used to turn a
@@ -117,7 +118,7 @@ pub(super) fn centroid(
                 }
             }
         }
-        Some(median(&mut fv))
+        median(&mut fv)
     } else {
         None
     };
@@ -165,14 +166,6 @@ pub(super) fn centroid(
         return ([su / n, sv / n], contrast);
     }
     ([su / sw, sv / sw], contrast)
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mid = v.len() / 2;
-    *v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
 }
 
 /// Square dilation (`grow`) or erosion of a boolean mask by radius `r`;

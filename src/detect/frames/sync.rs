@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::bench::decode_only;
 use super::{FrameFile, FramesError, Roi};
+use crate::stats::median;
 
 /// Default number of consecutive frames the light must stay below the
 /// threshold for a switch-off to count (see [`find_switch_off`]).
@@ -82,16 +83,6 @@ pub fn find_switch_off(trace: &[(i64, f64)]) -> Result<SyncResult, FramesError> 
     find_switch_off_with(trace, DEFAULT_SWITCH_HOLD)
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
 /// Finds the first frame in which the sync light is off.
 ///
 /// Levels: the brightness values are split in two clusters by 1-D 2-means
@@ -158,17 +149,16 @@ pub fn find_switch_off_with(trace: &[(i64, f64)], hold: usize) -> Result<SyncRes
     }
     let mut lower: Vec<f64> = vals.iter().copied().filter(|&v| v < cut).collect();
     let mut upper: Vec<f64> = vals.iter().copied().filter(|&v| v >= cut).collect();
-    if lower.is_empty() || upper.is_empty() {
+    // the values are finite, so a median is `None` only for an empty cluster
+    let (Some(off_level), Some(on_level)) = (median(&mut lower), median(&mut upper)) else {
         return fail("brightness does not split into on and off levels".into());
-    }
-    let off_level = median(&mut lower);
-    let on_level = median(&mut upper);
+    };
     let mut dev: Vec<f64> = lower
         .iter()
         .map(|v| (v - off_level).abs())
         .chain(upper.iter().map(|v| (v - on_level).abs()))
         .collect();
-    let sigma = 1.4826 * median(&mut dev);
+    let sigma = 1.4826 * median(&mut dev).unwrap_or(0.0);
     let gap = on_level - off_level;
     if gap <= 5.0 * sigma {
         return fail(format!(

@@ -32,8 +32,10 @@
 //! principal point are scaled by `s` ([`scaled_camera`]), so rendered
 //! coordinates are `s` times the full-resolution ones.
 //!
-//! Writing a scene's images is [`write::write_rendered`].
+//! Writing a scene's images is [`write::write_rendered`]; pictures of an
+//! explicit list of dots, and composites of two, are [`dots`].
 
+pub mod dots;
 pub mod raster;
 pub mod write;
 
@@ -48,6 +50,7 @@ use raster::{
 use std::f64::consts::PI;
 use thiserror::Error;
 
+pub use dots::{composite_darker, render_dots};
 pub use write::{write_rendered, FrameFormat, RenderSummary};
 
 /// Default dot diameter on the grid board, m.
@@ -651,19 +654,11 @@ pub fn render_grid(
         spec.dot_diameter_m < scene_spec.grid_spacing_m,
         "must be smaller than the grid spacing",
     )?;
-    let cam = scaled_camera(cam, spec.scale)?;
-    let (w, h) = (cam.width_px as usize, cam.height_px as usize);
-    let illum = illumination(w, h, spec.uneven_light);
-    let bg = f32::from(spec.background);
-    let mut lit = Plane {
-        width: w,
-        height: h,
-        data: illum.data.iter().map(|l| bg * l).collect(),
-    };
+    let scaled = scaled_camera(cam, spec.scale)?;
+    let (w, h) = (scaled.width_px as f64, scaled.height_px as f64);
     let s = scene_spec.grid_spacing_m;
-    let l = scene_spec.rig.grid_distance_m;
     let n = super::GRID_HALF_STEPS;
-    let mut dots = Vec::new();
+    let mut candidates = Vec::new();
     for j in -n..=n {
         for i in -n..=n {
             let (d, hh) = (f64::from(i) * s, f64::from(j) * s);
@@ -672,46 +667,24 @@ pub fn render_grid(
                 continue;
             }
             // Cheap cull on the centre before the outline.
-            let Some(c) = cam.project(p) else {
+            let Some(c) = scaled.project(p) else {
                 continue;
             };
-            let reach =
-                cam.f_px * spec.dot_diameter_m / dot(sub(p, cam.centre_m), cam.axes[2]).max(1e-9);
-            if c[0] < -reach || c[1] < -reach || c[0] > w as f64 + reach || c[1] > h as f64 + reach
-            {
+            let reach = scaled.f_px * spec.dot_diameter_m
+                / dot(sub(p, scaled.centre_m), scaled.axes[2]).max(1e-9);
+            if c[0] < -reach || c[1] < -reach || c[0] > w + reach || c[1] > h + reach {
                 continue;
             }
-            let Some(poly) = dot_outline(&cam, l, d, hh, spec.dot_diameter_m) else {
-                continue;
-            };
-            let Some((area, centroid)) = raster::polygon_area_centroid(&poly) else {
-                continue;
-            };
-            if paint(&mut lit, None, &illum, &poly, f32::from(spec.dot_level), bg).is_some() {
-                dots.push(RenderedDot {
-                    d_m: d,
-                    h_m: hh,
-                    centroid_px: centroid,
-                    centre_px: c,
-                    area_px: area,
-                    complete: inside_image(&poly, w, h),
-                });
-            }
+            candidates.push([d, hh]);
         }
     }
-    let kernel = gaussian_kernel(spec.blur_sigma_px);
-    let mut out = if kernel.len() > 1 {
-        let mut b = lit.clone();
-        blur_rect(&lit, &mut b, full_rect(w, h), &kernel);
-        b
-    } else {
-        lit
-    };
-    if spec.noise_sigma > 0.0 {
-        let table = NoiseTable::new(spec.seed ^ NOISE_TABLE_STREAM);
-        out.add_noise(spec.noise_sigma, &table, &mut Rng::seed_from(noise_seed));
-    }
-    Ok((out.to_gray(), dots))
+    dots::render_dots(
+        cam,
+        scene_spec.rig.grid_distance_m,
+        &candidates,
+        spec,
+        noise_seed,
+    )
 }
 
 #[cfg(test)]
