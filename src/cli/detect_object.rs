@@ -99,9 +99,6 @@ fn progress_bar(len: usize) -> ProgressBar {
     bar
 }
 
-/// Half-length of the overlay cross, px.
-const CROSS_HALF_PX: i64 = 12;
-
 /// Write `DIR/overlay_NNNNN.png` for every hit: the frame with a red cross.
 fn write_overlays(
     dir: &std::path::Path,
@@ -115,19 +112,7 @@ fn write_overlays(
             continue;
         };
         let gray = super::detect_args::read_gray(&f.path)?;
-        let mut rgb = image::RgbImage::from_fn(gray.width(), gray.height(), |x, y| {
-            let g = gray.get_pixel(x, y)[0];
-            image::Rgb([g, g, g])
-        });
-        // Pixel centres are at half-integers: pixel i covers [i, i + 1).
-        let (cu, cv) = (u.floor() as i64, v.floor() as i64);
-        for k in -CROSS_HALF_PX..=CROSS_HALF_PX {
-            for (x, y) in [(cu + k, cv), (cu, cv + k)] {
-                if x >= 0 && y >= 0 && (x as u32) < rgb.width() && (y as u32) < rgb.height() {
-                    rgb.put_pixel(x as u32, y as u32, image::Rgb([255, 0, 0]));
-                }
-            }
-        }
+        let rgb = debristrack::detect::frames::draw_hit_overlay(&gray, [*u, *v]);
         let mut bytes = Vec::new();
         rgb.write_to(
             &mut std::io::Cursor::new(&mut bytes),

@@ -1,9 +1,12 @@
 //! Check picture: the input in grey, a green cross at every placed dot (the
 //! anchor in blue, larger), a red cross at every rejected blob, and the
 //! `column,row` label (tiny built-in 3x5 font) at every
-//! [`LABEL_EVERY`]-th column and row.
+//! [`LABEL_EVERY`]-th column and row. Crosses are drawn with
+//! `imageproc::drawing`; the labels are plotted pixel by pixel (imageproc's
+//! text needs a font file). No thesis equation; the picture is for the eye.
 
 use image::{GrayImage, Rgb, RgbImage};
+use imageproc::drawing::draw_line_segment_mut;
 
 use super::GridDetection;
 
@@ -42,12 +45,13 @@ fn put(out: &mut RgbImage, x: i64, y: i64, c: Rgb<u8>) {
     }
 }
 
-fn cross(out: &mut RgbImage, u: f64, v: f64, half: i64, c: Rgb<u8>) {
-    let (x, y) = (u.floor() as i64, v.floor() as i64);
-    for d in -half..=half {
-        put(out, x + d, y, c);
-        put(out, x, y + d, c);
-    }
+/// A cross of arms `half` px centred on the pixel holding `(u, v)` (pixel
+/// `i` covers `[i, i + 1)`).
+pub(crate) fn draw_cross(out: &mut RgbImage, u: f64, v: f64, half: i64, c: Rgb<u8>) {
+    let (x, y) = (u.floor() as f32, v.floor() as f32);
+    let h = half as f32;
+    draw_line_segment_mut(out, (x - h, y), (x + h, y), c);
+    draw_line_segment_mut(out, (x, y - h), (x, y + h), c);
 }
 
 fn text(out: &mut RgbImage, x0: i64, y0: i64, s: &str, c: Rgb<u8>) {
@@ -77,7 +81,7 @@ pub fn draw_overlay(img: &GrayImage, det: &GridDetection) -> RgbImage {
         Rgb([g, g, g])
     });
     for r in &det.rejected {
-        cross(&mut out, r.u_px, r.v_px, CROSS_HALF_PX, REJECTED);
+        draw_cross(&mut out, r.u_px, r.v_px, CROSS_HALF_PX, REJECTED);
     }
     for (n, d) in det.dots.iter().enumerate() {
         let anchor = n == det.anchor_index;
@@ -86,7 +90,7 @@ pub fn draw_overlay(img: &GrayImage, det: &GridDetection) -> RgbImage {
         } else {
             (PLACED, CROSS_HALF_PX)
         };
-        cross(&mut out, d.u_px, d.v_px, half, c);
+        draw_cross(&mut out, d.u_px, d.v_px, half, c);
         if anchor || (d.column % LABEL_EVERY == 0 && d.row % LABEL_EVERY == 0) {
             let s = format!("{},{}", d.column, d.row);
             text(&mut out, d.u_px as i64 + 3, d.v_px as i64 + 3, &s, LABEL);

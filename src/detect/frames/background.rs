@@ -5,7 +5,7 @@ use std::path::Path;
 use image::GrayImage;
 use rayon::prelude::*;
 
-use super::bench::decode_only;
+use super::listing::decode_frame;
 use super::{FrameFile, FramesError};
 
 /// Default number of frames sampled for the median background.
@@ -20,7 +20,7 @@ const MAX_BACKGROUND_SAMPLES: usize = 63;
 /// # Errors
 /// [`FramesError::Decode`] naming the file.
 pub fn load_background(path: &Path) -> Result<GrayImage, FramesError> {
-    decode_only(path)
+    decode_frame(path)
 }
 
 /// Per-pixel median of up to `max_samples` frames sampled evenly over the
@@ -57,7 +57,7 @@ pub fn median_background(
     // reports it, or fails on it with `strict`); only when none decodes is
     // that an error.
     let decoded: Vec<Result<GrayImage, FramesError>> =
-        picks.par_iter().map(|f| decode_only(&f.path)).collect();
+        picks.par_iter().map(|f| decode_frame(&f.path)).collect();
     let mut first_error = None;
     let mut images = Vec::with_capacity(decoded.len());
     let mut kept: Vec<&FrameFile> = Vec::with_capacity(decoded.len());

@@ -1,30 +1,12 @@
-//! Decoding helper and decode vs decode+detect timing.
+//! Decode vs decode+detect timing (`debristrack bench detect`).
 
-use std::path::Path;
 use std::time::Instant;
 
 use image::GrayImage;
 
 use super::object::{detect_object, ObjectOptions};
+use super::listing::decode_frame;
 use super::{FrameFile, FramesError};
-
-/// Opens and decodes an image file (PNG or JPEG, by content) to 8-bit gray.
-/// Gray 8-bit files are returned without conversion.
-///
-/// # Errors
-/// [`FramesError::Decode`] naming the file (missing, truncated, corrupt).
-pub fn decode_only(path: &Path) -> Result<GrayImage, FramesError> {
-    let err = |message: String| FramesError::Decode {
-        path: path.to_path_buf(),
-        message,
-    };
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| err(e.to_string()))?
-        .with_guessed_format()
-        .map_err(|e| err(e.to_string()))?;
-    let img = reader.decode().map_err(|e| err(e.to_string()))?;
-    Ok(img.into_luma8())
-}
 
 /// Timing of [`bench_detect`] (single thread, so numbers are per core).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,12 +42,12 @@ pub fn bench_detect(
         return Err(FramesError::NoFrames);
     }
     for f in frames {
-        std::hint::black_box(decode_only(&f.path)?);
+        std::hint::black_box(decode_frame(&f.path)?);
     }
     let (mut decode, mut detect) = (0.0f64, 0.0f64);
     for f in frames {
         let t0 = Instant::now();
-        let img = decode_only(&f.path)?;
+        let img = decode_frame(&f.path)?;
         let t1 = Instant::now();
         let _ = std::hint::black_box(detect_object(&img, background, opts));
         let t2 = Instant::now();

@@ -1,8 +1,15 @@
-//! Sub-pixel weighted centroid of a detected blob.
+//! Sub-pixel weighted centroid of a detected blob: hole fill, the blob's
+//! interior and rim (square erosion / dilation by
+//! [`super::ObjectOptions::dilate`], `imageproc::morphology`), robust
+//! weights (see [`super::ObjectOptions::fill_core`]). No thesis equation:
+//! the study read object positions by hand; the caller picks the blob.
 
 use super::object::{ObjectOptions, Polarity, Run};
 use super::Roi;
 use crate::stats::median;
+use image::{GrayImage, Luma};
+use imageproc::distance_transform::Norm;
+use imageproc::morphology::{dilate, erode};
 
 /// Weighted centroid over the dilated blob; returns `([u, v], contrast)`.
 pub(super) fn centroid(
@@ -168,34 +175,35 @@ pub(super) fn centroid(
     ([su / sw, sv / sw], contrast)
 }
 
-/// Square dilation (`grow`) or erosion of a boolean mask by radius `r`;
-/// outside the window counts as `false`.
+/// Largest square dilation / erosion radius, px (imageproc's distance
+/// transform counts in `u8` and saturates at 255).
+const MAX_MORPH_RADIUS_PX: usize = 254;
+
+/// Square (L-infinity) dilation (`grow`) or erosion of a boolean `w x h`
+/// mask by radius `r` (at most [`MAX_MORPH_RADIUS_PX`]), with
+/// `imageproc::morphology`; outside the window counts as `false`, so an
+/// eroded pixel must lie `r` px inside the window.
 fn morph(mask: &[bool], w: usize, h: usize, r: usize, grow: bool) -> Vec<bool> {
     if r == 0 {
         return mask.to_vec();
     }
-    fn pick(mut it: impl Iterator<Item = bool>, full: bool, grow: bool) -> bool {
-        if grow {
-            it.any(|v| v)
-        } else {
-            full && it.all(|v| v)
-        }
-    }
-    let mut tmp = vec![false; w * h];
-    for y in 0..h {
-        for x in 0..w {
-            let (a, b) = (x.saturating_sub(r), (x + r + 1).min(w));
-            let full = x >= r && x + r < w;
-            tmp[y * w + x] = pick(mask[y * w + a..y * w + b].iter().copied(), full, grow);
-        }
-    }
-    let mut out = vec![false; w * h];
-    for y in 0..h {
-        let (a, b) = (y.saturating_sub(r), (y + r + 1).min(h));
-        let full = y >= r && y + r < h;
-        for x in 0..w {
-            out[y * w + x] = pick((a..b).map(|yy| tmp[yy * w + x]), full, grow);
-        }
-    }
-    out
+    let r = r.min(MAX_MORPH_RADIUS_PX);
+    let img = GrayImage::from_fn(w as u32, h as u32, |x, y| {
+        Luma([if mask[y as usize * w + x as usize] { 255 } else { 0 }])
+    });
+    let k = r as u8;
+    let out = if grow {
+        dilate(&img, Norm::LInf, k)
+    } else {
+        erode(&img, Norm::LInf, k)
+    };
+    let inside = |i: usize| {
+        let (x, y) = (i % w, i / w);
+        x >= r && x + r < w && y >= r && y + r < h
+    };
+    out.as_raw()
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| v != 0 && (grow || inside(i)))
+        .collect()
 }

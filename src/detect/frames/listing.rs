@@ -1,6 +1,8 @@
-//! Listing numbered frame files in a folder.
+//! Listing numbered frame files in a folder and decoding one to 8-bit grey.
 
 use std::path::{Path, PathBuf};
+
+use image::GrayImage;
 
 use super::FramesError;
 
@@ -89,4 +91,22 @@ pub fn list_frames(dir: &Path) -> Result<Vec<FrameFile>, FramesError> {
         });
     }
     Ok(frames)
+}
+
+/// Opens and decodes an image file (PNG or JPEG, by content) to 8-bit gray.
+/// Gray 8-bit files are returned without conversion.
+///
+/// # Errors
+/// [`FramesError::Decode`] naming the file (missing, truncated, corrupt).
+pub fn decode_frame(path: &Path) -> Result<GrayImage, FramesError> {
+    let err = |message: String| FramesError::Decode {
+        path: path.to_path_buf(),
+        message,
+    };
+    let reader = image::ImageReader::open(path)
+        .map_err(|e| err(e.to_string()))?
+        .with_guessed_format()
+        .map_err(|e| err(e.to_string()))?;
+    let img = reader.decode().map_err(|e| err(e.to_string()))?;
+    Ok(img.into_luma8())
 }

@@ -32,6 +32,7 @@ mod bench;
 mod centroid;
 mod listing;
 mod object;
+mod overlay;
 mod run;
 mod sync;
 
@@ -43,10 +44,11 @@ mod tests_io;
 pub use background::{
     load_background, median_background, median_of_images, DEFAULT_BACKGROUND_SAMPLES,
 };
-pub use bench::{bench_detect, decode_only, BenchResult};
+pub use bench::{bench_detect, BenchResult};
 pub use image::GrayImage;
-pub use listing::{list_frames, FrameFile};
+pub use listing::{decode_frame, list_frames, FrameFile};
 pub use object::{detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold};
+pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
 pub use run::{detect_objects, detect_objects_sequential, ObjectRun};
 pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,

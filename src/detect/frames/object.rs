@@ -1,5 +1,7 @@
 //! Single-object detection by background difference, threshold, connected
-//! components and a sub-pixel weighted centroid.
+//! components (a run-length labeller, see [`detect_object`]) and a sub-pixel
+//! weighted centroid. No thesis equation: the study clicked the object in
+//! every frame; writing the pixel log is the caller's.
 
 use image::GrayImage;
 
@@ -414,8 +416,23 @@ pub fn detect_object(
         roots[i] = root;
         area[root as usize] += (r.x1 - r.x0) as usize;
     }
+    let sized = |root: usize| area[root] >= opts.min_area && area[root] <= opts.max_area;
+    // Strongest |d - m| of every blob within the area limits.
+    let mut peak = vec![0.0f64; runs.len()];
+    for (i, r) in runs.iter().enumerate() {
+        let root = roots[i] as usize;
+        if !sized(root) {
+            continue;
+        }
+        let row = r.y as usize * stride;
+        for x in r.x0 as usize..r.x1 as usize {
+            let d = f64::from(fr[row + x]) - f64::from(bg[row + x]);
+            peak[root] = peak[root].max((d - m).abs());
+        }
+    }
+    let min_peak = opts.min_peak_factor * t;
     let candidates: Vec<usize> = (0..runs.len())
-        .filter(|&i| roots[i] as usize == i && area[i] >= opts.min_area && area[i] <= opts.max_area)
+        .filter(|&i| roots[i] as usize == i && sized(i) && peak[i] >= min_peak)
         .collect();
     let root = match candidates.len() {
         0 => return Err(NoObject::Missing),

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use image::GrayImage;
 use rayon::prelude::*;
 
-use super::bench::decode_only;
+use super::listing::decode_frame;
 use super::object::{detect_object, NoObject, ObjectOptions};
 use super::{FrameFile, FramesError, Roi};
 
@@ -47,7 +47,7 @@ fn one(
     opts: &ObjectOptions,
     strict: bool,
 ) -> Result<Outcome, FramesError> {
-    let img = match decode_only(&f.path) {
+    let img = match decode_frame(&f.path) {
         Ok(img) => img,
         Err(FramesError::Decode { path, message }) if !strict => {
             return Ok(Outcome::Bad(path, message))

@@ -3,7 +3,7 @@
 use image::GrayImage;
 use rayon::prelude::*;
 
-use super::bench::decode_only;
+use super::listing::decode_frame;
 use super::{FrameFile, FramesError, Roi};
 use crate::stats::median;
 
@@ -58,7 +58,7 @@ pub fn brightness_trace(frames: &[FrameFile], roi: Roi) -> Result<Vec<(i64, f64)
     frames
         .par_iter()
         .map(|f| {
-            let img = decode_only(&f.path)?;
+            let img = decode_frame(&f.path)?;
             let mean = mean_in_roi(&img, roi).map_err(|e| match e {
                 FramesError::RoiOutside {
                     roi, width, height, ..

@@ -321,7 +321,7 @@ fn bench_1080p() {
         let b = bench_detect(&frames, &bg, &opts).unwrap();
         eprintln!("{b:?}");
     }
-    let img = decode_only(&frames[0].path).unwrap();
+    let img = decode_frame(&frames[0].path).unwrap();
     let t = std::time::Instant::now();
     for _ in 0..50 {
         std::hint::black_box(detect_object(&img, &bg, &opts).unwrap());

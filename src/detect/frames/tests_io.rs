@@ -217,7 +217,7 @@ fn sync_trace_from_files() {
 fn decode_errors_name_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let p = touch(dir.path(), "broken_1.png");
-    let e = decode_only(&p).unwrap_err();
+    let e = decode_frame(&p).unwrap_err();
     assert!(e.to_string().contains("broken_1.png"));
     assert!(load_background(&dir.path().join("none.png")).is_err());
 }
