@@ -4,7 +4,8 @@
 //! weights (see [`super::ObjectOptions::fill_core`]). No thesis equation:
 //! the study read object positions by hand; the caller picks the blob.
 
-use super::object::{ObjectOptions, Polarity, Run};
+use super::object::{ObjectOptions, Polarity};
+use super::runs::Run;
 use super::Roi;
 use crate::stats::median;
 use image::{GrayImage, Luma};

@@ -34,12 +34,15 @@ mod listing;
 mod object;
 mod overlay;
 mod run;
+mod runs;
 mod sync;
 
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod tests_io;
+#[cfg(test)]
+mod tests_timing;
 
 pub use background::{
     load_background, median_background, median_of_images, DEFAULT_BACKGROUND_SAMPLES,

@@ -6,6 +6,7 @@
 use image::GrayImage;
 
 use super::centroid::centroid;
+use super::runs::{label_runs, Labelled, Run};
 use super::Roi;
 
 /// Which way the object differs from the background.
@@ -193,31 +194,6 @@ pub enum NoObject {
     },
 }
 
-/// A horizontal run of above-threshold pixels: row `y`, columns `x0..x1`.
-#[derive(Clone, Copy)]
-pub(super) struct Run {
-    pub(super) y: u32,
-    pub(super) x0: u32,
-    pub(super) x1: u32,
-}
-
-fn find(parent: &mut [u32], mut i: u32) -> u32 {
-    while parent[i as usize] != i {
-        let p = parent[parent[i as usize] as usize];
-        parent[i as usize] = p;
-        i = p;
-    }
-    i
-}
-
-fn union(parent: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (find(parent, a), find(parent, b));
-    if ra != rb {
-        let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
-        parent[hi as usize] = lo;
-    }
-}
-
 /// Value at which the cumulative count of `hist` reaches half of `total`.
 fn hist_median(hist: &[u32], total: u64) -> usize {
     let half = total.div_ceil(2);
@@ -339,83 +315,11 @@ pub fn detect_object(
     };
 
     // Pass 2: run-length extraction and union-find labelling.
-    let mut runs: Vec<Run> = Vec::new();
-    let mut parent: Vec<u32> = Vec::new();
-    let mut prev = 0..0;
     let hit = |fv: u8, bv: u8| {
         let d = i16::from(fv) - i16::from(bv);
         (d <= lo) | (d >= hi)
     };
-    for y in ry0..ry1 {
-        let f = &fr[y * stride + rx0..y * stride + rx1];
-        let b = &bg[y * stride + rx0..y * stride + rx1];
-        let cur_start = runs.len();
-        let mut open: Option<usize> = None;
-        let mut x = 0usize;
-        const CHUNK: usize = 64;
-        for (fc, bc) in f.chunks(CHUNK).zip(b.chunks(CHUNK)) {
-            let any = fc
-                .iter()
-                .zip(bc)
-                .fold(0u8, |a, (&fv, &bv)| a | u8::from(hit(fv, bv)));
-            if any == 0 {
-                if let Some(x0) = open.take() {
-                    runs.push(Run {
-                        y: y as u32,
-                        x0: (rx0 + x0) as u32,
-                        x1: (rx0 + x) as u32,
-                    });
-                }
-                x += fc.len();
-                continue;
-            }
-            for (&fv, &bv) in fc.iter().zip(bc) {
-                match (hit(fv, bv), open) {
-                    (true, None) => open = Some(x),
-                    (false, Some(x0)) => {
-                        runs.push(Run {
-                            y: y as u32,
-                            x0: (rx0 + x0) as u32,
-                            x1: (rx0 + x) as u32,
-                        });
-                        open = None;
-                    }
-                    _ => {}
-                }
-                x += 1;
-            }
-        }
-        if let Some(x0) = open {
-            runs.push(Run {
-                y: y as u32,
-                x0: (rx0 + x0) as u32,
-                x1: (rx0 + x) as u32,
-            });
-        }
-        let mut p = prev.start;
-        for i in cur_start..runs.len() {
-            parent.push(i as u32);
-            let r = runs[i];
-            while p < prev.end && runs[p].x1 < r.x0 {
-                p += 1;
-            }
-            let mut q = p;
-            while q < prev.end && runs[q].x0 <= r.x1 {
-                union(&mut parent, i as u32, q as u32);
-                q += 1;
-            }
-        }
-        prev = cur_start..runs.len();
-    }
-
-    // Component areas.
-    let mut area = vec![0usize; runs.len()];
-    let mut roots = vec![0u32; runs.len()];
-    for (i, r) in runs.iter().enumerate() {
-        let root = find(&mut parent, i as u32);
-        roots[i] = root;
-        area[root as usize] += (r.x1 - r.x0) as usize;
-    }
+    let Labelled { runs, roots, area } = label_runs(fr, bg, stride, roi, hit);
     let sized = |root: usize| area[root] >= opts.min_area && area[root] <= opts.max_area;
     // Strongest |d - m| of every blob within the area limits.
     let mut peak = vec![0.0f64; runs.len()];
