@@ -95,7 +95,10 @@ pub(crate) fn dark_mask_in_bands(
         let (p0, p1) = (y0.saturating_sub(r), y1.saturating_add(r).min(h));
         let band = image::imageops::crop_imm(img, 0, p0, w, p1 - p0).to_image();
         let t = imageproc::contrast::adaptive_threshold(&band, r, delta);
-        let (skip, keep) = ((y0 - p0) as usize * w as usize, (y1 - y0) as usize * w as usize);
+        let (skip, keep) = (
+            (y0 - p0) as usize * w as usize,
+            (y1 - y0) as usize * w as usize,
+        );
         let dst = y0 as usize * w as usize;
         out.as_mut()[dst..dst + keep].copy_from_slice(&t.as_raw()[skip..skip + keep]);
         y0 = y1;
@@ -112,7 +115,9 @@ fn otsu_within_limit(img: &GrayImage) -> u8 {
         return imageproc::contrast::otsu_level(img);
     }
     let step = ((pixels as f64 / MAX_INTEGRAL_PIXELS as f64).sqrt().ceil() as u32).max(2);
-    let sub = GrayImage::from_fn(w / step, h / step, |x, y| *img.get_pixel(x * step, y * step));
+    let sub = GrayImage::from_fn(w / step, h / step, |x, y| {
+        *img.get_pixel(x * step, y * step)
+    });
     imageproc::contrast::otsu_level(&sub)
 }
 
@@ -130,9 +135,8 @@ pub(crate) fn auto_window(img: &GrayImage) -> u32 {
     };
     let (bw, bh) = (w / bin, h / bin);
     let prepass = GrayImage::from_fn(bw, bh, |bx, by| {
-        let dark = (0..bin).any(|dy| {
-            (0..bin).any(|dx| img.get_pixel(bx * bin + dx, by * bin + dy)[0] <= level)
-        });
+        let dark = (0..bin)
+            .any(|dy| (0..bin).any(|dx| img.get_pixel(bx * bin + dx, by * bin + dy)[0] <= level));
         Luma([if dark { DARK } else { 255 }])
     });
     let (_, comps) = blobs::label(&prepass);
@@ -160,7 +164,11 @@ mod tests {
     fn picture(w: u32, h: u32) -> GrayImage {
         GrayImage::from_fn(w, h, |x, y| {
             let dot = (x % 23).abs_diff(11).pow(2) + (y % 19).abs_diff(9).pow(2) < 30;
-            Luma([if dot { 40 } else { 200 + ((x * 7 + y * 13) % 41) as u8 }])
+            Luma([if dot {
+                40
+            } else {
+                200 + ((x * 7 + y * 13) % 41) as u8
+            }])
         })
     }
 
@@ -168,7 +176,7 @@ mod tests {
     fn bands_give_the_one_piece_mask() {
         let img = picture(131, 97);
         let whole = dark_mask(&img, 21, 10.0).unwrap();
-        assert!(whole.as_raw().iter().any(|&p| p == DARK));
+        assert!(whole.as_raw().contains(&DARK));
         for limit in [131 * 25, 131 * 40, 131 * 96] {
             let banded = dark_mask_in_bands(&img, 21, 10.0, limit).unwrap();
             assert_eq!(banded, whole, "limit {limit}");

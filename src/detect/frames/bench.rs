@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use image::GrayImage;
 
-use super::object::{detect_object, ObjectOptions};
 use super::listing::decode_frame;
+use super::object::{detect_object, ObjectOptions};
 use super::{FrameFile, FramesError};
 
 /// Timing of [`bench_detect`] (single thread, so numbers are per core).

@@ -190,7 +190,11 @@ fn morph(mask: &[bool], w: usize, h: usize, r: usize, grow: bool) -> Vec<bool> {
     }
     let r = r.min(MAX_MORPH_RADIUS_PX);
     let img = GrayImage::from_fn(w as u32, h as u32, |x, y| {
-        Luma([if mask[y as usize * w + x as usize] { 255 } else { 0 }])
+        Luma([if mask[y as usize * w + x as usize] {
+            255
+        } else {
+            0
+        }])
     });
     let k = r as u8;
     let out = if grow {

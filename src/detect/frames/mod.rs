@@ -21,8 +21,8 @@
 //! let sync = find_switch_off(&trace)?;                  // sync.frame
 //! ```
 //!
-//! The module is self-contained (it only depends on `image`, `rayon` and
-//! `thiserror`).
+//! The module depends on `image`, `imageproc` (morphology, overlay drawing),
+//! `rayon`, `thiserror` and [`crate::stats`].
 
 use std::fmt;
 use std::path::PathBuf;

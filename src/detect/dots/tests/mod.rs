@@ -134,8 +134,7 @@ impl Scene {
         }
         let dots: Vec<[f64; 2]> = nodes.iter().map(|&(a, b)| self.grid_m(a, b)).collect();
         let cam = self.camera();
-        let (img, drawn) =
-            render_dots(&cam, self.dist, &dots, &self.spec(), self.seed).unwrap();
+        let (img, drawn) = render_dots(&cam, self.dist, &dots, &self.spec(), self.seed).unwrap();
         let truth = drawn
             .iter()
             .map(|d| {
@@ -180,7 +179,11 @@ pub(super) fn inside(t: &Truth, s: &Scene, margin: f64) -> bool {
 pub(super) fn nearest(truth: &[Truth], u: f64, v: f64) -> Truth {
     *truth
         .iter()
-        .min_by(|p, q| (p.u - u).hypot(p.v - v).total_cmp(&(q.u - u).hypot(q.v - v)))
+        .min_by(|p, q| {
+            (p.u - u)
+                .hypot(p.v - v)
+                .total_cmp(&(q.u - u).hypot(q.v - v))
+        })
         .unwrap()
 }
 
