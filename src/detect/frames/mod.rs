@@ -21,8 +21,8 @@
 //! let sync = find_switch_off(&trace)?;                  // sync.frame
 //! ```
 //!
-//! The module is self-contained (it only depends on `image`, `rayon` and
-//! `thiserror`).
+//! The module depends on `image`, `imageproc` (morphology, overlay drawing),
+//! `rayon`, `thiserror` and [`crate::stats`].
 
 use std::fmt;
 use std::path::PathBuf;
@@ -32,21 +32,26 @@ mod bench;
 mod centroid;
 mod listing;
 mod object;
+mod overlay;
 mod run;
+mod runs;
 mod sync;
 
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod tests_io;
+#[cfg(test)]
+mod tests_timing;
 
 pub use background::{
     load_background, median_background, median_of_images, DEFAULT_BACKGROUND_SAMPLES,
 };
-pub use bench::{bench_detect, decode_only, BenchResult};
+pub use bench::{bench_detect, BenchResult};
 pub use image::GrayImage;
-pub use listing::{list_frames, FrameFile};
+pub use listing::{decode_frame, list_frames, FrameFile};
 pub use object::{detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold};
+pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
 pub use run::{detect_objects, detect_objects_sequential, ObjectRun};
 pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,
