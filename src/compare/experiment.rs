@@ -82,20 +82,24 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         thesis_m: thesis_col.then(Vec::new),
     };
     let mut last: Option<(f64, usize)> = None;
-    while let Some(row) = r.next_row()? {
+    // Columns are chosen at run time, so fields are read by index.
+    while r.next_record()? {
+        r.check_field_count()?;
+        let row = &r;
+        let line = row.line();
         let t = row.f64(idx[0])?;
         if let Some((prev, line)) = last {
             if t <= prev {
                 return Err(CompareError::Times {
                     path: path.to_path_buf(),
-                    line: row.line,
+                    line,
                     time_s: t,
                     previous_s: prev,
                     previous_line: line,
                 });
             }
         }
-        last = Some((t, row.line));
+        last = Some((t, line));
         e.times_s.push(t);
         if let Some(p) = e.positions_m.as_mut() {
             let q = [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?];

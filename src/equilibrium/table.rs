@@ -6,8 +6,9 @@
 //! `h` is the vertical drop from the suspension point; the measured radius,
 //! when absent, is `sqrt(l^2 - h^2)` (NOTES §9).
 
-use crate::io::{CsvError, CsvReader};
-use std::io::BufRead;
+use crate::io::csv::{CsvError, CsvReader, Finite};
+use serde::Deserialize;
+use std::io::Read;
 use std::path::Path;
 
 /// Columns every row needs.
@@ -19,6 +20,26 @@ pub const REQUIRED: [&str; 6] = [
     "h_mm",
     "string_length_mm",
 ];
+
+/// Columns a row may have besides [`REQUIRED`] (other columns are ignored).
+pub const OPTIONAL: [&str; 3] = ["length_mm", "measured_r_mm", "thesis_calculated_r_mm"];
+
+/// One row as read (mm and g, as in the file).
+#[derive(Deserialize)]
+struct HangIn {
+    diameter_mm: Finite,
+    mass_g: Finite,
+    swirl_ratio: Finite,
+    v_theta_max_mps: Finite,
+    h_mm: Finite,
+    string_length_mm: Finite,
+    #[serde(default)]
+    length_mm: Option<Finite>,
+    #[serde(default)]
+    measured_r_mm: Option<Finite>,
+    #[serde(default)]
+    thesis_calculated_r_mm: Option<Finite>,
+}
 
 /// One hanging-object case.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,12 +68,12 @@ pub struct HangRow {
 
 /// Read a hanging-object table.
 pub fn read_hang_table(path: &Path) -> Result<Vec<HangRow>, CsvError> {
-    parse(CsvReader::open(path, &REQUIRED, true)?)
+    parse(CsvReader::open_unchecked(path)?)
 }
 
 /// Read a hanging-object table from any reader (named `path` in errors).
-pub fn parse_hang_table(path: &Path, reader: impl BufRead) -> Result<Vec<HangRow>, CsvError> {
-    parse(CsvReader::from_reader(path, reader, &REQUIRED, true)?)
+pub fn parse_hang_table(path: &Path, reader: impl Read) -> Result<Vec<HangRow>, CsvError> {
+    parse(CsvReader::start(path, reader)?)
 }
 
 fn positive(path: &Path, line: usize, column: usize, name: &str, v: f64) -> Result<f64, CsvError> {
@@ -70,54 +91,47 @@ fn positive(path: &Path, line: usize, column: usize, name: &str, v: f64) -> Resu
     }
 }
 
-fn parse<R: BufRead>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
-    let idx: Vec<usize> = REQUIRED.iter().map(|c| r.column(c).unwrap_or(0)).collect();
-    let length = r.column("length_mm");
-    let measured = r.column("measured_r_mm");
-    let thesis = r.column("thesis_calculated_r_mm");
+fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
+    r.check_columns(&REQUIRED, &OPTIONAL, true)?;
+    let col = |name: &str| r.column(name).unwrap_or(0) + 1;
+    let idx: Vec<usize> = REQUIRED.iter().map(|c| col(c)).collect();
+    let (length_col, measured_col) = (col("length_mm"), col("measured_r_mm"));
     let path = r.path().to_path_buf();
     let mut rows = Vec::new();
-    while let Some(row) = r.next_row()? {
-        let line = row.line;
-        let get = |i: usize, name: &str| -> Result<f64, CsvError> {
-            positive(&path, line, idx[i] + 1, name, row.f64(idx[i])?)
-        };
-        let opt = |c: Option<usize>| -> Result<Option<f64>, CsvError> {
-            match c {
-                Some(i) => row.opt_f64(i),
-                None => Ok(None),
-            }
-        };
-        let drop_m = get(4, "h_mm")? * 1e-3;
-        let string_length_m = get(5, "string_length_mm")? * 1e-3;
+    while let Some(h) = r.next_row::<HangIn>()? {
+        let line = r.line();
+        let get = |i: usize, v: Finite| positive(&path, line, idx[i], REQUIRED[i], v.0);
+        let drop_m = get(4, h.h_mm)? * 1e-3;
+        let string_length_m = get(5, h.string_length_mm)? * 1e-3;
         if drop_m >= string_length_m {
             return Err(CsvError::Number {
                 path: path.clone(),
                 line,
-                column: idx[4] + 1,
+                column: idx[4],
                 name: "h_mm".into(),
                 text: format!("{} (string {} mm)", drop_m * 1e3, string_length_m * 1e3),
                 kind: "a drop shorter than the string",
             });
         }
-        let measured_r_m = match opt(measured)? {
-            Some(v) => positive(&path, line, measured.unwrap_or(0) + 1, "measured_r_mm", v)? * 1e-3,
+        let measured_r_m = match h.measured_r_mm {
+            Some(v) => positive(&path, line, measured_col, "measured_r_mm", v.0)? * 1e-3,
             None => (string_length_m.powi(2) - drop_m.powi(2)).sqrt(),
         };
         rows.push(HangRow {
             line,
-            diameter_m: get(0, "diameter_mm")? * 1e-3,
-            length_m: opt(length)?
-                .map(|v| positive(&path, line, length.unwrap_or(0) + 1, "length_mm", v))
+            diameter_m: get(0, h.diameter_mm)? * 1e-3,
+            length_m: h
+                .length_mm
+                .map(|v| positive(&path, line, length_col, "length_mm", v.0))
                 .transpose()?
                 .map(|v| v * 1e-3),
-            mass_kg: get(1, "mass_g")? * 1e-3,
-            swirl_ratio: get(2, "swirl_ratio")?,
-            v_theta_max_mps: get(3, "v_theta_max_mps")?,
+            mass_kg: get(1, h.mass_g)? * 1e-3,
+            swirl_ratio: get(2, h.swirl_ratio)?,
+            v_theta_max_mps: get(3, h.v_theta_max_mps)?,
             drop_m,
             string_length_m,
             measured_r_m,
-            thesis_r_m: opt(thesis)?.map(|v| v * 1e-3),
+            thesis_r_m: h.thesis_calculated_r_mm.map(|v| v.0 * 1e-3),
         });
     }
     if rows.is_empty() {

@@ -1,231 +1,108 @@
-//! A strict, streaming reader for the project's numeric CSV files.
+//! The crate's one CSV reader, on the `csv` crate (rust-csv), for every file
+//! of NOTES §3 and every numeric table (drag curves, cylinder coefficients,
+//! Vz tables, hanging tables, experiment series).
 //!
-//! No quoting: every file of the contract holds numbers, booleans and bare
-//! names. The header is checked against the columns the caller needs; each
-//! row must have exactly as many fields as the header.
+//! Lines starting with `#` (after blanks) and blank lines are comments.
+//! Quoted fields, CRLF line ends and a UTF-8 byte-order mark are accepted;
+//! fields and header names are trimmed. Rows are serde `Deserialize` structs
+//! read by header name from one reused record, so memory stays flat however
+//! long the file. Every fault names the file, the true 1-based line and, for
+//! a bad value, the 1-based field number ("column") and the text.
+//!
+//! It implements no thesis equation. What the header must hold is checked
+//! here ([`CsvReader::check_columns`]) or by callers with their own messages;
+//! what the values mean is left to callers.
 
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer};
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufReader, Chain, Read};
 use std::path::{Path, PathBuf};
-use thiserror::Error;
 
-/// A fault in a CSV file, with its place.
-#[derive(Debug, Error)]
-pub enum CsvError {
-    /// The file cannot be opened.
-    #[error("{path}: cannot open: {source}")]
-    Open {
-        /// File.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// Reading failed (including text that is not UTF-8).
-    #[error("{path}:{line}: cannot read: {source}")]
-    Read {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// No header line at all.
-    #[error("{path}: the file is empty (expected a header line `{expected}`)")]
-    Empty {
-        /// File.
-        path: PathBuf,
-        /// The header that was expected.
-        expected: String,
-    },
-    /// A header without a required column, or with a column not allowed.
-    #[error("{path}:{line}: bad header `{found}`: {why} (expected `{expected}`)")]
-    Header {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// Header found.
-        found: String,
-        /// Header expected.
-        expected: String,
-        /// What is wrong.
-        why: String,
-    },
-    /// A row with too many or too few fields.
-    #[error("{path}:{line}: {found} fields, the header has {expected}")]
-    FieldCount {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// Fields in the header.
-        expected: usize,
-        /// Fields in this row.
-        found: usize,
-    },
-    /// A field that is not a number of the right kind.
-    #[error("{path}:{line}:{column}: column `{name}`: cannot read {text:?} as {kind}")]
-    Number {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// Column name.
-        name: String,
-        /// Field text.
-        text: String,
-        /// "a number", "an integer frame number", "true or false".
-        kind: &'static str,
-    },
-    /// NaN or infinity.
-    #[error("{path}:{line}:{column}: column `{name}`: {text:?} is not finite")]
-    NotFinite {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// Column name.
-        name: String,
-        /// Field text.
-        text: String,
-    },
-    /// The same frame twice.
-    #[error("{path}:{line}: frame {frame} appears again (first at line {first_line})")]
-    DuplicateFrame {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// Frame number.
-        frame: i64,
-        /// Line of its first appearance.
-        first_line: usize,
-    },
-    /// Frames must increase down the file.
-    #[error("{path}:{line}: frame {frame} comes after frame {previous}; pixel logs must be sorted by frame (e.g. `sort -t, -k1,1n`)")]
-    FrameOrder {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// This frame.
-        frame: i64,
-        /// The frame before.
-        previous: i64,
-    },
-    /// A file with a header but no data rows.
-    #[error("{path}: no data rows after the header")]
-    NoRows {
-        /// File.
-        path: PathBuf,
-    },
-}
+pub use super::csv_error::{CsvError, KIND_FRAME, KIND_NUMBER};
 
-/// One data row: its 1-based line number and its fields.
-#[derive(Debug)]
-pub struct CsvRow<'a> {
-    /// 1-based line number.
-    pub line: usize,
-    fields: Vec<&'a str>,
-    path: &'a Path,
-    names: &'a [String],
-}
+/// Message of a [`Finite`] field that parsed to NaN or infinity.
+const NOT_FINITE: &str = "not finite";
 
-impl CsvRow<'_> {
-    fn name(&self, i: usize) -> String {
-        self.names.get(i).cloned().unwrap_or_default()
-    }
+/// The text appended to every input so that its last line is terminated too.
+const FINAL_NEWLINE: &[u8] = b"\n";
 
-    /// Field `i` as a finite `f64`.
-    pub fn f64(&self, i: usize) -> Result<f64, CsvError> {
-        let text = self.fields.get(i).copied().unwrap_or("").trim();
-        let v: f64 = text.parse().map_err(|_| CsvError::Number {
-            path: self.path.to_path_buf(),
-            line: self.line,
-            column: i + 1,
-            name: self.name(i),
-            text: text.to_string(),
-            kind: "a number",
-        })?;
+/// A finite `f64` field: parsed by rust-csv (so a malformed field keeps its
+/// field number), NaN and infinities refused.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Finite(pub f64);
+
+impl<'de> Deserialize<'de> for Finite {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = f64::deserialize(d)?;
         if v.is_finite() {
-            Ok(v)
+            Ok(Finite(v))
         } else {
-            Err(CsvError::NotFinite {
-                path: self.path.to_path_buf(),
-                line: self.line,
-                column: i + 1,
-                name: self.name(i),
-                text: text.to_string(),
-            })
-        }
-    }
-
-    /// Field `i` as a finite `f64`, or `None` when the field is empty.
-    pub fn opt_f64(&self, i: usize) -> Result<Option<f64>, CsvError> {
-        if self.fields.get(i).is_none_or(|t| t.trim().is_empty()) {
-            Ok(None)
-        } else {
-            self.f64(i).map(Some)
-        }
-    }
-
-    /// Field `i` as an integer.
-    pub fn i64(&self, i: usize) -> Result<i64, CsvError> {
-        let text = self.fields.get(i).copied().unwrap_or("").trim();
-        text.parse().map_err(|_| CsvError::Number {
-            path: self.path.to_path_buf(),
-            line: self.line,
-            column: i + 1,
-            name: self.name(i),
-            text: text.to_string(),
-            kind: "an integer frame number",
-        })
-    }
-
-    /// Field `i` as a boolean (`true`/`false`/`1`/`0`).
-    pub fn bool(&self, i: usize) -> Result<bool, CsvError> {
-        let text = self.fields.get(i).copied().unwrap_or("").trim();
-        match text {
-            "true" | "1" => Ok(true),
-            "false" | "0" => Ok(false),
-            _ => Err(CsvError::Number {
-                path: self.path.to_path_buf(),
-                line: self.line,
-                column: i + 1,
-                name: self.name(i),
-                text: text.to_string(),
-                kind: "true or false",
-            }),
+            Err(D::Error::custom(NOT_FINITE))
         }
     }
 }
 
-/// A streaming CSV reader over any byte source.
+/// The 1-based line a record starts on.
+///
+/// `Position::line()` of a record is where the parser began to look for it,
+/// so it is too small for the first record after blank or comment lines
+/// (BurntSushi/rust-csv#208). The reader's position just after the record is
+/// exact: with `\n` as the only terminator and input that always ends in
+/// `\n`, it is one past the record's last line, and the record spans one
+/// line more than the newlines inside its quoted fields.
+pub fn record_start_line(after: &csv::Position, record: &csv::ByteRecord) -> usize {
+    let inner = record.as_slice().iter().filter(|&&b| b == b'\n').count();
+    usize::try_from(after.line())
+        .unwrap_or(usize::MAX)
+        .saturating_sub(1 + inner)
+        .max(1)
+}
+
+/// The line just past the end of `text`, as an editor counts lines (for
+/// faults "at end of file").
+pub fn line_past_end(text: &str) -> usize {
+    text.lines().count() + 1
+}
+
+type Source<R> = csv::Reader<Chain<R, &'static [u8]>>;
+
+/// A streaming CSV reader over any byte source (named `path` in errors).
 pub struct CsvReader<R> {
     path: PathBuf,
-    reader: R,
-    buf: String,
-    line: usize,
+    inner: Source<R>,
+    /// Trimmed header names (for deserialising by name).
+    header: csv::ByteRecord,
+    /// The header line as written, trimmed (for messages).
+    header_text: String,
     names: Vec<String>,
+    /// Header columns that rows are read from (the rest are ignored).
+    used: Vec<bool>,
+    header_line: usize,
+    raw: csv::ByteRecord,
+    trimmed: csv::ByteRecord,
+    line: usize,
 }
 
 impl CsvReader<BufReader<File>> {
     /// Open `path` and check its header; see [`CsvReader::from_reader`].
     pub fn open(path: &Path, required: &[&str], allow_extra: bool) -> Result<Self, CsvError> {
+        let mut r = Self::open_unchecked(path)?;
+        r.check_columns(required, &[], allow_extra)?;
+        Ok(r)
+    }
+
+    /// Open `path` and read up to its header, which is not checked.
+    pub fn open_unchecked(path: &Path) -> Result<Self, CsvError> {
         let file = File::open(path).map_err(|source| CsvError::Open {
             path: path.to_path_buf(),
             source,
         })?;
-        CsvReader::from_reader(path, BufReader::new(file), required, allow_extra)
+        CsvReader::start(path, BufReader::new(file))
     }
 }
 
-impl<R: BufRead> CsvReader<R> {
+impl<R: Read> CsvReader<R> {
     /// Read the header from `reader` (named `path` in errors). Every column of
     /// `required` must be present; other columns are an error unless
     /// `allow_extra`.
@@ -235,43 +112,98 @@ impl<R: BufRead> CsvReader<R> {
         required: &[&str],
         allow_extra: bool,
     ) -> Result<Self, CsvError> {
+        let mut r = Self::start(path, reader)?;
+        r.check_columns(required, &[], allow_extra)?;
+        Ok(r)
+    }
+
+    /// Read up to and including the header line (the first line that is not
+    /// blank or a comment), without checking it; see [`Self::has_header`].
+    pub fn start(path: &Path, reader: R) -> Result<Self, CsvError> {
+        let inner = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_reader(reader.chain(FINAL_NEWLINE));
         let mut r = CsvReader {
             path: path.to_path_buf(),
-            reader,
-            buf: String::new(),
-            line: 0,
+            inner,
+            header: csv::ByteRecord::new(),
+            header_text: String::new(),
             names: Vec::new(),
+            used: Vec::new(),
+            header_line: 0,
+            raw: csv::ByteRecord::new(),
+            trimmed: csv::ByteRecord::new(),
+            line: 0,
         };
+        if r.next_record()? {
+            r.header_line = r.line;
+            r.header = r.trimmed.clone();
+            r.header_text = r.record_text();
+            r.names = (0..r.len()).map(|i| r.field(i).to_string()).collect();
+            r.used = vec![true; r.names.len()];
+        }
+        Ok(r)
+    }
+
+    /// Whether the file has a header line at all.
+    pub fn has_header(&self) -> bool {
+        self.header_line > 0
+    }
+
+    /// The header's 1-based line (0 when there is none).
+    pub fn header_line(&self) -> usize {
+        self.header_line
+    }
+
+    /// The header's column names, trimmed.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Check the header: every column of `required` present, none twice, and
+    /// no column outside `required` and `optional` unless `allow_extra`.
+    /// Rows are then read from the `required` and `optional` columns only.
+    pub fn check_columns(
+        &mut self,
+        required: &[&str],
+        optional: &[&str],
+        allow_extra: bool,
+    ) -> Result<(), CsvError> {
         let expected = required.join(",");
-        if !r.next_line()? {
+        if !self.has_header() {
             return Err(CsvError::Empty {
-                path: r.path.clone(),
+                path: self.path.clone(),
                 expected,
             });
         }
-        let found = r.buf.trim().to_string();
-        r.names = found.split(',').map(|s| s.trim().to_string()).collect();
+        let found = self.header_text.clone();
         let header_err = |why: String| CsvError::Header {
-            path: path.to_path_buf(),
-            line: r.line,
+            path: self.path.clone(),
+            line: self.header_line,
             found: found.clone(),
             expected: expected.clone(),
             why,
         };
-        for (i, n) in r.names.iter().enumerate() {
-            if r.names[..i].contains(n) {
+        let names = &self.names;
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
                 return Err(header_err(format!("column `{n}` appears twice")));
             }
         }
-        if let Some(missing) = required.iter().find(|c| !r.names.iter().any(|n| n == *c)) {
+        if let Some(missing) = required.iter().find(|c| !names.iter().any(|n| n == *c)) {
             return Err(header_err(format!("column `{missing}` is missing")));
         }
+        let known = |n: &str| required.contains(&n) || optional.contains(&n);
         if !allow_extra {
-            if let Some(extra) = r.names.iter().find(|n| !required.contains(&n.as_str())) {
+            if let Some(extra) = names.iter().find(|n| !known(n)) {
                 return Err(header_err(format!("column `{extra}` is not expected")));
             }
         }
-        Ok(r)
+        self.used = names.iter().map(|n| known(n)).collect();
+        Ok(())
     }
 
     /// The file name used in errors.
@@ -284,48 +216,184 @@ impl<R: BufRead> CsvReader<R> {
         self.names.iter().position(|n| n == name)
     }
 
-    /// Advance to the next non-comment, non-blank line; false at the end.
-    fn next_line(&mut self) -> Result<bool, CsvError> {
+    /// Advance to the next record that is not blank or a comment; false at
+    /// the end. The record is checked to be UTF-8.
+    pub fn next_record(&mut self) -> Result<bool, CsvError> {
         loop {
-            self.buf.clear();
-            let n = self
-                .reader
-                .read_line(&mut self.buf)
-                .map_err(|source| CsvError::Read {
+            let more = self.inner.read_byte_record(&mut self.raw).map_err(|e| {
+                let line = e.position().map_or(self.line + 1, |p| p.line() as usize);
+                CsvError::Read {
                     path: self.path.clone(),
-                    line: self.line + 1,
-                    source,
-                })?;
-            if n == 0 {
+                    line,
+                    source: e.into(),
+                }
+            })?;
+            if !more {
                 return Ok(false);
             }
-            self.line += 1;
-            let t = self.buf.trim();
-            if !t.is_empty() && !t.starts_with('#') {
-                return Ok(true);
+            self.line = record_start_line(self.inner.position(), &self.raw);
+            let text = std::str::from_utf8(self.raw.as_slice()).map_err(|_| CsvError::Read {
+                path: self.path.clone(),
+                line: self.line,
+                source: std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    "stream did not contain valid UTF-8",
+                ),
+            })?;
+            let first = self.raw.get(0).map_or("", |f| {
+                std::str::from_utf8(f).unwrap_or("").trim_start()
+            });
+            let blank = self.raw.len() <= 1 && text.trim().is_empty();
+            if blank || first.starts_with('#') {
+                continue;
             }
+            self.trimmed.clear();
+            for f in self.raw.iter() {
+                self.trimmed.push_field(f.trim_ascii());
+            }
+            return Ok(true);
         }
     }
 
-    /// The next data row, or `None` at the end of the file.
-    pub fn next_row(&mut self) -> Result<Option<CsvRow<'_>>, CsvError> {
-        if !self.next_line()? {
+    /// The current record's 1-based line.
+    pub fn line(&self) -> usize {
+        self.line
+    }
+
+    /// Fields in the current record.
+    pub fn len(&self) -> usize {
+        self.trimmed.len()
+    }
+
+    /// Whether the current record has no fields.
+    pub fn is_empty(&self) -> bool {
+        self.trimmed.is_empty()
+    }
+
+    /// Field `i` of the current record, trimmed ("" past the end).
+    pub fn field(&self, i: usize) -> &str {
+        self.trimmed
+            .get(i)
+            .and_then(|f| std::str::from_utf8(f).ok())
+            .unwrap_or("")
+    }
+
+    /// The 1-based character column where field `i`'s trimmed text starts
+    /// on its line (exact for unquoted fields).
+    pub fn char_column(&self, i: usize) -> usize {
+        let text = |f: &[u8]| std::str::from_utf8(f).unwrap_or("").to_string();
+        let before: usize = self
+            .raw
+            .iter()
+            .take(i)
+            .map(|f| text(f).chars().count() + 1)
+            .sum();
+        let own = self.raw.get(i).map_or(String::new(), text);
+        before + own.chars().count() - own.trim_start().chars().count() + 1
+    }
+
+    /// The current record as a line of text, trimmed.
+    pub fn record_text(&self) -> String {
+        let fields: Vec<&str> = self
+            .raw
+            .iter()
+            .map(|f| std::str::from_utf8(f).unwrap_or(""))
+            .collect();
+        fields.join(",").trim().to_string()
+    }
+
+    /// The current record must have as many fields as the header.
+    pub fn check_field_count(&self) -> Result<(), CsvError> {
+        if self.len() == self.names.len() {
+            return Ok(());
+        }
+        Err(CsvError::FieldCount {
+            path: self.path.clone(),
+            line: self.line,
+            expected: self.names.len(),
+            found: self.len(),
+        })
+    }
+
+    /// The current record as a row struct, its fields matched to columns by
+    /// header name (the header must have been checked).
+    pub fn deserialize<T: DeserializeOwned>(&self) -> Result<T, CsvError> {
+        self.trimmed
+            .deserialize(Some(&self.header))
+            .map_err(|e| self.value_error(&e))
+    }
+
+    /// The next row (field count checked), or `None` at the end.
+    pub fn next_row<T: DeserializeOwned>(&mut self) -> Result<Option<T>, CsvError> {
+        if !self.next_record()? {
             return Ok(None);
         }
-        let fields: Vec<&str> = self.buf.trim_end_matches(['\n', '\r']).split(',').collect();
-        if fields.len() != self.names.len() {
-            return Err(CsvError::FieldCount {
-                path: self.path.clone(),
-                line: self.line,
-                expected: self.names.len(),
-                found: fields.len(),
-            });
+        self.check_field_count()?;
+        self.deserialize().map(Some)
+    }
+
+    /// Field `i` as a finite `f64` (for columns chosen at run time).
+    pub fn f64(&self, i: usize) -> Result<f64, CsvError> {
+        let text = self.field(i);
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(_) => Err(self.not_finite(i)),
+            Err(_) => Err(self.number_error(i, KIND_NUMBER)),
         }
-        Ok(Some(CsvRow {
+    }
+
+    /// Field `i` as a finite `f64`, or `None` when the field is empty.
+    pub fn opt_f64(&self, i: usize) -> Result<Option<f64>, CsvError> {
+        if self.field(i).is_empty() {
+            Ok(None)
+        } else {
+            self.f64(i).map(Some)
+        }
+    }
+
+    fn number_error(&self, i: usize, kind: &'static str) -> CsvError {
+        CsvError::Number {
+            path: self.path.clone(),
             line: self.line,
-            fields,
-            path: &self.path,
-            names: &self.names,
-        }))
+            column: i + 1,
+            name: self.names.get(i).cloned().unwrap_or_default(),
+            text: self.field(i).to_string(),
+            kind,
+        }
+    }
+
+    fn not_finite(&self, i: usize) -> CsvError {
+        CsvError::NotFinite {
+            path: self.path.clone(),
+            line: self.line,
+            column: i + 1,
+            name: self.names.get(i).cloned().unwrap_or_default(),
+            text: self.field(i).to_string(),
+        }
+    }
+
+    /// A deserialisation fault as a [`CsvError`] at its field.
+    fn value_error(&self, e: &csv::Error) -> CsvError {
+        use csv::DeserializeErrorKind as K;
+        let csv::ErrorKind::Deserialize { err, .. } = e.kind() else {
+            return self.number_error(0, KIND_NUMBER);
+        };
+        let at = err.field().and_then(|f| usize::try_from(f).ok());
+        match (err.kind(), at) {
+            (K::ParseInt(_), Some(i)) => self.number_error(i, KIND_FRAME),
+            (K::Message(m), _) if m == NOT_FINITE => {
+                // The first column read whose text is not finite (earlier
+                // ones parsed as finite numbers, or the error came earlier).
+                let i = (0..self.len())
+                    .find(|&i| {
+                        self.used.get(i).copied().unwrap_or(false)
+                            && self.field(i).parse::<f64>().is_ok_and(|v| !v.is_finite())
+                    })
+                    .unwrap_or(0);
+                self.not_finite(i)
+            }
+            (_, Some(i)) => self.number_error(i, KIND_NUMBER),
+            (_, None) => self.number_error(0, KIND_NUMBER),
+        }
     }
 }

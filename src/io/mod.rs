@@ -1,17 +1,21 @@
 //! The file contracts of NOTES §3: grid-dot CSVs, pixel logs, track CSVs and
 //! the rig TOML, plus atomic output.
 //!
-//! Readers stream line by line and report the file, the 1-based line and
-//! column, and the offending text for every fault; they never panic on input.
-//! Lines starting with `#` and blank lines are comments. Writers go through
-//! [`output::Output`], which writes to a temporary file beside the target and
-//! renames it into place only when the whole output is written.
+//! Every CSV is read by the one reader of [`csv`] (on the `csv` crate), which
+//! streams, and reports the file, the 1-based line and column, and the
+//! offending text for every fault; it never panics on input. Lines starting
+//! with `#` and blank lines are comments. CSVs are written with `csv::Writer`
+//! and serde rows ([`csv_write`]); writers go through [`output::Output`],
+//! which writes to a temporary file beside the target and renames it into
+//! place only when the whole output is written.
 //!
 //! What the columns mean is documented in [`crate`]'s Conventions; what the
 //! numbers are checked against (lattices, geometry) is left to the stages.
 
 pub mod case_toml;
 pub mod csv;
+pub mod csv_error;
+pub mod csv_write;
 pub mod grid_csv;
 pub mod output;
 pub mod pixel_log;

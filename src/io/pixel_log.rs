@@ -3,10 +3,12 @@
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on.
 
-use super::csv::{CsvError, CsvReader};
+use super::csv::{CsvError, CsvReader, Finite};
+use super::csv_write::{write_rows, Fixed};
 use super::output::Output;
+use serde::{Deserialize, Serialize};
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufReader, Read};
 use std::path::Path;
 
 /// The pixel-log header.
@@ -25,10 +27,25 @@ pub struct PixelObs {
     pub line: usize,
 }
 
+/// One pixel-log row as read.
+#[derive(Deserialize)]
+struct ObsIn {
+    frame: i64,
+    u_px: Finite,
+    v_px: Finite,
+}
+
+/// One pixel-log row as written.
+#[derive(Serialize)]
+struct ObsOut {
+    frame: i64,
+    u_px: Fixed<4>,
+    v_px: Fixed<4>,
+}
+
 /// A streaming pixel-log reader.
 pub struct PixelLogReader<R> {
     csv: CsvReader<R>,
-    idx: [usize; 3],
     previous: Option<(i64, usize)>,
     rows: usize,
 }
@@ -36,31 +53,33 @@ pub struct PixelLogReader<R> {
 impl PixelLogReader<BufReader<File>> {
     /// Open a pixel log and check its header.
     pub fn open(path: &Path) -> Result<Self, CsvError> {
-        Self::new(CsvReader::open(path, &LOG_COLUMNS, false)?)
+        Ok(Self::new(CsvReader::open(path, &LOG_COLUMNS, false)?))
     }
 }
 
-impl<R: BufRead> PixelLogReader<R> {
+impl<R: Read> PixelLogReader<R> {
     /// A reader over any byte source (named `path` in errors).
     pub fn from_reader(path: &Path, reader: R) -> Result<Self, CsvError> {
-        Self::new(CsvReader::from_reader(path, reader, &LOG_COLUMNS, false)?)
+        Ok(Self::new(CsvReader::from_reader(
+            path,
+            reader,
+            &LOG_COLUMNS,
+            false,
+        )?))
     }
 
-    fn new(csv: CsvReader<R>) -> Result<Self, CsvError> {
-        let col = |n: &str| csv.column(n).unwrap_or(0);
-        let idx = [col("frame"), col("u_px"), col("v_px")];
-        Ok(PixelLogReader {
+    fn new(csv: CsvReader<R>) -> Self {
+        PixelLogReader {
             csv,
-            idx,
             previous: None,
             rows: 0,
-        })
+        }
     }
 
     /// The next observation; `Ok(None)` at the end. An empty log (header
     /// only) is an error.
     pub fn next_obs(&mut self) -> Result<Option<PixelObs>, CsvError> {
-        let obs = match self.csv.next_row()? {
+        let obs = match self.csv.next_row::<ObsIn>()? {
             None if self.rows == 0 => {
                 return Err(CsvError::NoRows {
                     path: self.csv.path().to_path_buf(),
@@ -68,10 +87,10 @@ impl<R: BufRead> PixelLogReader<R> {
             }
             None => return Ok(None),
             Some(row) => PixelObs {
-                frame: row.i64(self.idx[0])?,
-                u_px: row.f64(self.idx[1])?,
-                v_px: row.f64(self.idx[2])?,
-                line: row.line,
+                frame: row.frame,
+                u_px: row.u_px.0,
+                v_px: row.v_px.0,
+                line: self.csv.line(),
             },
         };
         if let Some((previous, first_line)) = self.previous {
@@ -105,10 +124,10 @@ impl<R: BufRead> PixelLogReader<R> {
 
 /// Write a pixel log with the contract header.
 pub fn write_pixel_log(out: &mut Output, obs: &[PixelObs]) -> std::io::Result<()> {
-    let w = out.writer();
-    writeln!(w, "{}", LOG_COLUMNS.join(","))?;
-    for o in obs {
-        writeln!(w, "{},{:.4},{:.4}", o.frame, o.u_px, o.v_px)?;
-    }
-    Ok(())
+    let rows = obs.iter().map(|o| ObsOut {
+        frame: o.frame,
+        u_px: Fixed(o.u_px),
+        v_px: Fixed(o.v_px),
+    });
+    write_rows(out.writer(), &LOG_COLUMNS, rows)
 }

@@ -6,9 +6,11 @@
 //! `miss_mm,z_spread_mm,extrapolated,gap_before`. `z_spread_mm` is empty
 //! unless the study's closed form was used.
 
-use super::csv::{CsvError, CsvReader};
+use super::csv::{CsvError, CsvReader, Finite};
+use super::csv_write::{csv_writer, into_io, Fixed};
 use crate::linalg::{norm, Vec3};
-use std::io::{BufRead, Write};
+use serde::{Deserialize, Serialize};
+use std::io::{Read, Write};
 use std::path::Path;
 
 /// Columns every track has.
@@ -58,13 +60,44 @@ pub struct TrackRow {
     pub stereo: Option<StereoCols>,
 }
 
+/// The columns every track row has, as written.
+#[derive(Serialize)]
+struct TrackOut {
+    time_s: Fixed<6>,
+    frame: Option<i64>,
+    x_m: Fixed<6>,
+    y_m: Fixed<6>,
+    z_m: Fixed<6>,
+    radius_m: Fixed<6>,
+    theta_rad: Fixed<6>,
+    radial_location_m: Fixed<6>,
+    vx_mps: Fixed<5>,
+    vy_mps: Fixed<5>,
+    vz_mps: Fixed<5>,
+    speed_mps: Fixed<5>,
+}
+
+/// The stereo columns of a track row, as written.
+#[derive(Serialize)]
+struct StereoOut {
+    miss_mm: Fixed<4>,
+    z_spread_mm: Option<Fixed<4>>,
+    extrapolated: bool,
+    gap_before: bool,
+}
+
+/// Bytes of the per-row CSV buffer (a row is about 150 bytes).
+const ROW_BUFFER_BYTES: usize = 256;
+
 /// Write the header; `stereo` adds [`STEREO_COLUMNS`].
 pub fn write_track_header(w: &mut dyn Write, stereo: bool) -> std::io::Result<()> {
     let mut cols: Vec<&str> = TRACK_COLUMNS.to_vec();
     if stereo {
         cols.extend_from_slice(&STEREO_COLUMNS);
     }
-    writeln!(w, "{}", cols.join(","))
+    let mut w = csv_writer(w);
+    w.write_record(&cols).map_err(into_io)?;
+    w.flush()
 }
 
 /// Write one row (derived columns computed here).
@@ -74,32 +107,38 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
     let theta = y.atan2(x);
     let radial = radius.hypot(z);
     let [vx, vy, vz] = r.velocity_mps;
-    let frame = r.frame.map(|f| f.to_string()).unwrap_or_default();
-    write!(
-        w,
-        "{:.6},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.5},{:.5},{:.5},{:.5}",
-        r.time_s,
-        frame,
-        x,
-        y,
-        z,
-        radius,
-        theta,
-        radial,
-        vx,
-        vy,
-        vz,
-        norm(r.velocity_mps)
-    )?;
-    if let Some(s) = r.stereo {
-        let spread = s.z_spread_mm.map(|v| format!("{v:.4}")).unwrap_or_default();
-        write!(
-            w,
-            ",{:.4},{},{},{}",
-            s.miss_mm, spread, s.extrapolated, s.gap_before
-        )?;
-    }
-    writeln!(w)
+    let row = TrackOut {
+        time_s: Fixed(r.time_s),
+        frame: r.frame,
+        x_m: Fixed(x),
+        y_m: Fixed(y),
+        z_m: Fixed(z),
+        radius_m: Fixed(radius),
+        theta_rad: Fixed(theta),
+        radial_location_m: Fixed(radial),
+        vx_mps: Fixed(vx),
+        vy_mps: Fixed(vy),
+        vz_mps: Fixed(vz),
+        speed_mps: Fixed(norm(r.velocity_mps)),
+    };
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .buffer_capacity(ROW_BUFFER_BYTES)
+        .from_writer(w);
+    let written = match r.stereo {
+        Some(s) => {
+            let stereo = StereoOut {
+                miss_mm: Fixed(s.miss_mm),
+                z_spread_mm: s.z_spread_mm.map(Fixed),
+                extrapolated: s.extrapolated,
+                gap_before: s.gap_before,
+            };
+            w.serialize((row, stereo))
+        }
+        None => w.serialize(row),
+    };
+    written.map_err(into_io)?;
+    w.flush()
 }
 
 /// A point read back from a track file.
@@ -119,20 +158,28 @@ pub fn read_track_points(path: &Path) -> Result<Vec<TrackPoint>, CsvError> {
 /// Read track points from any reader (named `path` in errors).
 pub fn parse_track_points_from(
     path: &Path,
-    reader: impl BufRead,
+    reader: impl Read,
 ) -> Result<Vec<TrackPoint>, CsvError> {
     parse_track_points(CsvReader::from_reader(path, reader, &NEEDED, true)?)
 }
 
 const NEEDED: [&str; 4] = ["time_s", "x_m", "y_m", "z_m"];
 
-fn parse_track_points<R: BufRead>(mut r: CsvReader<R>) -> Result<Vec<TrackPoint>, CsvError> {
-    let idx: Vec<usize> = NEEDED.iter().map(|c| r.column(c).unwrap_or(0)).collect();
+/// The columns of a track that are read back.
+#[derive(Deserialize)]
+struct PointIn {
+    time_s: Finite,
+    x_m: Finite,
+    y_m: Finite,
+    z_m: Finite,
+}
+
+fn parse_track_points<R: Read>(mut r: CsvReader<R>) -> Result<Vec<TrackPoint>, CsvError> {
     let mut pts = Vec::new();
-    while let Some(row) = r.next_row()? {
+    while let Some(p) = r.next_row::<PointIn>()? {
         pts.push(TrackPoint {
-            time_s: row.f64(idx[0])?,
-            position_m: [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?],
+            time_s: p.time_s.0,
+            position_m: [p.x_m.0, p.y_m.0, p.z_m.0],
         });
     }
     if pts.is_empty() {

@@ -2,7 +2,8 @@
 //! per frame, matched by camera-1 frame number.
 
 use super::TruthRow;
-use crate::io::{CsvError, CsvReader};
+use crate::io::csv::{CsvError, CsvReader, Finite};
+use serde::Deserialize;
 use crate::linalg::{norm, sub, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -37,32 +38,45 @@ pub fn score(track: &[(i64, Vec3)], truth: &[TruthRow]) -> TruthScore {
     s
 }
 
+/// A framed position as read from a track or truth file.
+#[derive(Deserialize)]
+struct FramedIn {
+    frame: i64,
+    x_m: Finite,
+    y_m: Finite,
+    z_m: Finite,
+}
+
+/// A truth row as read.
+#[derive(Deserialize)]
+struct TruthIn {
+    time_s: Finite,
+    frame: i64,
+    x_m: Finite,
+    y_m: Finite,
+    z_m: Finite,
+}
+
 /// Read `frame,x_m,y_m,z_m` rows of a track or truth file.
 pub fn read_framed_positions(path: &Path) -> Result<Vec<(i64, Vec3)>, CsvError> {
     const COLS: [&str; 4] = ["frame", "x_m", "y_m", "z_m"];
     let mut r = CsvReader::open(path, &COLS, true)?;
-    let idx: Vec<usize> = COLS.iter().map(|c| r.column(c).unwrap_or(0)).collect();
     let mut rows = Vec::new();
-    while let Some(row) = r.next_row()? {
-        rows.push((
-            row.i64(idx[0])?,
-            [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?],
-        ));
+    while let Some(p) = r.next_row::<FramedIn>()? {
+        rows.push((p.frame, [p.x_m.0, p.y_m.0, p.z_m.0]));
     }
     Ok(rows)
 }
 
 /// Read a scene's `truth.csv` (`time_s,frame,x_m,y_m,z_m`).
 pub fn read_truth(path: &Path) -> Result<Vec<TruthRow>, CsvError> {
-    const COLS: [&str; 5] = ["time_s", "frame", "x_m", "y_m", "z_m"];
-    let mut r = CsvReader::open(path, &COLS, false)?;
-    let i: Vec<usize> = COLS.iter().map(|c| r.column(c).unwrap_or(0)).collect();
+    let mut r = CsvReader::open(path, &super::write::TRUTH_COLUMNS, false)?;
     let mut rows = Vec::new();
-    while let Some(row) = r.next_row()? {
+    while let Some(t) = r.next_row::<TruthIn>()? {
         rows.push(TruthRow {
-            time_s: row.f64(i[0])?,
-            frame: row.i64(i[1])?,
-            position_m: [row.f64(i[2])?, row.f64(i[3])?, row.f64(i[4])?],
+            time_s: t.time_s.0,
+            frame: t.frame,
+            position_m: [t.x_m.0, t.y_m.0, t.z_m.0],
         });
     }
     Ok(rows)

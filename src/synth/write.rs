@@ -2,7 +2,9 @@
 //! `scene.toml` that records how it was made and how to track it.
 
 use super::{Scene, SceneSpec};
+use crate::io::csv_write::{write_rows, Fixed};
 use crate::io::{write_grid_dots, write_pixel_log, Output, OutputError};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -28,6 +30,19 @@ pub enum SceneWriteError {
         /// Cause.
         source: std::io::Error,
     },
+}
+
+/// The columns of `truth.csv`.
+pub const TRUTH_COLUMNS: [&str; 5] = ["time_s", "frame", "x_m", "y_m", "z_m"];
+
+/// One row of `truth.csv` as written.
+#[derive(Serialize)]
+struct TruthOut {
+    time_s: Fixed<6>,
+    frame: i64,
+    x_m: Fixed<9>,
+    y_m: Fixed<9>,
+    z_m: Fixed<9>,
 }
 
 /// The names of the files a scene folder holds.
@@ -126,13 +141,17 @@ pub fn write_scene(dir: &Path, spec: &SceneSpec, scene: &Scene) -> Result<(), Sc
     write_file(dir, "log1.csv", |o| write_pixel_log(o, &scene.logs[0]))?;
     write_file(dir, "log2.csv", |o| write_pixel_log(o, &scene.logs[1]))?;
     write_file(dir, "truth.csv", |o| {
-        let w = o.writer();
-        writeln!(w, "time_s,frame,x_m,y_m,z_m")?;
-        for t in &scene.truth {
+        let rows = scene.truth.iter().map(|t| {
             let [x, y, z] = t.position_m;
-            writeln!(w, "{:.6},{},{:.9},{:.9},{:.9}", t.time_s, t.frame, x, y, z)?;
-        }
-        Ok(())
+            TruthOut {
+                time_s: Fixed(t.time_s),
+                frame: t.frame,
+                x_m: Fixed(x),
+                y_m: Fixed(y),
+                z_m: Fixed(z),
+            }
+        });
+        write_rows(o.writer(), &TRUTH_COLUMNS, rows)
     })?;
     write_file(dir, "scene.toml", |o| {
         o.writer()
