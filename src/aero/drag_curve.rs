@@ -6,8 +6,7 @@
 //! curve, and [`TableDragCurve`] takes a user's own digitised or measured
 //! points.
 
-use super::csv;
-use super::error::{AeroError, TableFault};
+use super::error::{self, AeroError, TableFault};
 use std::path::Path;
 
 /// A sphere drag coefficient `C_D(Re)`.
@@ -142,7 +141,7 @@ impl DragCurve for TableDragCurve {
 
 /// Reads a drag table file (see [`TableDragCurve`] for the format).
 pub fn read_drag_table(path: &Path) -> Result<TableDragCurve, AeroError> {
-    let text = csv::read_to_string(path)?;
+    let text = error::read_to_string(path)?;
     parse_drag_table(path, &text)
 }
 
@@ -150,13 +149,13 @@ pub fn read_drag_table(path: &Path) -> Result<TableDragCurve, AeroError> {
 /// [`DragCurve::describe`].
 pub fn parse_drag_table(path_for_errors: &Path, text: &str) -> Result<TableDragCurve, AeroError> {
     let path = path_for_errors;
-    let parsed = csv::parse(path, text, &DRAG_TABLE_HEADER)?;
+    let parsed = error::parse_table(path, text, &DRAG_TABLE_HEADER)?;
     if parsed.rows.len() < DRAG_TABLE_MIN_ROWS {
         let (line, col, t) = parsed
             .rows
             .last()
-            .map_or((parsed.end_line, 1, ""), |r| (r.line, 1, r.fields[0].text));
-        return Err(csv::fault(
+            .map_or((parsed.end_line, 1, ""), |r| (r.line, 1, &r.fields[0].text));
+        return Err(error::fault(
             path,
             line,
             col,
@@ -171,25 +170,25 @@ pub fn parse_drag_table(path_for_errors: &Path, text: &str) -> Result<TableDragC
     let mut cd = Vec::with_capacity(parsed.rows.len());
     let mut prev: Option<(usize, f64)> = None;
     for row in &parsed.rows {
-        let (re, c) = (row.fields[0], row.fields[1]);
+        let (re, c) = (&row.fields[0], &row.fields[1]);
         for (f, name) in [(re, DRAG_TABLE_HEADER[0]), (c, DRAG_TABLE_HEADER[1])] {
             if f.value <= 0.0 {
-                return Err(csv::fault(
+                return Err(error::fault(
                     path,
                     row.line,
                     f.column,
-                    f.text,
+                    &f.text,
                     TableFault::NotPositive { column_name: name },
                 ));
             }
         }
         if let Some((pl, pv)) = prev {
             if re.value <= pv {
-                return Err(csv::fault(
+                return Err(error::fault(
                     path,
                     row.line,
                     re.column,
-                    re.text,
+                    &re.text,
                     TableFault::NotIncreasing {
                         column_name: "reynolds",
                         previous_line: pl,

@@ -1,7 +1,13 @@
 //! The errors of the aerodynamics module: table faults with their place, and
-//! value faults.
+//! value faults; and the reading of its numeric tables (drag curve, cylinder
+//! coefficients) with the crate's one CSV reader, [`crate::io::csv`], whose
+//! faults are placed here at the character column of the offending text.
+//!
+//! No thesis equation; what the values must satisfy (positive, increasing,
+//! a full grid) is checked by the tables' own parsers.
 
-use std::path::PathBuf;
+use crate::io::csv::{line_past_end, CsvError, CsvReader, Finite};
+use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// A fault in the aerodynamics module's input.
@@ -169,5 +175,173 @@ pub fn check_positive(name: &'static str, value: f64) -> Result<f64, AeroError> 
         Ok(value)
     } else {
         Err(AeroError::NonPositive { name, value })
+    }
+}
+
+/// One field of a table row.
+#[derive(Debug, Clone)]
+pub(crate) struct Field {
+    /// The field's text, trimmed.
+    pub text: String,
+    /// 1-based character column where the trimmed text starts.
+    pub column: usize,
+    /// Its value.
+    pub value: f64,
+}
+
+/// One data row of a table.
+#[derive(Debug, Clone)]
+pub(crate) struct Row {
+    /// 1-based line number.
+    pub line: usize,
+    /// The fields, as many as the header's columns.
+    pub fields: Vec<Field>,
+}
+
+/// A table whose rows have passed the generic checks.
+#[derive(Debug, Clone)]
+pub(crate) struct Parsed {
+    /// Data rows in file order.
+    pub rows: Vec<Row>,
+    /// The line just past the end of the file (for faults "at end of file").
+    pub end_line: usize,
+}
+
+/// Builds an [`AeroError::Table`].
+pub(crate) fn fault(
+    path: &Path,
+    line: usize,
+    column: usize,
+    text: &str,
+    f: TableFault,
+) -> AeroError {
+    AeroError::Table {
+        path: path.to_path_buf(),
+        line,
+        column,
+        text: text.to_string(),
+        fault: f,
+    }
+}
+
+/// Reads the header and the data rows of `text` with the crate's CSV reader,
+/// checking that the header is exactly `header` (in order), the field count
+/// of every row, and that every field is a finite number. Faults are placed
+/// at the character column of the offending text. `path` is used in
+/// messages only.
+pub(crate) fn parse_table(
+    path: &Path,
+    text: &str,
+    header: &[&'static str],
+) -> Result<Parsed, AeroError> {
+    let expected = header.join(",");
+    let end_line = line_past_end(text);
+    let read_fault = |e: CsvError| AeroError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    let mut r = CsvReader::start(path, text.as_bytes()).map_err(read_fault)?;
+    if !r.has_header() {
+        let f = TableFault::MissingHeader { expected };
+        return Err(fault(path, end_line, 1, "", f));
+    }
+    let names = r.names();
+    if names.len() != header.len() || names.iter().zip(header).any(|(n, h)| n != h) {
+        // Point at the first field that differs (or the first extra).
+        let at = (0..names.len()).find(|&i| header.get(i).is_none_or(|h| names[i] != *h));
+        let (text, col) = at.map_or((String::new(), 1), |i| (names[i].clone(), r.char_column(i)));
+        let text = if text.is_empty() { r.record_text() } else { text };
+        let f = TableFault::BadHeader { expected };
+        return Err(fault(path, r.header_line(), col, &text, f));
+    }
+    let mut rows = Vec::new();
+    while r.next_record().map_err(read_fault)? {
+        if r.len() != header.len() {
+            let f = TableFault::FieldCount {
+                expected: header.len(),
+                found: r.len(),
+            };
+            return Err(fault(path, r.line(), 1, &r.record_text(), f));
+        }
+        let values: Vec<Finite> = r.deserialize().map_err(|e| {
+            let (column, malformed) = match e {
+                CsvError::Number { column, .. } => (column, true),
+                CsvError::NotFinite { column, .. } => (column, false),
+                other => return read_fault(other),
+            };
+            let i = column.saturating_sub(1);
+            let column_name = header.get(i).copied().unwrap_or("");
+            let f = if malformed {
+                TableFault::Malformed { column_name }
+            } else {
+                TableFault::NonFinite { column_name }
+            };
+            fault(path, r.line(), r.char_column(i), r.field(i), f)
+        })?;
+        let fields = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Field {
+                text: r.field(i).to_string(),
+                column: r.char_column(i),
+                value: v.0,
+            })
+            .collect();
+        rows.push(Row {
+            line: r.line(),
+            fields,
+        });
+    }
+    Ok(Parsed { rows, end_line })
+}
+
+/// Reads a whole file to a string, mapping failures to [`AeroError::Io`].
+pub(crate) fn read_to_string(path: &Path) -> Result<String, AeroError> {
+    std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const H: &[&str] = &["a", "b"];
+
+    fn p() -> &'static Path {
+        Path::new("t.csv")
+    }
+
+    #[test]
+    fn reads_rows_skipping_comments_and_blanks() {
+        let t = "\u{feff}# c\n\n a , b\r\n1, 2.5\n  # more\n-3,4e1\n";
+        let got = parse_table(p(), t, H).unwrap();
+        assert_eq!(got.rows.len(), 2);
+        assert_eq!(got.rows[0].line, 4);
+        assert_eq!(got.rows[0].fields[1].value, 2.5);
+        assert_eq!(got.rows[0].fields[1].column, 4);
+        assert_eq!(got.rows[1].fields[1].value, 40.0);
+    }
+
+    #[test]
+    fn places_faults() {
+        let e = parse_table(p(), "a,b\n1,x\n", H).unwrap_err().to_string();
+        assert!(e.starts_with("t.csv:2:3:"), "{e}");
+        assert!(
+            e.contains("`b` is not a number") && e.contains("`x`"),
+            "{e}"
+        );
+        let e = parse_table(p(), "a,b\n1,NaN\n", H).unwrap_err().to_string();
+        assert!(e.contains("not finite"), "{e}");
+        let e = parse_table(p(), "a,b\n1,2,3\n", H).unwrap_err().to_string();
+        assert!(e.starts_with("t.csv:2:1:") && e.contains("found 3"), "{e}");
+        let e = parse_table(p(), "# only\n", H).unwrap_err().to_string();
+        assert!(e.contains("no header"), "{e}");
+        let e = parse_table(p(), "a,c\n", H).unwrap_err().to_string();
+        assert!(e.starts_with("t.csv:1:3:") && e.contains("`c`"), "{e}");
+        let e = parse_table(p(), "a,b,c\n", H).unwrap_err().to_string();
+        assert!(e.starts_with("t.csv:1:5:"), "{e}");
+        let e = parse_table(p(), "a\n", H).unwrap_err().to_string();
+        assert!(e.contains("bad header"), "{e}");
     }
 }

@@ -53,7 +53,6 @@
 //! properties once at setup ([`check_positive`]): the per-step functions do
 //! not check them, and they never panic; a zero wind gives zero loads.
 
-mod csv;
 pub mod cylinder;
 mod drag_curve;
 pub mod drag_fast;

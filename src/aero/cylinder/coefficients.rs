@@ -4,8 +4,7 @@
 //! [module docs](super) for the sign rules).
 
 use super::model::CrossflowModel;
-use crate::aero::csv;
-use crate::aero::error::{AeroError, TableFault};
+use crate::aero::error::{self, AeroError, TableFault};
 use crate::linalg::Vec3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -269,7 +268,7 @@ fn nan_coeffs() -> Coeffs {
 
 /// Reads a cylinder coefficient file (format: [`parse_cylinder_table`]).
 pub fn read_cylinder_table(path: &Path) -> Result<CylinderCoefficients, AeroError> {
-    let text = csv::read_to_string(path)?;
+    let text = error::read_to_string(path)?;
     parse_cylinder_table(path, &text)
 }
 
@@ -287,40 +286,40 @@ pub fn parse_cylinder_table(
     text: &str,
 ) -> Result<CylinderCoefficients, AeroError> {
     let path = path_for_errors;
-    let parsed = csv::parse(path, text, &CYLINDER_TABLE_HEADER)?;
+    let parsed = error::parse_table(path, text, &CYLINDER_TABLE_HEADER)?;
     if parsed.rows.len() < CYLINDER_TABLE_MIN_ROWS {
         let (line, t) = parsed
             .rows
             .last()
-            .map_or((parsed.end_line, ""), |r| (r.line, r.fields[0].text));
+            .map_or((parsed.end_line, ""), |r| (r.line, &r.fields[0].text));
         let f = TableFault::TooFewRows {
             min: CYLINDER_TABLE_MIN_ROWS,
             found: parsed.rows.len(),
         };
-        return Err(csv::fault(path, line, 1, t, f));
+        return Err(error::fault(path, line, 1, t, f));
     }
     // Range of both angles; duplicates.
     let mut seen: HashMap<(u64, u64), usize> = HashMap::new();
     for row in &parsed.rows {
         for (k, name) in CYLINDER_TABLE_HEADER.iter().enumerate().take(2) {
-            let f = row.fields[k];
+            let f = &row.fields[k];
             if !(TABLE_ANGLE_MIN_DEG..=TABLE_ANGLE_MAX_DEG).contains(&f.value) {
                 let fault = TableFault::AngleOutOfRange {
                     column_name: name,
                     min_deg: TABLE_ANGLE_MIN_DEG,
                     max_deg: TABLE_ANGLE_MAX_DEG,
                 };
-                return Err(csv::fault(path, row.line, f.column, f.text, fault));
+                return Err(error::fault(path, row.line, f.column, &f.text, fault));
             }
         }
         let key = (key_bits(row.fields[0].value), key_bits(row.fields[1].value));
         if let Some(&first_line) = seen.get(&key) {
-            let f = row.fields[0];
-            return Err(csv::fault(
+            let f = &row.fields[0];
+            return Err(error::fault(
                 path,
                 row.line,
                 f.column,
-                f.text,
+                &f.text,
                 TableFault::Duplicate { first_line },
             ));
         }
@@ -335,13 +334,13 @@ pub fn parse_cylinder_table(
                 if !seen.contains_key(&(key_bits(p), key_bits(y))) {
                     let first = parsed.rows.iter().find(|r| r.fields[0].value == p);
                     let (line, col, t) = first.map_or((parsed.end_line, 1, ""), |r| {
-                        (r.line, r.fields[0].column, r.fields[0].text)
+                        (r.line, r.fields[0].column, &r.fields[0].text)
                     });
                     let fault = TableFault::Hole {
                         pitch_deg: p,
                         yaw_deg: y,
                     };
-                    return Err(csv::fault(path, line, col, t, fault));
+                    return Err(error::fault(path, line, col, t, fault));
                 }
             }
         }
@@ -374,7 +373,7 @@ fn key_bits(v: f64) -> u64 {
 
 /// The sorted distinct values of column `k`, checked to span 0..90 with at
 /// least two values.
-fn grid_axis(path: &Path, rows: &[csv::Row<'_>], k: usize) -> Result<Vec<f64>, AeroError> {
+fn grid_axis(path: &Path, rows: &[error::Row], k: usize) -> Result<Vec<f64>, AeroError> {
     let mut v: Vec<f64> = rows.iter().map(|r| r.fields[k].value + 0.0).collect();
     v.sort_by(f64::total_cmp);
     v.dedup();
@@ -394,12 +393,12 @@ fn grid_axis(path: &Path, rows: &[csv::Row<'_>], k: usize) -> Result<Vec<f64>, A
         .and_then(|w| rows.iter().find(|r| r.fields[k].value + 0.0 == *w))
         .or(rows.first());
     let (line, col, t) = row.map_or((1, 1, ""), |r| {
-        (r.line, r.fields[k].column, r.fields[k].text)
+        (r.line, r.fields[k].column, &r.fields[k].text)
     });
     let fault = TableFault::GridSpan {
         axis: CYLINDER_TABLE_HEADER[k],
         min_deg: TABLE_ANGLE_MIN_DEG,
         max_deg: TABLE_ANGLE_MAX_DEG,
     };
-    Err(csv::fault(path, line, col, t, fault))
+    Err(error::fault(path, line, col, t, fault))
 }
