@@ -10,7 +10,9 @@
 //! radii and two heights are needed. A missing point (hole), an extra or
 //! off-grid height, rows out of order, a wrong field count or a value that is
 //! not a finite number are errors naming the file, the line and, for a bad
-//! value, the column (field number).
+//! value, the column (field number). The text is read with the crate's one
+//! CSV reader ([`crate::io::csv`]): quoted fields, CRLF line ends and a UTF-8
+//! byte-order mark are accepted.
 //!
 //! Lookup is bilinear in `(r, z)`. Outside the grid the table is **clamped**:
 //! a point beyond the last radius or height (or inside the first) takes the
@@ -20,7 +22,10 @@
 
 use super::error::WindError;
 use super::{height_above_floor, WindField};
+use crate::io::csv::{CsvError, CsvReader, Finite};
 use crate::linalg::Vec3;
+use serde::Deserialize;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// The header a table must start with.
@@ -54,7 +59,18 @@ impl VzTable {
             column,
             message,
         };
-        let mut header_seen = false;
+        let mut rows = CsvReader::start(path, text.as_bytes()).map_err(|e| read_fault(path, e))?;
+        if !rows.has_header() {
+            return Err(err(
+                0,
+                0,
+                format!(
+                    "empty table: expected the header {}",
+                    VZ_TABLE_HEADER.join(",")
+                ),
+            ));
+        }
+        check_header(path, &rows)?;
         let mut radii: Vec<f64> = Vec::new();
         let mut heights: Vec<f64> = Vec::new();
         let mut values: Vec<f64> = Vec::new();
@@ -62,65 +78,10 @@ impl VzTable {
         let mut next_j = 0usize;
         let mut first_block_done = false;
         let mut last_line = 0usize;
-        for (idx, raw) in text.lines().enumerate() {
-            let line_no = idx + 1;
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            if !header_seen {
-                if fields.len() != VZ_TABLE_HEADER.len() {
-                    return Err(err(
-                        line_no,
-                        0,
-                        format!("expected the header {}", VZ_TABLE_HEADER.join(",")),
-                    ));
-                }
-                if let Some(k) = fields
-                    .iter()
-                    .zip(VZ_TABLE_HEADER)
-                    .position(|(f, h)| *f != h)
-                {
-                    return Err(err(
-                        line_no,
-                        k + 1,
-                        format!(
-                            "expected the header {}, found column `{}`",
-                            VZ_TABLE_HEADER.join(","),
-                            fields[k]
-                        ),
-                    ));
-                }
-                header_seen = true;
-                continue;
-            }
-            if fields.len() != 3 {
-                return Err(err(
-                    line_no,
-                    0,
-                    format!("expected 3 fields (r_m,z_m,vz_mps), found {}", fields.len()),
-                ));
-            }
-            let mut vals = [0.0; 3];
-            for (k, f) in fields.iter().enumerate() {
-                let v: f64 = f.parse().map_err(|_| {
-                    err(
-                        line_no,
-                        k + 1,
-                        format!("{}: `{f}` is not a number", VZ_TABLE_HEADER[k]),
-                    )
-                })?;
-                if !v.is_finite() {
-                    return Err(err(
-                        line_no,
-                        k + 1,
-                        format!("{}: `{f}` is not a finite number", VZ_TABLE_HEADER[k]),
-                    ));
-                }
-                vals[k] = v;
-            }
-            let [r, z, vz] = vals;
+        while rows.next_record().map_err(|e| read_fault(path, e))? {
+            let line_no = rows.line();
+            let VzIn { r_m, z_m, vz_mps } = read_row(path, &rows)?;
+            let [r, z, vz] = [r_m.0, z_m.0, vz_mps.0];
             if r < 0.0 {
                 return Err(err(line_no, 1, format!("r_m = {r} is negative")));
             }
@@ -205,16 +166,6 @@ impl VzTable {
                 }
             }
         }
-        if !header_seen {
-            return Err(err(
-                0,
-                0,
-                format!(
-                    "empty table: expected the header {}",
-                    VZ_TABLE_HEADER.join(",")
-                ),
-            ));
-        }
         if first_block_done && next_j < heights.len() {
             let cur = radii.last().copied().unwrap_or(0.0);
             return Err(err(
@@ -270,6 +221,73 @@ impl VzTable {
         let hi = at(i + 1, j) * (1.0 - tz) + at(i + 1, j + 1) * tz;
         lo * (1.0 - tr) + hi * tr
     }
+}
+
+/// One table row as read.
+#[derive(Deserialize)]
+struct VzIn {
+    r_m: Finite,
+    z_m: Finite,
+    vz_mps: Finite,
+}
+
+/// A fault of the CSV reader itself (unreadable text) as a table fault.
+fn read_fault(path: &Path, e: CsvError) -> WindError {
+    WindError::Table {
+        path: path.to_path_buf(),
+        line: 0,
+        column: 0,
+        message: e.to_string(),
+    }
+}
+
+/// The header must be exactly [`VZ_TABLE_HEADER`].
+fn check_header<R: Read>(path: &Path, rows: &CsvReader<R>) -> Result<(), WindError> {
+    let names = rows.names();
+    let expected = VZ_TABLE_HEADER.join(",");
+    let err = |column: usize, message: String| WindError::Table {
+        path: path.to_path_buf(),
+        line: rows.header_line(),
+        column,
+        message,
+    };
+    if names.len() != VZ_TABLE_HEADER.len() {
+        return Err(err(0, format!("expected the header {expected}")));
+    }
+    if let Some(k) = names.iter().zip(VZ_TABLE_HEADER).position(|(f, h)| *f != h) {
+        let found = &names[k];
+        return Err(err(
+            k + 1,
+            format!("expected the header {expected}, found column `{found}`"),
+        ));
+    }
+    Ok(())
+}
+
+/// The current record as a row: three fields, each a finite number.
+fn read_row<R: Read>(path: &Path, rows: &CsvReader<R>) -> Result<VzIn, WindError> {
+    let err = |column: usize, message: String| WindError::Table {
+        path: path.to_path_buf(),
+        line: rows.line(),
+        column,
+        message,
+    };
+    if rows.len() != VZ_TABLE_HEADER.len() {
+        return Err(err(
+            0,
+            format!("expected 3 fields (r_m,z_m,vz_mps), found {}", rows.len()),
+        ));
+    }
+    rows.deserialize().map_err(|e| {
+        let (column, what) = match e {
+            CsvError::Number { column, .. } => (column, "a number"),
+            CsvError::NotFinite { column, .. } => (column, "a finite number"),
+            other => return read_fault(path, other),
+        };
+        let k = column.saturating_sub(1);
+        let (name, f) = (VZ_TABLE_HEADER.get(k).unwrap_or(&""), rows.field(k));
+        err(column, format!("{name}: `{f}` is not {what}"))
+    })
 }
 
 /// Cell `i` (`axis[i] <= v <= axis[i + 1]`) and position in it, clamped;
