@@ -86,20 +86,20 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
     while r.next_record()? {
         r.check_field_count()?;
         let row = &r;
-        let line = row.line();
+        let row_line = row.line();
         let t = row.f64(idx[0])?;
         if let Some((prev, line)) = last {
             if t <= prev {
                 return Err(CompareError::Times {
                     path: path.to_path_buf(),
-                    line,
+                    line: row_line,
                     time_s: t,
                     previous_s: prev,
                     previous_line: line,
                 });
             }
         }
-        last = Some((t, line));
+        last = Some((t, row_line));
         e.times_s.push(t);
         if let Some(p) = e.positions_m.as_mut() {
             let q = [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?];
