@@ -1,6 +1,10 @@
-//! The comparison as Markdown, CSV and JSON.
+//! The comparison as Markdown, CSV (with `csv::Writer` and serde rows, see
+//! [`crate::io::csv_write`]) and JSON. No thesis equation: the figures are
+//! computed by [`super::run`]; this only lays them out.
 
 use super::run::CompareRun;
+use crate::io::csv_write::{write_rows, Fixed};
+use serde::Serialize;
 use std::fmt::Write as _;
 
 fn opt(v: Option<f64>, digits: usize) -> String {
@@ -94,49 +98,56 @@ pub fn markdown(run: &CompareRun) -> String {
     s
 }
 
+/// One comparison row as written to CSV. The thesis and band columns are
+/// left out (outer `None`) when no row has them, and empty (inner `None`)
+/// on a row without them.
+#[derive(Serialize)]
+struct CompareCsvRow {
+    time_s: Fixed<6>,
+    experimental_radial_location_m: Fixed<6>,
+    numerical_radial_location_m: Fixed<6>,
+    percent_difference: Fixed<4>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thesis_numerical_radial_location_m: Option<Option<Fixed<6>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thesis_percent_difference: Option<Option<Fixed<4>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    band_m: Option<[Option<Fixed<6>>; 5]>,
+}
+
 /// One CSV row per experimental time.
 pub fn csv(run: &CompareRun) -> String {
     let c = &run.comparison;
     let thesis = c.rows.iter().any(|r| r.thesis_m.is_some());
     let band = c.rows.iter().any(|r| r.band_m.is_some());
-    let mut s = String::from(
-        "time_s,experimental_radial_location_m,numerical_radial_location_m,percent_difference",
-    );
+    let mut columns = vec![
+        "time_s",
+        "experimental_radial_location_m",
+        "numerical_radial_location_m",
+        "percent_difference",
+    ];
     if thesis {
-        s.push_str(",thesis_numerical_radial_location_m,thesis_percent_difference");
+        columns.extend([
+            "thesis_numerical_radial_location_m",
+            "thesis_percent_difference",
+        ]);
     }
     if band {
-        s.push_str(",band_p05_m,band_p25_m,band_p50_m,band_p75_m,band_p95_m");
+        columns.extend(["band_p05_m", "band_p25_m", "band_p50_m", "band_p75_m", "band_p95_m"]);
     }
-    s.push('\n');
-    for r in &c.rows {
-        let _ = write!(
-            s,
-            "{:.6},{:.6},{:.6},{:.4}",
-            r.time_s, r.experimental_m, r.numerical_m, r.percent
-        );
-        if thesis {
-            let _ = write!(
-                s,
-                ",{},{}",
-                r.thesis_m.map_or(String::new(), |v| format!("{v:.6}")),
-                r.thesis_percent
-                    .map_or(String::new(), |v| format!("{v:.4}"))
-            );
-        }
-        if band {
-            match r.band_m {
-                Some(b) => {
-                    for v in b {
-                        let _ = write!(s, ",{v:.6}");
-                    }
-                }
-                None => s.push_str(",,,,,"),
-            }
-        }
-        s.push('\n');
-    }
-    s
+    let rows = c.rows.iter().map(|r| CompareCsvRow {
+        time_s: Fixed(r.time_s),
+        experimental_radial_location_m: Fixed(r.experimental_m),
+        numerical_radial_location_m: Fixed(r.numerical_m),
+        percent_difference: Fixed(r.percent),
+        thesis_numerical_radial_location_m: thesis.then(|| r.thesis_m.map(Fixed)),
+        thesis_percent_difference: thesis.then(|| r.thesis_percent.map(Fixed)),
+        band_m: band.then(|| r.band_m.map_or([None; 5], |b| b.map(|v| Some(Fixed(v))))),
+    });
+    let mut out = Vec::new();
+    // Writing to memory cannot fail, and every field is ASCII.
+    let _ = write_rows(&mut out, &columns, rows);
+    String::from_utf8(out).unwrap_or_default()
 }
 
 /// Everything as JSON.

@@ -15,6 +15,8 @@
 pub mod case_toml;
 pub mod csv;
 pub mod csv_error;
+#[cfg(test)]
+mod csv_tests;
 pub mod csv_write;
 pub mod grid_csv;
 pub mod output;
