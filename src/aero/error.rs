@@ -250,7 +250,11 @@ pub(crate) fn parse_table(
         // Point at the first field that differs (or the first extra).
         let at = (0..names.len()).find(|&i| header.get(i).is_none_or(|h| names[i] != *h));
         let (text, col) = at.map_or((String::new(), 1), |i| (names[i].clone(), r.char_column(i)));
-        let text = if text.is_empty() { r.record_text() } else { text };
+        let text = if text.is_empty() {
+            r.record_text()
+        } else {
+            text
+        };
         let f = TableFault::BadHeader { expected };
         return Err(fault(path, r.header_line(), col, &text, f));
     }

@@ -133,7 +133,13 @@ pub fn csv(run: &CompareRun) -> String {
         ]);
     }
     if band {
-        columns.extend(["band_p05_m", "band_p25_m", "band_p50_m", "band_p75_m", "band_p95_m"]);
+        columns.extend([
+            "band_p05_m",
+            "band_p25_m",
+            "band_p50_m",
+            "band_p75_m",
+            "band_p95_m",
+        ]);
     }
     let rows = c.rows.iter().map(|r| CompareCsvRow {
         time_s: Fixed(r.time_s),

@@ -240,9 +240,10 @@ impl<R: Read> CsvReader<R> {
                     "stream did not contain valid UTF-8",
                 ),
             })?;
-            let first = self.raw.get(0).map_or("", |f| {
-                std::str::from_utf8(f).unwrap_or("").trim_start()
-            });
+            let first = self
+                .raw
+                .get(0)
+                .map_or("", |f| std::str::from_utf8(f).unwrap_or("").trim_start());
             let blank = self.raw.len() <= 1 && text.trim().is_empty();
             if blank || first.starts_with('#') {
                 continue;

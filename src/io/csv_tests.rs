@@ -149,7 +149,10 @@ fn not_utf8_is_a_read_fault_at_its_line() {
     let e = parse_grid_dots(Path::new("g.csv"), &bytes[..])
         .unwrap_err()
         .to_string();
-    assert_eq!(e, "g.csv:3: cannot read: stream did not contain valid UTF-8");
+    assert_eq!(
+        e,
+        "g.csv:3: cannot read: stream did not contain valid UTF-8"
+    );
 }
 
 #[test]

@@ -114,10 +114,7 @@ mod tests {
             },
         ];
         write_rows(&mut out, &["a", "b", "c", "d"], rows).unwrap();
-        let want = format!(
-            "a,b,c,d\n0.333,,-7,true\n{:.3},{:.1},,false\n",
-            -1e30, 0.05
-        );
+        let want = format!("a,b,c,d\n0.333,,-7,true\n{:.3},{:.1},,false\n", -1e30, 0.05);
         assert_eq!(String::from_utf8(out).unwrap(), want);
     }
 

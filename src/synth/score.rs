@@ -3,8 +3,8 @@
 
 use super::TruthRow;
 use crate::io::csv::{CsvError, CsvReader, Finite};
-use serde::Deserialize;
 use crate::linalg::{norm, sub, Vec3};
+use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::Path;
 
