@@ -48,6 +48,12 @@
 //! * **Time.** Track time zero is the first camera-1 frame where both cameras
 //!   see the object; a camera-1 frame `f` pairs with camera-2 frame
 //!   `f - sync1 + sync2`.
+//! * **Vectors and matrices.** 3-vectors are [`Vec3`], nalgebra's
+//!   `Vector3<f64>` (column vectors; `a - b`, `a.dot(&b)`, `a.cross(&b)`,
+//!   `a.norm()`). Frame changes and attitudes are [`Mat3`] (nalgebra's
+//!   `Matrix3<f64>`) and `UnitQuaternion<f64>` (Hamilton convention, body to world:
+//!   `v_world = q * v_body`). Files keep plain `[f64; 3]` arrays; the file
+//!   structs convert at the boundary.
 //! * **Errors.** Every stage returns its own error enum carrying the file, line,
 //!   column or value at fault; library code does not panic on input.
 #![deny(missing_docs)]
@@ -59,7 +65,6 @@ pub mod equilibrium;
 pub mod flight;
 pub mod gridmap;
 pub mod io;
-pub mod linalg;
 pub mod report;
 pub mod rig;
 pub mod rng;
@@ -71,3 +76,47 @@ pub mod triangulate;
 pub mod units;
 pub mod validate;
 pub mod wind;
+
+/// A 3-vector of `f64` (nalgebra's column vector), used for every position,
+/// velocity, force and direction in the crate.
+pub type Vec3 = nalgebra::Vector3<f64>;
+
+/// A 3x3 matrix of `f64` (nalgebra's, acting on column vectors `m * v`): an
+/// attitude maps body-frame components to world-frame components, its
+/// columns are the body axes seen in the world.
+pub type Mat3 = nalgebra::Matrix3<f64>;
+
+/// `v / |v|`, or `None` when `|v|` is zero or not finite. nalgebra's
+/// `try_normalize` alone would let a NaN or infinite vector through.
+#[inline]
+pub fn normalize_finite(v: Vec3) -> Option<Vec3> {
+    let n = v.norm();
+    (n > 0.0 && n.is_finite()).then(|| v * (1.0 / n))
+}
+
+/// Iteration cap of the SVDs below (they converge in a few dozen sweeps).
+pub(crate) const SVD_MAX_ITERATIONS: usize = 10_000;
+
+/// Least-squares solution `x` of `a x = b` (one column of `x` per column of
+/// `b`), from nalgebra's SVD of `a` itself (not of its normal equations, so
+/// the condition number is not squared). `None` when `a` has fewer rows than
+/// columns, is rank-deficient (a singular value at or below `rank_rel` times
+/// the largest) or the solution is not finite.
+pub fn solve_least_squares(
+    a: nalgebra::DMatrix<f64>,
+    b: &nalgebra::DMatrix<f64>,
+    rank_rel: f64,
+) -> Option<nalgebra::DMatrix<f64>> {
+    let cols = a.ncols();
+    if a.nrows() < cols || b.nrows() != a.nrows() || !a.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let svd = a.try_svd(true, true, f64::EPSILON, SVD_MAX_ITERATIONS)?;
+    let sv = &svd.singular_values;
+    let big = sv.max();
+    if !(big > 0.0) || sv.iter().any(|s| !(*s > rank_rel * big)) {
+        return None;
+    }
+    let x = svd.solve(b, 0.0).ok()?;
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}

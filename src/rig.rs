@@ -8,7 +8,7 @@
 //! `camera2_rig_m`). This module validates the values and converts between the
 //! rig and vortex frames; reading the TOML file is [`crate::io::read_rig`].
 
-use crate::linalg::{add, sub, Vec3};
+use crate::Vec3;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -102,7 +102,7 @@ fn check_positive(key: &'static str, value: f64) -> Result<f64, RigError> {
 fn check_finite(key: &'static str, v: [f64; 3]) -> Result<Vec3, RigError> {
     match v.iter().find(|x| !x.is_finite()) {
         Some(&value) => Err(RigError::NotFinite { key, value }),
-        None => Ok(v),
+        None => Ok(v.into()),
     }
 }
 
@@ -114,9 +114,9 @@ impl Rig {
             frame_rate_hz: 30.0,
             baseline_m: 1.5,
             grid_distance_m: 4.2,
-            camera1_in_vortex_m: [-0.89, -3.0, 0.14],
-            camera1_rig_m: [0.0, 0.0, 0.0],
-            camera2_rig_m: [1.5, 0.0, 0.0],
+            camera1_in_vortex_m: Vec3::new(-0.89, -3.0, 0.14),
+            camera1_rig_m: Vec3::new(0.0, 0.0, 0.0),
+            camera2_rig_m: Vec3::new(1.5, 0.0, 0.0),
         }
     }
 
@@ -144,7 +144,7 @@ impl Rig {
                 });
             }
         }
-        let distance_m = crate::linalg::norm(sub(rig.camera2_rig_m, rig.camera1_rig_m));
+        let distance_m = (rig.camera2_rig_m - rig.camera1_rig_m).norm();
         if distance_m < MIN_RIG_DISTANCE_M {
             return Err(RigError::CamerasCoincide { distance_m });
         }
@@ -163,17 +163,17 @@ impl Rig {
 
     /// The point of the grid plane with grid coordinates `(d, h)`, rig frame.
     pub fn grid_point_rig(&self, d_m: f64, h_m: f64) -> Vec3 {
-        [d_m, self.grid_distance_m, h_m]
+        Vec3::new(d_m, self.grid_distance_m, h_m)
     }
 
     /// Rig-frame point to the vortex frame.
     pub fn rig_to_vortex(&self, p: Vec3) -> Vec3 {
-        add(sub(p, self.camera1_rig_m), self.camera1_in_vortex_m)
+        (p - self.camera1_rig_m) + self.camera1_in_vortex_m
     }
 
     /// Vortex-frame point to the rig frame.
     pub fn vortex_to_rig(&self, p: Vec3) -> Vec3 {
-        add(sub(p, self.camera1_in_vortex_m), self.camera1_rig_m)
+        (p - self.camera1_in_vortex_m) + self.camera1_rig_m
     }
 
     /// The TOML text of this rig, with comments, as `calibration/rig.toml`.

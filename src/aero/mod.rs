@@ -61,7 +61,6 @@ mod error;
 mod pressure_force;
 #[cfg(test)]
 mod proptests;
-mod rotation;
 mod sphere;
 #[cfg(test)]
 mod tests;
@@ -81,7 +80,6 @@ pub use pressure_force::{
     gauss_legendre, sphere_pressure_force, SphereQuadrature, DEFAULT_N_PHI, DEFAULT_N_THETA,
     MAX_QUAD_POINTS_PER_AXIS, MIN_N_PHI, MIN_N_THETA,
 };
-pub use rotation::Mat3;
 pub use sphere::{
     buoyancy, reynolds, sphere_drag, sphere_volume, AIR_DENSITY_KGPM3,
     AIR_KINEMATIC_VISCOSITY_M2PS, GRAVITY_MPS2,

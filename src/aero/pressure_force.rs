@@ -10,7 +10,7 @@
 //! (pressure at most quadratic) that is exactly `-Volume ∇P(centre)`.
 
 use super::error::AeroError;
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::f64::consts::PI;
 
 /// Default polar (Gauss-Legendre in `cos` of the polar angle) points.
@@ -88,10 +88,10 @@ impl SphereQuadrature {
             let s = (1.0 - z * z).max(0.0).sqrt();
             for j in 0..n_phi {
                 let (sp, cp) = ((j as f64 + 0.5) * dphi).sin_cos();
-                let n = [s * cp, s * sp, z];
+                let n = Vec3::new(s * cp, s * sp, z);
                 let w = wz * dphi;
                 normals.push(n);
-                weighted_normals.push([w * n[0], w * n[1], w * n[2]]);
+                weighted_normals.push(n * w);
             }
         }
         SphereQuadrature {
@@ -121,12 +121,9 @@ impl SphereQuadrature {
     /// with scalar `f`: the building block of the pressure force, exposed
     /// for tests and other surface integrals.
     pub fn integrate_times_normal(&self, f: &dyn Fn(Vec3) -> f64) -> Vec3 {
-        let mut acc = [0.0; 3];
+        let mut acc = Vec3::zeros();
         for (n, wn) in self.normals.iter().zip(&self.weighted_normals) {
-            let v = f(*n);
-            acc[0] += v * wn[0];
-            acc[1] += v * wn[1];
-            acc[2] += v * wn[2];
+            acc += wn * f(*n);
         }
         acc
     }
@@ -142,19 +139,11 @@ pub fn sphere_pressure_force(
     pressure: &dyn Fn(Vec3) -> f64,
     quad: &SphereQuadrature,
 ) -> Vec3 {
-    let mut acc = [0.0; 3];
+    let mut acc = Vec3::zeros();
     for (n, wn) in quad.normals.iter().zip(&quad.weighted_normals) {
-        let p = pressure([
-            centre[0] + radius_m * n[0],
-            centre[1] + radius_m * n[1],
-            centre[2] + radius_m * n[2],
-        ]);
-        acc[0] += p * wn[0];
-        acc[1] += p * wn[1];
-        acc[2] += p * wn[2];
+        acc += wn * pressure(centre + n * radius_m);
     }
-    let k = -radius_m * radius_m;
-    [k * acc[0], k * acc[1], k * acc[2]]
+    acc * (-radius_m * radius_m)
 }
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (`n >= 1`), by Newton's

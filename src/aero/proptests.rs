@@ -3,7 +3,7 @@
 
 use super::cylinder::*;
 use super::*;
-use crate::linalg::{norm, sub, Vec3};
+use crate::Vec3;
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -18,7 +18,7 @@ fn vec3(r: f64) -> impl Strategy<Value = Vec3> {
 }
 
 fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
-    norm(sub(a, b)) <= tol * (1.0 + norm(b))
+    (a - b).norm() <= tol * (1.0 + b.norm())
 }
 
 /// Text made of the characters tables are made of, plus some noise.
@@ -70,7 +70,7 @@ proptest! {
     fn loads_rotate_with_the_whole_configuration(
         pg in angle(), yg in angle(), u in vec3(12.0), spin in angle(), tilt in vec3(1.0),
     ) {
-        prop_assume!(norm(u) > 1e-3);
+        prop_assume!(u.norm() > 1e-3);
         let t = CylinderCoefficients::builtin();
         let a = attitude_from_pitch_yaw(pg, yg);
         let base = cylinder_loads(&a, u, 0.0445, 0.1334, 1.2, &t);
@@ -95,7 +95,7 @@ proptest! {
     fn sphere_drag_is_along_the_wind_and_finite(u in vec3(60.0), d in 1e-3f64..1.0) {
         let f = sphere_drag(u, d, AIR_DENSITY_KGPM3, AIR_KINEMATIC_VISCOSITY_M2PS, &StandardDragCurve);
         prop_assert!(f.iter().all(|v| v.is_finite()));
-        prop_assert!(crate::linalg::dot(f, u) >= 0.0);
+        prop_assert!(f.dot(&u) >= 0.0);
     }
 
     #[test]

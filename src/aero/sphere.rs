@@ -3,7 +3,7 @@
 //! is in [`super::pressure_force`].
 
 use super::drag_curve::DragCurve;
-use crate::linalg::{norm, scale, Vec3};
+use crate::Vec3;
 use std::f64::consts::PI;
 
 /// Air density used by the study, kg/m³ (the default where none is given).
@@ -40,13 +40,13 @@ pub fn sphere_drag(
     nu_m2ps: f64,
     curve: &dyn DragCurve,
 ) -> Vec3 {
-    let speed = norm(u_rel);
+    let speed = u_rel.norm();
     if !(speed > 0.0 && speed.is_finite()) {
-        return [0.0; 3];
+        return Vec3::zeros();
     }
     let cd = curve.cd(reynolds(speed, diameter_m, nu_m2ps));
     let area = 0.25 * PI * diameter_m * diameter_m;
-    scale(u_rel, 0.5 * rho_kgpm3 * speed * cd * area)
+    u_rel * (0.5 * rho_kgpm3 * speed * cd * area)
 }
 
 /// Buoyancy of a body of volume `volume_m3` in a fluid of density `rho`,
@@ -54,5 +54,5 @@ pub fn sphere_drag(
 /// own volume `pi D² L / 4`, not the sphere volume the study's Eq. 3.47
 /// repeats).
 pub fn buoyancy(volume_m3: f64, rho_kgpm3: f64, g_mps2: f64) -> Vec3 {
-    [0.0, 0.0, rho_kgpm3 * g_mps2 * volume_m3]
+    Vec3::new(0.0, 0.0, rho_kgpm3 * g_mps2 * volume_m3)
 }

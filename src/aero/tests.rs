@@ -1,7 +1,7 @@
 //! Tests of the sphere models: drag curves, drag, buoyancy, pressure force.
 
 use super::*;
-use crate::linalg::{dot, norm, scale, Vec3};
+use crate::Vec3;
 use approx::assert_relative_eq;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -127,8 +127,8 @@ fn sphere_drag_is_half_rho_u2_cd_a_along_u() {
     );
     let re = 13.0 * d / AIR_KINEMATIC_VISCOSITY_M2PS;
     let want = 0.5 * 1.2 * 169.0 * StandardDragCurve.cd(re) * PI * d * d / 4.0;
-    assert_relative_eq!(norm(f), want, max_relative = 1e-14);
-    assert_relative_eq!(dot(f, u) / (norm(f) * 13.0), 1.0, max_relative = 1e-14);
+    assert_relative_eq!(f.norm(), want, max_relative = 1e-14);
+    assert_relative_eq!(f.dot(&u) / (f.norm() * 13.0), 1.0, max_relative = 1e-14);
     assert_eq!(
         sphere_drag([0.0; 3], d, 1.2, 1.52e-5, &StandardDragCurve),
         [0.0; 3]
@@ -182,17 +182,17 @@ fn pressure_force_of_a_linear_field_is_minus_volume_gradient() {
     let centre = [0.31, -0.2, 0.28];
     let r = 0.0127;
     let grad = [-120.0, 45.0, 7.5];
-    let p = |x: Vec3| 1013.0 + dot(grad, x);
+    let p = |x: Vec3| 1013.0 + grad.dot(&x);
     let vol = 4.0 / 3.0 * PI * r * r * r;
     for quad in [
         SphereQuadrature::default(),
         SphereQuadrature::new(MIN_N_THETA, MIN_N_PHI).unwrap(),
     ] {
         let f = sphere_pressure_force(centre, r, &p, &quad);
-        let want = scale(grad, -vol);
+        let want = grad * (-vol);
         for i in 0..3 {
             assert!(
-                (f[i] - want[i]).abs() <= 1e-12 * norm(want),
+                (f[i] - want[i]).abs() <= 1e-12 * want.norm(),
                 "{f:?} vs {want:?}"
             );
         }
@@ -213,7 +213,7 @@ fn pressure_force_of_a_quadratic_field_is_minus_volume_gradient_at_centre() {
     let vol = 4.0 / 3.0 * PI * r * r * r;
     let f = sphere_pressure_force(c, r, &p, &SphereQuadrature::default());
     for i in 0..3 {
-        assert!((f[i] + vol * g[i]).abs() <= 1e-12 * vol * norm(g), "{f:?}");
+        assert!((f[i] + vol * g[i]).abs() <= 1e-12 * vol * g.norm(), "{f:?}");
     }
 }
 
@@ -230,7 +230,7 @@ fn pressure_force_of_the_study_profile_pulls_inward() {
     let fine = sphere_pressure_force(centre, radius, &p, &SphereQuadrature::new(40, 80).unwrap());
     for i in 0..3 {
         assert!(
-            (f[i] - fine[i]).abs() < 1e-9 * norm(fine),
+            (f[i] - fine[i]).abs() < 1e-9 * fine.norm(),
             "{f:?} vs {fine:?}"
         );
     }
@@ -239,10 +239,10 @@ fn pressure_force_of_the_study_profile_pulls_inward() {
     let radial = (f[0] * 0.3 + f[1] * 0.4) / 0.5;
     assert!(radial < 0.0);
     assert_relative_eq!(radial, -vol * dpdr, max_relative = 1e-2);
-    assert!(f[2].abs() < 1e-12 * norm(f));
+    assert!(f[2].abs() < 1e-12 * f.norm());
     // A constant field has no net force.
     let c = sphere_pressure_force(centre, radius, &|_| 101_325.0, &SphereQuadrature::default());
-    assert!(norm(c) < 1e-12 * 101_325.0 * radius * radius);
+    assert!(c.norm() < 1e-12 * 101_325.0 * radius * radius);
 }
 
 #[test]

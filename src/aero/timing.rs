@@ -31,7 +31,7 @@ fn per_call_cost() {
         sphere_drag(u, 0.0254, 1.2, 1.52e-5, &curve)[0]
     });
     let quad = SphereQuadrature::default();
-    let p = |x: crate::linalg::Vec3| 2.0 * x[0] - x[1] + 0.5 * x[2];
+    let p = |x: crate::Vec3| 2.0 * x[0] - x[1] + 0.5 * x[2];
     let pressure = ns_per_call(|i| {
         let c = black_box([0.3 + (i % 5) as f64 * 0.01, 0.1, 0.2]);
         sphere_pressure_force(c, 0.0127, &p, &quad)[0]

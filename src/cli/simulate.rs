@@ -135,7 +135,7 @@ pub fn run(a: Args) -> Result<()> {
                     if outcome.end.landed() { "ground impact" } else { "time limit" },
                     outcome.end.t_s(),
                     st.speed_mps(),
-                    debristrack::linalg::norm(st.position_m),
+                    st.position_m.norm(),
                     outcome.steps,
                     outcome.rejected_steps
                 );

@@ -6,7 +6,7 @@
 
 use super::CompareError;
 use crate::io::CsvReader;
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use std::path::{Path, PathBuf};
 
 /// Fewest experimental points a comparison accepts.
@@ -37,7 +37,7 @@ impl Experiment {
         }
         let dt = self.times_s[n - 1] - self.times_s[n - 2];
         let d = match &self.positions_m {
-            Some(p) => norm(crate::linalg::sub(p[n - 1], p[n - 2])),
+            Some(p) => (p[n - 1] - (p[n - 2])).norm(),
             // A bare series only has the change of radial location.
             None => (self.radial_m[n - 1] - self.radial_m[n - 2]).abs(),
         };
@@ -98,8 +98,8 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         last = Some((t, row.line));
         e.times_s.push(t);
         if let Some(p) = e.positions_m.as_mut() {
-            let q = [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?];
-            e.radial_m.push(norm(q));
+            let q = Vec3::new(row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?);
+            e.radial_m.push(q.norm());
             p.push(q);
         } else {
             e.radial_m.push(row.f64(idx[1])?);

@@ -3,7 +3,7 @@
 //! derivative), % differences, final rows and summary figures.
 
 use super::{CompareError, Experiment};
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use crate::sim::{EnsembleSummary, Sample};
 
 /// A simulated trajectory, as sampled.
@@ -60,7 +60,7 @@ impl SimulatedPath {
         let h11 = s3 - s2;
         Some(std::array::from_fn(|i| {
             h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i]
-        }))
+        }).into())
     }
 }
 
@@ -149,7 +149,7 @@ pub fn compare(
             continue;
         };
         let e = exp.radial_m[k];
-        let n = norm(p);
+        let n = p.norm();
         let thesis_m = exp
             .thesis_m
             .as_ref()
@@ -188,7 +188,7 @@ pub fn compare(
         inside as f64 / m
     });
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
-    let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| norm(*v));
+    let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
     Ok(Comparison {
         rows,
         rows_after_landing: after,

@@ -20,7 +20,8 @@ pub mod solve;
 pub mod table;
 
 use crate::aero::cylinder::{cylinder_loads, cylinder_volume, CylinderCoefficients};
-use crate::aero::{sphere_drag, sphere_volume, DragCurve, Mat3, SphereQuadrature};
+use crate::aero::{sphere_drag, sphere_volume, DragCurve, SphereQuadrature};
+use crate::{Mat3, Vec3};
 use crate::flight::pressure::PressureForce;
 use crate::flight::Air;
 use crate::io::case_toml::{ObjectKind, ObjectSpec};
@@ -58,10 +59,10 @@ pub fn hang_forces(
     z: f64,
     alpha: f64,
 ) -> Result<PlaneForces, String> {
-    let p = [r, 0.0, z];
+    let p = Vec3::new(r, 0.0, z);
     let v = wind.velocity(p, 0.0);
     // At theta = 0 the tangential direction is +y.
-    let u = [v[0], 0.0, v[2]];
+    let u = Vec3::new(v[0], 0.0, v[2]);
     let air = &setup.air;
     let (aero, volume) = match object.kind {
         ObjectKind::Sphere => (
@@ -71,10 +72,10 @@ pub fn hang_forces(
         ObjectKind::Cylinder => {
             let l = object.length_m.unwrap_or(object.diameter_m);
             // Body x along the string, toward the suspension point.
-            let xb = [-alpha.cos(), 0.0, alpha.sin()];
-            let yb = [0.0, 1.0, 0.0];
-            let zb = crate::linalg::cross(xb, yb);
-            let att = Mat3::from_cols(xb, yb, zb);
+            let xb = Vec3::new(-alpha.cos(), 0.0, alpha.sin());
+            let yb = Vec3::y();
+            let zb = xb.cross(&yb);
+            let att = Mat3::from_columns(&[xb, yb, zb]);
             let loads = cylinder_loads(
                 &att,
                 u,

@@ -13,8 +13,7 @@ use super::{Air, Flow};
 use crate::aero::cylinder::{
     cylinder_loads, cylinder_volume, solid_cylinder_inertia, CylinderCoefficients,
 };
-use crate::aero::Mat3;
-use crate::linalg::{cross, sub};
+use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
 
 /// A cylinder flying through a flow.
@@ -48,8 +47,8 @@ impl CylinderDynamics<'_> {
 impl Dynamics for CylinderDynamics<'_> {
     fn accelerations(&self, t: f64, s: &State) -> Accel {
         let p = s.position_m;
-        let attitude = Mat3::from(s.attitude.to_matrix());
-        let u = sub(self.flow.velocity(p, t), s.velocity_mps);
+        let attitude = s.attitude.to_rotation_matrix().into_inner();
+        let u = self.flow.velocity(p, t) - s.velocity_mps;
         let loads = cylinder_loads(
             &attitude,
             u,
@@ -63,32 +62,32 @@ impl Dynamics for CylinderDynamics<'_> {
         let up = (self.air.rho_kgpm3 * volume - self.mass_kg) * self.air.g_mps2;
         let k = 1.0 / self.mass_kg;
         let f = loads.force_world;
-        let linear = [
+        let linear = Vec3::new(
             (f[0] + fp[0]) * k,
             (f[1] + fp[1]) * k,
             (f[2] + fp[2] + up) * k,
-        ];
+        );
         if !self.free {
             return Accel::linear(linear);
         }
         let i = self.inertia();
         let w = s.omega_body_radps;
-        let iw = [i[0] * w[0], i[1] * w[1], i[2] * w[2]];
-        let gyro = cross(w, iw);
+        let iw = Vec3::new(i[0] * w[0], i[1] * w[1], i[2] * w[2]);
+        let gyro = w.cross(&iw);
         let m = loads.moment_body;
         Accel {
             linear,
-            angular_body: [
+            angular_body: Vec3::new(
                 (m[0] - gyro[0]) / i[0],
                 (m[1] - gyro[1]) / i[1],
                 (m[2] - gyro[2]) / i[2],
-            ],
+            ),
         }
     }
 
     fn ground_clearance(&self, s: &State) -> f64 {
         // Lowest point: half the axis' vertical extent plus the rim's.
-        let a = s.attitude.rotate([1.0, 0.0, 0.0]);
+        let a = s.attitude * Vec3::x();
         let az = a[2].abs().min(1.0);
         s.position_m[2] - 0.5 * self.length_m * az - 0.5 * self.diameter_m * (1.0 - az * az).sqrt()
     }

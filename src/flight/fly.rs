@@ -119,7 +119,7 @@ impl<'a> Flight<'a> {
             wind: self.field(),
             turbulence: turbulence.as_ref(),
         };
-        let s0 = State::at_rest(start.position_m());
+        let s0 = State::at_rest(start.position_m().into());
         let o = &self.object;
         match o.kind {
             ObjectKind::Sphere => {
@@ -168,7 +168,7 @@ impl<'a> Flight<'a> {
                 self.fly(start, member_seed, &mut |s| {
                     let p = s.state.position_m;
                     let radius = (p[0] * p[0] + p[1] * p[1]).sqrt();
-                    push(s.t_s, [crate::linalg::norm(p), radius, p[2]]);
+                    push(s.t_s, [p.norm(), radius, p[2]]);
                 })
                 .map(|_| ())
             },

@@ -23,7 +23,7 @@ pub mod sphere;
 pub use fly::{Flight, FlightModel};
 
 use crate::aero::{AIR_DENSITY_KGPM3, AIR_KINEMATIC_VISCOSITY_M2PS, GRAVITY_MPS2};
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use crate::sim::turbulence::TurbulentWind;
 use crate::wind::WindField;
 
@@ -69,8 +69,8 @@ impl Flow<'_> {
                 let c = self.wind.centre_m(t);
                 let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
                 let r = (dx * dx + dy * dy).sqrt();
-                let u = turb.perturbation_mps(t, r / self.wind.core_radius_m(), norm(v));
-                [v[0] + u[0], v[1] + u[1], v[2] + u[2]]
+                let u = turb.perturbation_mps(t, r / self.wind.core_radius_m(), v.norm());
+                Vec3::new(v[0] + u[0], v[1] + u[1], v[2] + u[2])
             }
         }
     }

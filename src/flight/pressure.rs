@@ -10,7 +10,7 @@
 //! `-Volume grad P` at the centre, which is exact for linear fields.
 
 use crate::aero::{sphere_pressure_force, SphereQuadrature};
-use crate::linalg::{scale, Vec3};
+use crate::Vec3;
 use crate::wind::WindField;
 
 /// Radial step of the tabulated sphere force, m.
@@ -54,7 +54,7 @@ impl PressureForce {
         let n = (TABLE_MAX_R_M / TABLE_STEP_M).ceil() as usize + 1;
         let force_n = (0..n)
             .map(|k| {
-                let c = [k as f64 * TABLE_STEP_M, 0.0, 1.0];
+                let c = Vec3::new(k as f64 * TABLE_STEP_M, 0.0, 1.0);
                 sphere_pressure_force(c, radius_m, &|p| wind.pressure(p, 0.0), &quad)[0]
             })
             .collect();
@@ -65,7 +65,7 @@ impl PressureForce {
     #[inline]
     pub fn force(&self, wind: &dyn WindField, p: Vec3, t: f64) -> Vec3 {
         match self {
-            PressureForce::Off => [0.0; 3],
+            PressureForce::Off => Vec3::zeros(),
             PressureForce::Quadrature { radius_m, quad } => {
                 sphere_pressure_force(p, *radius_m, &|q| wind.pressure(q, t), quad)
             }
@@ -79,13 +79,13 @@ impl PressureForce {
                     _ => force_n.last().copied().unwrap_or(0.0),
                 };
                 if r > 0.0 {
-                    [f * p[0] / r, f * p[1] / r, 0.0]
+                    Vec3::new(f * p[0] / r, f * p[1] / r, 0.0)
                 } else {
-                    [0.0; 3]
+                    Vec3::zeros()
                 }
             }
             PressureForce::Gradient { volume_m3 } => {
-                scale(wind.pressure_gradient(p, t), -volume_m3)
+                wind.pressure_gradient(p, t) * -volume_m3
             }
         }
     }

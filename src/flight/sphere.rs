@@ -5,7 +5,7 @@
 use super::pressure::PressureForce;
 use super::{Air, Flow};
 use crate::aero::{sphere_drag, sphere_volume, DragCurve};
-use crate::linalg::{sub, Vec3};
+use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
 
 /// A sphere flying through a flow.
@@ -34,7 +34,7 @@ impl SphereDynamics<'_> {
     /// Net force (without inertia) on the sphere at `p` moving at `v`, N.
     #[inline]
     pub fn force(&self, t: f64, p: Vec3, v: Vec3) -> Vec3 {
-        let u = sub(self.flow.velocity(p, t), v);
+        let u = self.flow.velocity(p, t) - v;
         let d = sphere_drag(
             u,
             self.diameter_m,
@@ -44,7 +44,7 @@ impl SphereDynamics<'_> {
         );
         let fp = self.pressure.force(self.flow.wind, p, t);
         let up = (self.air.rho_kgpm3 * self.volume_m3() - self.mass_kg) * self.air.g_mps2;
-        [d[0] + fp[0], d[1] + fp[1], d[2] + fp[2] + up]
+        Vec3::new(d[0] + fp[0], d[1] + fp[1], d[2] + fp[2] + up)
     }
 }
 
@@ -53,7 +53,7 @@ impl Dynamics for SphereDynamics<'_> {
     fn accelerations(&self, t: f64, s: &State) -> Accel {
         let f = self.force(t, s.position_m, s.velocity_mps);
         let k = 1.0 / self.mass_kg;
-        Accel::linear([f[0] * k, f[1] * k, f[2] * k])
+        Accel::linear(Vec3::new(f[0] * k, f[1] * k, f[2] * k))
     }
 
     #[inline]

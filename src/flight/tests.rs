@@ -10,7 +10,7 @@ use crate::aero::cylinder::cylinder_volume;
 use crate::aero::{
     reynolds, sphere_volume, CylinderCoefficients, DragCurve, SphereQuadrature, StandardDragCurve,
 };
-use crate::linalg::{dot, norm, Vec3};
+use crate::Vec3;
 use crate::sim::{
     simulate, Dynamics, Integrator, Outcome, Quat, RunConfig, Sample, SampleKind, SampleMode, State,
 };
@@ -191,7 +191,7 @@ fn neutrally_buoyant_sphere_stays_at_rest_in_still_air() {
     let (out, samples) = run(&d, State::at_rest(p0), &rk4(1e-2, 5.0));
     assert!(!out.end.landed());
     for s in &samples {
-        let dp = norm(crate::linalg::sub(s.state.position_m, p0));
+        let dp = (s.state.position_m - p0).norm();
         let v = s.state.speed_mps();
         assert!(
             dp < 1e-12 && v < 1e-12,
@@ -284,7 +284,7 @@ fn tracer_orbit(wind: &RankineVortex, pressure: &PressureForce, r0: f64, dt: f64
     let d = sphere(wind, &StandardDragCurve, pressure, air, mass);
     let p0 = [r0, 0.0, TRACER_Z_M];
     let v0 = wind.velocity(p0, 0.0);
-    let period = TAU * r0 / norm(v0);
+    let period = TAU * r0 / v0.norm();
     let s0 = State {
         velocity_mps: v0,
         ..State::at_rest(p0)
@@ -428,7 +428,7 @@ fn polar_equations_hold_on_a_computed_thesis_path() {
         let a = d.accelerations(w[1].t_s, &w[1].state).linear;
         let e_r = [p1[0] / r1, p1[1] / r1, 0.0];
         let e_t = [-p1[1] / r1, p1[0] / r1, 0.0];
-        let (a_r, a_t) = (dot(a, e_r), dot(a, e_t));
+        let (a_r, a_t) = (a.dot(&e_r), a.dot(&e_t));
         res_r = res_r.max((r_ddot - r1 * th_dot * th_dot - a_r).abs());
         res_t = res_t.max((r1 * th_ddot + 2.0 * r_dot * th_dot - a_t).abs());
         scale_r = scale_r.max(a_r.abs());
@@ -487,7 +487,7 @@ fn fixed_cylinder_keeps_its_attitude_in_the_thesis_vortex() {
         assert_eq!(s.state.omega_body_radps, [0.0; 3], "t {} s", s.t_s);
         let a = d.accelerations(s.t_s, &s.state);
         assert!(
-            a.linear.iter().all(|v| v.is_finite()) && norm(a.linear) > 0.0,
+            a.linear.iter().all(|v| v.is_finite()) && a.linear.norm() > 0.0,
             "t {} s: acceleration {:?}",
             s.t_s,
             a.linear
@@ -514,7 +514,7 @@ fn free_cylinder_falls_broadside_without_turning_in_still_air() {
         let st = s.state;
         let turned = st.attitude.angle_to(Quat::IDENTITY);
         assert!(
-            turned < 1e-12 && norm(st.omega_body_radps) < 1e-12,
+            turned < 1e-12 && st.omega_body_radps.norm() < 1e-12,
             "t {} s: turned {turned:e} rad, omega {:?}",
             s.t_s,
             st.omega_body_radps

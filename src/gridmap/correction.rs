@@ -14,12 +14,17 @@
 
 use super::homography::Homography;
 use super::lattice::Lattice;
-use crate::linalg::solve_in_place;
+use crate::solve_least_squares;
+use nalgebra::DMatrix;
 
 /// Residual magnitude, as a fraction of the spacing, above which a stencil dot
 /// is not trusted for the correction (a mis-detected dot or wild distortion);
 /// the stencil then shrinks.
 pub const CORRECTION_MAX_RESIDUAL_FRACTION: f64 = 0.25;
+
+/// Smallest singular value of a stencil's interpolation matrix, relative to
+/// its largest; at or below it the stencil is not used (it shrinks).
+pub const CORRECTION_RANK_REL: f64 = 1e-14;
 
 /// Node offsets (relative to the cell's lower-left lattice index) tried per
 /// axis, best first.
@@ -118,9 +123,9 @@ fn solve(
     let n = na * nb;
     let s = lattice.s;
     let origin = lattice.coords(i, j);
-    let mut a = vec![0.0; n * n];
-    let mut rd = vec![0.0; n];
-    let mut rh = vec![0.0; n];
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    // Residuals: column 0 in d, column 1 in h.
+    let mut r = DMatrix::<f64>::zeros(n, 2);
     let mut row = 0;
     for &ob in sb {
         for &oa in sa {
@@ -135,31 +140,31 @@ fn solve(
             }
             let t = (q[0] - origin[0]) / s - 0.5;
             let u = (q[1] - origin[1]) / s - 0.5;
-            let r = a.get_mut(row * n..row * n + n)?;
+            if row >= n {
+                return None;
+            }
             let mut col = 0;
             let mut tm = 1.0;
             for _ in 0..na {
                 let mut un = 1.0;
                 for _ in 0..nb {
-                    *r.get_mut(col)? = tm * un;
+                    a[(row, col)] = tm * un;
                     un *= u;
                     col += 1;
                 }
                 tm *= t;
             }
-            *rd.get_mut(row)? = ed;
-            *rh.get_mut(row)? = eh;
+            r[(row, 0)] = ed;
+            r[(row, 1)] = eh;
             row += 1;
         }
     }
-    let mut a2 = a.clone();
-    solve_in_place(&mut a, &mut rd, n)?;
-    solve_in_place(&mut a2, &mut rh, n)?;
+    let x = solve_least_squares(a, &r, CORRECTION_RANK_REL)?;
     let mut coef = [[0.0; 2]; 16];
     for m in 0..na {
         for q in 0..nb {
             let c = coef.get_mut(m * 4 + q)?;
-            *c = [*rd.get(m * nb + q)?, *rh.get(m * nb + q)?];
+            *c = [x[(m * nb + q, 0)], x[(m * nb + q, 1)]];
         }
     }
     Some(Correction { na, nb, coef })

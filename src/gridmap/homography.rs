@@ -1,14 +1,19 @@
 //! Plane-to-plane projective maps (homographies).
 //!
 //! Two fits are offered: [`Homography::from_four`], exact through four point
-//! pairs (one per grid cell), and [`Homography::fit_dlt`], the least-squares
-//! normalised direct linear transform (Hartley normalisation on both sides,
-//! `h33 = 1`, normal equations of the 8-parameter linear system). Both work in
-//! normalised coordinates and compose the normalisations back, so the stored
-//! matrix maps raw source coordinates to raw destination coordinates.
+//! pairs (one per grid cell; `h33 = 1`, the 8x8 linear system solved by LU),
+//! and [`Homography::fit_dlt`], the least-squares normalised direct linear
+//! transform (Hartley normalisation on both sides; `h` is the right singular
+//! vector of the smallest singular value of the `2n x 9` DLT matrix itself,
+//! never of its normal equations, so the condition number is not squared;
+//! exactly four pairs take the four-point solve). Both work in normalised
+//! coordinates and compose the normalisations back, so the stored matrix maps
+//! raw source coordinates to raw destination coordinates. The linear algebra
+//! is nalgebra's.
 
 use super::GridError;
-use crate::linalg::solve_in_place;
+use crate::{Mat3, SVD_MAX_ITERATIONS};
+use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// Relative size of the homogeneous coordinate `w` (against the sum of the
 /// magnitudes of its terms) at or below which a point is treated as mapped to
@@ -29,11 +34,19 @@ pub const SINGULAR_DET_REL: f64 = 1e-12;
 /// of [`Homography::from_four`].
 pub const FOUR_POINT_MIN_AREA: f64 = 1e-9;
 
+/// Smallest LU pivot of the four-point system, relative to its largest
+/// entry; at or below it the system is treated as singular.
+pub const FOUR_POINT_PIVOT_REL: f64 = 1e-14;
+
+/// Smallest ratio of the second-smallest to the largest singular value of the
+/// DLT matrix; at or below it the fit is not unique (rank below 8).
+pub const DLT_RANK_REL: f64 = 1e-10;
+
 /// A projective map of the plane: `[x', y', w]^T = M [x, y, 1]^T`, result
 /// `(x'/w, y'/w)`. `M` is row-major and scaled so its largest entry is 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Homography {
-    m: [f64; 9],
+    m: Mat3,
 }
 
 /// Hartley normalisation of one point set: translate the centroid to the
@@ -69,29 +82,49 @@ impl Normalisation {
         [(p[0] - self.cx) * self.scale, (p[1] - self.cy) * self.scale]
     }
 
-    fn matrix(&self) -> [f64; 9] {
+    fn matrix(&self) -> Mat3 {
         let s = self.scale;
-        [s, 0.0, -s * self.cx, 0.0, s, -s * self.cy, 0.0, 0.0, 1.0]
+        Mat3::new(s, 0.0, -s * self.cx, 0.0, s, -s * self.cy, 0.0, 0.0, 1.0)
     }
 
-    fn inverse_matrix(&self) -> [f64; 9] {
+    fn inverse_matrix(&self) -> Mat3 {
         let r = 1.0 / self.scale;
-        [r, 0.0, self.cx, 0.0, r, self.cy, 0.0, 0.0, 1.0]
+        Mat3::new(r, 0.0, self.cx, 0.0, r, self.cy, 0.0, 0.0, 1.0)
     }
 }
 
-fn mul3(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
-    let mut c = [0.0; 9];
-    for (k, ck) in c.iter_mut().enumerate() {
-        let (r, col) = (k / 3, k % 3);
-        *ck = a[3 * r] * b[col] + a[3 * r + 1] * b[3 + col] + a[3 * r + 2] * b[6 + col];
-    }
-    c
+/// The two DLT rows of the pair `(x, y) -> (xd, yd)` (normalised), over the
+/// nine entries of `H` row-major: `h1·p - xd h3·p = 0`, `h2·p - yd h3·p = 0`.
+fn dlt_rows([x, y]: [f64; 2], [xd, yd]: [f64; 2]) -> [[f64; 9]; 2] {
+    [
+        [x, y, 1.0, 0.0, 0.0, 0.0, -xd * x, -xd * y, -xd],
+        [0.0, 0.0, 0.0, x, y, 1.0, -yd * x, -yd * y, -yd],
+    ]
 }
 
-fn det3(m: &[f64; 9]) -> f64 {
-    m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
-        + m[2] * (m[3] * m[7] - m[4] * m[6])
+/// `H` (normalised, `h33 = 1`) exactly through four normalised pairs: the 8x8
+/// system of their DLT rows solved by LU. `None` when a pivot is at or below
+/// [`FOUR_POINT_PIVOT_REL`] of the largest entry.
+fn solve_four(s: &[[f64; 2]], d: &[[f64; 2]]) -> Option<Mat3> {
+    let mut a = SMatrix::<f64, 8, 8>::zeros();
+    let mut b = SVector::<f64, 8>::zeros();
+    for (k, (p, q)) in s.iter().zip(d).take(4).enumerate() {
+        for (r, row) in dlt_rows(*p, *q).iter().enumerate() {
+            for c in 0..8 {
+                a[(2 * k + r, c)] = row[c];
+            }
+            // Move the h33 = 1 column to the right-hand side.
+            b[2 * k + r] = -row[8];
+        }
+    }
+    let amax = a.amax();
+    let lu = a.lu();
+    let tiny = lu.u().diagonal().amin() <= FOUR_POINT_PIVOT_REL * amax;
+    if tiny || !amax.is_finite() {
+        return None;
+    }
+    let h = lu.solve(&b).filter(|h| h.iter().all(|v| v.is_finite()))?;
+    Some(Mat3::new(h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], 1.0))
 }
 
 fn check_finite(points: &[[f64; 2]]) -> Result<(), GridError> {
@@ -131,43 +164,49 @@ impl Homography {
     /// The identity map.
     pub fn identity() -> Self {
         Homography {
-            m: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+            m: Mat3::identity(),
         }
     }
 
     /// A homography from its row-major 3x3 matrix (any nonzero scale).
     /// Returns `None` for a non-finite or singular matrix.
     pub fn from_matrix(m: [f64; 9]) -> Option<Self> {
+        Self::from_mat3(Mat3::from_row_slice(&m))
+    }
+
+    /// [`Homography::from_matrix`] for an nalgebra matrix.
+    fn from_mat3(m: Mat3) -> Option<Self> {
         let big = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if !(big > 0.0 && big.is_finite()) {
             return None;
         }
         let m = m.map(|v| v / big);
-        (det3(&m).abs() > SINGULAR_DET_REL).then_some(Homography { m })
+        (m.determinant().abs() > SINGULAR_DET_REL).then_some(Homography { m })
     }
 
     /// The row-major 3x3 matrix, scaled so its largest entry is 1 in magnitude.
     pub fn matrix(&self) -> [f64; 9] {
-        self.m
+        std::array::from_fn(|k| self.m[(k / 3, k % 3)])
     }
 
     /// Compose the normalised solution back into raw coordinates:
     /// `M = N_dst^-1 * Hn * N_src`.
-    fn compose(hn: [f64; 9], src: &Normalisation, dst: &Normalisation) -> Result<Self, GridError> {
+    fn compose(hn: Mat3, src: &Normalisation, dst: &Normalisation) -> Result<Self, GridError> {
         let big = hn.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-        if !(big.is_finite() && det3(&hn).abs() > SINGULAR_DET_REL * big * big * big) {
+        if !(big.is_finite() && hn.determinant().abs() > SINGULAR_DET_REL * big * big * big) {
             return Err(GridError::Degenerate {
                 what: "the fitted homography is singular",
             });
         }
-        let m = mul3(&dst.inverse_matrix(), &mul3(&hn, &src.matrix()));
-        Homography::from_matrix(m).ok_or(GridError::Degenerate {
+        let m = dst.inverse_matrix() * (hn * src.matrix());
+        Homography::from_mat3(m).ok_or(GridError::Degenerate {
             what: "the fitted homography is singular or overflows",
         })
     }
 
-    /// Least-squares homography mapping `src[k]` to `dst[k]` (normalised DLT
-    /// with `h33 = 1`). Needs at least 4 pairs, neither side collinear.
+    /// Least-squares homography mapping `src[k]` to `dst[k]` (normalised DLT,
+    /// smallest right singular vector; exact through exactly 4 pairs). Needs
+    /// at least 4 pairs, neither side collinear.
     ///
     /// Errors: `TooFewDots` (fewer than 4 pairs), `NonFinite` (index of the
     /// first bad pair), `Degenerate` (length mismatch, coincident or collinear
@@ -187,28 +226,15 @@ impl Homography {
         let nd = Normalisation::of(dst, "all destination points coincide or overflow")?;
         check_spread(src, &ns, "the source points are collinear")?;
         check_spread(dst, &nd, "the destination points are collinear")?;
-        let mut ata = [0.0; 64];
-        let mut atb = [0.0; 8];
-        for (p, q) in src.iter().zip(dst) {
-            let [x, y] = ns.fwd(*p);
-            let [xd, yd] = nd.fwd(*q);
-            let r1 = [x, y, 1.0, 0.0, 0.0, 0.0, -xd * x, -xd * y];
-            let r2 = [0.0, 0.0, 0.0, x, y, 1.0, -yd * x, -yd * y];
-            for (row, rhs) in [(r1, xd), (r2, yd)] {
-                for a in 0..8 {
-                    atb[a] += row[a] * rhs;
-                    for b in 0..8 {
-                        ata[8 * a + b] += row[a] * row[b];
-                    }
-                }
-            }
-        }
-        solve_in_place(&mut ata, &mut atb, 8).ok_or(GridError::Degenerate {
-            what: "the homography normal equations are singular",
-        })?;
-        let hn = [
-            atb[0], atb[1], atb[2], atb[3], atb[4], atb[5], atb[6], atb[7], 1.0,
-        ];
+        let s: Vec<[f64; 2]> = src.iter().map(|p| ns.fwd(*p)).collect();
+        let d: Vec<[f64; 2]> = dst.iter().map(|p| nd.fwd(*p)).collect();
+        let hn = if s.len() == 4 {
+            solve_four(&s, &d).ok_or(GridError::Degenerate {
+                what: "the four-point homography system is singular",
+            })?
+        } else {
+            fit_dlt_svd(&s, &d)?
+        };
         Self::compose(hn, &ns, &nd)
     }
 
@@ -233,22 +259,9 @@ impl Homography {
                 what: "three of the four destination points are collinear",
             });
         }
-        let mut a = [0.0; 64];
-        let mut b = [0.0; 8];
-        for (k, (p, q)) in s.iter().zip(&d).enumerate() {
-            let [x, y] = *p;
-            let [xd, yd] = *q;
-            let r1 = [x, y, 1.0, 0.0, 0.0, 0.0, -xd * x, -xd * y];
-            let r2 = [0.0, 0.0, 0.0, x, y, 1.0, -yd * x, -yd * y];
-            a[16 * k..16 * k + 8].copy_from_slice(&r1);
-            a[16 * k + 8..16 * k + 16].copy_from_slice(&r2);
-            b[2 * k] = xd;
-            b[2 * k + 1] = yd;
-        }
-        solve_in_place(&mut a, &mut b, 8).ok_or(GridError::Degenerate {
+        let hn = solve_four(&s, &d).ok_or(GridError::Degenerate {
             what: "the four-point homography system is singular",
         })?;
-        let hn = [b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], 1.0];
         Self::compose(hn, &ns, &nd)
     }
 
@@ -257,14 +270,14 @@ impl Homography {
     #[inline]
     pub fn apply(&self, p: [f64; 2]) -> Option<[f64; 2]> {
         let m = &self.m;
-        let wx = m[6] * p[0];
-        let wy = m[7] * p[1];
-        let w = wx + wy + m[8];
-        if w.is_nan() || w.abs() <= W_REL_EPS * (wx.abs() + wy.abs() + m[8].abs()) {
+        let wx = m[(2, 0)] * p[0];
+        let wy = m[(2, 1)] * p[1];
+        let w = wx + wy + m[(2, 2)];
+        if w.is_nan() || w.abs() <= W_REL_EPS * (wx.abs() + wy.abs() + m[(2, 2)].abs()) {
             return None;
         }
-        let x = (m[0] * p[0] + m[1] * p[1] + m[2]) / w;
-        let y = (m[3] * p[0] + m[4] * p[1] + m[5]) / w;
+        let x = (m[(0, 0)] * p[0] + m[(0, 1)] * p[1] + m[(0, 2)]) / w;
+        let y = (m[(1, 0)] * p[0] + m[(1, 1)] * p[1] + m[(1, 2)]) / w;
         (x.is_finite() && y.is_finite()).then_some([x, y])
     }
 
@@ -273,10 +286,40 @@ impl Homography {
     /// `None` at infinity or for non-finite input.
     pub fn orientation_at(&self, p: [f64; 2]) -> Option<f64> {
         let m = &self.m;
-        let w = m[6] * p[0] + m[7] * p[1] + m[8];
-        let j = det3(m) * w;
+        let w = m[(2, 0)] * p[0] + m[(2, 1)] * p[1] + m[(2, 2)];
+        let j = m.determinant() * w;
         (j.is_finite() && j != 0.0 && p[0].is_finite() && p[1].is_finite()).then(|| j.signum())
     }
+}
+
+/// `H` (normalised) from `n >= 5` normalised pairs: the right singular vector
+/// of the smallest singular value of the `2n x 9` DLT matrix, signed so that
+/// `h33 >= 0`. `Degenerate` when the second-smallest singular value is at or
+/// below [`DLT_RANK_REL`] of the largest (no unique fit).
+fn fit_dlt_svd(s: &[[f64; 2]], d: &[[f64; 2]]) -> Result<Mat3, GridError> {
+    let singular = || GridError::Degenerate {
+        what: "the homography DLT system is rank-deficient",
+    };
+    let mut a = DMatrix::<f64>::zeros(2 * s.len(), 9);
+    for (k, (p, q)) in s.iter().zip(d).enumerate() {
+        for (r, row) in dlt_rows(*p, *q).iter().enumerate() {
+            for (c, v) in row.iter().enumerate() {
+                a[(2 * k + r, c)] = *v;
+            }
+        }
+    }
+    let svd = a
+        .try_svd(false, true, f64::EPSILON, SVD_MAX_ITERATIONS)
+        .ok_or_else(singular)?;
+    let v_t = svd.v_t.as_ref().ok_or_else(singular)?;
+    let sv = &svd.singular_values;
+    // `try_svd` sorts the singular values in descending order.
+    if sv.len() < 9 || !(sv[7] > DLT_RANK_REL * sv[0]) {
+        return Err(singular());
+    }
+    let h = v_t.row(8);
+    let sign = if h[8] < 0.0 { -1.0 } else { 1.0 };
+    Ok(Mat3::from_fn(|r, c| sign * h[3 * r + c]))
 }
 
 /// True when no three of the four points are collinear (triangle areas above

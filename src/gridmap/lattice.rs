@@ -3,7 +3,8 @@
 //! dots densely by lattice position.
 
 use super::{GridDot, GridError};
-use crate::linalg::solve_in_place;
+use crate::solve_least_squares;
+use nalgebra::DMatrix;
 
 /// Two sorted grid coordinates closer than this (m) are the same lattice
 /// line when the spacing is inferred.
@@ -16,6 +17,10 @@ pub const LATTICE_TOL_FRACTION: f64 = 0.01;
 /// Largest number of lattice points (columns x rows of the index bounding
 /// box) the dense dot and cell tables may have.
 pub const MAX_LATTICE_POINTS: usize = 1 << 20;
+
+/// Smallest singular value of the refinement's design matrix, relative to
+/// its largest, for the least-squares refinement to be used.
+pub const REFINE_RANK_REL: f64 = 1e-7;
 
 /// The square lattice of one grid: `d = d0 + i s`, `h = h0 + j s`.
 #[derive(Debug, Clone)]
@@ -195,24 +200,21 @@ fn refine(
     h_min: f64,
     s: f64,
 ) -> (f64, f64, f64) {
-    let n = dots.len() as f64;
-    let (mut si, mut sj, mut sii) = (0.0, 0.0, 0.0);
-    let (mut bd, mut bh, mut bs) = (0.0, 0.0, 0.0);
-    for (g, &(i, j)) in dots.iter().zip(index) {
-        let (fi, fj) = (i as f64, j as f64);
-        let (dd, dh) = (g.d_m - d_min, g.h_m - h_min);
-        si += fi;
-        sj += fj;
-        sii += fi * fi + fj * fj;
-        bd += dd;
-        bh += dh;
-        bs += fi * dd + fj * dh;
+    // Rows (1, 0, i) -> d - d_min and (0, 1, j) -> h - h_min over (d0, h0, s).
+    let rows = 2 * dots.len();
+    let mut a = DMatrix::<f64>::zeros(rows, 3);
+    let mut b = DMatrix::<f64>::zeros(rows, 1);
+    for (k, (g, &(i, j))) in dots.iter().zip(index).enumerate() {
+        a[(2 * k, 0)] = 1.0;
+        a[(2 * k, 2)] = i as f64;
+        b[2 * k] = g.d_m - d_min;
+        a[(2 * k + 1, 1)] = 1.0;
+        a[(2 * k + 1, 2)] = j as f64;
+        b[2 * k + 1] = g.h_m - h_min;
     }
-    let mut a = [n, 0.0, si, 0.0, n, sj, si, sj, sii];
-    let mut b = [bd, bh, bs];
-    match solve_in_place(&mut a, &mut b, 3) {
-        Some(()) if (b[2] - s).abs() <= LATTICE_TOL_FRACTION * s && b[2] > 0.0 => {
-            (d_min + b[0], h_min + b[1], b[2])
+    match solve_least_squares(a, &b, REFINE_RANK_REL) {
+        Some(x) if (x[2] - s).abs() <= LATTICE_TOL_FRACTION * s && x[2] > 0.0 => {
+            (d_min + x[0], h_min + x[1], x[2])
         }
         _ => (d_min, h_min, s),
     }

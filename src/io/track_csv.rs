@@ -7,7 +7,7 @@
 //! unless the study's closed form was used.
 
 use super::csv::{CsvError, CsvReader};
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use std::io::{BufRead, Write};
 use std::path::Path;
 
@@ -69,11 +69,11 @@ pub fn write_track_header(w: &mut dyn Write, stereo: bool) -> std::io::Result<()
 
 /// Write one row (derived columns computed here).
 pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
-    let [x, y, z] = r.position_m;
+    let [x, y, z]: [f64; 3] = r.position_m.into();
     let radius = x.hypot(y);
     let theta = y.atan2(x);
     let radial = radius.hypot(z);
-    let [vx, vy, vz] = r.velocity_mps;
+    let [vx, vy, vz]: [f64; 3] = r.velocity_mps.into();
     let frame = r.frame.map(|f| f.to_string()).unwrap_or_default();
     write!(
         w,
@@ -89,7 +89,7 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
         vx,
         vy,
         vz,
-        norm(r.velocity_mps)
+        r.velocity_mps.norm()
     )?;
     if let Some(s) = r.stereo {
         let spread = s.z_spread_mm.map(|v| format!("{v:.4}")).unwrap_or_default();
@@ -132,7 +132,7 @@ fn parse_track_points<R: BufRead>(mut r: CsvReader<R>) -> Result<Vec<TrackPoint>
     while let Some(row) = r.next_row()? {
         pts.push(TrackPoint {
             time_s: row.f64(idx[0])?,
-            position_m: [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?],
+            position_m: Vec3::new(row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?),
         });
     }
     if pts.is_empty() {

@@ -2,7 +2,6 @@
 //! suffixes; empty cells mean "not available".
 
 use super::ReportItem;
-use crate::linalg::norm;
 use std::fmt::Write as _;
 
 /// The comparison table.
@@ -42,7 +41,7 @@ fn simulation_csv(item: &ReportItem) -> String {
     );
     for (k, (time, p)) in s.times_s.iter().zip(&s.positions_m).enumerate() {
         let p = *p;
-        let v = s.velocities_mps.get(k).copied().unwrap_or([f64::NAN; 3]);
+        let v = s.velocities_mps.get(k).copied().unwrap_or(crate::Vec3::repeat(f64::NAN));
         let _ = writeln!(
             t,
             "{time:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{}",
@@ -50,11 +49,11 @@ fn simulation_csv(item: &ReportItem) -> String {
             p[1],
             p[2],
             p[0].hypot(p[1]),
-            norm(p),
+            p.norm(),
             cell(Some(v[0]), 5),
             cell(Some(v[1]), 5),
             cell(Some(v[2]), 5),
-            cell(Some(norm(v)), 5),
+            cell(Some(v.norm()), 5),
         );
     }
     t

@@ -1,8 +1,9 @@
 //! The interface between the generic integrators and a force model.
 
-use super::state::{State, OMEGA, POS, QUAT, VEL, Y};
+use super::state::{store_quaternion, State, OMEGA, POS, VEL, Y};
 use super::SimError;
-use crate::linalg::Vec3;
+use crate::Vec3;
+use nalgebra::Quaternion;
 
 /// Accelerations of a rigid body at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -20,7 +21,7 @@ impl Accel {
     pub fn linear(a: Vec3) -> Self {
         Accel {
             linear: a,
-            angular_body: [0.0; 3],
+            angular_body: Vec3::zeros(),
         }
     }
 }
@@ -55,12 +56,13 @@ pub(crate) fn derivative<D: Dynamics + ?Sized>(d: &D, t: f64, y: &Y) -> Result<Y
     let a = d.accelerations(t, &s);
     let mut f = [0.0; 13];
     f[POS..POS + 3].copy_from_slice(&y[VEL..VEL + 3]);
-    f[VEL..VEL + 3].copy_from_slice(&a.linear);
+    f[VEL..VEL + 3].copy_from_slice(a.linear.as_slice());
     let mut ok = a.linear.iter().all(|v| v.is_finite());
     if rotates {
-        let dq = s.attitude.derivative(s.omega_body_radps);
-        f[QUAT..QUAT + 4].copy_from_slice(&dq.to_array());
-        f[OMEGA..OMEGA + 3].copy_from_slice(&a.angular_body);
+        // q' = ½ q ⊗ (0, ω_body)
+        let dq = s.attitude.into_inner() * Quaternion::from_imag(s.omega_body_radps) * 0.5;
+        store_quaternion(&mut f, &dq);
+        f[OMEGA..OMEGA + 3].copy_from_slice(a.angular_body.as_slice());
         ok &= a.angular_body.iter().all(|v| v.is_finite());
     }
     if ok {

@@ -8,6 +8,7 @@ use super::integrate::{DormandPrince, Integrator, Rk4, Step, Stepper, ThesisStep
 use super::output::{RateClock, Sample, SampleKind};
 use super::state::{State, N};
 use super::{Dynamics, SimError};
+use nalgebra::UnitQuaternion;
 
 /// Slack on the last sample time at the time limit, in seconds per second
 /// of run time (so `t0 + k / hz` equal to the end time up to rounding is
@@ -90,10 +91,16 @@ pub fn simulate<D: Dynamics + ?Sized>(
         });
     }
     let mut s0 = s0;
-    s0.attitude = s0.attitude.try_normalised().ok_or(SimError::Config {
-        what: "initial attitude (finite, non-zero quaternion)",
-        value: s0.attitude.norm(),
-    })?;
+    // The caller's quaternion need not be unit (`new_unchecked`); rescale it.
+    let q = s0.attitude.into_inner();
+    let qn = q.norm();
+    if !(qn > 0.0 && qn.is_finite()) {
+        return Err(SimError::Config {
+            what: "initial attitude (finite, non-zero quaternion)",
+            value: qn,
+        });
+    }
+    s0.attitude = UnitQuaternion::new_unchecked(q * (1.0 / qn));
     if !s0.is_finite() || s0.check(t0).is_err() {
         return Err(SimError::Config {
             what: "initial state (finite, speeds below the divergence limits)",

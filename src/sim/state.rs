@@ -1,9 +1,14 @@
 //! The rigid-body state integrated by [`crate::sim::simulate`] and its flat
 //! 13-component form used inside the integrators.
+//!
+//! The attitude is nalgebra's `UnitQuaternion` (Hamilton convention, body to
+//! world: `v_world = q * v_body`). nalgebra stores a quaternion's coordinates
+//! as `[i, j, k, w]`; the flat state stores them as `[w, x, y, z]`, and
+//! [`State::to_y`] and [`State::from_y`] are the only places that convert.
 
-use super::quaternion::Quat;
 use super::SimError;
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
+use nalgebra::{Quaternion, UnitQuaternion};
 use std::fmt;
 
 /// Speed above which a run is declared diverged, m/s. Debris in a laboratory
@@ -37,7 +42,7 @@ pub struct State {
     pub velocity_mps: Vec3,
     /// Unit quaternion rotating body vectors into the vortex frame; stays the
     /// identity for objects that do not rotate.
-    pub attitude: Quat,
+    pub attitude: UnitQuaternion<f64>,
     /// Angular velocity in body axes, rad/s.
     pub omega_body_radps: Vec3,
 }
@@ -48,22 +53,22 @@ impl State {
     pub fn at_rest(position_m: Vec3) -> Self {
         State {
             position_m,
-            velocity_mps: [0.0; 3],
-            attitude: Quat::IDENTITY,
-            omega_body_radps: [0.0; 3],
+            velocity_mps: Vec3::zeros(),
+            attitude: UnitQuaternion::identity(),
+            omega_body_radps: Vec3::zeros(),
         }
     }
 
     /// Speed, m/s.
     pub fn speed_mps(&self) -> f64 {
-        norm(self.velocity_mps)
+        self.velocity_mps.norm()
     }
 
     /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.position_m.iter().all(|v| v.is_finite())
             && self.velocity_mps.iter().all(|v| v.is_finite())
-            && self.attitude.is_finite()
+            && self.attitude.coords.iter().all(|v| v.is_finite())
             && self.omega_body_radps.iter().all(|v| v.is_finite())
     }
 
@@ -72,8 +77,9 @@ impl State {
         let v = self.velocity_mps;
         let q = self.attitude;
         let w = self.omega_body_radps;
+        // nalgebra's `[i, j, k, w]` into the state's `[w, x, y, z]`.
         [
-            p[0], p[1], p[2], v[0], v[1], v[2], q.w, q.x, q.y, q.z, w[0], w[1], w[2],
+            p[0], p[1], p[2], v[0], v[1], v[2], q.w, q.i, q.j, q.k, w[0], w[1], w[2],
         ]
     }
 
@@ -82,10 +88,10 @@ impl State {
     #[inline(always)]
     pub(crate) fn from_y(y: &Y) -> Self {
         State {
-            position_m: [y[POS], y[POS + 1], y[POS + 2]],
-            velocity_mps: [y[VEL], y[VEL + 1], y[VEL + 2]],
-            attitude: Quat::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]),
-            omega_body_radps: [y[OMEGA], y[OMEGA + 1], y[OMEGA + 2]],
+            position_m: Vec3::new(y[POS], y[POS + 1], y[POS + 2]),
+            velocity_mps: Vec3::new(y[VEL], y[VEL + 1], y[VEL + 2]),
+            attitude: UnitQuaternion::new_unchecked(quaternion_of(y)),
+            omega_body_radps: Vec3::new(y[OMEGA], y[OMEGA + 1], y[OMEGA + 2]),
         }
     }
 
@@ -95,7 +101,9 @@ impl State {
     #[inline(always)]
     pub(crate) fn from_y_unit(y: &Y) -> Self {
         let mut s = Self::from_y(y);
-        s.attitude = s.attitude.normalised();
+        // Divide even a zero or non-finite quaternion: divergence stays NaN.
+        let q = s.attitude.into_inner();
+        s.attitude = UnitQuaternion::new_unchecked(q * (1.0 / q.norm()));
         s
     }
 
@@ -103,8 +111,8 @@ impl State {
     /// than [`MAX_SPEED_MPS`] / [`MAX_ANGULAR_SPEED_RADPS`].
     #[inline]
     pub(crate) fn check(&self, t_s: f64) -> Result<(), SimError> {
-        let v2 = crate::linalg::dot(self.velocity_mps, self.velocity_mps);
-        let w2 = crate::linalg::dot(self.omega_body_radps, self.omega_body_radps);
+        let v2 = self.velocity_mps.dot(&self.velocity_mps);
+        let w2 = self.omega_body_radps.dot(&self.omega_body_radps);
         if self.is_finite()
             && v2 <= MAX_SPEED_MPS * MAX_SPEED_MPS
             && w2 <= MAX_ANGULAR_SPEED_RADPS * MAX_ANGULAR_SPEED_RADPS
@@ -124,10 +132,10 @@ impl State {
                 "speed {:.6e} m/s above the limit {MAX_SPEED_MPS:e} m/s",
                 self.speed_mps()
             )
-        } else if norm(self.omega_body_radps) > MAX_ANGULAR_SPEED_RADPS {
+        } else if self.omega_body_radps.norm() > MAX_ANGULAR_SPEED_RADPS {
             format!(
                 "angular speed {:.6e} rad/s above the limit {MAX_ANGULAR_SPEED_RADPS:e} rad/s",
-                norm(self.omega_body_radps)
+                self.omega_body_radps.norm()
             )
         } else {
             "state check failed".to_string()
@@ -146,9 +154,22 @@ impl State {
     }
 }
 
+/// The quaternion stored at [`QUAT`] in `y` as `[w, x, y, z]` (not
+/// normalised), in nalgebra's form.
+#[inline(always)]
+pub(crate) fn quaternion_of(y: &Y) -> Quaternion<f64> {
+    Quaternion::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3])
+}
+
+/// Store `q` at [`QUAT`] in `y` as `[w, x, y, z]`.
+#[inline(always)]
+pub(crate) fn store_quaternion(y: &mut Y, q: &Quaternion<f64>) {
+    y[QUAT..QUAT + 4].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+}
+
 impl Default for State {
     fn default() -> Self {
-        State::at_rest([0.0; 3])
+        State::at_rest(Vec3::zeros())
     }
 }
 
@@ -162,7 +183,7 @@ impl fmt::Display for State {
             f,
             "x = [{:.6}, {:.6}, {:.6}] m, v = [{:.6}, {:.6}, {:.6}] m/s, \
              q = [{:.6}, {:.6}, {:.6}, {:.6}], omega = [{:.6}, {:.6}, {:.6}] rad/s",
-            p[0], p[1], p[2], v[0], v[1], v[2], q.w, q.x, q.y, q.z, w[0], w[1], w[2]
+            p[0], p[1], p[2], v[0], v[1], v[2], q.w, q.i, q.j, q.k, w[0], w[1], w[2]
         )
     }
 }
@@ -174,13 +195,18 @@ mod tests {
     #[test]
     fn flat_round_trip_and_checks() {
         let s = State {
-            position_m: [1.0, 2.0, 3.0],
-            velocity_mps: [4.0, 5.0, 6.0],
-            attitude: Quat::from_axis_angle([0.0, 0.0, 1.0], 0.5),
-            omega_body_radps: [7.0, 8.0, 9.0],
+            position_m: Vec3::new(1.0, 2.0, 3.0),
+            velocity_mps: Vec3::new(4.0, 5.0, 6.0),
+            attitude: UnitQuaternion::from_axis_angle(&Vec3::z_axis(), 0.5),
+            omega_body_radps: Vec3::new(7.0, 8.0, 9.0),
         };
-        let back = State::from_y(&s.to_y());
-        assert!((back.attitude.angle_to(s.attitude)).abs() < 1e-15);
+        let y = s.to_y();
+        // The flat state holds [w, x, y, z]: cos(0.25) first, sin(0.25) last.
+        assert_eq!(y[QUAT], 0.25_f64.cos());
+        assert_eq!(y[QUAT + 3], 0.25_f64.sin());
+        let back = State::from_y(&y);
+        assert!((back.attitude.angle_to(&s.attitude)).abs() < 1e-15);
+        assert_eq!(back.attitude, s.attitude);
         assert_eq!(back.position_m, s.position_m);
         assert_eq!(back.omega_body_radps, s.omega_body_radps);
         assert!(s.check(0.0).is_ok());

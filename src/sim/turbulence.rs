@@ -30,7 +30,7 @@
 
 use super::ensemble::member_seed;
 use super::SimError;
-use crate::linalg::Vec3;
+use crate::Vec3;
 use crate::rng::Rng;
 
 /// Turbulence ticks per (shorter) integral time scale.
@@ -139,11 +139,11 @@ impl TurbulenceProcess {
             });
         }
         let mut rng = Rng::seed_from(seed);
-        let u = [
+        let u = Vec3::new(
             sigma * rng.normal(),
             sigma * rng.normal(),
             sigma * rng.normal(),
-        ];
+        );
         Ok(TurbulenceProcess {
             sigma,
             time_scale_s,
@@ -258,7 +258,7 @@ impl TurbulentWind {
     fn lerp(path: &[Vec3], x: f64) -> Vec3 {
         let last = path.len().saturating_sub(1);
         if path.is_empty() {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         if x.is_nan() || x <= 0.0 {
             return path[0];
@@ -269,11 +269,11 @@ impl TurbulentWind {
         }
         let (i, f) = (i as usize, x - i);
         let (a, b) = (path[i], path[i + 1]);
-        [
+        Vec3::new(
             a[0] + f * (b[0] - a[0]),
             a[1] + f * (b[1] - a[1]),
             a[2] + f * (b[2] - a[2]),
-        ]
+        )
     }
 
     /// The unit-variance inside path at `t` (held constant beyond its ends).
@@ -292,11 +292,11 @@ impl TurbulentWind {
         let (sin, cos) = (0.5 * std::f64::consts::PI * s).sin_cos();
         let x = (t - self.t0) / self.tick_s;
         let (a, b) = (Self::lerp(&self.inside, x), Self::lerp(&self.outside, x));
-        [
+        Vec3::new(
             cos * a[0] + sin * b[0],
             cos * a[1] + sin * b[1],
             cos * a[2] + sin * b[2],
-        ]
+        )
     }
 
     /// Velocity perturbation to add to the mean wind at time `t` and radius
@@ -304,6 +304,6 @@ impl TurbulentWind {
     pub fn perturbation_mps(&self, t: f64, r_over_rc: f64, reference_speed_mps: f64) -> Vec3 {
         let k = self.spec.intensity(r_over_rc) * reference_speed_mps;
         let u = self.unit(t, r_over_rc);
-        [k * u[0], k * u[1], k * u[2]]
+        Vec3::new(k * u[0], k * u[1], k * u[2])
     }
 }

@@ -6,7 +6,7 @@
 //! `1 + k1 r^2 + k2 r^4` with `r^2 = x^2 + y^2`, and lands on pixel
 //! `(cx + f x', cy + f y')`. `k1 < 0` is barrel distortion.
 
-use crate::linalg::{cross, dot, normalize, sub, Vec3};
+use crate::{normalize_finite, Vec3};
 
 /// A calibrated pinhole camera.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,9 +46,9 @@ impl PinholeCamera {
         k1: f64,
         k2: f64,
     ) -> Option<PinholeCamera> {
-        let forward = normalize(sub(target, centre))?;
-        let right = normalize(cross(forward, [0.0, 0.0, 1.0]))?;
-        let down = cross(forward, right);
+        let forward = normalize_finite(target - centre)?;
+        let right = normalize_finite(forward.cross(&Vec3::z()))?;
+        let down = forward.cross(&right);
         Some(PinholeCamera {
             centre_m: centre,
             axes: [right, down, forward],
@@ -65,13 +65,13 @@ impl PinholeCamera {
     /// Pixel of a rig-frame point, or `None` behind the camera or outside the
     /// radius where the distortion model is one-to-one.
     pub fn project(&self, p: Vec3) -> Option<[f64; 2]> {
-        let q = sub(p, self.centre_m);
-        let z = dot(self.axes[2], q);
+        let q = p - self.centre_m;
+        let z = self.axes[2].dot(&q);
         if z <= 1e-9 {
             return None;
         }
-        let x = dot(self.axes[0], q) / z;
-        let y = dot(self.axes[1], q) / z;
+        let x = self.axes[0].dot(&q) / z;
+        let y = self.axes[1].dot(&q) / z;
         let r2 = x * x + y * y;
         // Past the radius where r (1 + k1 r^2 + k2 r^4) stops growing, the
         // model folds far-off points back into the image: outside the lens.
@@ -109,7 +109,7 @@ mod tests {
         for i in 0..3 {
             for j in 0..3 {
                 let e = if i == j { 1.0 } else { 0.0 };
-                assert_relative_eq!(dot(cam.axes[i], cam.axes[j]), e, epsilon = 1e-12);
+                assert_relative_eq!(cam.axes[i].dot(&cam.axes[j]), e, epsilon = 1e-12);
             }
         }
         // Up in the world is up in the image (smaller v).

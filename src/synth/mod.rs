@@ -21,7 +21,7 @@ pub mod write;
 
 use crate::gridmap::GridDot;
 use crate::io::PixelObs;
-use crate::linalg::Vec3;
+use crate::Vec3;
 use crate::rig::Rig;
 use crate::rng::Rng;
 use camera::PinholeCamera;
@@ -85,7 +85,7 @@ impl Default for SceneSpec {
             k1: -0.08,
             k2: 0.0,
             grid_spacing_m: THESIS_GRID_SPACING_M,
-            aim_vortex_m: [0.0, 0.0, 0.5],
+            aim_vortex_m: Vec3::new(0.0, 0.0, 0.5),
             noise_px: 0.0,
             grid_noise_px: 0.0,
             dropout: 0.0,

@@ -1,6 +1,6 @@
 //! Known object paths in the vortex frame, for synthetic scenes.
 
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Standard gravity used by the synthetic fall, m/s^2.
 const GRAVITY_MPS2: f64 = 9.81;
@@ -105,11 +105,11 @@ impl PathSpec {
                     (Some(a), Some(b)) => {
                         let (t0, t1) = (times_s[k - 1], times_s[k]);
                         let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
-                        std::array::from_fn(|i| a[i] + (b[i] - a[i]) * w)
+                        Vec3::from_fn(|i, _| a[i] + (b[i] - a[i]) * w)
                     }
                     (Some(a), None) => *a,
                     (None, Some(b)) => *b,
-                    (None, None) => [0.0; 3],
+                    (None, None) => Vec3::zeros(),
                 }
             }
             PathSpec::Hanging {
@@ -119,7 +119,7 @@ impl PathSpec {
                 ..
             } => {
                 let th = 2.0 * std::f64::consts::PI * t / period_s;
-                [radius_m * th.cos(), radius_m * th.sin(), height_m]
+                Vec3::new(radius_m * th.cos(), radius_m * th.sin(), height_m)
             }
             PathSpec::Spiral {
                 r0_m,
@@ -133,7 +133,7 @@ impl PathSpec {
                 let r = r0_m + 0.5 * radial_accel_mps2 * t * t;
                 let th = theta0_rad + omega_radps * t;
                 let z = h0_m - 0.5 * fall_share_of_g * GRAVITY_MPS2 * t * t;
-                [r * th.cos(), r * th.sin(), z]
+                Vec3::new(r * th.cos(), r * th.sin(), z)
             }
         }
     }

@@ -3,7 +3,7 @@
 
 use super::TruthRow;
 use crate::io::{CsvError, CsvReader};
-use crate::linalg::{norm, sub, Vec3};
+use crate::Vec3;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -25,7 +25,7 @@ pub fn score(track: &[(i64, Vec3)], truth: &[TruthRow]) -> TruthScore {
     let mut sum2 = 0.0;
     for (frame, p) in track {
         if let Some(t) = by_frame.get(frame) {
-            let e = norm(sub(*p, *t)) * 1e3;
+            let e = (*p - *t).norm() * 1e3;
             sum2 += e * e;
             s.max_mm = s.max_mm.max(e);
             s.matched += 1;
@@ -46,7 +46,7 @@ pub fn read_framed_positions(path: &Path) -> Result<Vec<(i64, Vec3)>, CsvError> 
     while let Some(row) = r.next_row()? {
         rows.push((
             row.i64(idx[0])?,
-            [row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?],
+            Vec3::new(row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?),
         ));
     }
     Ok(rows)
@@ -62,7 +62,7 @@ pub fn read_truth(path: &Path) -> Result<Vec<TruthRow>, CsvError> {
         rows.push(TruthRow {
             time_s: row.f64(i[0])?,
             frame: row.i64(i[1])?,
-            position_m: [row.f64(i[2])?, row.f64(i[3])?, row.f64(i[4])?],
+            position_m: Vec3::new(row.f64(i[2])?, row.f64(i[3])?, row.f64(i[4])?),
         });
     }
     Ok(rows)
@@ -86,7 +86,7 @@ pub fn sample_pixel_pairs(
             (rng.uniform() - 0.5) * 1.6,
             0.05 + rng.uniform() * 1.2,
         ];
-        let q = rig.vortex_to_rig(p);
+        let q = rig.vortex_to_rig(p.into());
         if let (Some(a), Some(b)) = (cameras[0].project(q), cameras[1].project(q)) {
             if cameras[0].in_image(a, super::IMAGE_MARGIN_PX)
                 && cameras[1].in_image(b, super::IMAGE_MARGIN_PX)

@@ -129,7 +129,7 @@ pub fn write_scene(dir: &Path, spec: &SceneSpec, scene: &Scene) -> Result<(), Sc
         let w = o.writer();
         writeln!(w, "time_s,frame,x_m,y_m,z_m")?;
         for t in &scene.truth {
-            let [x, y, z] = t.position_m;
+            let [x, y, z]: [f64; 3] = t.position_m.into();
             writeln!(w, "{:.6},{},{:.9},{:.9},{:.9}", t.time_s, t.frame, x, y, z)?;
         }
         Ok(())

@@ -161,7 +161,7 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
             s.z_spread_max_mm = Some(s.z_spread_max_mm.unwrap_or(0.0).max(z.abs()));
         }
         let time_s = offset as f64 / rig.frame_rate_hz;
-        if let Some(row) = window.push(time_s, Some(pair.obs1.frame), point, Some(stereo)) {
+        if let Some(row) = window.push(time_s, Some(pair.obs1.frame), point.into(), Some(stereo)) {
             sink(&row)?;
             s.rows += 1;
         }
@@ -228,7 +228,7 @@ fn reconstruct(
         source,
     })?;
     Ok((
-        rig.rig_to_vortex(t.point_rig_m),
+        rig.rig_to_vortex(t.point_rig_m).into(),
         StereoCols {
             miss_mm: t.miss_m * 1e3,
             z_spread_mm: t.z_spread_m.map(|z| z * 1e3),

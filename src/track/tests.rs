@@ -152,7 +152,7 @@ fn velocities_follow_the_true_path() {
     let v_true = 2.0 * std::f64::consts::PI * 0.37 / 1.2;
     let inner = &run.rows[1..run.rows.len() - 1];
     for r in inner {
-        let v = crate::linalg::norm(r.velocity_mps);
+        let v = r.velocity_mps.norm();
         // The chord-based central difference underestimates a circle's speed
         // by ~(omega dt)^2 / 6.
         assert!((v - v_true).abs() / v_true < 0.01, "{v} vs {v_true}");

@@ -5,7 +5,7 @@
 //! accurate there (rows after a gap are flagged by the caller).
 
 use crate::io::{StereoCols, TrackRow};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 #[derive(Debug, Clone, Copy)]
 struct Item {
@@ -24,7 +24,7 @@ pub struct VelocityWindow {
 
 fn diff(a: &Item, b: &Item) -> Vec3 {
     let dt = b.time_s - a.time_s;
-    std::array::from_fn(|i| (b.position_m[i] - a.position_m[i]) / dt)
+    Vec3::from_fn(|i, _| (b.position_m[i] - a.position_m[i]) / dt)
 }
 
 /// Velocity at `cur` from its neighbours (either may be missing).
@@ -35,11 +35,11 @@ fn velocity(prev: Option<&Item>, cur: &Item, next: Option<&Item>) -> Vec3 {
             let h1 = n.time_s - cur.time_s;
             let back = diff(p, cur);
             let fwd = diff(cur, n);
-            std::array::from_fn(|i| (back[i] * h1 + fwd[i] * h0) / (h0 + h1))
+            Vec3::from_fn(|i, _| (back[i] * h1 + fwd[i] * h0) / (h0 + h1))
         }
         (Some(p), None) => diff(p, cur),
         (None, Some(n)) => diff(cur, n),
-        (None, None) => [0.0; 3],
+        (None, None) => Vec3::zeros(),
     }
 }
 

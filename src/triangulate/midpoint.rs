@@ -3,7 +3,7 @@
 //! object, its length the `miss` figure (NOTES §5).
 
 use super::{TriangulateError, MIN_RAY_ANGLE_RAD};
-use crate::linalg::{add, dot, norm, scale, sub, Vec3};
+use crate::Vec3;
 
 /// The common perpendicular of two rays.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,12 +21,12 @@ pub fn closest_points(
     c2: Vec3,
     p2: Vec3,
 ) -> Result<ClosestPoints, TriangulateError> {
-    let a = sub(p1, c1);
-    let b = sub(p2, c2);
-    let w0 = sub(c1, c2);
-    let aa = dot(a, a);
-    let bb = dot(b, b);
-    let ab = dot(a, b);
+    let a = p1 - c1;
+    let b = p2 - c2;
+    let w0 = c1 - c2;
+    let aa = a.dot(&a);
+    let bb = b.dot(&b);
+    let ab = a.dot(&b);
     let denom = aa * bb - ab * ab;
     // sin^2 of the angle between the rays.
     let sin2 = denom / (aa * bb);
@@ -42,8 +42,8 @@ pub fn closest_points(
             min_deg: MIN_RAY_ANGLE_RAD.to_degrees(),
         });
     }
-    let d = dot(a, w0);
-    let e = dot(b, w0);
+    let d = a.dot(&w0);
+    let e = b.dot(&w0);
     let s = (ab * e - bb * d) / denom;
     let t = (aa * e - ab * d) / denom;
     if s <= 0.0 {
@@ -52,10 +52,10 @@ pub fn closest_points(
     if t <= 0.0 {
         return Err(TriangulateError::BehindCamera { camera: 2 });
     }
-    let q1 = add(c1, scale(a, s));
-    let q2 = add(c2, scale(b, t));
+    let q1 = c1 + (a * s);
+    let q2 = c2 + (b * t);
     Ok(ClosestPoints {
-        midpoint: scale(add(q1, q2), 0.5),
-        miss_m: norm(sub(q1, q2)),
+        midpoint: ((q1 + q2) * 0.5),
+        miss_m: (q1 - q2).norm(),
     })
 }

@@ -19,7 +19,7 @@
 pub mod midpoint;
 pub mod thesis;
 
-use crate::linalg::Vec3;
+use crate::Vec3;
 use crate::rig::Rig;
 use thiserror::Error;
 

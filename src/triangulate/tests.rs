@@ -2,7 +2,6 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::*;
-use crate::linalg::{cross, dot, norm, sub};
 use approx::assert_abs_diff_eq;
 use proptest::prelude::*;
 
@@ -140,10 +139,10 @@ proptest! {
         g1.d_m += e1;
         g1.h_m += e2;
         let m = triangulate(&rig, Method::Midpoint, g1, g2).unwrap();
-        let a = sub(rig.grid_point_rig(g1.d_m, g1.h_m), rig.camera1_rig_m);
-        let b = sub(rig.grid_point_rig(g2.d_m, g2.h_m), rig.camera2_rig_m);
-        let n = cross(a, b);
-        let reference = dot(sub(rig.camera1_rig_m, rig.camera2_rig_m), n).abs() / norm(n);
+        let a = rig.grid_point_rig(g1.d_m, g1.h_m) - rig.camera1_rig_m;
+        let b = rig.grid_point_rig(g2.d_m, g2.h_m) - rig.camera2_rig_m;
+        let n = a.cross(&b);
+        let reference = (rig.camera1_rig_m - rig.camera2_rig_m).dot(&n).abs() / n.norm();
         prop_assert!((m.miss_m - reference).abs() < 1e-12);
     }
 }

@@ -9,7 +9,7 @@
 //! `x` and `y` from the two cameras coincide exactly; only `z` differs.
 
 use super::{GridHit, TriangulateError, MIN_RAY_ANGLE_RAD};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Result of the closed form.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,7 +49,7 @@ pub fn closed_form(
     let y = (r1 * theta1.sin() + r2 * theta2.sin()) / 2.0;
     let z = (z1 + z2) / 2.0; // Eq. 2.10
     Ok(ClosedForm {
-        point: [x, y, z],
+        point: Vec3::new(x, y, z),
         z1,
         z2,
     })

@@ -9,13 +9,19 @@
 //! reported too: it shows a misplaced rig. Reading the track is the caller's.
 
 use crate::io::TrackPoint;
-use crate::linalg::solve_in_place;
+use crate::solve_least_squares;
+use nalgebra::DMatrix;
 use thiserror::Error;
 
 /// Fewest track points a circle fit accepts.
 pub const MIN_CIRCLE_POINTS: usize = 3;
 /// Gauss-Newton iterations of the geometric refinement.
 const REFINE_ITERATIONS: usize = 20;
+/// Smallest singular value of a fit's design matrix, relative to its
+/// largest; at or below it the points are collinear or coincide.
+pub const CIRCLE_RANK_REL: f64 = 1e-7;
+/// Gauss-Newton stops once every step component is below this.
+const REFINE_STEP_TOL: f64 = 1e-13;
 
 /// A circle in the horizontal plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,52 +64,45 @@ pub fn fit_circle(points: &[[f64; 2]]) -> Result<Circle, ValidateError> {
     // Kasa: x^2 + y^2 = a x + b y + c, least squares (centred for conditioning).
     let mx = points.iter().map(|p| p[0]).sum::<f64>() / n as f64;
     let my = points.iter().map(|p| p[1]).sum::<f64>() / n as f64;
-    let mut ata = [0.0; 9];
-    let mut atb = [0.0; 3];
-    for p in points {
+    let mut a = DMatrix::<f64>::zeros(n, 3);
+    let mut b = DMatrix::<f64>::zeros(n, 1);
+    for (k, p) in points.iter().enumerate() {
         let (x, y) = (p[0] - mx, p[1] - my);
-        let row = [x, y, 1.0];
-        let rhs = x * x + y * y;
-        for i in 0..3 {
-            for j in 0..3 {
-                ata[i * 3 + j] += row[i] * row[j];
-            }
-            atb[i] += row[i] * rhs;
-        }
+        a[(k, 0)] = x;
+        a[(k, 1)] = y;
+        a[(k, 2)] = 1.0;
+        b[k] = x * x + y * y;
     }
-    solve_in_place(&mut ata, &mut atb, 3).ok_or(ValidateError::Degenerate)?;
-    let (mut cx, mut cy) = (atb[0] / 2.0, atb[1] / 2.0);
-    let r2 = atb[2] + cx * cx + cy * cy;
+    let abc = solve_least_squares(a, &b, CIRCLE_RANK_REL).ok_or(ValidateError::Degenerate)?;
+    let (mut cx, mut cy) = (abc[0] / 2.0, abc[1] / 2.0);
+    let r2 = abc[2] + cx * cx + cy * cy;
     if r2.is_nan() || r2 <= 0.0 {
         return Err(ValidateError::Degenerate);
     }
     let mut r = r2.sqrt();
     // Gauss-Newton on d_i = |p_i - c| - r.
     for _ in 0..REFINE_ITERATIONS {
-        let mut jtj = [0.0; 9];
-        let mut jtr = [0.0; 3];
+        // Jacobian rows and residuals; a point on the centre has no gradient.
+        let mut jac = Vec::with_capacity(3 * n);
+        let mut res = Vec::with_capacity(n);
         for p in points {
             let (dx, dy) = (p[0] - mx - cx, p[1] - my - cy);
             let dist = dx.hypot(dy);
             if dist == 0.0 {
                 continue;
             }
-            let jrow = [-dx / dist, -dy / dist, -1.0];
-            let res = dist - r;
-            for i in 0..3 {
-                for j in 0..3 {
-                    jtj[i * 3 + j] += jrow[i] * jrow[j];
-                }
-                jtr[i] -= jrow[i] * res;
-            }
+            jac.extend([-dx / dist, -dy / dist, -1.0]);
+            res.push(r - dist);
         }
-        if solve_in_place(&mut jtj, &mut jtr, 3).is_none() {
+        let jac = DMatrix::from_row_slice(res.len(), 3, &jac);
+        let res = DMatrix::from_column_slice(res.len(), 1, &res);
+        let Some(step) = solve_least_squares(jac, &res, CIRCLE_RANK_REL) else {
             break;
-        }
-        cx += jtr[0];
-        cy += jtr[1];
-        r += jtr[2];
-        if jtr.iter().all(|s| s.abs() < 1e-13) {
+        };
+        cx += step[0];
+        cy += step[1];
+        r += step[2];
+        if step.iter().all(|s| s.abs() < REFINE_STEP_TOL) {
             break;
         }
     }

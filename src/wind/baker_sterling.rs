@@ -38,7 +38,7 @@
 
 use super::thesis::positive;
 use super::{from_cylindrical, height_above_floor, ParamError, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Baker & Sterling (2017) vortex (`alpha = beta = 1`, `gamma = 2`).
 #[derive(Debug, Clone, PartialEq)]
@@ -92,18 +92,18 @@ impl BakerSterlingVortex {
         let (r1, z1) = (1.0 + rb * rb, 1.0 + zb * zb);
         let l = (zb * zb).ln_1p();
         let delta = self.zm / self.rm;
-        [
+        Vec3::new(
             -4.0 * rb * zb / (r1 * z1) * self.um,
             self.k_um * rb * l / r1,
             4.0 * delta * l / (r1 * r1) * self.um,
-        ]
+        )
     }
 }
 
 impl WindField for BakerSterlingVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz] = self.cylindrical(r, p[2]);
+        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
         from_cylindrical(p, vr, vt, vz)
     }
 
@@ -125,9 +125,9 @@ impl WindField for BakerSterlingVortex {
         let dpdz = -q / (2.0 * r1) * 2.0 * l * (2.0 * zb / (1.0 + zb * zb)) / self.zm;
         let g = [k * p[0], k * p[1], dpdz];
         if g.iter().all(|c| c.is_finite()) {
-            g
+            g.into()
         } else {
-            [0.0; 3]
+            Vec3::zeros()
         }
     }
 

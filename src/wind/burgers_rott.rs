@@ -24,7 +24,7 @@
 use super::special::e1_minus_e1_double;
 use super::thesis::positive;
 use super::{from_cylindrical, height_above_floor, ParamError, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// `rc / delta`: the root `X` of `exp(X^2) = 1 + 2 X^2`.
 pub const CORE_OVER_DELTA: f64 = 1.120_906_422_778_534;
@@ -93,18 +93,18 @@ impl BurgersRottVortex {
     /// `(Vr, Vtheta, Vz)` in m/s at radius `r` (m) and height `z` (m).
     pub fn cylindrical(&self, r: f64, z: f64) -> Vec3 {
         let r = r.abs();
-        [
+        Vec3::new(
             -self.a * r,
             self.v_theta(r),
             2.0 * self.a * height_above_floor(z),
-        ]
+        )
     }
 }
 
 impl WindField for BurgersRottVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz] = self.cylindrical(r, p[2]);
+        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
         from_cylindrical(p, vr, vt, vz)
     }
 
@@ -124,11 +124,11 @@ impl WindField for BurgersRottVortex {
     fn pressure_gradient(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if r == 0.0 || !r.is_finite() {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         let vt = self.v_theta(r);
         let k = self.rho * vt * vt / (r * r);
-        [k * p[0], k * p[1], 0.0]
+        Vec3::new(k * p[0], k * p[1], 0.0)
     }
 
     fn core_radius_m(&self) -> f64 {
@@ -151,7 +151,7 @@ impl WindField for BurgersRottVortex {
             format!(
                 "pressure: cyclostrophic (swirl part only), rho = {} kg/m^3, P -> 0 far away, P(0) = {:.2} Pa; constant with height",
                 self.rho,
-                self.pressure([0.0; 3], 0.0)
+                self.pressure(Vec3::zeros(), 0.0)
             ),
             "below the floor (z < 0) the field is evaluated at z = 0".to_string(),
         ]

@@ -59,7 +59,7 @@ use super::thesis::{validate_stations, RadialStation, ThesisVortex, TABLE_3_1};
 use super::translating::{Translating, Translation};
 use super::vz_table::{VerticalOverride, VzTable, WithVertical};
 use super::{WindField, DEFAULT_AIR_DENSITY_KGPM3};
-use crate::linalg::Vec3;
+use crate::Vec3;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 

@@ -20,7 +20,7 @@
 //! The gradient is analytic, zero beyond `r_clamp` and, by symmetry, on the axis.
 
 use super::{ParamError, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Eq. 3.18 coefficients `[a3, a2, a1, a0]` (Pa/m^3, Pa/m^2, Pa/m, Pa).
 pub const EQ_3_18: [f64; 4] = [29.3, -157.29, 281.658, -176.81];
@@ -147,10 +147,10 @@ impl CubicPressure {
     pub fn gradient(&self, p: Vec3) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if !(r > 0.0 && r.is_finite()) {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         let k = self.slope_at_radius(r) / r;
-        [k * p[0], k * p[1], 0.0]
+        Vec3::new(k * p[0], k * p[1], 0.0)
     }
 
     /// One line describing the cubic, its clamp and far-field value.

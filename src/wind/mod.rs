@@ -77,7 +77,7 @@
 //! and one `powf`; measured by hand with the ignored `time_*` tests), the
 //! analytic models 15-45 ns; building the study's vortex takes ~30 ms.
 
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 pub mod baker_sterling;
 pub mod burgers_rott;
@@ -129,7 +129,7 @@ pub trait WindField: Send + Sync + std::fmt::Debug {
     /// the vortex translates). Callers that classify points as inside or
     /// outside the core measure the radius from here.
     fn centre_m(&self, _t: f64) -> Vec3 {
-        [0.0; 3]
+        Vec3::zeros()
     }
     /// Lines naming every model choice and parameter, for run headers and reports.
     fn describe(&self) -> Vec<String>;
@@ -211,7 +211,7 @@ pub fn central_gradient(f: impl Fn(Vec3) -> f64, p: Vec3, h: f64) -> Vec3 {
         b[axis] -= h;
         *gi = (f(a) - f(b)) / (2.0 * h);
     }
-    g
+    g.into()
 }
 
 /// Cylindrical components `(Vr, Vtheta, Vz)` of a Cartesian vector `v` at
@@ -224,7 +224,7 @@ pub fn to_cylindrical(p: Vec3, v: Vec3) -> Vec3 {
     } else {
         (1.0, 0.0)
     };
-    [v[0] * c + v[1] * s, -v[0] * s + v[1] * c, v[2]]
+    Vec3::new(v[0] * c + v[1] * s, -v[0] * s + v[1] * c, v[2])
 }
 
 /// Cartesian vector at `p` from cylindrical components `(vr, vtheta, vz)`.
@@ -234,9 +234,9 @@ pub(crate) fn from_cylindrical(p: Vec3, vr: f64, vtheta: f64, vz: f64) -> Vec3 {
     let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
     if r > 0.0 {
         let (c, s) = (p[0] / r, p[1] / r);
-        [vr * c - vtheta * s, vr * s + vtheta * c, vz]
+        Vec3::new(vr * c - vtheta * s, vr * s + vtheta * c, vz)
     } else {
-        [0.0, 0.0, vz]
+        Vec3::new(0.0, 0.0, vz)
     }
 }
 

@@ -23,7 +23,7 @@
 
 use super::thesis::positive;
 use super::{from_cylindrical, height_above_floor, ParamError, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Rankine vortex with optional divergence-free inflow (module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -66,17 +66,17 @@ impl RankineVortex {
         let r = r.abs();
         let z = height_above_floor(z);
         if r <= self.rc {
-            [
+            Vec3::new(
                 -0.5 * self.alpha * r,
                 self.vmax * r / self.rc,
                 self.alpha * z,
-            ]
+            )
         } else {
-            [
+            Vec3::new(
                 -0.5 * self.alpha * self.rc * self.rc / r,
                 self.vmax * self.rc / r,
                 0.0,
-            ]
+            )
         }
     }
 }
@@ -84,7 +84,7 @@ impl RankineVortex {
 impl WindField for RankineVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz] = self.cylindrical(r, p[2]);
+        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
         from_cylindrical(p, vr, vt, vz)
     }
 
@@ -109,9 +109,9 @@ impl WindField for RankineVortex {
             q * rc2 / (r2 * r2)
         };
         if k.is_finite() {
-            [k * p[0], k * p[1], 0.0]
+            Vec3::new(k * p[0], k * p[1], 0.0)
         } else {
-            [0.0; 3]
+            Vec3::zeros()
         }
     }
 

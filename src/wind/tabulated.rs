@@ -12,7 +12,7 @@
 //! field is used. A test bounds the error.
 
 use super::WindField;
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Grid cells per core radius along `r`.
 pub const CELLS_PER_RC_R: f64 = 200.0;
@@ -59,7 +59,7 @@ impl<'a> TabulatedWind<'a> {
             let z = j as f64 * dz;
             for i in 0..nr {
                 // At theta = 0, x is radial and y tangential.
-                nodes.push(inner.velocity([i as f64 * dr, 0.0, z], 0.0));
+                nodes.push(inner.velocity(Vec3::new(i as f64 * dr, 0.0, z), 0.0).into());
             }
         }
         Some(TabulatedWind {
@@ -119,9 +119,9 @@ impl WindField for TabulatedWind<'_> {
         match self.cylindrical(r, p[2]) {
             Some([vr, vt, vz]) if r > 0.0 => {
                 let (c, s) = (p[0] / r, p[1] / r);
-                [vr * c - vt * s, vr * s + vt * c, vz]
+                Vec3::new(vr * c - vt * s, vr * s + vt * c, vz)
             }
-            Some([_, _, vz]) => [0.0, 0.0, vz],
+            Some([_, _, vz]) => Vec3::new(0.0, 0.0, vz),
             None => self.inner.velocity(p, t),
         }
     }

@@ -48,7 +48,7 @@
 
 use super::special::erfc;
 use super::{from_cylindrical, height_above_floor, ParamError, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// The end of the flat part of Vtheta as printed (Eq. 3.2), `r/rc`.
 pub const FLAT_END_PRINTED_OVER_RC: f64 = 1.224;
@@ -447,7 +447,7 @@ impl ThesisVortex {
         let zeta = height_above_floor(z) / self.rc;
         let v = v_theta_shape(x);
         let (vr, vz) = self.radial_vertical(x, zeta, v);
-        [vr, self.vmax * v, vz]
+        Vec3::new(vr, self.vmax * v, vz)
     }
 
     /// `(Vr, Vz)` at `x = r/rc`, `zeta = z/rc >= 0`, given `v = v(x)`.
@@ -549,7 +549,7 @@ pub(crate) fn validate_stations(stations: &[RadialStation]) -> Result<(), ParamE
 impl WindField for ThesisVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz] = self.cylindrical(r, p[2]);
+        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
         from_cylindrical(p, vr, vt, vz)
     }
 
@@ -561,11 +561,11 @@ impl WindField for ThesisVortex {
     fn pressure_gradient(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if r == 0.0 || !r.is_finite() {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         let vt = self.vmax * v_theta_shape(r / self.rc);
         let dpdr = self.rho * vt * vt / r;
-        [dpdr * p[0] / r, dpdr * p[1] / r, 0.0]
+        Vec3::new(dpdr * p[0] / r, dpdr * p[1] / r, 0.0)
     }
 
     fn core_radius_m(&self) -> f64 {

@@ -8,7 +8,7 @@
 //! translation.
 
 use super::{ParamError, WindField};
-use crate::linalg::{add, sub, Vec3};
+use crate::Vec3;
 
 /// Constant-velocity motion of a vortex centre over the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,16 +42,16 @@ impl Translation {
 
     /// Centre position at time `t`, m (on the floor).
     pub fn centre(&self, t: f64) -> Vec3 {
-        [
+        Vec3::new(
             self.start_m[0] + self.velocity_mps[0] * t,
             self.start_m[1] + self.velocity_mps[1] * t,
             0.0,
-        ]
+        )
     }
 
     /// Translation velocity `(vx, vy, 0)`, m/s.
     pub fn velocity(&self) -> Vec3 {
-        [self.velocity_mps[0], self.velocity_mps[1], 0.0]
+        Vec3::new(self.velocity_mps[0], self.velocity_mps[1], 0.0)
     }
 }
 
@@ -76,23 +76,20 @@ impl<W: WindField> Translating<W> {
 
 impl<W: WindField> WindField for Translating<W> {
     fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
-        add(
-            self.inner.velocity(sub(p, self.motion.centre(t)), t),
-            self.motion.velocity(),
-        )
+        self.inner.velocity(p - self.motion.centre(t), t) + self.motion.velocity()
     }
     fn pressure(&self, p: Vec3, t: f64) -> f64 {
-        self.inner.pressure(sub(p, self.motion.centre(t)), t)
+        self.inner.pressure(p - self.motion.centre(t), t)
     }
     fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
         self.inner
-            .pressure_gradient(sub(p, self.motion.centre(t)), t)
+            .pressure_gradient(p - self.motion.centre(t), t)
     }
     fn core_radius_m(&self) -> f64 {
         self.inner.core_radius_m()
     }
     fn centre_m(&self, t: f64) -> Vec3 {
-        add(self.inner.centre_m(t), self.motion.centre(t))
+        self.inner.centre_m(t) + self.motion.centre(t)
     }
     fn describe(&self) -> Vec<String> {
         let mut lines = self.inner.describe();
@@ -121,18 +118,18 @@ mod tests {
             ([-0.7, 0.4, 0.1], -1.3),
         ] {
             let c = [0.5 + 1.5 * t, -0.2 + 0.5 * t, 0.0];
-            let want = add(base.velocity(sub(p, c), t), [1.5, 0.5, 0.0]);
+            let want = base.velocity(p - c, t) + [1.5, 0.5, 0.0];
             let got = moving.velocity(p, t);
             for k in 0..3 {
                 assert_relative_eq!(got[k], want[k], epsilon = 1e-12);
             }
             assert_relative_eq!(
                 moving.pressure(p, t),
-                base.pressure(sub(p, c), t),
+                base.pressure(p - c, t),
                 epsilon = 1e-12
             );
             let g = moving.pressure_gradient(p, t);
-            let gb = base.pressure_gradient(sub(p, c), t);
+            let gb = base.pressure_gradient(p - c, t);
             for k in 0..3 {
                 assert_relative_eq!(g[k], gb[k], epsilon = 1e-12);
             }

@@ -10,7 +10,7 @@
 //! only, so pressure forces may be tabulated against it.
 
 use super::WindField;
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Nominal core radius reported by [`UniformWind`], m (it has no core).
 pub const UNIFORM_NOMINAL_CORE_RADIUS_M: f64 = 1.0;
@@ -26,7 +26,7 @@ pub struct UniformWind {
 /// Still air: a [`UniformWind`] of zero velocity.
 pub fn still_air() -> UniformWind {
     UniformWind {
-        velocity_mps: [0.0; 3],
+        velocity_mps: Vec3::zeros(),
     }
 }
 
@@ -40,7 +40,7 @@ impl WindField for UniformWind {
     }
 
     fn pressure_gradient(&self, _p: Vec3, _t: f64) -> Vec3 {
-        [0.0; 3]
+        Vec3::zeros()
     }
 
     /// Nominal: [`UNIFORM_NOMINAL_CORE_RADIUS_M`] (a uniform wind has no core).

@@ -20,7 +20,7 @@
 
 use super::error::WindError;
 use super::{height_above_floor, WindField};
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::path::{Path, PathBuf};
 
 /// The header a table must start with.

@@ -6,7 +6,7 @@
 use super::model::CrossflowModel;
 use crate::aero::csv;
 use crate::aero::error::{AeroError, TableFault};
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
@@ -160,7 +160,7 @@ impl CylinderCoefficients {
         }
         let (st, ct) = pitch_rad.sin_cos();
         let (sm, cm) = yaw_rad.sin_cos();
-        let u = [-sm * ct, cm, -sm * st];
+        let u = Vec3::new(-sm * ct, cm, -sm * st);
         let p = st.abs().atan2(ct.abs());
         let y = sm.abs().atan2(cm.abs());
         self.apply(p, y, octant_signs(u))
@@ -169,11 +169,11 @@ impl CylinderCoefficients {
     /// Coefficients for a relative wind given in body axes (any length).
     /// A zero or non-finite wind gives NaN coefficients.
     pub fn lookup_wind(&self, u_body: Vec3) -> Coeffs {
-        let n = (u_body[0] * u_body[0] + u_body[1] * u_body[1] + u_body[2] * u_body[2]).sqrt();
+        let n = u_body.norm();
         if !(n > 0.0 && n.is_finite()) {
             return nan_coeffs();
         }
-        let u = [u_body[0] / n, u_body[1] / n, u_body[2] / n];
+        let u = u_body / n;
         let p = u[2].abs().atan2(u[0].abs());
         let y = u[0].hypot(u[2]).atan2(u[1].abs());
         self.apply(p, y, octant_signs(u))

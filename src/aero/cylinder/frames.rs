@@ -4,19 +4,18 @@
 //! reading of the angles.
 
 use super::coefficients::SYMMETRY_PLANE_TOL;
-use crate::aero::rotation::Mat3;
-use crate::linalg::{normalize, Vec3};
+use crate::{normalize_finite, Mat3, Vec3};
 
 /// `R_{z*}(mu)`, Eq. 2.15: the yaw matrix, as printed.
 pub fn r_z_star(yaw_rad: f64) -> Mat3 {
     let (s, c) = yaw_rad.sin_cos();
-    Mat3([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// `R_{y'}(theta)`, Eq. 2.16: the pitch matrix, as printed.
 pub fn r_y_prime(pitch_rad: f64) -> Mat3 {
     let (s, c) = pitch_rad.sin_cos();
-    Mat3([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+    Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
 
 /// `R_{y'z*}(mu, theta) = R_{y'}(theta) R_{z*}(mu)`, Eq. 2.17 (also Eq. 3.30
@@ -28,11 +27,11 @@ pub fn r_y_prime(pitch_rad: f64) -> Mat3 {
 pub fn r_y_prime_z_star(yaw_rad: f64, pitch_rad: f64) -> Mat3 {
     let (sm, cm) = yaw_rad.sin_cos();
     let (st, ct) = pitch_rad.sin_cos();
-    Mat3([
-        [cm * ct, -ct * sm, -st],
-        [sm, cm, 0.0],
-        [cm * st, -sm * st, ct],
-    ])
+    Mat3::new(
+        cm * ct, -ct * sm, -st, //
+        sm, cm, 0.0, //
+        cm * st, -sm * st, ct,
+    )
 }
 
 /// Eq. 3.32 exactly as printed, with its typo: the (3,2) entry reads
@@ -41,7 +40,7 @@ pub fn r_y_prime_z_star(yaw_rad: f64, pitch_rad: f64) -> Mat3 {
 /// use [`r_y_prime_z_star`]`(tau, omega)`.
 pub fn eq_3_32_as_printed(tau_rad: f64, omega_rad: f64, pitch_g_rad: f64) -> Mat3 {
     let mut m = r_y_prime_z_star(tau_rad, omega_rad);
-    m.0[2][1] = -tau_rad.sin() * pitch_g_rad.sin();
+    m[(2, 1)] = -tau_rad.sin() * pitch_g_rad.sin();
     m
 }
 
@@ -58,7 +57,7 @@ pub fn attitude_from_pitch_yaw(pitch_g_rad: f64, yaw_g_rad: f64) -> Mat3 {
 /// World offset of the end point `a` (body `(l/2, 0, 0)`) from the centre,
 /// Eq. 3.31.
 pub fn end_point_a(attitude_body_to_world: &Mat3, length_m: f64) -> Vec3 {
-    attitude_body_to_world.mul_vec([0.5 * length_m, 0.0, 0.0])
+    attitude_body_to_world * Vec3::new(0.5 * length_m, 0.0, 0.0)
 }
 
 /// The frame of the relative wind of Eq. 3.32-3.33, which plays the wind
@@ -86,7 +85,7 @@ pub struct WindFrame {
 /// column of `R_{y'z*}(tau, omega)` is
 /// `(cos gamma cos omega, sin gamma, cos gamma sin omega)`, the unit wind.
 pub fn wind_frame(u_world: Vec3) -> Option<WindFrame> {
-    let u = normalize(u_world)?;
+    let u = normalize_finite(u_world)?;
     let gamma = u[1].clamp(-1.0, 1.0).asin();
     let omega = u[2].atan2(u[0]);
     let tau = -(std::f64::consts::FRAC_PI_2 - gamma);
@@ -101,7 +100,7 @@ pub fn wind_frame(u_world: Vec3) -> Option<WindFrame> {
 /// Components in the wind frame of a world vector, such as the end point
 /// `a` (Eq. 3.33): `R_{y'z*}(tau, omega)⁻¹ x_a`.
 pub fn axis_in_wind_frame(wind: &WindFrame, point_a_world: Vec3) -> Vec3 {
-    wind.matrix.transpose_mul_vec(point_a_world)
+    wind.matrix.tr_mul(&point_a_world)
 }
 
 /// The study's route to the angles (Figure 3.12): pitch and yaw from the
@@ -110,7 +109,7 @@ pub fn axis_in_wind_frame(wind: &WindFrame, point_a_world: Vec3) -> Vec3 {
 /// `(cos mu cos theta, -sin mu cos theta, -sin theta)`. Returns
 /// `(pitch, yaw)` with pitch in `[-pi/2, pi/2]`, or `None` for a zero axis.
 pub fn pitch_yaw_from_axis_in_wind_frame(axis: Vec3) -> Option<(f64, f64)> {
-    let a = normalize(axis)?;
+    let a = normalize_finite(axis)?;
     let pitch = (-a[2]).clamp(-1.0, 1.0).asin();
     // `+ 0.0` turns -0 into +0 so that atan2 gives 0, not ±pi, on the axis.
     let yaw = (-a[1] + 0.0).atan2(a[0]);
@@ -129,7 +128,7 @@ pub fn pitch_yaw_from_axis_in_wind_frame(axis: Vec3) -> Option<(f64, f64)> {
 /// tunnel-like body frame this composition does.
 pub fn tunnel_body_to_world(wind: &WindFrame, pitch_rad: f64, yaw_rad: f64, v_p: Vec3) -> Vec3 {
     let r = r_y_prime_z_star(yaw_rad, pitch_rad);
-    wind.matrix.mul_vec(r.transpose_mul_vec(v_p))
+    wind.matrix * r.tr_mul(&v_p)
 }
 
 /// The unit relative wind in body axes at wind-tunnel pitch `theta` and yaw
@@ -138,7 +137,7 @@ pub fn tunnel_body_to_world(wind: &WindFrame, pitch_rad: f64, yaw_rad: f64, v_p:
 pub fn wind_direction_in_body(pitch_rad: f64, yaw_rad: f64) -> Vec3 {
     let (sm, cm) = yaw_rad.sin_cos();
     let (st, ct) = pitch_rad.sin_cos();
-    [-sm * ct, cm, -sm * st]
+    Vec3::new(-sm * ct, cm, -sm * st)
 }
 
 /// Pitch and yaw of a relative wind given in body axes (any length), the
@@ -148,7 +147,7 @@ pub fn wind_direction_in_body(pitch_rad: f64, yaw_rad: f64) -> Vec3 {
 /// within [`SYMMETRY_PLANE_TOL`] of ±y_p (where pitch is undefined). `None`
 /// for a zero or non-finite wind.
 pub fn pitch_yaw_of_wind_in_body(u_body: Vec3) -> Option<(f64, f64)> {
-    let u = normalize(u_body)?;
+    let u = normalize_finite(u_body)?;
     Some(pitch_yaw_of_unit_wind(u))
 }
 

@@ -4,8 +4,7 @@
 use super::coefficients::CylinderCoefficients;
 use super::frames::pitch_yaw_of_unit_wind;
 use super::geometry::projected_area_from_axial;
-use crate::aero::rotation::Mat3;
-use crate::linalg::{norm, Vec3};
+use crate::{Mat3, Vec3};
 use std::f64::consts::PI;
 
 /// The loads of one evaluation.
@@ -48,24 +47,20 @@ pub fn cylinder_loads(
     rho_kgpm3: f64,
     table: &CylinderCoefficients,
 ) -> Loads {
-    let speed = norm(u_rel_world);
+    let speed = u_rel_world.norm();
     if !(speed > 0.0 && speed.is_finite()) {
         return Loads::default();
     }
-    let u = attitude_body_to_world.transpose_mul_vec([
-        u_rel_world[0] / speed,
-        u_rel_world[1] / speed,
-        u_rel_world[2] / speed,
-    ]);
+    let u = attitude_body_to_world.tr_mul(&(u_rel_world / speed));
     let (pitch, yaw) = pitch_yaw_of_unit_wind(u);
     let c = table.lookup_unit(u, pitch, yaw);
     let area = projected_area_from_axial(diameter_m, length_m, u[0]);
     let f = 0.5 * rho_kgpm3 * speed * speed * area;
     let fd = f * diameter_m;
-    let force_body = [f * c.cf[0], f * c.cf[1], f * c.cf[2]];
+    let force_body = Vec3::from(c.cf) * f;
     Loads {
-        force_world: attitude_body_to_world.mul_vec(force_body),
-        moment_body: [fd * c.cm[0], fd * c.cm[1], fd * c.cm[2]],
+        force_world: attitude_body_to_world * force_body,
+        moment_body: Vec3::from(c.cm) * fd,
         pitch_rad: pitch,
         yaw_rad: yaw.clamp(0.0, PI),
         area_m2: area,

@@ -25,7 +25,7 @@
 
 use super::coefficients::Coeffs;
 use super::frames::wind_direction_in_body;
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::f64::consts::FRAC_PI_4;
 
 /// Parameters of the cross-flow model.

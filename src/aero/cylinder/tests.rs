@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::aero::Mat3;
-use crate::linalg::{dot, norm, scale, sub, Vec3};
+use crate::Vec3;
 use approx::assert_relative_eq;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
@@ -21,7 +21,7 @@ const ANGLES: &[(f64, f64)] = &[
 ];
 
 fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
-    norm(sub(a, b)) <= tol * (1.0 + norm(b))
+    (a - b).norm() <= tol * (1.0 + b.norm())
 }
 
 #[test]
@@ -84,7 +84,7 @@ fn wind_angles_round_trip() {
     assert_eq!(pitch_yaw_of_wind_in_body([0.0; 3]), None);
     for &(t, m) in ANGLES {
         let u = wind_direction_in_body(t, m);
-        let (t2, m2) = pitch_yaw_of_wind_in_body(scale(u, 3.0)).unwrap();
+        let (t2, m2) = pitch_yaw_of_wind_in_body(u * 3.0).unwrap();
         assert_relative_eq!(t2, t, epsilon = 1e-12);
         assert_relative_eq!(m2, m, epsilon = 1e-12);
     }
@@ -116,7 +116,7 @@ fn projected_area_broadside_and_end_on() {
     );
     // The exact silhouette D L sin(alpha) + pi D²/4 |cos(alpha)|.
     for &(t, m) in ANGLES {
-        let ca = dot(wind_direction_in_body(t, m), [1.0, 0.0, 0.0]).abs();
+        let ca = (wind_direction_in_body(t, m)).dot(&([1.0, 0.0, 0.0])).abs();
         let sa = (1.0 - ca * ca).sqrt();
         assert_relative_eq!(
             projected_area(D, L, t, m),
@@ -214,7 +214,7 @@ fn lookup_extends_the_table_by_the_documented_sign_flips() {
             }
         }
         // Lookup by wind vector agrees with lookup by angles.
-        let w = t.lookup_wind(scale(wind_direction_in_body(p, y), 2.5));
+        let w = t.lookup_wind((wind_direction_in_body(p, y)) * 2.5);
         for k in 0..3 {
             assert_relative_eq!(w.cf[k], base.cf[k], epsilon = 1e-12);
             assert_relative_eq!(w.cm[k], base.cm[k], epsilon = 1e-12);
@@ -226,9 +226,9 @@ fn lookup_extends_the_table_by_the_documented_sign_flips() {
 fn crossflow_model_is_covariant_and_zero_where_symmetry_demands() {
     let m = CrossflowModel::CRAWFORD_3TO1;
     let end_on = m.coeffs(0.0, FRAC_PI_2);
-    assert!(close(end_on.cf, [-0.8, 0.0, 0.0], 1e-15) && norm(end_on.cm) < 1e-15);
+    assert!(close(end_on.cf, [-0.8, 0.0, 0.0], 1e-15) && end_on.cm.norm() < 1e-15);
     let broad = m.coeffs(0.7, 0.0);
-    assert!(close(broad.cf, [0.0, 1.01, 0.0], 1e-15) && norm(broad.cm) < 1e-15);
+    assert!(close(broad.cf, [0.0, 1.01, 0.0], 1e-15) && broad.cm.norm() < 1e-15);
     for &(p, y) in ANGLES {
         let u = wind_direction_in_body(p, y);
         let c = m.coeffs_for_wind(u);
@@ -237,8 +237,8 @@ fn crossflow_model_is_covariant_and_zero_where_symmetry_demands() {
         let cr = m.coeffs_for_wind(roll * u);
         assert!(close(cr.cf, roll * c.cf, 1e-13) && close(cr.cm, roll * c.cm, 1e-13));
         // The moment turns the axis away from the wind (toward broadside).
-        let turn = crate::linalg::cross(c.cm, [1.0, 0.0, 0.0]);
-        assert!(dot(turn, u) * u[0].signum() <= 1e-15);
+        let turn = c.cm.cross(&([1.0, 0.0, 0.0]));
+        assert!(turn.dot(&u) * u[0].signum() <= 1e-15);
         assert_eq!(c.cm[0], 0.0);
     }
 }
@@ -248,13 +248,13 @@ fn broadside_wind_returns_eq_2_34() {
     let t = CylinderCoefficients::builtin();
     for &(pg, yg) in &[(0.0, 0.0), (0.4, -1.1), (-0.2, 2.5)] {
         let a = attitude_from_pitch_yaw(pg, yg);
-        let u = scale(a.col(1), 7.0); // along +y_p
+        let u = a.col(1) * 7.0; // along +y_p
         let loads = cylinder_loads(&a, u, D, L, RHO, &t);
         let q_a = 0.5 * RHO * 49.0 * D * L;
         assert_relative_eq!(loads.area_m2, D * L, max_relative = 1e-14);
         assert!(loads.pitch_rad.abs() < 1e-12 && loads.yaw_rad.abs() < 1e-12);
-        let cf = scale(a.transpose_mul_vec(loads.force_world), 1.0 / q_a);
-        let cm = scale(loads.moment_body, 1.0 / (q_a * D));
+        let cf = a.transpose_mul_vec(loads.force_world) * (1.0 / q_a);
+        let cm = loads.moment_body * (1.0 / (q_a * D));
         assert!(close(cf, EQ_2_34.cf, 1e-12), "{cf:?}");
         assert!(close(cm, EQ_2_34.cm, 1e-12), "{cm:?}");
     }
@@ -264,16 +264,16 @@ fn broadside_wind_returns_eq_2_34() {
 fn end_on_wind_gives_axial_drag_along_the_wind() {
     let t = CylinderCoefficients::builtin();
     let a = attitude_from_pitch_yaw(0.3, 0.9);
-    let u = scale(a.col(0), -5.0); // onto end a
+    let u = a.col(0) * (-5.0); // onto end a
     let loads = cylinder_loads(&a, u, D, L, RHO, &t);
-    let want = scale(u, 0.5 * RHO * 5.0 * 0.8 * PI * D * D / 4.0);
+    let want = u * (0.5 * RHO * 5.0 * 0.8 * PI * D * D / 4.0);
     // 1e-16 of rounding across the axis is ~1e-8 rad of angle: A_p moves by ~1e-7.
     assert!(
         close(loads.force_world, want, 1e-6),
         "{:?}",
         loads.force_world
     );
-    assert!(norm(loads.moment_body) < 1e-15);
+    assert!(loads.moment_body.norm() < 1e-15);
     assert_relative_eq!(loads.yaw_rad, FRAC_PI_2, epsilon = 1e-12);
 }
 
@@ -294,13 +294,13 @@ fn study_route_through_the_wind_frame_agrees_for_a_symmetric_model() {
         let a = attitude_from_pitch_yaw(pg - 0.5, 2.0 * yg);
         let u = winds[i % winds.len()];
         // Direct: body-frame wind.
-        let ub = a.transpose_mul_vec(scale(u, 1.0 / norm(u)));
+        let ub = a.transpose_mul_vec(u * (1.0 / u.norm()));
         let (pb, yb) = pitch_yaw_of_wind_in_body(ub).unwrap();
         let cb = m.coeffs(pb, yb);
         // Study: end point a in the wind frame (Eq. 3.31-3.33), then Eq. 3.38.
         let w = wind_frame(u).unwrap();
         assert!(w.matrix.is_rotation(1e-14));
-        assert!(close(w.matrix.col(1), scale(u, 1.0 / norm(u)), 1e-14));
+        assert!(close(w.matrix.col(1), u * (1.0 / u.norm()), 1e-14));
         assert_relative_eq!(w.tau_rad, w.gamma_rad - FRAC_PI_2, epsilon = 1e-15);
         let xa = axis_in_wind_frame(&w, end_point_a(&a, L));
         let (pt, yt) = pitch_yaw_from_axis_in_wind_frame(xa).unwrap();

@@ -119,7 +119,7 @@ pub(crate) fn span(values: impl IntoIterator<Item = f64>, floor: Option<f64>) ->
 
 /// The simulated path as drawn: [`PATH_SAMPLES`] times from its start to
 /// its end, positions by Hermite interpolation, non-finite points left out.
-pub(crate) fn dense_path(item: &ReportItem) -> Vec<(f64, crate::linalg::Vec3)> {
+pub(crate) fn dense_path(item: &ReportItem) -> Vec<(f64, crate::Vec3)> {
     let s = &item.simulated;
     let (Some(&t0), Some(&t1)) = (s.times_s.first(), s.times_s.last()) else {
         return Vec::new();

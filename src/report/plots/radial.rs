@@ -7,7 +7,6 @@ use super::{
     legend, plot_err, span, svg, Chart2d, Figure, BAND_INNER_ALPHA, BAND_OUTER_ALPHA, PLOT_SIZE,
     POINT_SIZE, SIMULATION_COLOUR, THESIS_COLOUR,
 };
-use crate::linalg::norm;
 use crate::report::csv::{band_times, BAND_CSV, COMPARISON_CSV, EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
 use plotters::prelude::*;
@@ -95,7 +94,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
     );
     let sim: Vec<(f64, f64)> = dense_path(item)
         .into_iter()
-        .map(|(t, p)| (t, norm(p)))
+        .map(|(t, p)| (t, p.norm()))
         .collect();
     let thesis: Vec<(f64, f64)> = match &item.experiment.thesis_m {
         Some(v) => finite(

@@ -8,7 +8,7 @@ use super::{
     GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, PLOT_SIZE, POINT_SIZE, SHADOW_COLOUR,
     SIMULATION_COLOUR, START_COLOUR, TICK_FONT,
 };
-use crate::linalg::Vec3;
+use crate::Vec3;
 use crate::report::csv::{EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
 use plotters::coord::Shift;
@@ -100,7 +100,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
     } else {
         Vec::new()
     };
-    let start = to_chart(item.start.position_m());
+    let start = to_chart(item.start.position_m().into());
     let pts = || sim.iter().chain(&exp).copied().chain([start]);
     // Equal horizontal scales: one square span for x and y.
     let x = span(pts().map(|p| p.0).chain(core.iter().map(|c| c.1)), None);

@@ -5,8 +5,9 @@
 //! vector `ω0 dt + α0 dt²/2` (exact for a fixed spin axis). First order.
 
 use super::{renormalise, Dense, FixedClock, Stepper};
-use crate::sim::quaternion::Quat;
-use crate::sim::state::{OMEGA, POS, QUAT, VEL, Y};
+use crate::sim::state::{quaternion_of, store_quaternion, OMEGA, POS, VEL, Y};
+use crate::Vec3;
+use nalgebra::UnitQuaternion;
 use crate::sim::{dynamics::derivative, Dynamics, SimError};
 
 /// The constant-acceleration rule over `tau` seconds from `(y0, f0)`.
@@ -20,15 +21,16 @@ pub(crate) fn thesis_partial_step(y0: &Y, f0: &Y, tau: f64, rotates: bool) -> Y 
         y[VEL + i] = v + a * tau;
     }
     if rotates {
-        let mut phi = [0.0; 3];
+        let mut phi = Vec3::zeros();
         for (i, p) in phi.iter_mut().enumerate() {
             let (w, al) = (y0[OMEGA + i], f0[OMEGA + i]);
             *p = w * tau + al * half_tau2;
             y[OMEGA + i] = w + al * tau;
         }
-        let q0 = Quat::new(y0[QUAT], y0[QUAT + 1], y0[QUAT + 2], y0[QUAT + 3]);
-        let q = q0 * Quat::from_rotation_vector(phi);
-        y[QUAT..QUAT + 4].copy_from_slice(&q.to_array());
+        // exp(phi / 2): nalgebra's rotation-vector exponential is smooth
+        // through phi = 0 (no 0/0 at small angles).
+        let q = quaternion_of(y0) * UnitQuaternion::from_scaled_axis(phi).into_inner();
+        store_quaternion(&mut y, &q);
         renormalise(&mut y);
     }
     y

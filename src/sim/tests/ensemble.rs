@@ -2,7 +2,7 @@
 //! after landing, failures and coverage.
 
 use super::fixtures::SwirlSphere;
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use crate::rng::Rng;
 use crate::sim::ensemble::{EnsembleOptions, MemberFailure};
 use crate::sim::quantiles::{HistogramRange, QUANTILE_LEVELS};
@@ -27,13 +27,13 @@ impl Dynamics for TurbulentSphere<'_> {
         let x = s.position_m;
         let mut w = self.base.wind(x);
         let r = x[0].hypot(x[1]);
-        let p = self.turb.perturbation_mps(t, r / self.base.rc_m, norm(w));
+        let p = self.turb.perturbation_mps(t, r / self.base.rc_m, w.norm());
         for c in 0..3 {
             w[c] += p[c];
         }
         let v = s.velocity_mps;
         let u: Vec3 = [w[0] - v[0], w[1] - v[1], w[2] - v[2]];
-        let k = self.base.k * norm(u);
+        let k = self.base.k * u.norm();
         Accel::linear([k * u[0], k * u[1], k * u[2] - super::fixtures::G])
     }
     fn ground_clearance(&self, s: &State) -> f64 {
@@ -78,7 +78,7 @@ fn turbulent_member(
         &cfg,
         &mut |s| {
             let x = s.state.position_m;
-            push(s.t_s, [norm(x), x[0].hypot(x[1]), x[2]]);
+            push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
         },
     )?;
     Ok(())

@@ -1,6 +1,6 @@
 //! Simple force models with known solutions.
 
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
 
 pub const G: f64 = 9.81;
@@ -43,7 +43,7 @@ pub struct QuadDrag {
 impl Dynamics for QuadDrag {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let v = s.velocity_mps;
-        let c = -self.k * norm(v);
+        let c = -self.k * v.norm();
         Accel::linear([c * v[0], c * v[1], -G + c * v[2]])
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
@@ -180,7 +180,7 @@ impl Dynamics for SwirlSphere {
         let w = self.wind(s.position_m);
         let v = s.velocity_mps;
         let u = [w[0] - v[0], w[1] - v[1], w[2] - v[2]];
-        let c = self.k * norm(u);
+        let c = self.k * u.norm();
         Accel::linear([c * u[0], c * u[1], c * u[2] - G])
     }
     fn ground_clearance(&self, s: &State) -> f64 {

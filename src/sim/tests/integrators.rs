@@ -1,7 +1,6 @@
 //! Accuracy and measured convergence orders of the three integrators.
 
 use super::fixtures::*;
-use crate::linalg::{norm, sub};
 use crate::sim::{simulate, Integrator, Outcome, Quat, RunConfig, SampleMode, State};
 use approx::assert_abs_diff_eq;
 
@@ -82,7 +81,7 @@ fn orbit_error(integ: Integrator) -> (f64, Outcome) {
     let d = Oscillator { omega };
     let s0 = orbit_start(omega);
     let out = run(&d, s0, integ, 1.0);
-    (norm(sub(out.end.state().position_m, s0.position_m)), out)
+    ((out.end.state().position_m - s0.position_m).norm(), out)
 }
 
 pub(crate) fn measured_orders() -> (f64, f64, f64) {

@@ -39,7 +39,7 @@ pub mod write;
 
 use super::camera::PinholeCamera;
 use super::SceneSpec;
-use crate::linalg::{add, cross, dot, norm, normalize, scale as vscale, sub, Vec3};
+use crate::{normalize_finite, Vec3};
 use crate::rng::Rng;
 use image::GrayImage;
 use raster::{
@@ -302,13 +302,7 @@ fn circle_outline(
     (0..OUTLINE_POINTS)
         .map(|k| {
             let t = 2.0 * PI * k as f64 / OUTLINE_POINTS as f64;
-            let p = add(
-                centre,
-                add(
-                    vscale(e1, radius_m * t.cos()),
-                    vscale(e2, radius_m * t.sin()),
-                ),
-            );
+            let p = centre + ((e1 * (radius_m * t.cos())) + (e2 * (radius_m * t.sin())));
             cam.project(p)
         })
         .collect()
@@ -326,9 +320,9 @@ pub fn dot_outline(
 ) -> Option<Vec<[f64; 2]>> {
     circle_outline(
         cam,
-        [d_m, grid_distance_m, h_m],
-        [1.0, 0.0, 0.0],
-        [0.0, 0.0, 1.0],
+        Vec3::new(d_m, grid_distance_m, h_m),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 1.0),
         0.5 * diameter_m,
     )
 }
@@ -345,21 +339,17 @@ pub fn sphere_outline(
     diameter_m: f64,
 ) -> Option<Vec<[f64; 2]>> {
     let r = 0.5 * diameter_m;
-    let v = sub(centre_rig_m, cam.centre_m);
-    let d = norm(v);
+    let v = centre_rig_m - cam.centre_m;
+    let d = v.norm();
     if d.is_nan() || d <= r {
         return None;
     }
-    let w = normalize(v)?;
+    let w = normalize_finite(v)?;
     // Any axis not along w seeds the perpendicular pair.
-    let seed = if w[2].abs() < 0.9 {
-        [0.0, 0.0, 1.0]
-    } else {
-        [1.0, 0.0, 0.0]
-    };
-    let e1 = normalize(cross(w, seed))?;
-    let e2 = cross(w, e1);
-    let q = sub(centre_rig_m, vscale(w, r * r / d));
+    let seed = if w[2].abs() < 0.9 { Vec3::z() } else { Vec3::x() };
+    let e1 = normalize_finite(w.cross(&seed))?;
+    let e2 = w.cross(&e1);
+    let q = centre_rig_m - (w * (r * r / d));
     let rho = r * (1.0 - (r * r) / (d * d)).sqrt();
     circle_outline(cam, q, e1, e2, rho)
 }
@@ -676,7 +666,7 @@ pub fn render_grid(
                 continue;
             };
             let reach =
-                cam.f_px * spec.dot_diameter_m / dot(sub(p, cam.centre_m), cam.axes[2]).max(1e-9);
+                cam.f_px * spec.dot_diameter_m / (p - cam.centre_m).dot(&cam.axes[2]).max(1e-9);
             if c[0] < -reach || c[1] < -reach || c[0] > w as f64 + reach || c[1] > h as f64 + reach
             {
                 continue;
