@@ -211,12 +211,12 @@ mod tests {
     fn frames_round_trip() {
         let rig = Rig::thesis();
         let p = [0.3, -0.2, 0.9];
-        let q = rig.rig_to_vortex(rig.vortex_to_rig(p));
+        let q = rig.rig_to_vortex(rig.vortex_to_rig(p.into()));
         for i in 0..3 {
             assert_relative_eq!(p[i], q[i], epsilon = 1e-15);
         }
         // Camera 1 lands where the study puts it.
-        let c1 = rig.rig_to_vortex([0.0; 3]);
+        let c1 = rig.rig_to_vortex(Vec3::zeros());
         assert_relative_eq!(c1[0], -0.89);
         assert_relative_eq!(c1[1], -3.0);
         assert_relative_eq!(c1[2], 0.14);

@@ -2,6 +2,7 @@
 //! fuzzing of both table readers.
 
 use super::cylinder::*;
+use super::tests::{axis_angle_matrix, is_rotation, orthogonality_error};
 use super::*;
 use crate::Vec3;
 use proptest::prelude::*;
@@ -14,7 +15,7 @@ fn angle() -> impl Strategy<Value = f64> {
 }
 
 fn vec3(r: f64) -> impl Strategy<Value = Vec3> {
-    [-r..r, -r..r, -r..r]
+    [-r..r, -r..r, -r..r].prop_map(Vec3::from)
 }
 
 fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
@@ -56,14 +57,14 @@ proptest! {
             r_y_prime_z_star(a, b),
             attitude_from_pitch_yaw(a, b),
             r_y_prime_z_star(a, b).transpose(),
-            Mat3::from_axis_angle(axis, a),
+            axis_angle_matrix(axis, a),
         ] {
-            prop_assert!(m.orthogonality_error() < TOL, "{m:?}");
-            prop_assert!((m.det() - 1.0).abs() < TOL, "{m:?}");
+            prop_assert!(orthogonality_error(&m) < TOL, "{m:?}");
+            prop_assert!((m.determinant() - 1.0).abs() < TOL, "{m:?}");
         }
         let u = [a.cos(), b.sin(), 0.3];
-        let w = wind_frame(u).unwrap();
-        prop_assert!(w.matrix.is_rotation(TOL));
+        let w = wind_frame(u.into()).unwrap();
+        prop_assert!(is_rotation(&w.matrix, TOL));
     }
 
     #[test]
@@ -75,7 +76,7 @@ proptest! {
         let a = attitude_from_pitch_yaw(pg, yg);
         let base = cylinder_loads(&a, u, 0.0445, 0.1334, 1.2, &t);
         // About z (the vortex axis), and about an arbitrary axis.
-        for q in [Mat3::from_axis_angle([0.0, 0.0, 1.0], spin), Mat3::from_axis_angle(tilt, spin)] {
+        for q in [axis_angle_matrix(Vec3::z(), spin), axis_angle_matrix(tilt, spin)] {
             let rotated = cylinder_loads(&(q * a), q * u, 0.0445, 0.1334, 1.2, &t);
             prop_assert!(close(rotated.force_world, q * base.force_world, 1e-12));
             prop_assert!(close(rotated.moment_body, base.moment_body, 1e-12));

@@ -1,7 +1,7 @@
 //! Tests of the sphere models: drag curves, drag, buoyancy, pressure force.
 
 use super::*;
-use crate::Vec3;
+use crate::{Mat3, Vec3};
 use approx::assert_relative_eq;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -116,7 +116,7 @@ fn reads_a_drag_file_and_reports_missing_ones() {
 
 #[test]
 fn sphere_drag_is_half_rho_u2_cd_a_along_u() {
-    let u = [3.0, -4.0, 12.0]; // |u| = 13
+    let u = Vec3::new(3.0, -4.0, 12.0); // |u| = 13
     let d = 0.0254;
     let f = sphere_drag(
         u,
@@ -130,15 +130,15 @@ fn sphere_drag_is_half_rho_u2_cd_a_along_u() {
     assert_relative_eq!(f.norm(), want, max_relative = 1e-14);
     assert_relative_eq!(f.dot(&u) / (f.norm() * 13.0), 1.0, max_relative = 1e-14);
     assert_eq!(
-        sphere_drag([0.0; 3], d, 1.2, 1.52e-5, &StandardDragCurve),
-        [0.0; 3]
+        sphere_drag(Vec3::zeros(), d, 1.2, 1.52e-5, &StandardDragCurve),
+        Vec3::zeros()
     );
     assert_eq!(
-        sphere_drag([f64::NAN, 0.0, 0.0], d, 1.2, 1.52e-5, &StandardDragCurve),
-        [0.0; 3]
+        sphere_drag(Vec3::new(f64::NAN, 0.0, 0.0), d, 1.2, 1.52e-5, &StandardDragCurve),
+        Vec3::zeros()
     );
     // Tiny winds stay finite (Stokes regime: force linear in U).
-    let tiny = sphere_drag([1e-9, 0.0, 0.0], d, 1.2, 1.52e-5, &StandardDragCurve);
+    let tiny = sphere_drag(Vec3::new(1e-9, 0.0, 0.0), d, 1.2, 1.52e-5, &StandardDragCurve);
     let stokes = 3.0 * PI * 1.2 * 1.52e-5 * d * 1e-9;
     assert_relative_eq!(tiny[0], stokes, max_relative = 1e-3);
 }
@@ -179,9 +179,9 @@ fn gauss_legendre_integrates_polynomials() {
 
 #[test]
 fn pressure_force_of_a_linear_field_is_minus_volume_gradient() {
-    let centre = [0.31, -0.2, 0.28];
+    let centre = Vec3::new(0.31, -0.2, 0.28);
     let r = 0.0127;
-    let grad = [-120.0, 45.0, 7.5];
+    let grad = Vec3::new(-120.0, 45.0, 7.5);
     let p = |x: Vec3| 1013.0 + grad.dot(&x);
     let vol = 4.0 / 3.0 * PI * r * r * r;
     for quad in [
@@ -201,15 +201,15 @@ fn pressure_force_of_a_linear_field_is_minus_volume_gradient() {
 
 #[test]
 fn pressure_force_of_a_quadratic_field_is_minus_volume_gradient_at_centre() {
-    let c = [0.5, 0.25, -0.1];
+    let c = Vec3::new(0.5, 0.25, -0.1);
     let r = 0.05;
     let p =
         |x: Vec3| 3.0 * x[0] * x[0] - 2.0 * x[0] * x[1] + x[2] * x[2] + 4.0 * x[1] * x[2] - x[0];
-    let g = [
+    let g = Vec3::new(
         6.0 * c[0] - 2.0 * c[1] - 1.0,
         -2.0 * c[0] + 4.0 * c[2],
         2.0 * c[2] + 4.0 * c[1],
-    ];
+    );
     let vol = 4.0 / 3.0 * PI * r * r * r;
     let f = sphere_pressure_force(c, r, &p, &SphereQuadrature::default());
     for i in 0..3 {
@@ -224,7 +224,7 @@ fn pressure_force_of_the_study_profile_pulls_inward() {
         let r = x[0].hypot(x[1]);
         29.3 * r.powi(3) - 157.29 * r * r + 281.658 * r - 176.81
     };
-    let centre = [0.3, 0.4, 0.2]; // r = 0.5
+    let centre = Vec3::new(0.3, 0.4, 0.2); // r = 0.5
     let radius = 0.0254;
     let f = sphere_pressure_force(centre, radius, &p, &SphereQuadrature::default());
     let fine = sphere_pressure_force(centre, radius, &p, &SphereQuadrature::new(40, 80).unwrap());
@@ -260,22 +260,44 @@ fn quadrature_rejects_bad_shapes() {
     assert!(xx[1].abs() < 1e-14 && xx[2].abs() < 1e-14);
 }
 
+/// Largest entry of `|mᵀ m - I|`: zero for an orthogonal matrix.
+pub(super) fn orthogonality_error(m: &Mat3) -> f64 {
+    (m.transpose() * m - Mat3::identity()).amax()
+}
+
+/// Whether `m` is a proper rotation (orthogonal, determinant +1) to within
+/// `tol`.
+pub(super) fn is_rotation(m: &Mat3, tol: f64) -> bool {
+    orthogonality_error(m) <= tol && (m.determinant() - 1.0).abs() <= tol
+}
+
+/// Right-handed rotation by `angle_rad` about `axis` (any length); a zero
+/// axis gives the identity.
+pub(super) fn axis_angle_matrix(axis: Vec3, angle_rad: f64) -> Mat3 {
+    nalgebra::Unit::try_new(axis, 0.0).map_or(Mat3::identity(), |u| {
+        nalgebra::Rotation3::from_axis_angle(&u, angle_rad).into_inner()
+    })
+}
+
 #[test]
 fn mat3_basics() {
-    let r = Mat3::from_axis_angle([1.0, 2.0, -0.5], 0.7);
-    assert!(r.is_rotation(1e-14));
-    let v = [0.3, -1.0, 2.0];
-    let back = r.transpose_mul_vec(r.mul_vec(v));
+    let r = axis_angle_matrix(Vec3::new(1.0, 2.0, -0.5), 0.7);
+    assert!(is_rotation(&r, 1e-14));
+    let v = Vec3::new(0.3, -1.0, 2.0);
+    let back = r.tr_mul(&(r * v));
     for i in 0..3 {
         assert_relative_eq!(back[i], v[i], epsilon = 1e-14);
     }
-    assert_eq!(r * v, r.mul_vec(v));
+    assert_eq!(r.tr_mul(&v), r.transpose() * v);
     assert_eq!(r.transpose().transpose(), r);
-    assert_eq!(Mat3::from_cols(r.col(0), r.col(1), r.col(2)), r);
-    assert_eq!(Mat3::from_rows(r.0).row(1), r.0[1]);
-    assert_eq!(Mat3::from_axis_angle([0.0; 3], 1.0), Mat3::IDENTITY);
     assert_eq!(
-        Mat3::default(),
-        Mat3::from([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+        Mat3::from_columns(&[r.column(0), r.column(1), r.column(2)]),
+        r
     );
+    // `Mat3::new` takes the entries rows first, as the study prints them.
+    let m = Mat3::new(1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0);
+    assert_eq!(m.row(1).transpose(), Vec3::new(4.0, 5.0, 6.0));
+    assert_eq!(m.column(1).into_owned(), Vec3::new(2.0, 5.0, 8.0));
+    assert_eq!(axis_angle_matrix(Vec3::zeros(), 1.0), Mat3::identity());
+    assert!(orthogonality_error(&(m * 0.0)) == 1.0);
 }

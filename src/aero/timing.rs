@@ -28,19 +28,19 @@ fn per_call_cost() {
     let curve = StandardDragCurve;
     let drag = ns_per_call(|i| {
         let u = black_box([3.0 + (i % 7) as f64, -2.0, 0.5]);
-        sphere_drag(u, 0.0254, 1.2, 1.52e-5, &curve)[0]
+        sphere_drag(u.into(), 0.0254, 1.2, 1.52e-5, &curve)[0]
     });
     let quad = SphereQuadrature::default();
     let p = |x: crate::Vec3| 2.0 * x[0] - x[1] + 0.5 * x[2];
     let pressure = ns_per_call(|i| {
         let c = black_box([0.3 + (i % 5) as f64 * 0.01, 0.1, 0.2]);
-        sphere_pressure_force(c, 0.0127, &p, &quad)[0]
+        sphere_pressure_force(c.into(), 0.0127, &p, &quad)[0]
     });
     let table = CylinderCoefficients::builtin();
     let att = attitude_from_pitch_yaw(0.3, -0.4);
     let cyl = ns_per_call(|i| {
         let u = black_box([5.0, -3.0 + (i % 11) as f64 * 0.5, 1.2]);
-        cylinder_loads(&att, u, 0.0445, 0.1334, 1.2, &table).force_world[0]
+        cylinder_loads(&att, u.into(), 0.0445, 0.1334, 1.2, &table).force_world[0]
     });
     println!("sphere_drag           {drag:8.1} ns/call");
     println!(

@@ -216,8 +216,8 @@ mod tests {
         for k in 0..=10 {
             let t = f64::from(k) * 0.1;
             sim.times_s.push(t);
-            sim.positions_m.push([1.0 + t * t * t - t, 0.0, 0.5]);
-            sim.velocities_mps.push([3.0 * t * t - 1.0, 0.0, 0.0]);
+            sim.positions_m.push(Vec3::new(1.0 + t * t * t - t, 0.0, 0.5));
+            sim.velocities_mps.push(Vec3::new(3.0 * t * t - 1.0, 0.0, 0.0));
         }
         sim.landed = true;
         let p = sim.position_at(0.537).unwrap();

@@ -2,6 +2,7 @@
 //! the pressure force's sign, the polar form of the inertial equations of
 //! motion on a computed path (NOTES §7), and the cylinder's attitude.
 
+use nalgebra::UnitQuaternion;
 use super::cylinder::CylinderDynamics;
 use super::pressure::PressureForce;
 use super::sphere::SphereDynamics;
@@ -12,7 +13,7 @@ use crate::aero::{
 };
 use crate::Vec3;
 use crate::sim::{
-    simulate, Dynamics, Integrator, Outcome, Quat, RunConfig, Sample, SampleKind, SampleMode, State,
+    simulate, Dynamics, Integrator, Outcome, RunConfig, Sample, SampleKind, SampleMode, State,
 };
 use crate::wind::uniform::{still_air, UniformWind};
 use crate::wind::{RankineVortex, VortexConfig, WindField};
@@ -142,7 +143,7 @@ fn sphere_reaches_analytic_terminal_velocity_with_buoyancy() {
     let v_t_no_buoyancy = sphere_terminal_speed(air, SPHERE_D_M, weight_n, &StandardDragCurve);
     // Time constant v_t / g ~ 0.37 s: 12 s is over 30 of them.
     let t_max = 12.0;
-    let s0 = State::at_rest([0.0, 0.0, 200.0]);
+    let s0 = State::at_rest(Vec3::new(0.0, 0.0, 200.0));
     for cfg in [
         rk4(1e-3, t_max),
         RunConfig {
@@ -187,7 +188,7 @@ fn neutrally_buoyant_sphere_stays_at_rest_in_still_air() {
     };
     let mass = air.rho_kgpm3 * sphere_volume(SPHERE_D_M);
     let d = sphere(&wind, &StandardDragCurve, &pressure, air, mass);
-    let p0 = [0.1, -0.2, 1.0];
+    let p0 = Vec3::new(0.1, -0.2, 1.0);
     let (out, samples) = run(&d, State::at_rest(p0), &rk4(1e-2, 5.0));
     assert!(!out.end.landed());
     for s in &samples {
@@ -213,7 +214,7 @@ fn sphere_in_uniform_wind_matches_closed_form() {
     let u_wind = 10.0;
     let cd = 0.47;
     let wind = UniformWind {
-        velocity_mps: [u_wind, 0.0, 0.0],
+        velocity_mps: Vec3::new(u_wind, 0.0, 0.0),
     };
     let drag = ConstantDrag(cd);
     let pressure = PressureForce::Off;
@@ -224,7 +225,7 @@ fn sphere_in_uniform_wind_matches_closed_form() {
         let s = 1.0 + k * u_wind * t;
         (u_wind * t - s.ln() / k, u_wind - u_wind / s)
     };
-    let p0 = [0.0, 0.0, 1.0];
+    let p0 = Vec3::new(0.0, 0.0, 1.0);
     let t_max = 3.0;
     let cases = [
         (rk4(1e-3, t_max), 1e-8),
@@ -282,7 +283,7 @@ fn tracer_orbit(wind: &RankineVortex, pressure: &PressureForce, r0: f64, dt: f64
     let air = Air::default();
     let mass = air.rho_kgpm3 * sphere_volume(SPHERE_D_M);
     let d = sphere(wind, &StandardDragCurve, pressure, air, mass);
-    let p0 = [r0, 0.0, TRACER_Z_M];
+    let p0 = Vec3::new(r0, 0.0, TRACER_Z_M);
     let v0 = wind.velocity(p0, 0.0);
     let period = TAU * r0 / v0.norm();
     let s0 = State {
@@ -397,7 +398,7 @@ fn polar_equations_hold_on_a_computed_thesis_path() {
         SPHERE_M_KG,
     );
     let dt = 1e-4;
-    let s0 = State::at_rest([TEST1_R0_M, 0.0, TEST1_H0_M]);
+    let s0 = State::at_rest(Vec3::new(TEST1_R0_M, 0.0, TEST1_H0_M));
     let (_, samples) = run(&d, s0, &rk4(dt, 2.0));
     // Step ends only, on the uniform grid t = k dt (no impact sample, no
     // shortened last step).
@@ -426,8 +427,8 @@ fn polar_equations_hold_on_a_computed_thesis_path() {
         let th_dot = (d01 + d12) / (2.0 * h);
         let th_ddot = (d12 - d01) / (h * h);
         let a = d.accelerations(w[1].t_s, &w[1].state).linear;
-        let e_r = [p1[0] / r1, p1[1] / r1, 0.0];
-        let e_t = [-p1[1] / r1, p1[0] / r1, 0.0];
+        let e_r = Vec3::new(p1[0] / r1, p1[1] / r1, 0.0);
+        let e_t = Vec3::new(-p1[1] / r1, p1[0] / r1, 0.0);
         let (a_r, a_t) = (a.dot(&e_r), a.dot(&e_t));
         res_r = res_r.max((r_ddot - r1 * th_dot * th_dot - a_r).abs());
         res_t = res_t.max((r1 * th_ddot + 2.0 * r_dot * th_dot - a_t).abs());
@@ -455,20 +456,11 @@ fn polar_equations_hold_on_a_computed_thesis_path() {
 // ---------------------------------------------------------------------------
 // e. Cylinder attitude.
 
-fn orthogonality_error(q: Quat) -> (f64, f64) {
-    let m = q.to_matrix();
-    let mut err = 0.0f64;
-    for i in 0..3 {
-        for j in 0..3 {
-            let rtr: f64 = (0..3).map(|k| m[k][i] * m[k][j]).sum();
-            let id = if i == j { 1.0 } else { 0.0 };
-            err = err.max((rtr - id).abs());
-        }
-    }
-    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    (err, det)
+/// `(max |Rᵀ R - I|, det R)` of the attitude's rotation matrix.
+fn orthogonality_error(q: UnitQuaternion<f64>) -> (f64, f64) {
+    let m = q.to_rotation_matrix().into_inner();
+    let err = (m.transpose() * m - nalgebra::Matrix3::identity()).amax();
+    (err, m.determinant())
 }
 
 #[test]
@@ -479,12 +471,12 @@ fn fixed_cylinder_keeps_its_attitude_in_the_thesis_vortex() {
         volume_m3: cylinder_volume(CYL_D_M, CYL_L_M),
     };
     let d = cylinder(&*wind, &coefficients, &pressure, false);
-    let s0 = State::at_rest([TEST1_R0_M, 0.0, TEST1_H0_M]);
+    let s0 = State::at_rest(Vec3::new(TEST1_R0_M, 0.0, TEST1_H0_M));
     let (_, samples) = run(&d, s0, &rk4(1e-4, 2.0));
     assert!(samples.len() > 100);
     for s in &samples {
-        assert_eq!(s.state.attitude, Quat::IDENTITY, "t {} s", s.t_s);
-        assert_eq!(s.state.omega_body_radps, [0.0; 3], "t {} s", s.t_s);
+        assert_eq!(s.state.attitude, UnitQuaternion::identity(), "t {} s", s.t_s);
+        assert_eq!(s.state.omega_body_radps, Vec3::zeros(), "t {} s", s.t_s);
         let a = d.accelerations(s.t_s, &s.state);
         assert!(
             a.linear.iter().all(|v| v.is_finite()) && a.linear.norm() > 0.0,
@@ -507,12 +499,12 @@ fn free_cylinder_falls_broadside_without_turning_in_still_air() {
     // C_F = 1.01 across the axis on A_p = D L, no moment.
     let net_weight = (CYL_M_KG - air.rho_kgpm3 * volume) * air.g_mps2;
     let v_t = (2.0 * net_weight / (air.rho_kgpm3 * 1.01 * CYL_D_M * CYL_L_M)).sqrt();
-    let s0 = State::at_rest([0.0, 0.0, 300.0]);
+    let s0 = State::at_rest(Vec3::new(0.0, 0.0, 300.0));
     let (out, samples) = run(&d, s0, &rk4(1e-3, 12.0));
     assert!(!out.end.landed(), "{:?}", out.end);
     for s in &samples {
         let st = s.state;
-        let turned = st.attitude.angle_to(Quat::IDENTITY);
+        let turned = st.attitude.angle_to(&UnitQuaternion::identity());
         assert!(
             turned < 1e-12 && st.omega_body_radps.norm() < 1e-12,
             "t {} s: turned {turned:e} rad, omega {:?}",
@@ -542,7 +534,7 @@ fn free_cylinder_attitude_stays_a_rotation_through_the_thesis_vortex() {
         volume_m3: cylinder_volume(CYL_D_M, CYL_L_M),
     };
     let d = cylinder(&*wind, &coefficients, &pressure, true);
-    let s0 = State::at_rest([TEST1_R0_M, 0.0, TEST1_H0_M]);
+    let s0 = State::at_rest(Vec3::new(TEST1_R0_M, 0.0, TEST1_H0_M));
     let (out, samples) = run(&d, s0, &rk4(1e-4, 2.0));
     for s in &samples {
         let (err, det) = orthogonality_error(s.state.attitude);
@@ -559,7 +551,7 @@ fn free_cylinder_attitude_stays_a_rotation_through_the_thesis_vortex() {
         "final attitude: |R^T R - I| = {err:e}, det R = {det}"
     );
     // It did turn, so the check is not of the identity.
-    let turned = end.attitude.angle_to(Quat::IDENTITY);
+    let turned = end.attitude.angle_to(&UnitQuaternion::identity());
     assert!(
         turned > 0.1,
         "final attitude only {turned} rad from the start"

@@ -7,6 +7,7 @@ use crate::flight::{Flight, FlightModel};
 use crate::io::case_toml::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::sim::EnsembleSummary;
 use crate::wind::VortexConfig;
+use crate::Vec3;
 use plotters::chart::SeriesLabelPosition;
 
 /// A falling, drifting path sampled every 10 ms, landing at t = 0.3 s.
@@ -15,8 +16,8 @@ fn sim_path() -> SimulatedPath {
     for k in 0..=30 {
         let t = f64::from(k) * 0.01;
         s.times_s.push(t);
-        s.positions_m.push([0.3 + 0.5 * t, 0.4 * t, 0.28 - 0.9 * t]);
-        s.velocities_mps.push([0.5, 0.4, -0.9]);
+        s.positions_m.push(Vec3::new(0.3 + 0.5 * t, 0.4 * t, 0.28 - 0.9 * t));
+        s.velocities_mps.push(Vec3::new(0.5, 0.4, -0.9));
     }
     s.landed = true;
     s

@@ -101,9 +101,9 @@ mod tests {
 
     #[test]
     fn target_projects_to_the_principal_point_and_axes_are_orthonormal() {
-        let cam = PinholeCamera::look_at([0.0; 3], [0.9, 3.0, 0.4], 1700.0, 1920, 1080, -0.08, 0.0)
+        let cam = PinholeCamera::look_at(Vec3::zeros(), Vec3::new(0.9, 3.0, 0.4), 1700.0, 1920, 1080, -0.08, 0.0)
             .unwrap();
-        let px = cam.project([0.9, 3.0, 0.4]).unwrap();
+        let px = cam.project(Vec3::new(0.9, 3.0, 0.4)).unwrap();
         assert_relative_eq!(px[0], 960.0, epsilon = 1e-9);
         assert_relative_eq!(px[1], 540.0, epsilon = 1e-9);
         for i in 0..3 {
@@ -113,11 +113,11 @@ mod tests {
             }
         }
         // Up in the world is up in the image (smaller v).
-        let above = cam.project([0.9, 3.0, 0.6]).unwrap();
+        let above = cam.project(Vec3::new(0.9, 3.0, 0.6)).unwrap();
         assert!(above[1] < px[1]);
         // Right in the world (+x) is right in the image.
-        let right = cam.project([1.1, 3.0, 0.4]).unwrap();
+        let right = cam.project(Vec3::new(1.1, 3.0, 0.4)).unwrap();
         assert!(right[0] > px[0]);
-        assert!(cam.project([0.0, -1.0, 0.0]).is_none());
+        assert!(cam.project(Vec3::new(0.0, -1.0, 0.0)).is_none());
     }
 }

@@ -27,7 +27,7 @@ fn track_scene(spec: &SceneSpec, cfg: TrackConfig) -> Result<Run, TrackError> {
         rows.push(*r);
         Ok(())
     })?;
-    let framed: Vec<(i64, [f64; 3])> = rows
+    let framed: Vec<(i64, crate::Vec3)> = rows
         .iter()
         .map(|r| (r.frame.unwrap(), r.position_m))
         .collect();

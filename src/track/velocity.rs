@@ -98,7 +98,7 @@ mod tests {
         let mut w = VelocityWindow::default();
         let mut rows = Vec::new();
         for &t in &times {
-            rows.extend(w.push(t, None, [t * t, 2.0 * t, 0.0], None));
+            rows.extend(w.push(t, None, Vec3::new(t * t, 2.0 * t, 0.0), None));
         }
         rows.extend(w.finish());
         assert_eq!(rows.len(), times.len());

@@ -36,7 +36,7 @@ fn both_methods_recover_points_on_both_sides_of_the_cameras() {
     let mut saw_left = false;
     let mut saw_right = false;
     for p in points {
-        let (g1, g2) = hits(&rig, p);
+        let (g1, g2) = hits(&rig, p.into());
         saw_left |= g1.d_m < 0.0;
         saw_right |= g2.d_m > rig.baseline_m;
         let m = triangulate(&rig, Method::Midpoint, g1, g2).unwrap();
@@ -68,10 +68,10 @@ fn the_studys_pi_over_2_patch_would_be_wrong() {
 #[test]
 fn general_rig_with_cameras_at_their_own_height_and_depth() {
     let mut rig = Rig::thesis();
-    rig.camera1_rig_m = [-0.2, 0.4, 0.3];
-    rig.camera2_rig_m = [1.7, -0.3, -0.1];
+    rig.camera1_rig_m = Vec3::new(-0.2, 0.4, 0.3);
+    rig.camera2_rig_m = Vec3::new(1.7, -0.3, -0.1);
     let p = [0.9, 2.7, 0.9];
-    let (g1, g2) = hits(&rig, p);
+    let (g1, g2) = hits(&rig, p.into());
     let m = triangulate(&rig, Method::Midpoint, g1, g2).unwrap();
     for i in 0..3 {
         assert_abs_diff_eq!(m.point_rig_m[i], p[i], epsilon = 1e-9);
@@ -119,7 +119,7 @@ proptest! {
     ) {
         let rig = Rig::thesis();
         let p = [x, y, z];
-        let (g1, g2) = hits(&rig, p);
+        let (g1, g2) = hits(&rig, p.into());
         let m = triangulate(&rig, Method::Midpoint, g1, g2).unwrap();
         let t = triangulate(&rig, Method::Thesis, g1, g2).unwrap();
         for i in 0..3 {
@@ -135,7 +135,7 @@ proptest! {
     ) {
         // Deliberately simple reference: |(c1 - c2) . (a x b)| / |a x b|.
         let rig = Rig::thesis();
-        let (mut g1, g2) = hits(&rig, [x, y, z]);
+        let (mut g1, g2) = hits(&rig, Vec3::new(x, y, z));
         g1.d_m += e1;
         g1.h_m += e2;
         let m = triangulate(&rig, Method::Midpoint, g1, g2).unwrap();

@@ -196,6 +196,7 @@ pub fn check_hanging(
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use crate::Vec3;
 
     #[test]
     fn circle_fit_recovers_an_offset_arc() {
@@ -222,7 +223,7 @@ mod tests {
                 let t = f64::from(i) * std::f64::consts::PI / 18.0;
                 TrackPoint {
                     time_s: f64::from(i),
-                    position_m: [0.371 * t.cos(), 0.371 * t.sin(), 0.973],
+                    position_m: Vec3::new(0.371 * t.cos(), 0.371 * t.sin(), 0.973),
                 }
             })
             .collect();

@@ -181,7 +181,7 @@ mod tests {
             let v = w.cylindrical(0.4, z)[1];
             assert!(w.cylindrical(0.39, z)[1] < v && w.cylindrical(0.41, z)[1] < v);
         }
-        assert_eq!(w.cylindrical(0.3, 0.0), [0.0, 0.0, 0.0]);
+        assert_eq!(w.cylindrical(0.3, 0.0), Vec3::new(0.0, 0.0, 0.0));
     }
 
     #[test]
@@ -192,7 +192,7 @@ mod tests {
             let r = 0.01 + 2.0 * rng.next();
             let phi = std::f64::consts::TAU * rng.next();
             let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
+            let d = divergence(&w, Vec3::new(r * phi.cos(), r * phi.sin(), z));
             assert!(d.abs() < 1e-5, "{d}");
         }
     }
@@ -207,8 +207,8 @@ mod tests {
             }
         }
         for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.05], [1.5, 0.1, 1.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
+            let a = w.pressure_gradient(p.into(), 0.0);
+            let n = central_gradient(|q| w.pressure(q, 0.0), p.into(), PRESSURE_GRADIENT_STEP_M);
             for c in 0..3 {
                 assert!(
                     (a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()),

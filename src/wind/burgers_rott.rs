@@ -194,7 +194,7 @@ mod tests {
             let r = 0.01 + 2.0 * rng.next();
             let phi = std::f64::consts::TAU * rng.next();
             let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
+            let d = divergence(&w, Vec3::new(r * phi.cos(), r * phi.sin(), z));
             assert!(d.abs() < 1e-6, "{d}");
         }
     }
@@ -208,20 +208,20 @@ mod tests {
         }
         let k_over_delta = w.kappa / w.delta;
         assert_relative_eq!(
-            w.pressure([0.0; 3], 0.0),
+            w.pressure(Vec3::zeros(), 0.0),
             -1.2 * k_over_delta * k_over_delta * std::f64::consts::LN_2,
             max_relative = 1e-12
         );
         // Far away: potential vortex, -rho k^2 / (2 r^2).
         let r = 20.0;
         assert_relative_eq!(
-            w.pressure([r, 0.0, 0.0], 0.0),
+            w.pressure(Vec3::new(r, 0.0, 0.0), 0.0),
             -1.2 * w.kappa * w.kappa / (2.0 * r * r),
             max_relative = 1e-9
         );
         for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.0], [1.5, 0.1, 0.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
+            let a = w.pressure_gradient(p.into(), 0.0);
+            let n = central_gradient(|q| w.pressure(q, 0.0), p.into(), PRESSURE_GRADIENT_STEP_M);
             for c in 0..3 {
                 assert!(
                     (a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()),

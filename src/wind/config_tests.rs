@@ -46,9 +46,9 @@ fn calibration_files_parse_and_build() {
         assert_eq!(w.core_radius_m(), rc);
         let d = w.describe();
         assert!(d[0].contains(name), "{d:?}");
-        let v = w.velocity([rc, 0.0, 0.1], 0.0);
+        let v = w.velocity(Vec3::new(rc, 0.0, 0.1), 0.0);
         assert_relative_eq!(
-            to_cylindrical([rc, 0.0, 0.1], v)[1],
+            to_cylindrical(Vec3::new(rc, 0.0, 0.1), v)[1],
             c.v_theta_max_mps,
             max_relative = 1e-12
         );
@@ -171,7 +171,7 @@ fn bad_vz_tables_name_their_file_and_line() {
         .unwrap()
         .build()
         .unwrap();
-    assert_relative_eq!(w.velocity([0.5, 0.0, 0.5], 0.0)[2], 1.0);
+    assert_relative_eq!(w.velocity(Vec3::new(0.5, 0.0, 0.5), 0.0)[2], 1.0);
     assert!(w.describe().iter().any(|l| l.starts_with("Vz: table")));
 }
 
@@ -182,11 +182,11 @@ fn setters_override_and_are_reported() {
     c.set_vertical_zero();
     c.set_pressure(PressureModel::Cubic);
     let w = c.build().unwrap();
-    let v = w.velocity([0.23, 0.0, 0.1], 0.0);
+    let v = w.velocity(Vec3::new(0.23, 0.0, 0.1), 0.0);
     assert_relative_eq!(v[1], 7.5, max_relative = 1e-12);
     assert_eq!(v[2], 0.0);
     assert_relative_eq!(
-        w.pressure([0.5, 0.0, 0.0], 0.0),
+        w.pressure(Vec3::new(0.5, 0.0, 0.0), 0.0),
         -71.641,
         max_relative = 1e-12
     );
@@ -214,11 +214,11 @@ fn every_model_builds_from_toml() {
     ];
     for t in texts {
         let w = parse(t).unwrap().build().unwrap();
-        let v = w.velocity([0.4, 0.0, 0.15], 0.0);
+        let v = w.velocity(Vec3::new(0.4, 0.0, 0.15), 0.0);
         assert!(v.iter().all(|c| c.is_finite()), "{t}: {v:?}");
     }
     let moving = parse(texts[3]).unwrap().build().unwrap();
-    assert_eq!(moving.centre_m(2.0), [2.0, 0.0, 0.0]);
+    assert_eq!(moving.centre_m(2.0), Vec3::new(2.0, 0.0, 0.0));
     let e = parse("model = \"burgers-rott\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n")
         .unwrap_err();
     assert!(e.to_string().contains("dir/v.toml:1:"), "{e}");
@@ -274,14 +274,14 @@ fn time_built_fields() {
         for i in 0..n {
             let f = i as f64 / n as f64;
             let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-            acc += w.velocity(std::hint::black_box(p), f)[2];
+            acc += w.velocity(std::hint::black_box(p.into()), f)[2];
         }
         let dt = t0.elapsed().as_secs_f64() / n as f64 * 1e9;
         let t1 = std::time::Instant::now();
         for i in 0..n {
             let f = i as f64 / n as f64;
             let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-            acc += w.pressure_gradient(std::hint::black_box(p), f)[0];
+            acc += w.pressure_gradient(std::hint::black_box(p.into()), f)[0];
         }
         let dg = t1.elapsed().as_secs_f64() / n as f64 * 1e9;
         println!("{name}: velocity {dt:.1} ns, pressure_gradient {dg:.1} ns (checksum {acc:.3})");
@@ -364,7 +364,7 @@ mod fuzz {
                 }
             }
             if let Ok(c) = parse(&text) {
-                let _ = c.build().map(|w| w.velocity([0.3, 0.1, 0.2], 0.0));
+                let _ = c.build().map(|w| w.velocity(Vec3::new(0.3, 0.1, 0.2), 0.0));
             }
         }
 

@@ -315,8 +315,8 @@ mod tests {
     fn gradient_is_analytic() {
         let c = CubicPressure::eq_3_18();
         for p in [[0.3, 0.4, 0.1], [-1.0, 0.2, 1.0], [2.0, 1.0, 0.0]] {
-            let a = c.gradient(p);
-            let n = central_gradient(|q| c.at(q), p, PRESSURE_GRADIENT_STEP_M);
+            let a = c.gradient(p.into());
+            let n = central_gradient(|q| c.at(q), p.into(), PRESSURE_GRADIENT_STEP_M);
             for k in 0..3 {
                 assert!(
                     (a[k] - n[k]).abs() < 1e-5 * (1.0 + a[k].abs()),
@@ -324,6 +324,6 @@ mod tests {
                 );
             }
         }
-        assert_eq!(c.gradient([0.0, 0.0, 1.0]), [0.0; 3]);
+        assert_eq!(c.gradient(Vec3::new(0.0, 0.0, 1.0)), Vec3::zeros());
     }
 }

@@ -270,9 +270,9 @@ pub(crate) mod testutil {
     /// `dP/dr - rho Vtheta^2 / r` at radius `r`, height `z` along azimuth `phi`.
     pub fn cyclostrophic_residual(w: &dyn WindField, rho: f64, r: f64, z: f64, phi: f64) -> f64 {
         let at = |rr: f64| [rr * phi.cos(), rr * phi.sin(), z];
-        let dpdr = (w.pressure(at(r + FD_STEP_M), 0.0) - w.pressure(at(r - FD_STEP_M), 0.0))
+        let dpdr = (w.pressure(at(r + FD_STEP_M).into(), 0.0) - w.pressure(at(r - FD_STEP_M).into(), 0.0))
             / (2.0 * FD_STEP_M);
-        let vt = to_cylindrical(at(r), w.velocity(at(r), 0.0))[1];
+        let vt = to_cylindrical(at(r).into(), w.velocity(at(r).into(), 0.0))[1];
         dpdr - rho * vt * vt / r
     }
 
@@ -297,18 +297,18 @@ mod tests {
 
     #[test]
     fn cylindrical_round_trip() {
-        let p = [0.3, -0.4, 1.0];
+        let p = Vec3::new(0.3, -0.4, 1.0);
         let v = from_cylindrical(p, -1.5, 2.5, 0.7);
         let c = to_cylindrical(p, v);
         assert_relative_eq!(c[0], -1.5, epsilon = 1e-12);
         assert_relative_eq!(c[1], 2.5, epsilon = 1e-12);
         assert_relative_eq!(c[2], 0.7, epsilon = 1e-12);
         // Counter-clockwise seen from above: at +x the tangential wind is +y.
-        let v = from_cylindrical([1.0, 0.0, 0.0], 0.0, 1.0, 0.0);
+        let v = from_cylindrical(Vec3::new(1.0, 0.0, 0.0), 0.0, 1.0, 0.0);
         assert_relative_eq!(v[1], 1.0);
         assert_eq!(
-            from_cylindrical([0.0, 0.0, 1.0], 1.0, 1.0, 2.0),
-            [0.0, 0.0, 2.0]
+            from_cylindrical(Vec3::new(0.0, 0.0, 1.0), 1.0, 1.0, 2.0),
+            Vec3::new(0.0, 0.0, 2.0)
         );
     }
 }

@@ -176,7 +176,7 @@ mod tests {
             }
             let phi = std::f64::consts::TAU * rng.next();
             let z = 0.01 + 1.5 * rng.next();
-            let d = divergence(&w, [r * phi.cos(), r * phi.sin(), z]);
+            let d = divergence(&w, Vec3::new(r * phi.cos(), r * phi.sin(), z));
             assert!(d.abs() < 1e-6, "r {r} z {z}: {d}");
         }
     }
@@ -188,10 +188,10 @@ mod tests {
             let res = cyclostrophic_residual(&w, 1.2, r, 0.2, 1.1);
             assert!(res.abs() < 1e-5 * 1.2 * 9.7 * 9.7 / 0.4, "r {r}: {res}");
         }
-        assert_relative_eq!(w.pressure([0.0, 0.0, 0.0], 0.0), -1.2 * 9.7 * 9.7);
+        assert_relative_eq!(w.pressure(Vec3::new(0.0, 0.0, 0.0), 0.0), -1.2 * 9.7 * 9.7);
         for p in [[0.1, 0.2, 0.3], [0.5, -0.4, 0.0]] {
-            let a = w.pressure_gradient(p, 0.0);
-            let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
+            let a = w.pressure_gradient(p.into(), 0.0);
+            let n = central_gradient(|q| w.pressure(q, 0.0), p.into(), PRESSURE_GRADIENT_STEP_M);
             for c in 0..3 {
                 assert!((a[c] - n[c]).abs() < 1e-5 * (1.0 + a[c].abs()));
             }

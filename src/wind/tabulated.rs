@@ -171,8 +171,8 @@ mod tests {
                 (rng.uniform() - 0.5) * 4.0,
                 rng.uniform() * 1.5,
             ];
-            let a = field.velocity(p, 0.0);
-            let b = tab.velocity(p, 0.0);
+            let a = field.velocity(p.into(), 0.0);
+            let b = tab.velocity(p.into(), 0.0);
             for k in 0..3 {
                 worst = worst.max((a[k] - b[k]).abs());
             }
@@ -181,6 +181,6 @@ mod tests {
         assert!(worst < 0.02, "worst {worst} m/s");
         // Off the grid: the exact field.
         let far = [9.0, 0.5, 0.3];
-        assert_eq!(tab.velocity(far, 0.0), field.velocity(far, 0.0));
+        assert_eq!(tab.velocity(far.into(), 0.0), field.velocity(far.into(), 0.0));
     }
 }

@@ -726,7 +726,7 @@ mod tests {
             if [1.0, FLAT_END_OVER_RC].iter().any(|k| (x - k).abs() < 1e-3) {
                 continue; // Vtheta kinks: the Cartesian stencil straddles them.
             }
-            let d = divergence(w, [r * phi.cos(), r * phi.sin(), z]);
+            let d = divergence(w, Vec3::new(r * phi.cos(), r * phi.sin(), z));
             worst = worst.max(d.abs() / (9.7 / 0.4));
         }
         worst
@@ -748,19 +748,19 @@ mod tests {
             let res = cyclostrophic_residual(&w, 1.2, r, 0.3, 0.7);
             assert!(res.abs() < 1e-5 * 1.2 * 9.7 * 9.7 / 0.4, "r {r}: {res}");
         }
-        assert!(w.pressure([50.0, 0.0, 0.0], 0.0).abs() < 0.1);
+        assert!(w.pressure(Vec3::new(50.0, 0.0, 0.0), 0.0).abs() < 0.1);
         let p0 = -1.2 * 9.7 * 9.7 * (0.5 + FLAT_END_OVER_RC.ln() + 1.0 / 1.8);
-        assert_relative_eq!(w.pressure([0.0, 0.0, 0.7], 0.0), p0, max_relative = 1e-12);
+        assert_relative_eq!(w.pressure(Vec3::new(0.0, 0.0, 0.7), 0.0), p0, max_relative = 1e-12);
     }
 
     #[test]
     fn analytic_gradient_matches_the_difference_default() {
         let w = vane5();
         for p in [[0.1, 0.2, 0.3], [0.5, -0.1, 0.0], [-1.0, 1.3, 2.0]] {
-            let a = w.pressure_gradient(p, 0.0);
+            let a = w.pressure_gradient(p.into(), 0.0);
             let n = crate::wind::central_gradient(
                 |q| w.pressure(q, 0.0),
-                p,
+                p.into(),
                 crate::wind::PRESSURE_GRADIENT_STEP_M,
             );
             for c in 0..3 {
@@ -794,7 +794,7 @@ mod tests {
         // Outflow at rc near the floor feeds a downdraft in the core; the
         // inflow at 2-4 rc rises.
         let w = vane5();
-        let at = |r: f64, z: f64| to_cylindrical([r, 0.0, z], w.velocity([r, 0.0, z], 0.0));
+        let at = |r: f64, z: f64| to_cylindrical(Vec3::new(r, 0.0, z), w.velocity(Vec3::new(r, 0.0, z), 0.0));
         assert!(at(0.4, 0.2)[0] > 0.0);
         assert!(at(0.8, 0.05)[0] < 0.0);
         // Inside the core Vr = (r/rc) Vr(rc), so the downdraft is uniform there.
@@ -841,9 +841,9 @@ mod tests {
             [0.1, 0.1, f64::INFINITY],
             [f64::INFINITY, 0.0, 0.0],
         ] {
-            let _ = w.velocity(p, 0.0);
-            let _ = w.pressure(p, 0.0);
-            let _ = w.pressure_gradient(p, 0.0);
+            let _ = w.velocity(p.into(), 0.0);
+            let _ = w.pressure(p.into(), 0.0);
+            let _ = w.pressure_gradient(p.into(), 0.0);
         }
     }
 
@@ -896,7 +896,7 @@ mod tests {
         for i in 0..n {
             let f = i as f64 / n as f64;
             let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-            acc += w.velocity(std::hint::black_box(p), 0.0)[2];
+            acc += w.velocity(std::hint::black_box(p.into()), 0.0)[2];
         }
         let dt = t0.elapsed().as_secs_f64();
         println!(

@@ -113,12 +113,12 @@ mod tests {
         let motion = Translation::new([0.5, -0.2], [1.5, 0.5]).unwrap();
         let moving = Translating::new(base.clone(), motion);
         for (p, t) in [
-            ([0.3, 0.1, 0.2], 0.0),
-            ([1.0, 1.0, 0.5], 2.0),
-            ([-0.7, 0.4, 0.1], -1.3),
+            (Vec3::new(0.3, 0.1, 0.2), 0.0),
+            (Vec3::new(1.0, 1.0, 0.5), 2.0),
+            (Vec3::new(-0.7, 0.4, 0.1), -1.3),
         ] {
-            let c = [0.5 + 1.5 * t, -0.2 + 0.5 * t, 0.0];
-            let want = base.velocity(p - c, t) + [1.5, 0.5, 0.0];
+            let c = Vec3::new(0.5 + 1.5 * t, -0.2 + 0.5 * t, 0.0);
+            let want = base.velocity(p - c, t) + Vec3::new(1.5, 0.5, 0.0);
             let got = moving.velocity(p, t);
             for k in 0..3 {
                 assert_relative_eq!(got[k], want[k], epsilon = 1e-12);

@@ -78,16 +78,16 @@ mod tests {
     #[test]
     fn uniform_everywhere_with_zero_pressure() {
         let w = UniformWind {
-            velocity_mps: [3.0, -1.0, 0.5],
+            velocity_mps: Vec3::new(3.0, -1.0, 0.5),
         };
-        for p in [[0.0, 0.0, 0.0], [1.0, -2.0, 3.0], [0.1, 0.2, -0.3]] {
+        for p in [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, -2.0, 3.0), Vec3::new(0.1, 0.2, -0.3)] {
             for t in [0.0, 1.5] {
-                assert_eq!(w.velocity(p, t), [3.0, -1.0, 0.5]);
+                assert_eq!(w.velocity(p, t), Vec3::new(3.0, -1.0, 0.5));
                 assert_eq!(w.pressure(p, t), 0.0);
-                assert_eq!(w.pressure_gradient(p, t), [0.0; 3]);
+                assert_eq!(w.pressure_gradient(p, t), Vec3::zeros());
             }
         }
-        assert_eq!(still_air().velocity([1.0, 2.0, 3.0], 0.0), [0.0; 3]);
+        assert_eq!(still_air().velocity(Vec3::new(1.0, 2.0, 3.0), 0.0), Vec3::zeros());
         assert_eq!(still_air(), UniformWind::default());
         assert_eq!(w.core_radius_m(), 1.0);
         assert!(!w.is_axisymmetric_steady());

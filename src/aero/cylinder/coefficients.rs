@@ -16,15 +16,15 @@ use std::path::Path;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coeffs {
     /// `[C_Fx, C_Fy, C_Fz]`.
-    pub cf: [f64; 3],
+    pub cf: Vec3,
     /// `[C_Mx, C_My, C_Mz]`, about the cylinder centre.
-    pub cm: [f64; 3],
+    pub cm: Vec3,
 }
 
 /// The study's coefficients at pitch 0, yaw 0 (Eq. 2.34).
 pub const EQ_2_34: Coeffs = Coeffs {
-    cf: [0.04, 1.01, -0.21],
-    cm: [-0.56, 0.08, 0.06],
+    cf: Vec3::new(0.04, 1.01, -0.21),
+    cm: Vec3::new(-0.56, 0.08, 0.06),
 };
 
 /// The header of a cylinder coefficient file.
@@ -193,8 +193,8 @@ impl CylinderCoefficients {
         let v = self.bilinear(p, y);
         let det = s[0] * s[1] * s[2];
         Coeffs {
-            cf: [s[0] * v[0], s[1] * v[1], s[2] * v[2]],
-            cm: [det * s[0] * v[3], det * s[1] * v[4], det * s[2] * v[5]],
+            cf: Vec3::new(s[0] * v[0], s[1] * v[1], s[2] * v[2]),
+            cm: Vec3::new(det * s[0] * v[3], det * s[1] * v[4], det * s[2] * v[5]),
         }
     }
 
@@ -255,15 +255,15 @@ fn pack(c: Coeffs) -> [f64; 6] {
 
 fn unpack(v: [f64; 6]) -> Coeffs {
     Coeffs {
-        cf: [v[0], v[1], v[2]],
-        cm: [v[3], v[4], v[5]],
+        cf: Vec3::new(v[0], v[1], v[2]),
+        cm: Vec3::new(v[3], v[4], v[5]),
     }
 }
 
 fn nan_coeffs() -> Coeffs {
     Coeffs {
-        cf: [f64::NAN; 3],
-        cm: [f64::NAN; 3],
+        cf: Vec3::repeat(f64::NAN),
+        cm: Vec3::repeat(f64::NAN),
     }
 }
 

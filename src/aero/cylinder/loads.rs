@@ -57,10 +57,10 @@ pub fn cylinder_loads(
     let area = projected_area_from_axial(diameter_m, length_m, u[0]);
     let f = 0.5 * rho_kgpm3 * speed * speed * area;
     let fd = f * diameter_m;
-    let force_body = Vec3::from(c.cf) * f;
+    let force_body = c.cf * f;
     Loads {
         force_world: attitude_body_to_world * force_body,
-        moment_body: Vec3::from(c.cm) * fd,
+        moment_body: c.cm * fd,
         pitch_rad: pitch,
         yaw_rad: yaw.clamp(0.0, PI),
         area_m2: area,

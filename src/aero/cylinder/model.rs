@@ -74,8 +74,8 @@ impl CrossflowModel {
         let (cfy, cfz) = (k * u[1], k * u[2]);
         let arm = self.cp_shift * lambda * u[0];
         Coeffs {
-            cf: [cfx, cfy, cfz],
-            cm: [0.0, arm * cfz, -arm * cfy],
+            cf: Vec3::new(cfx, cfy, cfz),
+            cm: Vec3::new(0.0, arm * cfz, -arm * cfy),
         }
     }
 }

@@ -1,7 +1,8 @@
 //! Tests of the cylinder frames, area, table, model and loads.
 
 use super::*;
-use crate::aero::Mat3;
+use crate::aero::tests::{axis_angle_matrix, is_rotation, orthogonality_error};
+use crate::Mat3;
 use crate::Vec3;
 use approx::assert_relative_eq;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -30,7 +31,7 @@ fn eq_2_17_is_the_product_of_eq_2_16_and_2_15_and_a_rotation() {
         let prod = r_y_prime(t) * r_z_star(m);
         let closed = r_y_prime_z_star(m, t);
         for i in 0..3 {
-            assert!(close(prod.row(i), closed.row(i), 1e-15));
+            assert!(close(prod.row(i).transpose(), closed.row(i).transpose(), 1e-15));
         }
         for r in [
             r_z_star(m),
@@ -38,7 +39,7 @@ fn eq_2_17_is_the_product_of_eq_2_16_and_2_15_and_a_rotation() {
             closed,
             attitude_from_pitch_yaw(t, m),
         ] {
-            assert!(r.is_rotation(1e-14));
+            assert!(is_rotation(&r, 1e-14));
         }
     }
 }
@@ -47,41 +48,41 @@ fn eq_2_17_is_the_product_of_eq_2_16_and_2_15_and_a_rotation() {
 fn printed_eq_3_32_is_not_a_rotation() {
     // With the typo the matrix is orthogonal only by accident (theta_G = omega).
     let bad = eq_3_32_as_printed(0.4, 0.9, 0.2);
-    assert!(bad.orthogonality_error() > 1e-3);
-    assert!(eq_3_32_as_printed(0.4, 0.9, 0.9).is_rotation(1e-14));
+    assert!(orthogonality_error(&bad) > 1e-3);
+    assert!(is_rotation(&eq_3_32_as_printed(0.4, 0.9, 0.9), 1e-14));
 }
 
 #[test]
 fn global_attitude_reading() {
     let a0 = attitude_from_pitch_yaw(0.0, 0.0);
-    assert_eq!(a0, Mat3::IDENTITY);
-    let up = attitude_from_pitch_yaw(0.3, 0.0).col(0);
-    assert!(close(up, [0.3f64.cos(), 0.0, 0.3f64.sin()], 1e-15));
-    let left = attitude_from_pitch_yaw(0.0, 0.3).col(0);
-    assert!(close(left, [0.3f64.cos(), 0.3f64.sin(), 0.0], 1e-15));
+    assert_eq!(a0, Mat3::identity());
+    let up = attitude_from_pitch_yaw(0.3, 0.0).column(0).into_owned();
+    assert!(close(up, Vec3::new(0.3f64.cos(), 0.0, 0.3f64.sin()), 1e-15));
+    let left = attitude_from_pitch_yaw(0.0, 0.3).column(0).into_owned();
+    assert!(close(left, Vec3::new(0.3f64.cos(), 0.3f64.sin(), 0.0), 1e-15));
     let a = attitude_from_pitch_yaw(0.2, -0.7);
-    assert!(close(end_point_a(&a, 2.0), a.col(0), 1e-15));
+    assert!(close(end_point_a(&a, 2.0), a.column(0).into_owned(), 1e-15));
 }
 
 #[test]
 fn wind_angles_round_trip() {
     assert!(close(
         wind_direction_in_body(0.0, 0.0),
-        [0.0, 1.0, 0.0],
+        Vec3::new(0.0, 1.0, 0.0),
         0.0
     ));
     assert!(close(
         wind_direction_in_body(0.0, FRAC_PI_2),
-        [-1.0, 0.0, 0.0],
+        Vec3::new(-1.0, 0.0, 0.0),
         1e-16
     ));
     assert!(close(
         wind_direction_in_body(FRAC_PI_2, FRAC_PI_2),
-        [0.0, 0.0, -1.0],
+        Vec3::new(0.0, 0.0, -1.0),
         1e-16
     ));
-    assert_eq!(pitch_yaw_of_wind_in_body([0.0, 2.0, 0.0]), Some((0.0, 0.0)));
-    assert_eq!(pitch_yaw_of_wind_in_body([0.0; 3]), None);
+    assert_eq!(pitch_yaw_of_wind_in_body(Vec3::new(0.0, 2.0, 0.0)), Some((0.0, 0.0)));
+    assert_eq!(pitch_yaw_of_wind_in_body(Vec3::zeros()), None);
     for &(t, m) in ANGLES {
         let u = wind_direction_in_body(t, m);
         let (t2, m2) = pitch_yaw_of_wind_in_body(u * 3.0).unwrap();
@@ -116,7 +117,7 @@ fn projected_area_broadside_and_end_on() {
     );
     // The exact silhouette D L sin(alpha) + pi D²/4 |cos(alpha)|.
     for &(t, m) in ANGLES {
-        let ca = (wind_direction_in_body(t, m)).dot(&([1.0, 0.0, 0.0])).abs();
+        let ca = (wind_direction_in_body(t, m)).dot(&(Vec3::new(1.0, 0.0, 0.0))).abs();
         let sa = (1.0 - ca * ca).sqrt();
         assert_relative_eq!(
             projected_area(D, L, t, m),
@@ -185,7 +186,7 @@ fn lookup_is_bilinear_inside_the_first_quadrant() {
     // Pitch rows at yaw 0 come back as given.
     assert_eq!(t.lookup(r(60.0), 0.0), n(2, 0));
     assert!(t.lookup(f64::NAN, 0.0).cf[0].is_nan());
-    assert!(t.lookup_wind([0.0; 3]).cm[2].is_nan());
+    assert!(t.lookup_wind(Vec3::zeros()).cm[2].is_nan());
 }
 
 /// `(transform of the angles, signs of cf, signs of cm)` from the module docs.
@@ -226,18 +227,18 @@ fn lookup_extends_the_table_by_the_documented_sign_flips() {
 fn crossflow_model_is_covariant_and_zero_where_symmetry_demands() {
     let m = CrossflowModel::CRAWFORD_3TO1;
     let end_on = m.coeffs(0.0, FRAC_PI_2);
-    assert!(close(end_on.cf, [-0.8, 0.0, 0.0], 1e-15) && end_on.cm.norm() < 1e-15);
+    assert!(close(end_on.cf, Vec3::new(-0.8, 0.0, 0.0), 1e-15) && end_on.cm.norm() < 1e-15);
     let broad = m.coeffs(0.7, 0.0);
-    assert!(close(broad.cf, [0.0, 1.01, 0.0], 1e-15) && broad.cm.norm() < 1e-15);
+    assert!(close(broad.cf, Vec3::new(0.0, 1.01, 0.0), 1e-15) && broad.cm.norm() < 1e-15);
     for &(p, y) in ANGLES {
         let u = wind_direction_in_body(p, y);
         let c = m.coeffs_for_wind(u);
         // Roll about the axis rotates loads with the wind.
-        let roll = Mat3::from_axis_angle([1.0, 0.0, 0.0], 0.83);
+        let roll = axis_angle_matrix(Vec3::x(), 0.83);
         let cr = m.coeffs_for_wind(roll * u);
         assert!(close(cr.cf, roll * c.cf, 1e-13) && close(cr.cm, roll * c.cm, 1e-13));
         // The moment turns the axis away from the wind (toward broadside).
-        let turn = c.cm.cross(&([1.0, 0.0, 0.0]));
+        let turn = c.cm.cross(&Vec3::x());
         assert!(turn.dot(&u) * u[0].signum() <= 1e-15);
         assert_eq!(c.cm[0], 0.0);
     }
@@ -248,12 +249,12 @@ fn broadside_wind_returns_eq_2_34() {
     let t = CylinderCoefficients::builtin();
     for &(pg, yg) in &[(0.0, 0.0), (0.4, -1.1), (-0.2, 2.5)] {
         let a = attitude_from_pitch_yaw(pg, yg);
-        let u = a.col(1) * 7.0; // along +y_p
+        let u = a.column(1).into_owned() * 7.0; // along +y_p
         let loads = cylinder_loads(&a, u, D, L, RHO, &t);
         let q_a = 0.5 * RHO * 49.0 * D * L;
         assert_relative_eq!(loads.area_m2, D * L, max_relative = 1e-14);
         assert!(loads.pitch_rad.abs() < 1e-12 && loads.yaw_rad.abs() < 1e-12);
-        let cf = a.transpose_mul_vec(loads.force_world) * (1.0 / q_a);
+        let cf = a.tr_mul(&loads.force_world) * (1.0 / q_a);
         let cm = loads.moment_body * (1.0 / (q_a * D));
         assert!(close(cf, EQ_2_34.cf, 1e-12), "{cf:?}");
         assert!(close(cm, EQ_2_34.cm, 1e-12), "{cm:?}");
@@ -264,7 +265,7 @@ fn broadside_wind_returns_eq_2_34() {
 fn end_on_wind_gives_axial_drag_along_the_wind() {
     let t = CylinderCoefficients::builtin();
     let a = attitude_from_pitch_yaw(0.3, 0.9);
-    let u = a.col(0) * (-5.0); // onto end a
+    let u = a.column(0).into_owned() * (-5.0); // onto end a
     let loads = cylinder_loads(&a, u, D, L, RHO, &t);
     let want = u * (0.5 * RHO * 5.0 * 0.8 * PI * D * D / 4.0);
     // 1e-16 of rounding across the axis is ~1e-8 rad of angle: A_p moves by ~1e-7.
@@ -280,27 +281,31 @@ fn end_on_wind_gives_axial_drag_along_the_wind() {
 #[test]
 fn zero_wind_gives_zero_loads() {
     let t = CylinderCoefficients::builtin();
-    let l = cylinder_loads(&Mat3::IDENTITY, [0.0; 3], D, L, RHO, &t);
+    let l = cylinder_loads(&Mat3::identity(), Vec3::zeros(), D, L, RHO, &t);
     assert_eq!(l, Loads::default());
-    let l = cylinder_loads(&Mat3::IDENTITY, [f64::INFINITY, 0.0, 0.0], D, L, RHO, &t);
+    let l = cylinder_loads(&Mat3::identity(), Vec3::new(f64::INFINITY, 0.0, 0.0), D, L, RHO, &t);
     assert_eq!(l, Loads::default());
 }
 
 #[test]
 fn study_route_through_the_wind_frame_agrees_for_a_symmetric_model() {
     let m = CrossflowModel::CRAWFORD_3TO1;
-    let winds = [[3.0, -1.0, 0.5], [-0.2, 4.0, -2.0], [1.0, 1.0, 3.0]];
+    let winds = [
+        Vec3::new(3.0, -1.0, 0.5),
+        Vec3::new(-0.2, 4.0, -2.0),
+        Vec3::new(1.0, 1.0, 3.0),
+    ];
     for (i, &(pg, yg)) in ANGLES.iter().enumerate() {
         let a = attitude_from_pitch_yaw(pg - 0.5, 2.0 * yg);
         let u = winds[i % winds.len()];
         // Direct: body-frame wind.
-        let ub = a.transpose_mul_vec(u * (1.0 / u.norm()));
+        let ub = a.tr_mul(&(u * (1.0 / u.norm())));
         let (pb, yb) = pitch_yaw_of_wind_in_body(ub).unwrap();
         let cb = m.coeffs(pb, yb);
         // Study: end point a in the wind frame (Eq. 3.31-3.33), then Eq. 3.38.
         let w = wind_frame(u).unwrap();
-        assert!(w.matrix.is_rotation(1e-14));
-        assert!(close(w.matrix.col(1), u * (1.0 / u.norm()), 1e-14));
+        assert!(is_rotation(&w.matrix, 1e-14));
+        assert!(close(w.matrix.column(1).into_owned(), u * (1.0 / u.norm()), 1e-14));
         assert_relative_eq!(w.tau_rad, w.gamma_rad - FRAC_PI_2, epsilon = 1e-15);
         let xa = axis_in_wind_frame(&w, end_point_a(&a, L));
         let (pt, yt) = pitch_yaw_from_axis_in_wind_frame(xa).unwrap();

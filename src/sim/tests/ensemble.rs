@@ -32,9 +32,9 @@ impl Dynamics for TurbulentSphere<'_> {
             w[c] += p[c];
         }
         let v = s.velocity_mps;
-        let u: Vec3 = [w[0] - v[0], w[1] - v[1], w[2] - v[2]];
+        let u: Vec3 = Vec3::new(w[0] - v[0], w[1] - v[1], w[2] - v[2]);
         let k = self.base.k * u.norm();
-        Accel::linear([k * u[0], k * u[1], k * u[2] - super::fixtures::G])
+        Accel::linear(Vec3::new(k * u[0], k * u[1], k * u[2] - super::fixtures::G))
     }
     fn ground_clearance(&self, s: &State) -> f64 {
         self.base.ground_clearance(s)
@@ -73,7 +73,7 @@ fn turbulent_member(
     };
     simulate(
         &d,
-        State::at_rest([0.305, 0.0, 0.2795]),
+        State::at_rest(Vec3::new(0.305, 0.0, 0.2795)),
         0.0,
         &cfg,
         &mut |s| {

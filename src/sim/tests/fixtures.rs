@@ -15,7 +15,7 @@ pub struct LinearDrag {
 impl Dynamics for LinearDrag {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let v = s.velocity_mps;
-        Accel::linear([-self.k * v[0], -self.k * v[1], -G - self.k * v[2]])
+        Accel::linear(Vec3::new(-self.k * v[0], -self.k * v[1], -G - self.k * v[2]))
     }
     fn ground_clearance(&self, s: &State) -> f64 {
         if self.floor {
@@ -44,7 +44,7 @@ impl Dynamics for QuadDrag {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let v = s.velocity_mps;
         let c = -self.k * v.norm();
-        Accel::linear([c * v[0], c * v[1], -G + c * v[2]])
+        Accel::linear(Vec3::new(c * v[0], c * v[1], -G + c * v[2]))
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
         f64::INFINITY
@@ -64,7 +64,7 @@ impl Dynamics for Oscillator {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let w2 = self.omega * self.omega;
         let x = s.position_m;
-        Accel::linear([-w2 * x[0], -w2 * x[1], -w2 * x[2]])
+        Accel::linear(Vec3::new(-w2 * x[0], -w2 * x[1], -w2 * x[2]))
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
         f64::INFINITY
@@ -77,8 +77,8 @@ impl Dynamics for Oscillator {
 /// Start of the circular orbit of [`Oscillator`].
 pub fn orbit_start(omega: f64) -> State {
     State {
-        velocity_mps: [0.0, omega, 0.0],
-        ..State::at_rest([1.0, 0.0, 0.0])
+        velocity_mps: Vec3::new(0.0, omega, 0.0),
+        ..State::at_rest(Vec3::new(1.0, 0.0, 0.0))
     }
 }
 
@@ -91,7 +91,7 @@ pub struct Spin {
 impl Dynamics for Spin {
     fn accelerations(&self, _t: f64, _s: &State) -> Accel {
         Accel {
-            linear: [0.0; 3],
+            linear: Vec3::zeros(),
             angular_body: self.alpha_body,
         }
     }
@@ -111,9 +111,9 @@ pub struct NanAfter {
 impl Dynamics for NanAfter {
     fn accelerations(&self, t: f64, _s: &State) -> Accel {
         if t > self.t_nan {
-            Accel::linear([f64::NAN, 0.0, -G])
+            Accel::linear(Vec3::new(f64::NAN, 0.0, -G))
         } else {
-            Accel::linear([0.0, 0.0, -G])
+            Accel::linear(Vec3::new(0.0, 0.0, -G))
         }
     }
     fn ground_clearance(&self, s: &State) -> f64 {
@@ -132,7 +132,7 @@ pub struct Kick {
 
 impl Dynamics for Kick {
     fn accelerations(&self, t: f64, _s: &State) -> Accel {
-        Accel::linear([if t >= self.t_on { self.a } else { 0.0 }, 0.0, 0.0])
+        Accel::linear(Vec3::new(if t >= self.t_on { self.a } else { 0.0 }, 0.0, 0.0))
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
         f64::INFINITY
@@ -164,14 +164,14 @@ impl SwirlSphere {
     pub fn wind(&self, x: Vec3) -> Vec3 {
         let r = x[0].hypot(x[1]);
         if r == 0.0 {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         let vt = if r < self.rc_m {
             self.vmax_mps * r / self.rc_m
         } else {
             self.vmax_mps * (self.rc_m / r).powf(0.9)
         };
-        [-vt * x[1] / r, vt * x[0] / r, 0.0]
+        Vec3::new(-vt * x[1] / r, vt * x[0] / r, 0.0)
     }
 }
 
@@ -179,9 +179,9 @@ impl Dynamics for SwirlSphere {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let w = self.wind(s.position_m);
         let v = s.velocity_mps;
-        let u = [w[0] - v[0], w[1] - v[1], w[2] - v[2]];
+        let u = Vec3::new(w[0] - v[0], w[1] - v[1], w[2] - v[2]);
         let c = self.k * u.norm();
-        Accel::linear([c * u[0], c * u[1], c * u[2] - G])
+        Accel::linear(Vec3::new(c * u[0], c * u[1], c * u[2] - G))
     }
     fn ground_clearance(&self, s: &State) -> f64 {
         s.position_m[2] - self.radius_m

@@ -1,8 +1,10 @@
 //! Accuracy and measured convergence orders of the three integrators.
 
 use super::fixtures::*;
-use crate::sim::{simulate, Integrator, Outcome, Quat, RunConfig, SampleMode, State};
+use crate::sim::{simulate, Integrator, Outcome, RunConfig, SampleMode, State};
+use nalgebra::{Unit, UnitQuaternion};
 use approx::assert_abs_diff_eq;
+use crate::Vec3;
 
 fn run<D: crate::sim::Dynamics>(d: &D, s0: State, integrator: Integrator, t_max_s: f64) -> Outcome {
     let cfg = RunConfig {
@@ -39,7 +41,7 @@ fn linear_drag_matches_closed_form() {
         k: 1.3,
         floor: false,
     };
-    let s0 = State::at_rest([0.0, 0.0, 5.0]);
+    let s0 = State::at_rest(Vec3::new(0.0, 0.0, 5.0));
     let t = 0.8;
     let (z, vz) = linear_drag_fall(1.3, 5.0, t);
     for (integ, tol) in [
@@ -60,7 +62,7 @@ fn quadratic_drag_reaches_terminal_velocity() {
     let k = 0.2;
     let d = QuadDrag { k };
     let vt = (G / k).sqrt();
-    let s0 = State::at_rest([0.0, 0.0, 0.0]);
+    let s0 = State::at_rest(Vec3::new(0.0, 0.0, 0.0));
     for t in [0.3, 1.0, 8.0] {
         // v(t) = -vt tanh(g t / vt), z(t) = -(vt²/g) ln cosh(g t / vt)
         let vz = -vt * (G * t / vt).tanh();
@@ -135,48 +137,48 @@ fn adaptive_error_falls_with_tolerance_and_counts_rejections() {
 
 #[test]
 fn constant_spin_matches_analytic_rotation() {
-    let w = [0.3, -1.2, 2.0];
-    let q0 = Quat::from_axis_angle([1.0, 1.0, 0.0], 0.4);
+    let w = Vec3::new(0.3, -1.2, 2.0);
+    let q0 = UnitQuaternion::from_axis_angle(&Unit::new_normalize(Vec3::new(1.0, 1.0, 0.0)), 0.4);
     let s0 = State {
         attitude: q0,
         omega_body_radps: w,
-        ..State::at_rest([0.0; 3])
+        ..State::at_rest(Vec3::zeros())
     };
     let d = Spin {
-        alpha_body: [0.0; 3],
+        alpha_body: Vec3::zeros(),
         rotates: true,
     };
     let t = 2.0;
-    let exact = q0 * Quat::from_rotation_vector([w[0] * t, w[1] * t, w[2] * t]);
+    let exact = q0 * UnitQuaternion::from_scaled_axis(w * t);
     for (integ, tol) in [
         (Integrator::thesis(), 1e-12),
         (Integrator::rk4(), 1e-9),
         (adaptive(1e-9), 1e-7),
     ] {
         let s = run(&d, s0, integ, t).end.state();
-        let err = s.attitude.angle_to(exact);
+        let err = s.attitude.angle_to(&exact);
         assert!(err < tol, "{}: angle error {err}", integ.name());
-        assert_abs_diff_eq!(s.attitude.norm(), 1.0, epsilon = 1e-14);
+        assert_abs_diff_eq!(s.attitude.quaternion().norm(), 1.0, epsilon = 1e-14);
     }
 }
 
 #[test]
 fn spin_up_about_a_fixed_axis_and_fixed_attitude_when_not_rotating() {
-    let axis = [0.0, 0.6, 0.8];
+    let axis = Unit::new_normalize(Vec3::new(0.0, 0.6, 0.8));
     let (w0, alpha) = (1.5, -0.7);
     let s0 = State {
-        omega_body_radps: [0.0, 0.6 * w0, 0.8 * w0],
-        ..State::at_rest([0.0; 3])
+        omega_body_radps: Vec3::new(0.0, 0.6 * w0, 0.8 * w0),
+        ..State::at_rest(Vec3::zeros())
     };
     let d = Spin {
-        alpha_body: [0.0, 0.6 * alpha, 0.8 * alpha],
+        alpha_body: Vec3::new(0.0, 0.6 * alpha, 0.8 * alpha),
         rotates: true,
     };
     let t = 1.3;
-    let exact = Quat::from_axis_angle(axis, w0 * t + 0.5 * alpha * t * t);
+    let exact = UnitQuaternion::from_axis_angle(&axis, w0 * t + 0.5 * alpha * t * t);
     for (integ, tol) in [(Integrator::thesis(), 1e-12), (Integrator::rk4(), 1e-10)] {
         let s = run(&d, s0, integ, t).end.state();
-        assert!(s.attitude.angle_to(exact) < tol, "{}", integ.name());
+        assert!(s.attitude.angle_to(&exact) < tol, "{}", integ.name());
         assert_abs_diff_eq!(
             s.omega_body_radps[2],
             0.8 * (w0 + alpha * t),
@@ -184,7 +186,7 @@ fn spin_up_about_a_fixed_axis_and_fixed_attitude_when_not_rotating() {
         );
     }
     let held = Spin {
-        alpha_body: [1.0, 2.0, 3.0],
+        alpha_body: Vec3::new(1.0, 2.0, 3.0),
         rotates: false,
     };
     for integ in [
@@ -193,7 +195,7 @@ fn spin_up_about_a_fixed_axis_and_fixed_attitude_when_not_rotating() {
         Integrator::adaptive(),
     ] {
         let s = run(&held, s0, integ, t).end.state();
-        assert_eq!(s.attitude, Quat::IDENTITY);
+        assert_eq!(s.attitude, UnitQuaternion::identity());
         assert_eq!(s.omega_body_radps, s0.omega_body_radps);
     }
 }

@@ -5,6 +5,7 @@ use crate::sim::{
     simulate, End, Integrator, RunConfig, Sample, SampleKind, SampleMode, SimError, State,
 };
 use approx::assert_abs_diff_eq;
+use crate::Vec3;
 
 fn collect<D: crate::sim::Dynamics>(
     d: &D,
@@ -44,7 +45,7 @@ fn free_fall_impact_time_is_located_exactly() {
     ] {
         for mode in [SampleMode::EveryStep, SampleMode::Rate(30.0)] {
             let (samples, out) =
-                collect(&d, State::at_rest([0.1, 0.2, h]), &cfg(integ, mode)).unwrap();
+                collect(&d, State::at_rest(Vec3::new(0.1, 0.2, h)), &cfg(integ, mode)).unwrap();
             let End::Ground { t_s, state } = out.end else {
                 panic!("{} did not land: {:?}", integ.name(), out.end)
             };
@@ -85,7 +86,7 @@ fn drag_impact_matches_the_closed_form_root() {
     let d = LinearDrag { k, floor: true };
     let (_, out) = collect(
         &d,
-        State::at_rest([0.0, 0.0, h]),
+        State::at_rest(Vec3::new(0.0, 0.0, h)),
         &cfg(Integrator::rk4(), SampleMode::EveryStep),
     )
     .unwrap();
@@ -108,7 +109,7 @@ fn rate_samples_fall_on_exact_frame_times_and_interpolate_well() {
     ] {
         let (samples, out) = collect(
             &d,
-            State::at_rest([0.0, 0.0, h]),
+            State::at_rest(Vec3::new(0.0, 0.0, h)),
             &cfg(integ, SampleMode::Rate(30.0)),
         )
         .unwrap();
@@ -166,7 +167,7 @@ fn nan_acceleration_stops_with_the_time() {
     ] {
         let e = collect(
             &d,
-            State::at_rest([0.0, 0.0, 2.0]),
+            State::at_rest(Vec3::new(0.0, 0.0, 2.0)),
             &cfg(integ, SampleMode::EveryStep),
         )
         .unwrap_err();
@@ -190,7 +191,7 @@ fn runaway_speed_is_divergence() {
     let d = Kick { a: 1e5, t_on: 0.0 };
     let e = collect(
         &d,
-        State::at_rest([0.0; 3]),
+        State::at_rest(Vec3::zeros()),
         &cfg(Integrator::rk4(), SampleMode::EveryStep),
     )
     .unwrap_err();
@@ -211,7 +212,7 @@ fn adaptive_step_floor_is_an_error() {
     };
     let e = collect(
         &d,
-        State::at_rest([0.0; 3]),
+        State::at_rest(Vec3::zeros()),
         &cfg(Integrator::adaptive(), SampleMode::EveryStep),
     )
     .unwrap_err();
@@ -234,10 +235,10 @@ fn start_below_floor_is_an_error() {
         k: 0.0,
         floor: true,
     };
-    let e = collect(&d, State::at_rest([0.0, 0.0, -0.01]), &RunConfig::default()).unwrap_err();
+    let e = collect(&d, State::at_rest(Vec3::new(0.0, 0.0, -0.01)), &RunConfig::default()).unwrap_err();
     assert_eq!(e, SimError::StartBelowFloor { clearance_m: -0.01 });
     // Exactly on the floor and falling lands at once, at t0.
-    let (samples, out) = collect(&d, State::at_rest([0.0; 3]), &RunConfig::default()).unwrap();
+    let (samples, out) = collect(&d, State::at_rest(Vec3::zeros()), &RunConfig::default()).unwrap();
     assert_eq!(out.end.t_s(), 0.0);
     assert_eq!(samples.last().unwrap().kind, SampleKind::Impact);
 }
@@ -269,7 +270,7 @@ fn bad_configurations_are_rejected_up_front() {
         k: 0.0,
         floor: true,
     };
-    let s0 = State::at_rest([0.0, 0.0, 1.0]);
+    let s0 = State::at_rest(Vec3::new(0.0, 0.0, 1.0));
     for integrator in bad_integrators {
         let c = RunConfig { integrator, ..ok };
         assert!(
@@ -302,7 +303,7 @@ fn bad_configurations_are_rejected_up_front() {
         Err(SimError::Config { .. })
     ));
     let mut zero_q = s0;
-    zero_q.attitude = crate::sim::Quat::new(0.0, 0.0, 0.0, 0.0);
+    zero_q.attitude = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
     assert!(matches!(
         simulate(&d, zero_q, 0.0, &ok, &mut |_| {}),
         Err(SimError::Config { .. })
@@ -317,12 +318,12 @@ fn nonzero_start_time_shifts_the_sample_grid() {
     };
     let c = cfg(Integrator::rk4(), SampleMode::Rate(30.0));
     let mut times = Vec::new();
-    let out = simulate(&d, State::at_rest([0.0, 0.0, 1.0]), 2.5, &c, &mut |s| {
+    let out = simulate(&d, State::at_rest(Vec3::new(0.0, 0.0, 1.0)), 2.5, &c, &mut |s| {
         times.push(s.t_s)
     })
     .unwrap();
     assert_eq!(times[0], 2.5);
     assert_eq!(times[3], 2.5 + 3.0 / 30.0);
-    let (_, ref_out) = collect(&d, State::at_rest([0.0, 0.0, 1.0]), &c).unwrap();
+    let (_, ref_out) = collect(&d, State::at_rest(Vec3::new(0.0, 0.0, 1.0)), &c).unwrap();
     assert_abs_diff_eq!(out.end.t_s() - 2.5, ref_out.end.t_s(), epsilon = 1e-9);
 }

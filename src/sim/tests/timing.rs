@@ -2,6 +2,7 @@
 
 use super::fixtures::SwirlSphere;
 use crate::sim::{simulate, Accel, Dynamics, Integrator, RunConfig, SampleMode, State};
+use crate::Vec3;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -14,7 +15,7 @@ struct Trivial;
 impl Dynamics for Trivial {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let x = s.position_m;
-        Accel::linear([-x[0], -x[1], -x[2]])
+        Accel::linear(Vec3::new(-x[0], -x[1], -x[2]))
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
         f64::INFINITY
@@ -48,7 +49,7 @@ fn timing_loop_overhead_per_step() {
             let t = Instant::now();
             let o = simulate(
                 black_box(&Trivial),
-                State::at_rest([1.0, 0.0, 0.0]),
+                State::at_rest(Vec3::new(1.0, 0.0, 0.0)),
                 0.0,
                 &cfg,
                 &mut |s| n += black_box(s).kind as usize,
@@ -71,7 +72,7 @@ fn timing_loop_overhead_per_step() {
 #[ignore]
 fn timing_sphere_to_ground() {
     let d = SwirlSphere::lab();
-    let s0 = State::at_rest([0.305, 0.0, 0.2795]);
+    let s0 = State::at_rest(Vec3::new(0.305, 0.0, 0.2795));
     for integrator in [
         Integrator::thesis(),
         Integrator::rk4(),
@@ -129,7 +130,7 @@ fn timing_ensemble_10k_members_40_times() {
         &times,
         |i, _, push| {
             let z0 = 0.2 + 0.5 * (i % 100) as f64 / 100.0;
-            simulate(&d, State::at_rest([0.305, 0.0, z0]), 0.0, &cfg, &mut |s| {
+            simulate(&d, State::at_rest(Vec3::new(0.305, 0.0, z0)), 0.0, &cfg, &mut |s| {
                 let x = s.state.position_m;
                 push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
             })?;

@@ -3,9 +3,10 @@
 use crate::sim::turbulence::{TurbulenceProcess, TurbulenceSpec, TurbulentWind, CORE_BLEND_WIDTH};
 use crate::sim::SimError;
 use approx::assert_abs_diff_eq;
+use crate::Vec3;
 
 /// Sample variance and lag-`lag` autocorrelation of each component.
-fn stats(path: &[[f64; 3]], lag: usize) -> ([f64; 3], [f64; 3]) {
+fn stats(path: &[Vec3], lag: usize) -> ([f64; 3], [f64; 3]) {
     let n = path.len();
     let mut var = [0.0; 3];
     let mut acf = [0.0; 3];
@@ -26,7 +27,7 @@ fn stats(path: &[[f64; 3]], lag: usize) -> ([f64; 3], [f64; 3]) {
 fn ou_variance_and_autocorrelation_match_the_spec() {
     let (sigma, tau, dt) = (2.0, 0.05, 0.005);
     let mut p = TurbulenceProcess::new(sigma, tau, 12345).unwrap();
-    let path: Vec<[f64; 3]> = (0..400_000).map(|_| p.advance(dt)).collect();
+    let path: Vec<Vec3> = (0..400_000).map(|_| p.advance(dt)).collect();
     let lag = (tau / dt).round() as usize;
     let (var, acf) = stats(&path, lag);
     // ~20,000 independent time scales: variance to ~1 %, correlation to ~0.01.
@@ -72,7 +73,7 @@ fn precomputed_paths_have_the_spec_statistics_and_blend_across_the_core() {
     let w = TurbulentWind::new(&spec, 1.0, 400.0, 99).unwrap();
     let tick = w.tick_s();
     let n = w.ticks() - 2;
-    let inside: Vec<[f64; 3]> = (0..n)
+    let inside: Vec<Vec3> = (0..n)
         .map(|i| w.unit_inside(1.0 + i as f64 * tick))
         .collect();
     let (var, acf) = stats(&inside, 10);
@@ -81,7 +82,7 @@ fn precomputed_paths_have_the_spec_statistics_and_blend_across_the_core() {
         assert_abs_diff_eq!(acf[c], (-1.0f64).exp(), epsilon = 0.03);
     }
     // Outside path: time scale 0.04 s = 40 ticks.
-    let outside: Vec<[f64; 3]> = (0..n)
+    let outside: Vec<Vec3> = (0..n)
         .map(|i| w.unit_outside(1.0 + i as f64 * tick))
         .collect();
     let (var, acf) = stats(&outside, 40);
@@ -97,7 +98,7 @@ fn precomputed_paths_have_the_spec_statistics_and_blend_across_the_core() {
     for c in 0..3 {
         assert_abs_diff_eq!(out[c], pure[c], epsilon = 1e-15);
     }
-    let edge: Vec<[f64; 3]> = (0..n).map(|i| w.unit(1.0 + i as f64 * tick, 1.0)).collect();
+    let edge: Vec<Vec3> = (0..n).map(|i| w.unit(1.0 + i as f64 * tick, 1.0)).collect();
     let (var, _) = stats(&edge, 10);
     for v in var {
         assert_abs_diff_eq!(v, 1.0, epsilon = 0.06);
