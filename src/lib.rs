@@ -114,7 +114,9 @@ pub fn solve_least_squares(
     let svd = a.try_svd(true, true, f64::EPSILON, SVD_MAX_ITERATIONS)?;
     let sv = &svd.singular_values;
     let big = sv.max();
-    if !(big > 0.0) || sv.iter().any(|s| !(*s > rank_rel * big)) {
+    // A NaN singular value fails every `>` test and is rejected too.
+    let full_rank = big > 0.0 && sv.iter().all(|s| *s > rank_rel * big);
+    if !full_rank {
         return None;
     }
     let x = svd.solve(b, 0.0).ok()?;

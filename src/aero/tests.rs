@@ -134,11 +134,23 @@ fn sphere_drag_is_half_rho_u2_cd_a_along_u() {
         Vec3::zeros()
     );
     assert_eq!(
-        sphere_drag(Vec3::new(f64::NAN, 0.0, 0.0), d, 1.2, 1.52e-5, &StandardDragCurve),
+        sphere_drag(
+            Vec3::new(f64::NAN, 0.0, 0.0),
+            d,
+            1.2,
+            1.52e-5,
+            &StandardDragCurve
+        ),
         Vec3::zeros()
     );
     // Tiny winds stay finite (Stokes regime: force linear in U).
-    let tiny = sphere_drag(Vec3::new(1e-9, 0.0, 0.0), d, 1.2, 1.52e-5, &StandardDragCurve);
+    let tiny = sphere_drag(
+        Vec3::new(1e-9, 0.0, 0.0),
+        d,
+        1.2,
+        1.52e-5,
+        &StandardDragCurve,
+    );
     let stokes = 3.0 * PI * 1.2 * 1.52e-5 * d * 1e-9;
     assert_relative_eq!(tiny[0], stokes, max_relative = 1e-3);
 }

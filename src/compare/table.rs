@@ -3,8 +3,8 @@
 //! derivative), % differences, final rows and summary figures.
 
 use super::{CompareError, Experiment};
-use crate::Vec3;
 use crate::sim::{EnsembleSummary, Sample};
+use crate::Vec3;
 
 /// A simulated trajectory, as sampled.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -58,9 +58,10 @@ impl SimulatedPath {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        Some(std::array::from_fn(|i| {
-            h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i]
-        }).into())
+        Some(
+            std::array::from_fn(|i| h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i])
+                .into(),
+        )
     }
 }
 
@@ -216,8 +217,10 @@ mod tests {
         for k in 0..=10 {
             let t = f64::from(k) * 0.1;
             sim.times_s.push(t);
-            sim.positions_m.push(Vec3::new(1.0 + t * t * t - t, 0.0, 0.5));
-            sim.velocities_mps.push(Vec3::new(3.0 * t * t - 1.0, 0.0, 0.0));
+            sim.positions_m
+                .push(Vec3::new(1.0 + t * t * t - t, 0.0, 0.5));
+            sim.velocities_mps
+                .push(Vec3::new(3.0 * t * t - 1.0, 0.0, 0.0));
         }
         sim.landed = true;
         let p = sim.position_at(0.537).unwrap();

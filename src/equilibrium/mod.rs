@@ -21,11 +21,11 @@ pub mod table;
 
 use crate::aero::cylinder::{cylinder_loads, cylinder_volume, CylinderCoefficients};
 use crate::aero::{sphere_drag, sphere_volume, DragCurve, SphereQuadrature};
-use crate::{Mat3, Vec3};
 use crate::flight::pressure::PressureForce;
 use crate::flight::Air;
 use crate::io::case_toml::{ObjectKind, ObjectSpec};
 use crate::wind::WindField;
+use crate::{Mat3, Vec3};
 use solve::{solve_string_angle, Equilibrium, PlaneForces, SolveError};
 
 /// Default height of the suspension point above the floor, m. The study does

@@ -13,8 +13,8 @@ use super::{Air, Flow};
 use crate::aero::cylinder::{
     cylinder_loads, cylinder_volume, solid_cylinder_inertia, CylinderCoefficients,
 };
-use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
+use crate::Vec3;
 
 /// A cylinder flying through a flow.
 #[derive(Debug)]

@@ -23,9 +23,9 @@ pub mod sphere;
 pub use fly::{Flight, FlightModel};
 
 use crate::aero::{AIR_DENSITY_KGPM3, AIR_KINEMATIC_VISCOSITY_M2PS, GRAVITY_MPS2};
-use crate::Vec3;
 use crate::sim::turbulence::TurbulentWind;
 use crate::wind::WindField;
+use crate::Vec3;
 
 /// Properties of the air and of gravity.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -10,8 +10,8 @@
 //! `-Volume grad P` at the centre, which is exact for linear fields.
 
 use crate::aero::{sphere_pressure_force, SphereQuadrature};
-use crate::Vec3;
 use crate::wind::WindField;
+use crate::Vec3;
 
 /// Radial step of the tabulated sphere force, m.
 pub const TABLE_STEP_M: f64 = 1e-3;
@@ -84,9 +84,7 @@ impl PressureForce {
                     Vec3::zeros()
                 }
             }
-            PressureForce::Gradient { volume_m3 } => {
-                wind.pressure_gradient(p, t) * -volume_m3
-            }
+            PressureForce::Gradient { volume_m3 } => wind.pressure_gradient(p, t) * -volume_m3,
         }
     }
 

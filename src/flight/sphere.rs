@@ -5,8 +5,8 @@
 use super::pressure::PressureForce;
 use super::{Air, Flow};
 use crate::aero::{sphere_drag, sphere_volume, DragCurve};
-use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
+use crate::Vec3;
 
 /// A sphere flying through a flow.
 #[derive(Debug)]

@@ -2,7 +2,6 @@
 //! the pressure force's sign, the polar form of the inertial equations of
 //! motion on a computed path (NOTES §7), and the cylinder's attitude.
 
-use nalgebra::UnitQuaternion;
 use super::cylinder::CylinderDynamics;
 use super::pressure::PressureForce;
 use super::sphere::SphereDynamics;
@@ -11,12 +10,13 @@ use crate::aero::cylinder::cylinder_volume;
 use crate::aero::{
     reynolds, sphere_volume, CylinderCoefficients, DragCurve, SphereQuadrature, StandardDragCurve,
 };
-use crate::Vec3;
 use crate::sim::{
     simulate, Dynamics, Integrator, Outcome, RunConfig, Sample, SampleKind, SampleMode, State,
 };
 use crate::wind::uniform::{still_air, UniformWind};
 use crate::wind::{RankineVortex, VortexConfig, WindField};
+use crate::Vec3;
+use nalgebra::UnitQuaternion;
 use std::f64::consts::{PI, TAU};
 
 /// The study's Test-1 sphere: 25.4 mm, 0.19 g.
@@ -475,7 +475,12 @@ fn fixed_cylinder_keeps_its_attitude_in_the_thesis_vortex() {
     let (_, samples) = run(&d, s0, &rk4(1e-4, 2.0));
     assert!(samples.len() > 100);
     for s in &samples {
-        assert_eq!(s.state.attitude, UnitQuaternion::identity(), "t {} s", s.t_s);
+        assert_eq!(
+            s.state.attitude,
+            UnitQuaternion::identity(),
+            "t {} s",
+            s.t_s
+        );
         assert_eq!(s.state.omega_body_radps, Vec3::zeros(), "t {} s", s.t_s);
         let a = d.accelerations(s.t_s, &s.state);
         assert!(

@@ -124,7 +124,9 @@ fn solve_four(s: &[[f64; 2]], d: &[[f64; 2]]) -> Option<Mat3> {
         return None;
     }
     let h = lu.solve(&b).filter(|h| h.iter().all(|v| v.is_finite()))?;
-    Some(Mat3::new(h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], 1.0))
+    Some(Mat3::new(
+        h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], 1.0,
+    ))
 }
 
 fn check_finite(points: &[[f64; 2]]) -> Result<(), GridError> {
@@ -314,7 +316,8 @@ fn fit_dlt_svd(s: &[[f64; 2]], d: &[[f64; 2]]) -> Result<Mat3, GridError> {
     let v_t = svd.v_t.as_ref().ok_or_else(singular)?;
     let sv = &svd.singular_values;
     // `try_svd` sorts the singular values in descending order.
-    if sv.len() < 9 || !(sv[7] > DLT_RANK_REL * sv[0]) {
+    let unique = sv.len() == 9 && sv[7] > DLT_RANK_REL * sv[0];
+    if !unique {
         return Err(singular());
     }
     let h = v_t.row(8);

@@ -41,7 +41,11 @@ fn simulation_csv(item: &ReportItem) -> String {
     );
     for (k, (time, p)) in s.times_s.iter().zip(&s.positions_m).enumerate() {
         let p = *p;
-        let v = s.velocities_mps.get(k).copied().unwrap_or(crate::Vec3::repeat(f64::NAN));
+        let v = s
+            .velocities_mps
+            .get(k)
+            .copied()
+            .unwrap_or(crate::Vec3::repeat(f64::NAN));
         let _ = writeln!(
             t,
             "{time:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{}",

@@ -16,7 +16,8 @@ fn sim_path() -> SimulatedPath {
     for k in 0..=30 {
         let t = f64::from(k) * 0.01;
         s.times_s.push(t);
-        s.positions_m.push(Vec3::new(0.3 + 0.5 * t, 0.4 * t, 0.28 - 0.9 * t));
+        s.positions_m
+            .push(Vec3::new(0.3 + 0.5 * t, 0.4 * t, 0.28 - 0.9 * t));
         s.velocities_mps.push(Vec3::new(0.5, 0.4, -0.9));
     }
     s.landed = true;

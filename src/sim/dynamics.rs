@@ -1,9 +1,8 @@
 //! The interface between the generic integrators and a force model.
 
-use super::state::{store_quaternion, State, OMEGA, POS, VEL, Y};
+use super::state::{quaternion_rate, store_quaternion, State, OMEGA, POS, VEL, Y};
 use super::SimError;
 use crate::Vec3;
-use nalgebra::Quaternion;
 
 /// Accelerations of a rigid body at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -59,9 +58,7 @@ pub(crate) fn derivative<D: Dynamics + ?Sized>(d: &D, t: f64, y: &Y) -> Result<Y
     f[VEL..VEL + 3].copy_from_slice(a.linear.as_slice());
     let mut ok = a.linear.iter().all(|v| v.is_finite());
     if rotates {
-        // q' = ½ q ⊗ (0, ω_body)
-        let dq = s.attitude.into_inner() * Quaternion::from_imag(s.omega_body_radps) * 0.5;
-        store_quaternion(&mut f, &dq);
+        store_quaternion(&mut f, &quaternion_rate(&s.attitude, s.omega_body_radps));
         f[OMEGA..OMEGA + 3].copy_from_slice(a.angular_body.as_slice());
         ok &= a.angular_body.iter().all(|v| v.is_finite());
     }

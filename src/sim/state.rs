@@ -161,6 +161,13 @@ pub(crate) fn quaternion_of(y: &Y) -> Quaternion<f64> {
     Quaternion::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3])
 }
 
+/// Time derivative `q' = ½ q ⊗ (0, ω_body)` of the attitude `q` for body
+/// angular velocity `omega_body_radps`.
+#[inline(always)]
+pub(crate) fn quaternion_rate(q: &UnitQuaternion<f64>, omega_body_radps: Vec3) -> Quaternion<f64> {
+    q.quaternion() * Quaternion::from_imag(omega_body_radps) * 0.5
+}
+
 /// Store `q` at [`QUAT`] in `y` as `[w, x, y, z]`.
 #[inline(always)]
 pub(crate) fn store_quaternion(y: &mut Y, q: &Quaternion<f64>) {
@@ -191,6 +198,103 @@ impl fmt::Display for State {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use approx::assert_abs_diff_eq;
+    use nalgebra::{Unit, Vector3};
+    use proptest::prelude::*;
+
+    fn axis_angle(axis: Vec3, angle: f64) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), angle)
+    }
+
+    #[test]
+    fn axis_angle_quarter_turn_about_z() {
+        let q = axis_angle(Vec3::new(0.0, 0.0, 2.0), std::f64::consts::FRAC_PI_2);
+        let v = q * Vec3::x();
+        assert_abs_diff_eq!(v[0], 0.0, epsilon = 1e-15);
+        assert_abs_diff_eq!(v[1], 1.0, epsilon = 1e-15);
+        assert_abs_diff_eq!(v[2], 0.0, epsilon = 1e-15);
+        let back = q.inverse_transform_vector(&v);
+        assert_abs_diff_eq!(back[0], 1.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn rotation_vector_matches_axis_angle_and_small_angles() {
+        // The thesis step turns by the rotation vector (its exponential).
+        let phi = Vec3::new(0.3, -0.4, 1.2);
+        let q1 = UnitQuaternion::from_scaled_axis(phi);
+        let q2 = axis_angle(phi, phi.norm());
+        assert!(q1.angle_to(&q2) < 1e-12);
+        let tiny = UnitQuaternion::from_scaled_axis(Vec3::new(1e-10, 0.0, 0.0));
+        assert_abs_diff_eq!(tiny.i, 0.5e-10, epsilon = 1e-24);
+        assert_abs_diff_eq!(tiny.quaternion().norm(), 1.0, epsilon = 1e-15);
+        assert_eq!(
+            UnitQuaternion::from_scaled_axis(Vec3::zeros()),
+            UnitQuaternion::identity()
+        );
+        // The old series' neighbourhood: no 0/0, smooth through zero.
+        let small = UnitQuaternion::from_scaled_axis(Vec3::new(0.0, 1e-9, 0.0));
+        assert!(small.coords.iter().all(|c| c.is_finite()));
+        assert_abs_diff_eq!(small.j, 0.5e-9, epsilon = 1e-24);
+    }
+
+    #[test]
+    fn product_composes_rotations() {
+        let a = axis_angle(Vec3::x(), 0.7);
+        let b = axis_angle(Vec3::new(0.0, 1.0, 1.0), -1.1);
+        let v = Vec3::new(0.2, -1.0, 0.5);
+        let lhs = (a * b) * v;
+        let rhs = a * (b * v);
+        for i in 0..3 {
+            assert_abs_diff_eq!(lhs[i], rhs[i], epsilon = 1e-14);
+        }
+    }
+
+    #[test]
+    fn derivative_matches_finite_difference_of_body_spin() {
+        let q = axis_angle(Vec3::new(1.0, 2.0, -0.5), 0.9);
+        let w = Vec3::new(0.4, -1.3, 2.0);
+        let h = 1e-6;
+        let qp = q * UnitQuaternion::from_scaled_axis(w * h);
+        let qm = q * UnitQuaternion::from_scaled_axis(w * -h);
+        let d = quaternion_rate(&q, w);
+        for k in 0..4 {
+            assert_abs_diff_eq!(
+                d.coords[k],
+                (qp.coords[k] - qm.coords[k]) / (2.0 * h),
+                epsilon = 1e-8
+            );
+        }
+    }
+
+    #[test]
+    fn normalisation_does_not_hide_nan() {
+        let mut y = State::default().to_y();
+        y[QUAT] = f64::NAN;
+        assert!(!State::from_y_unit(&y).is_finite());
+        y[QUAT] = 0.0;
+        assert!(!State::from_y_unit(&y).is_finite());
+        y[QUAT] = 2.0;
+        assert_eq!(State::from_y_unit(&y).attitude, UnitQuaternion::identity());
+    }
+
+    proptest! {
+        #[test]
+        fn matrices_are_orthogonal_and_match_rotation(
+            w in -1.0f64..1.0, x in -1.0f64..1.0, y in -1.0f64..1.0, z in -1.0f64..1.0,
+            v in proptest::array::uniform3(-5.0f64..5.0),
+        ) {
+            let raw = Quaternion::new(w, x, y, z);
+            prop_assume!(raw.norm() > 1e-3);
+            let q = UnitQuaternion::new_normalize(raw);
+            let m = q.to_rotation_matrix().into_inner();
+            let e = (m.transpose() * m - nalgebra::Matrix3::identity()).amax();
+            prop_assert!(e < 1e-12);
+            prop_assert!((m * m.transpose() - nalgebra::Matrix3::identity()).amax() < 1e-12);
+            prop_assert!((m.determinant() - 1.0).abs() < 1e-12);
+            let v = Vector3::from(v);
+            prop_assert!((m * v - q * v).amax() < 1e-12);
+        }
+    }
 
     #[test]
     fn flat_round_trip_and_checks() {

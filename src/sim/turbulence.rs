@@ -30,8 +30,8 @@
 
 use super::ensemble::member_seed;
 use super::SimError;
-use crate::Vec3;
 use crate::rng::Rng;
+use crate::Vec3;
 
 /// Turbulence ticks per (shorter) integral time scale.
 pub const TICKS_PER_TIME_SCALE: f64 = 10.0;

@@ -101,8 +101,16 @@ mod tests {
 
     #[test]
     fn target_projects_to_the_principal_point_and_axes_are_orthonormal() {
-        let cam = PinholeCamera::look_at(Vec3::zeros(), Vec3::new(0.9, 3.0, 0.4), 1700.0, 1920, 1080, -0.08, 0.0)
-            .unwrap();
+        let cam = PinholeCamera::look_at(
+            Vec3::zeros(),
+            Vec3::new(0.9, 3.0, 0.4),
+            1700.0,
+            1920,
+            1080,
+            -0.08,
+            0.0,
+        )
+        .unwrap();
         let px = cam.project(Vec3::new(0.9, 3.0, 0.4)).unwrap();
         assert_relative_eq!(px[0], 960.0, epsilon = 1e-9);
         assert_relative_eq!(px[1], 540.0, epsilon = 1e-9);

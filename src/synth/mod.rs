@@ -21,9 +21,9 @@ pub mod write;
 
 use crate::gridmap::GridDot;
 use crate::io::PixelObs;
-use crate::Vec3;
 use crate::rig::Rig;
 use crate::rng::Rng;
+use crate::Vec3;
 use camera::PinholeCamera;
 use path::PathSpec;
 use thiserror::Error;

@@ -19,8 +19,8 @@
 pub mod midpoint;
 pub mod thesis;
 
-use crate::Vec3;
 use crate::rig::Rig;
+use crate::Vec3;
 use thiserror::Error;
 
 /// Smallest angle between the two rays, rad, that is accepted (0.1°).

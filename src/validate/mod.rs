@@ -195,8 +195,8 @@ pub fn check_hanging(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use approx::assert_relative_eq;
     use crate::Vec3;
+    use approx::assert_relative_eq;
 
     #[test]
     fn circle_fit_recovers_an_offset_arc() {

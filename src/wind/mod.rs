@@ -270,7 +270,8 @@ pub(crate) mod testutil {
     /// `dP/dr - rho Vtheta^2 / r` at radius `r`, height `z` along azimuth `phi`.
     pub fn cyclostrophic_residual(w: &dyn WindField, rho: f64, r: f64, z: f64, phi: f64) -> f64 {
         let at = |rr: f64| [rr * phi.cos(), rr * phi.sin(), z];
-        let dpdr = (w.pressure(at(r + FD_STEP_M).into(), 0.0) - w.pressure(at(r - FD_STEP_M).into(), 0.0))
+        let dpdr = (w.pressure(at(r + FD_STEP_M).into(), 0.0)
+            - w.pressure(at(r - FD_STEP_M).into(), 0.0))
             / (2.0 * FD_STEP_M);
         let vt = to_cylindrical(at(r).into(), w.velocity(at(r).into(), 0.0))[1];
         dpdr - rho * vt * vt / r

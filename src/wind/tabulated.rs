@@ -181,6 +181,9 @@ mod tests {
         assert!(worst < 0.02, "worst {worst} m/s");
         // Off the grid: the exact field.
         let far = [9.0, 0.5, 0.3];
-        assert_eq!(tab.velocity(far.into(), 0.0), field.velocity(far.into(), 0.0));
+        assert_eq!(
+            tab.velocity(far.into(), 0.0),
+            field.velocity(far.into(), 0.0)
+        );
     }
 }

@@ -750,7 +750,11 @@ mod tests {
         }
         assert!(w.pressure(Vec3::new(50.0, 0.0, 0.0), 0.0).abs() < 0.1);
         let p0 = -1.2 * 9.7 * 9.7 * (0.5 + FLAT_END_OVER_RC.ln() + 1.0 / 1.8);
-        assert_relative_eq!(w.pressure(Vec3::new(0.0, 0.0, 0.7), 0.0), p0, max_relative = 1e-12);
+        assert_relative_eq!(
+            w.pressure(Vec3::new(0.0, 0.0, 0.7), 0.0),
+            p0,
+            max_relative = 1e-12
+        );
     }
 
     #[test]
@@ -794,7 +798,9 @@ mod tests {
         // Outflow at rc near the floor feeds a downdraft in the core; the
         // inflow at 2-4 rc rises.
         let w = vane5();
-        let at = |r: f64, z: f64| to_cylindrical(Vec3::new(r, 0.0, z), w.velocity(Vec3::new(r, 0.0, z), 0.0));
+        let at = |r: f64, z: f64| {
+            to_cylindrical(Vec3::new(r, 0.0, z), w.velocity(Vec3::new(r, 0.0, z), 0.0))
+        };
         assert!(at(0.4, 0.2)[0] > 0.0);
         assert!(at(0.8, 0.05)[0] < 0.0);
         // Inside the core Vr = (r/rc) Vr(rc), so the downdraft is uniform there.

@@ -82,8 +82,7 @@ impl<W: WindField> WindField for Translating<W> {
         self.inner.pressure(p - self.motion.centre(t), t)
     }
     fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner
-            .pressure_gradient(p - self.motion.centre(t), t)
+        self.inner.pressure_gradient(p - self.motion.centre(t), t)
     }
     fn core_radius_m(&self) -> f64 {
         self.inner.core_radius_m()

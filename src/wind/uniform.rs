@@ -80,14 +80,21 @@ mod tests {
         let w = UniformWind {
             velocity_mps: Vec3::new(3.0, -1.0, 0.5),
         };
-        for p in [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, -2.0, 3.0), Vec3::new(0.1, 0.2, -0.3)] {
+        for p in [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, -2.0, 3.0),
+            Vec3::new(0.1, 0.2, -0.3),
+        ] {
             for t in [0.0, 1.5] {
                 assert_eq!(w.velocity(p, t), Vec3::new(3.0, -1.0, 0.5));
                 assert_eq!(w.pressure(p, t), 0.0);
                 assert_eq!(w.pressure_gradient(p, t), Vec3::zeros());
             }
         }
-        assert_eq!(still_air().velocity(Vec3::new(1.0, 2.0, 3.0), 0.0), Vec3::zeros());
+        assert_eq!(
+            still_air().velocity(Vec3::new(1.0, 2.0, 3.0), 0.0),
+            Vec3::zeros()
+        );
         assert_eq!(still_air(), UniformWind::default());
         assert_eq!(w.core_radius_m(), 1.0);
         assert!(!w.is_axisymmetric_steady());

@@ -28,9 +28,15 @@ pub fn r_y_prime_z_star(yaw_rad: f64, pitch_rad: f64) -> Mat3 {
     let (sm, cm) = yaw_rad.sin_cos();
     let (st, ct) = pitch_rad.sin_cos();
     Mat3::new(
-        cm * ct, -ct * sm, -st, //
-        sm, cm, 0.0, //
-        cm * st, -sm * st, ct,
+        cm * ct,
+        -ct * sm,
+        -st, //
+        sm,
+        cm,
+        0.0, //
+        cm * st,
+        -sm * st,
+        ct,
     )
 }
 

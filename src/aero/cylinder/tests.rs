@@ -31,7 +31,11 @@ fn eq_2_17_is_the_product_of_eq_2_16_and_2_15_and_a_rotation() {
         let prod = r_y_prime(t) * r_z_star(m);
         let closed = r_y_prime_z_star(m, t);
         for i in 0..3 {
-            assert!(close(prod.row(i).transpose(), closed.row(i).transpose(), 1e-15));
+            assert!(close(
+                prod.row(i).transpose(),
+                closed.row(i).transpose(),
+                1e-15
+            ));
         }
         for r in [
             r_z_star(m),
@@ -59,7 +63,11 @@ fn global_attitude_reading() {
     let up = attitude_from_pitch_yaw(0.3, 0.0).column(0).into_owned();
     assert!(close(up, Vec3::new(0.3f64.cos(), 0.0, 0.3f64.sin()), 1e-15));
     let left = attitude_from_pitch_yaw(0.0, 0.3).column(0).into_owned();
-    assert!(close(left, Vec3::new(0.3f64.cos(), 0.3f64.sin(), 0.0), 1e-15));
+    assert!(close(
+        left,
+        Vec3::new(0.3f64.cos(), 0.3f64.sin(), 0.0),
+        1e-15
+    ));
     let a = attitude_from_pitch_yaw(0.2, -0.7);
     assert!(close(end_point_a(&a, 2.0), a.column(0).into_owned(), 1e-15));
 }
@@ -81,7 +89,10 @@ fn wind_angles_round_trip() {
         Vec3::new(0.0, 0.0, -1.0),
         1e-16
     ));
-    assert_eq!(pitch_yaw_of_wind_in_body(Vec3::new(0.0, 2.0, 0.0)), Some((0.0, 0.0)));
+    assert_eq!(
+        pitch_yaw_of_wind_in_body(Vec3::new(0.0, 2.0, 0.0)),
+        Some((0.0, 0.0))
+    );
     assert_eq!(pitch_yaw_of_wind_in_body(Vec3::zeros()), None);
     for &(t, m) in ANGLES {
         let u = wind_direction_in_body(t, m);
@@ -117,7 +128,9 @@ fn projected_area_broadside_and_end_on() {
     );
     // The exact silhouette D L sin(alpha) + pi D²/4 |cos(alpha)|.
     for &(t, m) in ANGLES {
-        let ca = (wind_direction_in_body(t, m)).dot(&(Vec3::new(1.0, 0.0, 0.0))).abs();
+        let ca = (wind_direction_in_body(t, m))
+            .dot(&(Vec3::new(1.0, 0.0, 0.0)))
+            .abs();
         let sa = (1.0 - ca * ca).sqrt();
         assert_relative_eq!(
             projected_area(D, L, t, m),
@@ -283,7 +296,14 @@ fn zero_wind_gives_zero_loads() {
     let t = CylinderCoefficients::builtin();
     let l = cylinder_loads(&Mat3::identity(), Vec3::zeros(), D, L, RHO, &t);
     assert_eq!(l, Loads::default());
-    let l = cylinder_loads(&Mat3::identity(), Vec3::new(f64::INFINITY, 0.0, 0.0), D, L, RHO, &t);
+    let l = cylinder_loads(
+        &Mat3::identity(),
+        Vec3::new(f64::INFINITY, 0.0, 0.0),
+        D,
+        L,
+        RHO,
+        &t,
+    );
     assert_eq!(l, Loads::default());
 }
 
@@ -305,7 +325,11 @@ fn study_route_through_the_wind_frame_agrees_for_a_symmetric_model() {
         // Study: end point a in the wind frame (Eq. 3.31-3.33), then Eq. 3.38.
         let w = wind_frame(u).unwrap();
         assert!(is_rotation(&w.matrix, 1e-14));
-        assert!(close(w.matrix.column(1).into_owned(), u * (1.0 / u.norm()), 1e-14));
+        assert!(close(
+            w.matrix.column(1).into_owned(),
+            u * (1.0 / u.norm()),
+            1e-14
+        ));
         assert_relative_eq!(w.tau_rad, w.gamma_rad - FRAC_PI_2, epsilon = 1e-15);
         let xa = axis_in_wind_frame(&w, end_point_a(&a, L));
         let (pt, yt) = pitch_yaw_from_axis_in_wind_frame(xa).unwrap();

@@ -8,9 +8,9 @@ use super::{
     GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, PLOT_SIZE, POINT_SIZE, SHADOW_COLOUR,
     SIMULATION_COLOUR, START_COLOUR, TICK_FONT,
 };
-use crate::Vec3;
 use crate::report::csv::{EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
+use crate::Vec3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -6,9 +6,9 @@
 
 use super::{renormalise, Dense, FixedClock, Stepper};
 use crate::sim::state::{quaternion_of, store_quaternion, OMEGA, POS, VEL, Y};
+use crate::sim::{dynamics::derivative, Dynamics, SimError};
 use crate::Vec3;
 use nalgebra::UnitQuaternion;
-use crate::sim::{dynamics::derivative, Dynamics, SimError};
 
 /// The constant-acceleration rule over `tau` seconds from `(y0, f0)`.
 #[inline]

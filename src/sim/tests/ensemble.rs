@@ -2,7 +2,6 @@
 //! after landing, failures and coverage.
 
 use super::fixtures::SwirlSphere;
-use crate::Vec3;
 use crate::rng::Rng;
 use crate::sim::ensemble::{EnsembleOptions, MemberFailure};
 use crate::sim::quantiles::{HistogramRange, QUANTILE_LEVELS};
@@ -10,6 +9,7 @@ use crate::sim::{
     member_seed, run_ensemble, run_ensemble_with, simulate, Accel, Dynamics, EnsembleSummary,
     Integrator, RunConfig, SampleMode, SimError, State, TurbulenceSpec, TurbulentWind,
 };
+use crate::Vec3;
 use approx::assert_abs_diff_eq;
 
 fn grid(n: usize, dt: f64) -> Vec<f64> {

@@ -1,7 +1,7 @@
 //! Simple force models with known solutions.
 
-use crate::Vec3;
 use crate::sim::{Accel, Dynamics, State};
+use crate::Vec3;
 
 pub const G: f64 = 9.81;
 
@@ -15,7 +15,11 @@ pub struct LinearDrag {
 impl Dynamics for LinearDrag {
     fn accelerations(&self, _t: f64, s: &State) -> Accel {
         let v = s.velocity_mps;
-        Accel::linear(Vec3::new(-self.k * v[0], -self.k * v[1], -G - self.k * v[2]))
+        Accel::linear(Vec3::new(
+            -self.k * v[0],
+            -self.k * v[1],
+            -G - self.k * v[2],
+        ))
     }
     fn ground_clearance(&self, s: &State) -> f64 {
         if self.floor {
@@ -132,7 +136,11 @@ pub struct Kick {
 
 impl Dynamics for Kick {
     fn accelerations(&self, t: f64, _s: &State) -> Accel {
-        Accel::linear(Vec3::new(if t >= self.t_on { self.a } else { 0.0 }, 0.0, 0.0))
+        Accel::linear(Vec3::new(
+            if t >= self.t_on { self.a } else { 0.0 },
+            0.0,
+            0.0,
+        ))
     }
     fn ground_clearance(&self, _s: &State) -> f64 {
         f64::INFINITY

@@ -2,9 +2,9 @@
 
 use super::fixtures::*;
 use crate::sim::{simulate, Integrator, Outcome, RunConfig, SampleMode, State};
-use nalgebra::{Unit, UnitQuaternion};
-use approx::assert_abs_diff_eq;
 use crate::Vec3;
+use approx::assert_abs_diff_eq;
+use nalgebra::{Unit, UnitQuaternion};
 
 fn run<D: crate::sim::Dynamics>(d: &D, s0: State, integrator: Integrator, t_max_s: f64) -> Outcome {
     let cfg = RunConfig {

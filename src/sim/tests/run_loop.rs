@@ -4,8 +4,8 @@ use super::fixtures::*;
 use crate::sim::{
     simulate, End, Integrator, RunConfig, Sample, SampleKind, SampleMode, SimError, State,
 };
-use approx::assert_abs_diff_eq;
 use crate::Vec3;
+use approx::assert_abs_diff_eq;
 
 fn collect<D: crate::sim::Dynamics>(
     d: &D,
@@ -44,8 +44,12 @@ fn free_fall_impact_time_is_located_exactly() {
         Integrator::adaptive(),
     ] {
         for mode in [SampleMode::EveryStep, SampleMode::Rate(30.0)] {
-            let (samples, out) =
-                collect(&d, State::at_rest(Vec3::new(0.1, 0.2, h)), &cfg(integ, mode)).unwrap();
+            let (samples, out) = collect(
+                &d,
+                State::at_rest(Vec3::new(0.1, 0.2, h)),
+                &cfg(integ, mode),
+            )
+            .unwrap();
             let End::Ground { t_s, state } = out.end else {
                 panic!("{} did not land: {:?}", integ.name(), out.end)
             };
@@ -235,7 +239,12 @@ fn start_below_floor_is_an_error() {
         k: 0.0,
         floor: true,
     };
-    let e = collect(&d, State::at_rest(Vec3::new(0.0, 0.0, -0.01)), &RunConfig::default()).unwrap_err();
+    let e = collect(
+        &d,
+        State::at_rest(Vec3::new(0.0, 0.0, -0.01)),
+        &RunConfig::default(),
+    )
+    .unwrap_err();
     assert_eq!(e, SimError::StartBelowFloor { clearance_m: -0.01 });
     // Exactly on the floor and falling lands at once, at t0.
     let (samples, out) = collect(&d, State::at_rest(Vec3::zeros()), &RunConfig::default()).unwrap();
@@ -303,7 +312,8 @@ fn bad_configurations_are_rejected_up_front() {
         Err(SimError::Config { .. })
     ));
     let mut zero_q = s0;
-    zero_q.attitude = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
+    zero_q.attitude =
+        nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0));
     assert!(matches!(
         simulate(&d, zero_q, 0.0, &ok, &mut |_| {}),
         Err(SimError::Config { .. })
@@ -318,9 +328,13 @@ fn nonzero_start_time_shifts_the_sample_grid() {
     };
     let c = cfg(Integrator::rk4(), SampleMode::Rate(30.0));
     let mut times = Vec::new();
-    let out = simulate(&d, State::at_rest(Vec3::new(0.0, 0.0, 1.0)), 2.5, &c, &mut |s| {
-        times.push(s.t_s)
-    })
+    let out = simulate(
+        &d,
+        State::at_rest(Vec3::new(0.0, 0.0, 1.0)),
+        2.5,
+        &c,
+        &mut |s| times.push(s.t_s),
+    )
     .unwrap();
     assert_eq!(times[0], 2.5);
     assert_eq!(times[3], 2.5 + 3.0 / 30.0);

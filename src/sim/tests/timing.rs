@@ -115,7 +115,7 @@ fn timing_sphere_to_ground() {
 #[test]
 #[ignore]
 fn timing_ensemble_10k_members_40_times() {
-        use crate::sim::run_ensemble;
+    use crate::sim::run_ensemble;
     let times: Vec<f64> = (0..40).map(|k| k as f64 / 30.0).collect();
     let d = SwirlSphere::lab();
     let cfg = RunConfig {
@@ -130,10 +130,16 @@ fn timing_ensemble_10k_members_40_times() {
         &times,
         |i, _, push| {
             let z0 = 0.2 + 0.5 * (i % 100) as f64 / 100.0;
-            simulate(&d, State::at_rest(Vec3::new(0.305, 0.0, z0)), 0.0, &cfg, &mut |s| {
-                let x = s.state.position_m;
-                push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
-            })?;
+            simulate(
+                &d,
+                State::at_rest(Vec3::new(0.305, 0.0, z0)),
+                0.0,
+                &cfg,
+                &mut |s| {
+                    let x = s.state.position_m;
+                    push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
+                },
+            )?;
             Ok(())
         },
         false,

@@ -2,8 +2,8 @@
 
 use crate::sim::turbulence::{TurbulenceProcess, TurbulenceSpec, TurbulentWind, CORE_BLEND_WIDTH};
 use crate::sim::SimError;
-use approx::assert_abs_diff_eq;
 use crate::Vec3;
+use approx::assert_abs_diff_eq;
 
 /// Sample variance and lag-`lag` autocorrelation of each component.
 fn stats(path: &[Vec3], lag: usize) -> ([f64; 3], [f64; 3]) {

@@ -39,8 +39,8 @@ pub mod write;
 
 use super::camera::PinholeCamera;
 use super::SceneSpec;
-use crate::{normalize_finite, Vec3};
 use crate::rng::Rng;
+use crate::{normalize_finite, Vec3};
 use image::GrayImage;
 use raster::{
     blur_rect, for_each_coverage, gaussian_kernel, inside_image, NoiseTable, Plane, Rect,
@@ -346,7 +346,11 @@ pub fn sphere_outline(
     }
     let w = normalize_finite(v)?;
     // Any axis not along w seeds the perpendicular pair.
-    let seed = if w[2].abs() < 0.9 { Vec3::z() } else { Vec3::x() };
+    let seed = if w[2].abs() < 0.9 {
+        Vec3::z()
+    } else {
+        Vec3::x()
+    };
     let e1 = normalize_finite(w.cross(&seed))?;
     let e2 = w.cross(&e1);
     let q = centre_rig_m - (w * (r * r / d));
