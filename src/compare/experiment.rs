@@ -37,7 +37,7 @@ impl Experiment {
         }
         let dt = self.times_s[n - 1] - self.times_s[n - 2];
         let d = match &self.positions_m {
-            Some(p) => (p[n - 1] - (p[n - 2])).norm(),
+            Some(p) => (p[n - 1] - p[n - 2]).norm(),
             // A bare series only has the change of radial location.
             None => (self.radial_m[n - 1] - self.radial_m[n - 2]).abs(),
         };

@@ -58,10 +58,9 @@ impl SimulatedPath {
         let h10 = s3 - 2.0 * s2 + s;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = s3 - s2;
-        Some(
-            std::array::from_fn(|i| h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i])
-                .into(),
-        )
+        Some(Vec3::from_fn(|i, _| {
+            h00 * p0[i] + h10 * h * v0[i] + h01 * p1[i] + h11 * h * v1[i]
+        }))
     }
 }
 

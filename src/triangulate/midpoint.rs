@@ -55,7 +55,7 @@ pub fn closest_points(
     let q1 = c1 + (a * s);
     let q2 = c2 + (b * t);
     Ok(ClosestPoints {
-        midpoint: ((q1 + q2) * 0.5),
+        midpoint: (q1 + q2) * 0.5,
         miss_m: (q1 - q2).norm(),
     })
 }

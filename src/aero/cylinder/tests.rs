@@ -128,9 +128,7 @@ fn projected_area_broadside_and_end_on() {
     );
     // The exact silhouette D L sin(alpha) + pi D²/4 |cos(alpha)|.
     for &(t, m) in ANGLES {
-        let ca = (wind_direction_in_body(t, m))
-            .dot(&(Vec3::new(1.0, 0.0, 0.0)))
-            .abs();
+        let ca = wind_direction_in_body(t, m).dot(&Vec3::x()).abs();
         let sa = (1.0 - ca * ca).sqrt();
         assert_relative_eq!(
             projected_area(D, L, t, m),
@@ -228,7 +226,7 @@ fn lookup_extends_the_table_by_the_documented_sign_flips() {
             }
         }
         // Lookup by wind vector agrees with lookup by angles.
-        let w = t.lookup_wind((wind_direction_in_body(p, y)) * 2.5);
+        let w = t.lookup_wind(wind_direction_in_body(p, y) * 2.5);
         for k in 0..3 {
             assert_relative_eq!(w.cf[k], base.cf[k], epsilon = 1e-12);
             assert_relative_eq!(w.cm[k], base.cm[k], epsilon = 1e-12);

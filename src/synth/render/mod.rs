@@ -302,7 +302,7 @@ fn circle_outline(
     (0..OUTLINE_POINTS)
         .map(|k| {
             let t = 2.0 * PI * k as f64 / OUTLINE_POINTS as f64;
-            let p = centre + ((e1 * (radius_m * t.cos())) + (e2 * (radius_m * t.sin())));
+            let p = centre + (e1 * (radius_m * t.cos()) + e2 * (radius_m * t.sin()));
             cam.project(p)
         })
         .collect()
@@ -353,7 +353,7 @@ pub fn sphere_outline(
     };
     let e1 = normalize_finite(w.cross(&seed))?;
     let e2 = w.cross(&e1);
-    let q = centre_rig_m - (w * (r * r / d));
+    let q = centre_rig_m - w * (r * r / d);
     let rho = r * (1.0 - (r * r) / (d * d)).sqrt();
     circle_outline(cam, q, e1, e2, rho)
 }
