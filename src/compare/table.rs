@@ -4,8 +4,8 @@
 
 use super::{CompareError, Experiment};
 use crate::interp::{eval_hermite_basis, find_bracket, interpolate_hermite};
-use crate::linalg::{norm, Vec3};
 use crate::sim::{EnsembleSummary, Sample};
+use crate::Vec3;
 
 /// A simulated trajectory, as sampled.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -50,7 +50,7 @@ impl SimulatedPath {
         let (p0, p1) = (self.positions_m[k], self.positions_m[k + 1]);
         let (v0, v1) = (self.velocities_mps[k], self.velocities_mps[k + 1]);
         let w = eval_hermite_basis(s);
-        Some(std::array::from_fn(|i| {
+        Some(Vec3::from_fn(|i, _| {
             interpolate_hermite(w, p0[i], v0[i], p1[i], v1[i], h)
         }))
     }
@@ -141,7 +141,7 @@ pub fn compare(
             continue;
         };
         let e = exp.radial_m[k];
-        let n = norm(p);
+        let n = p.norm();
         let thesis_m = exp
             .thesis_m
             .as_ref()
@@ -180,7 +180,7 @@ pub fn compare(
         inside as f64 / m
     });
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
-    let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| norm(*v));
+    let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
     Ok(Comparison {
         rows,
         rows_after_landing: after,
@@ -208,8 +208,10 @@ mod tests {
         for k in 0..=10 {
             let t = f64::from(k) * 0.1;
             sim.times_s.push(t);
-            sim.positions_m.push([1.0 + t * t * t - t, 0.0, 0.5]);
-            sim.velocities_mps.push([3.0 * t * t - 1.0, 0.0, 0.0]);
+            sim.positions_m
+                .push(Vec3::new(1.0 + t * t * t - t, 0.0, 0.5));
+            sim.velocities_mps
+                .push(Vec3::new(3.0 * t * t - 1.0, 0.0, 0.0));
         }
         sim.landed = true;
         let p = sim.position_at(0.537).unwrap();

@@ -8,7 +8,7 @@
 
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{csv_writer, into_io, Fixed};
-use crate::linalg::{norm, Vec3};
+use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::io::{Read, Write};
 use std::path::Path;
@@ -102,11 +102,11 @@ pub fn write_track_header(w: &mut dyn Write, stereo: bool) -> std::io::Result<()
 
 /// Write one row (derived columns computed here).
 pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
-    let [x, y, z] = r.position_m;
+    let [x, y, z]: [f64; 3] = r.position_m.into();
     let radius = x.hypot(y);
     let theta = y.atan2(x);
     let radial = radius.hypot(z);
-    let [vx, vy, vz] = r.velocity_mps;
+    let [vx, vy, vz]: [f64; 3] = r.velocity_mps.into();
     let row = TrackOut {
         time_s: Fixed(r.time_s),
         frame: r.frame,
@@ -119,7 +119,7 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
         vx_mps: Fixed(vx),
         vy_mps: Fixed(vy),
         vz_mps: Fixed(vz),
-        speed_mps: Fixed(norm(r.velocity_mps)),
+        speed_mps: Fixed(r.velocity_mps.norm()),
     };
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
@@ -179,7 +179,7 @@ fn parse_track_points<R: Read>(mut r: CsvReader<R>) -> Result<Vec<TrackPoint>, C
     while let Some(p) = r.next_row::<PointIn>()? {
         pts.push(TrackPoint {
             time_s: p.time_s.0,
-            position_m: [p.x_m.0, p.y_m.0, p.z_m.0],
+            position_m: Vec3::new(p.x_m.0, p.y_m.0, p.z_m.0),
         });
     }
     if pts.is_empty() {

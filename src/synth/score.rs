@@ -3,7 +3,7 @@
 
 use super::TruthRow;
 use crate::io::csv::{CsvError, CsvReader, Finite};
-use crate::linalg::{norm, sub, Vec3};
+use crate::Vec3;
 use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::Path;
@@ -26,7 +26,7 @@ pub fn score(track: &[(i64, Vec3)], truth: &[TruthRow]) -> TruthScore {
     let mut sum2 = 0.0;
     for (frame, p) in track {
         if let Some(t) = by_frame.get(frame) {
-            let e = norm(sub(*p, *t)) * 1e3;
+            let e = (*p - *t).norm() * 1e3;
             sum2 += e * e;
             s.max_mm = s.max_mm.max(e);
             s.matched += 1;
@@ -63,7 +63,7 @@ pub fn read_framed_positions(path: &Path) -> Result<Vec<(i64, Vec3)>, CsvError> 
     let mut r = CsvReader::open(path, &COLS, true)?;
     let mut rows = Vec::new();
     while let Some(p) = r.next_row::<FramedIn>()? {
-        rows.push((p.frame, [p.x_m.0, p.y_m.0, p.z_m.0]));
+        rows.push((p.frame, Vec3::new(p.x_m.0, p.y_m.0, p.z_m.0)));
     }
     Ok(rows)
 }
@@ -76,7 +76,7 @@ pub fn read_truth(path: &Path) -> Result<Vec<TruthRow>, CsvError> {
         rows.push(TruthRow {
             time_s: t.time_s.0,
             frame: t.frame,
-            position_m: [t.x_m.0, t.y_m.0, t.z_m.0],
+            position_m: Vec3::new(t.x_m.0, t.y_m.0, t.z_m.0),
         });
     }
     Ok(rows)
@@ -100,7 +100,7 @@ pub fn sample_pixel_pairs(
             (rng.uniform() - 0.5) * 1.6,
             0.05 + rng.uniform() * 1.2,
         ];
-        let q = rig.vortex_to_rig(p);
+        let q = rig.vortex_to_rig(p.into());
         if let (Some(a), Some(b)) = (cameras[0].project(q), cameras[1].project(q)) {
             if cameras[0].in_image(a, super::IMAGE_MARGIN_PX)
                 && cameras[1].in_image(b, super::IMAGE_MARGIN_PX)

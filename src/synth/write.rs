@@ -142,7 +142,7 @@ pub fn write_scene(dir: &Path, spec: &SceneSpec, scene: &Scene) -> Result<(), Sc
     write_file(dir, "log2.csv", |o| write_pixel_log(o, &scene.logs[1]))?;
     write_file(dir, "truth.csv", |o| {
         let rows = scene.truth.iter().map(|t| {
-            let [x, y, z] = t.position_m;
+            let [x, y, z]: [f64; 3] = t.position_m.into();
             TruthOut {
                 time_s: Fixed(t.time_s),
                 frame: t.frame,

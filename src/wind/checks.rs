@@ -8,7 +8,7 @@
 //! Vtheta) is left to that model's tests.
 
 use super::{central_gradient, to_cylindrical, WindField, PRESSURE_GRADIENT_STEP_M};
-use crate::linalg::Vec3;
+use crate::Vec3;
 
 /// Step of the finite-difference divergence and cyclostrophic checks, m.
 pub const FD_STEP_M: f64 = 1e-5;
@@ -28,7 +28,7 @@ pub fn divergence(w: &dyn WindField, p: Vec3) -> f64 {
 
 /// `dP/dr - rho Vtheta^2 / r` at radius `r`, height `z` along azimuth `phi`.
 pub fn cyclostrophic_residual(w: &dyn WindField, rho: f64, r: f64, z: f64, phi: f64) -> f64 {
-    let at = |rr: f64| [rr * phi.cos(), rr * phi.sin(), z];
+    let at = |rr: f64| Vec3::new(rr * phi.cos(), rr * phi.sin(), z);
     let dpdr = (w.pressure(at(r + FD_STEP_M), 0.0) - w.pressure(at(r - FD_STEP_M), 0.0))
         / (2.0 * FD_STEP_M);
     let vt = to_cylindrical(at(r), w.velocity(at(r), 0.0))[1];
@@ -79,7 +79,7 @@ pub fn worst_divergence(w: &dyn WindField, s: &Sampling, skip_radius: &dyn Fn(f6
         if skip_radius(r) {
             continue;
         }
-        worst = worst.max(divergence(w, [r * phi.cos(), r * phi.sin(), z]).abs());
+        worst = worst.max(divergence(w, Vec3::new(r * phi.cos(), r * phi.sin(), z)).abs());
     }
     worst
 }
@@ -116,8 +116,9 @@ pub fn assert_cyclostrophic(
 /// Panics unless each component of [`WindField::pressure_gradient`] at the
 /// points is within `rel_tol (1 + |analytic|)` of the central difference of
 /// the pressure (step [`PRESSURE_GRADIENT_STEP_M`]).
-pub fn assert_gradient_matches_difference(w: &dyn WindField, points: &[Vec3], rel_tol: f64) {
+pub fn assert_gradient_matches_difference(w: &dyn WindField, points: &[[f64; 3]], rel_tol: f64) {
     for &p in points {
+        let p = Vec3::from(p);
         let a = w.pressure_gradient(p, 0.0);
         let n = central_gradient(|q| w.pressure(q, 0.0), p, PRESSURE_GRADIENT_STEP_M);
         for c in 0..3 {

@@ -24,7 +24,7 @@ use super::error::WindError;
 use super::{height_above_floor, WindField};
 use crate::interp::{find_bracket, interpolate_bilinear};
 use crate::io::csv::{CsvError, CsvReader, Finite};
-use crate::linalg::Vec3;
+use crate::Vec3;
 use serde::Deserialize;
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -6,7 +6,7 @@
 use super::model::CrossflowModel;
 use crate::aero::error::{self, AeroError, TableFault};
 use crate::interp::{find_bracket, interpolate_bilinear};
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
@@ -16,15 +16,15 @@ use std::path::Path;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Coeffs {
     /// `[C_Fx, C_Fy, C_Fz]`.
-    pub cf: [f64; 3],
+    pub cf: Vec3,
     /// `[C_Mx, C_My, C_Mz]`, about the cylinder centre.
-    pub cm: [f64; 3],
+    pub cm: Vec3,
 }
 
 /// The study's coefficients at pitch 0, yaw 0 (Eq. 2.34).
 pub const EQ_2_34: Coeffs = Coeffs {
-    cf: [0.04, 1.01, -0.21],
-    cm: [-0.56, 0.08, 0.06],
+    cf: Vec3::new(0.04, 1.01, -0.21),
+    cm: Vec3::new(-0.56, 0.08, 0.06),
 };
 
 /// The header of a cylinder coefficient file.
@@ -160,7 +160,7 @@ impl CylinderCoefficients {
         }
         let (st, ct) = pitch_rad.sin_cos();
         let (sm, cm) = yaw_rad.sin_cos();
-        let u = [-sm * ct, cm, -sm * st];
+        let u = Vec3::new(-sm * ct, cm, -sm * st);
         let p = st.abs().atan2(ct.abs());
         let y = sm.abs().atan2(cm.abs());
         self.apply(p, y, octant_signs(u))
@@ -169,11 +169,11 @@ impl CylinderCoefficients {
     /// Coefficients for a relative wind given in body axes (any length).
     /// A zero or non-finite wind gives NaN coefficients.
     pub fn lookup_wind(&self, u_body: Vec3) -> Coeffs {
-        let n = (u_body[0] * u_body[0] + u_body[1] * u_body[1] + u_body[2] * u_body[2]).sqrt();
+        let n = u_body.norm();
         if !(n > 0.0 && n.is_finite()) {
             return nan_coeffs();
         }
-        let u = [u_body[0] / n, u_body[1] / n, u_body[2] / n];
+        let u = u_body / n;
         let p = u[2].abs().atan2(u[0].abs());
         let y = u[0].hypot(u[2]).atan2(u[1].abs());
         self.apply(p, y, octant_signs(u))
@@ -193,8 +193,8 @@ impl CylinderCoefficients {
         let v = self.bilinear(p, y);
         let det = s[0] * s[1] * s[2];
         Coeffs {
-            cf: [s[0] * v[0], s[1] * v[1], s[2] * v[2]],
-            cm: [det * s[0] * v[3], det * s[1] * v[4], det * s[2] * v[5]],
+            cf: Vec3::new(s[0] * v[0], s[1] * v[1], s[2] * v[2]),
+            cm: Vec3::new(det * s[0] * v[3], det * s[1] * v[4], det * s[2] * v[5]),
         }
     }
 
@@ -237,15 +237,15 @@ fn pack(c: Coeffs) -> [f64; 6] {
 
 fn unpack(v: [f64; 6]) -> Coeffs {
     Coeffs {
-        cf: [v[0], v[1], v[2]],
-        cm: [v[3], v[4], v[5]],
+        cf: Vec3::new(v[0], v[1], v[2]),
+        cm: Vec3::new(v[3], v[4], v[5]),
     }
 }
 
 fn nan_coeffs() -> Coeffs {
     Coeffs {
-        cf: [f64::NAN; 3],
-        cm: [f64::NAN; 3],
+        cf: Vec3::repeat(f64::NAN),
+        cm: Vec3::repeat(f64::NAN),
     }
 }
 

@@ -25,7 +25,7 @@
 
 use super::coefficients::Coeffs;
 use super::frames::wind_direction_in_body;
-use crate::linalg::Vec3;
+use crate::Vec3;
 use std::f64::consts::FRAC_PI_4;
 
 /// Parameters of the cross-flow model.
@@ -74,8 +74,8 @@ impl CrossflowModel {
         let (cfy, cfz) = (k * u[1], k * u[2]);
         let arm = self.cp_shift * lambda * u[0];
         Coeffs {
-            cf: [cfx, cfy, cfz],
-            cm: [0.0, arm * cfz, -arm * cfy],
+            cf: Vec3::new(cfx, cfy, cfz),
+            cm: Vec3::new(0.0, arm * cfz, -arm * cfy),
         }
     }
 }

@@ -7,6 +7,7 @@ use super::runs::label_runs;
 use super::Roi;
 use crate::synth::camera::PinholeCamera;
 use crate::synth::render::{FrameRenderer, RenderSpec};
+use crate::Vec3;
 use image::{GrayImage, Luma};
 use imageproc::region_labelling::{connected_components, Connectivity};
 use std::time::Instant;
@@ -19,8 +20,16 @@ const LEVEL: i16 = 10;
 #[test]
 #[ignore = "timing; run with --release -- --ignored --nocapture"]
 fn run_labeller_timing() {
-    let cam =
-        PinholeCamera::look_at([0.0; 3], [0.0, 3.0, 0.0], 1700.0, 1920, 1080, -0.08, 0.0).unwrap();
+    let cam = PinholeCamera::look_at(
+        Vec3::zeros(),
+        Vec3::new(0.0, 3.0, 0.0),
+        1700.0,
+        1920,
+        1080,
+        -0.08,
+        0.0,
+    )
+    .unwrap();
     let spec = RenderSpec {
         noise_sigma: 2.0,
         ..RenderSpec::default()
@@ -30,7 +39,8 @@ fn run_labeller_timing() {
     let frames: Vec<GrayImage> = (0..FRAMES)
         .map(|k| {
             let x = -0.5 + k as f64 / FRAMES as f64;
-            r.render(Some([x, 3.0, 0.1]), false, 10 + k as u64).0
+            r.render(Some(Vec3::new(x, 3.0, 0.1)), false, 10 + k as u64)
+                .0
         })
         .collect();
     let (w, h) = bg.dimensions();

@@ -2,7 +2,6 @@
 //! after landing, failures and coverage.
 
 use super::fixtures::SwirlSphere;
-use crate::linalg::{norm, Vec3};
 use crate::rng::Rng;
 use crate::sim::ensemble::{EnsembleOptions, MemberFailure};
 use crate::sim::quantiles::{HistogramRange, QUANTILE_LEVELS};
@@ -10,6 +9,7 @@ use crate::sim::{
     member_seed, run_ensemble, run_ensemble_with, simulate, Accel, Dynamics, EnsembleSummary,
     Integrator, RunConfig, SampleMode, SimError, State, TurbulenceSpec, TurbulentWind,
 };
+use crate::Vec3;
 use approx::assert_abs_diff_eq;
 
 fn grid(n: usize, dt: f64) -> Vec<f64> {
@@ -27,14 +27,14 @@ impl Dynamics for TurbulentSphere<'_> {
         let x = s.position_m;
         let mut w = self.base.wind(x);
         let r = x[0].hypot(x[1]);
-        let p = self.turb.perturbation_mps(t, r / self.base.rc_m, norm(w));
+        let p = self.turb.perturbation_mps(t, r / self.base.rc_m, w.norm());
         for c in 0..3 {
             w[c] += p[c];
         }
         let v = s.velocity_mps;
-        let u: Vec3 = [w[0] - v[0], w[1] - v[1], w[2] - v[2]];
-        let k = self.base.k * norm(u);
-        Accel::linear([k * u[0], k * u[1], k * u[2] - super::fixtures::G])
+        let u: Vec3 = Vec3::new(w[0] - v[0], w[1] - v[1], w[2] - v[2]);
+        let k = self.base.k * u.norm();
+        Accel::linear(Vec3::new(k * u[0], k * u[1], k * u[2] - super::fixtures::G))
     }
     fn ground_clearance(&self, s: &State) -> f64 {
         self.base.ground_clearance(s)
@@ -73,12 +73,12 @@ fn turbulent_member(
     };
     simulate(
         &d,
-        State::at_rest([0.305, 0.0, 0.2795]),
+        State::at_rest(Vec3::new(0.305, 0.0, 0.2795)),
         0.0,
         &cfg,
         &mut |s| {
             let x = s.state.position_m;
-            push(s.t_s, [norm(x), x[0].hypot(x[1]), x[2]]);
+            push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
         },
     )?;
     Ok(())

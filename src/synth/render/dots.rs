@@ -18,6 +18,7 @@ use super::{
     RenderedDot, NOISE_TABLE_STREAM,
 };
 use crate::rng::Rng;
+use crate::Vec3;
 
 /// The picture of the dots at grid coordinates `dots_m` (`[d, h]`, m) on the
 /// plane `y = grid_distance_m` (rig frame), seen by the full-resolution
@@ -44,7 +45,7 @@ pub fn render_dots(
     };
     let mut drawn = Vec::new();
     for &[d, hh] in dots_m {
-        let Some(c) = cam.project([d, grid_distance_m, hh]) else {
+        let Some(c) = cam.project(Vec3::new(d, grid_distance_m, hh)) else {
             continue;
         };
         let Some(poly) = dot_outline(&cam, grid_distance_m, d, hh, spec.dot_diameter_m) else {

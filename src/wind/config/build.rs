@@ -6,7 +6,6 @@
 //! [`crate::wind`]. Left to callers: using the field.
 
 use super::schema::{ModelKind, PressureModel, VerticalSource, VortexConfig};
-use crate::linalg::Vec3;
 use crate::wind::baker_sterling::BakerSterlingVortex;
 use crate::wind::burgers_rott::BurgersRottVortex;
 use crate::wind::cubic::WithCubicPressure;
@@ -16,6 +15,7 @@ use crate::wind::thesis::ThesisVortex;
 use crate::wind::translating::{Translating, Translation};
 use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
 use crate::wind::WindField;
+use crate::Vec3;
 
 impl VortexConfig {
     /// Validate and build the wind field: the model, then any Vz override,

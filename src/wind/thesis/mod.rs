@@ -67,7 +67,7 @@ use super::{from_cylindrical, height_above_floor, ParamError, WindField};
 use crate::interp::{
     eval_hermite_basis, eval_hermite_basis_slope, find_bracket, interpolate_hermite,
 };
-use crate::linalg::Vec3;
+use crate::Vec3;
 use radial::{build_node_slopes, NodeSlope};
 use tangential::{pressure_deficit_shape, x_v_slope};
 use vertical::HeightTables;
@@ -159,7 +159,7 @@ impl ThesisVortex {
         let zeta = height_above_floor(z) / self.rc;
         let v = v_theta_shape(x);
         let (vr, vz) = self.radial_vertical(x, zeta, v);
-        [vr, self.vmax * v, vz]
+        Vec3::new(vr, self.vmax * v, vz)
     }
 
     /// `(Vr, Vz)` at `x = r/rc`, `zeta = z/rc >= 0`, given `v = v(x)`.
@@ -211,7 +211,7 @@ pub(crate) fn positive(key: &str, value: f64) -> Result<(), ParamError> {
 impl WindField for ThesisVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz] = self.cylindrical(r, p[2]);
+        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
         from_cylindrical(p, vr, vt, vz)
     }
 
@@ -223,11 +223,11 @@ impl WindField for ThesisVortex {
     fn pressure_gradient(&self, p: Vec3, _t: f64) -> Vec3 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if r == 0.0 || !r.is_finite() {
-            return [0.0; 3];
+            return Vec3::zeros();
         }
         let vt = self.vmax * v_theta_shape(r / self.rc);
         let dpdr = self.rho * vt * vt / r;
-        [dpdr * p[0] / r, dpdr * p[1] / r, 0.0]
+        Vec3::new(dpdr * p[0] / r, dpdr * p[1] / r, 0.0)
     }
 
     fn core_radius_m(&self) -> f64 {

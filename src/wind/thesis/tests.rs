@@ -126,9 +126,13 @@ fn cyclostrophic_pressure_balances_the_swirl() {
     let w = vane5();
     let radii = [0.05, 0.3, 0.45, 0.7, 1.2, 2.5];
     assert_cyclostrophic(&w, 1.2, &radii, &[0.3], 0.7, 1e-5 * 1.2 * 9.7 * 9.7 / 0.4);
-    assert!(w.pressure([50.0, 0.0, 0.0], 0.0).abs() < 0.1);
+    assert!(w.pressure(Vec3::new(50.0, 0.0, 0.0), 0.0).abs() < 0.1);
     let p0 = -1.2 * 9.7 * 9.7 * (0.5 + FLAT_END_OVER_RC.ln() + 1.0 / 1.8);
-    assert_relative_eq!(w.pressure([0.0, 0.0, 0.7], 0.0), p0, max_relative = 1e-12);
+    assert_relative_eq!(
+        w.pressure(Vec3::new(0.0, 0.0, 0.7), 0.0),
+        p0,
+        max_relative = 1e-12
+    );
 }
 
 #[test]
@@ -159,7 +163,9 @@ fn vz_is_sensible_for_vane_5() {
     // Outflow at rc near the floor feeds a downdraft in the core; the
     // inflow at 2-4 rc rises.
     let w = vane5();
-    let at = |r: f64, z: f64| to_cylindrical([r, 0.0, z], w.velocity([r, 0.0, z], 0.0));
+    let at = |r: f64, z: f64| {
+        to_cylindrical(Vec3::new(r, 0.0, z), w.velocity(Vec3::new(r, 0.0, z), 0.0))
+    };
     assert!(at(0.4, 0.2)[0] > 0.0);
     assert!(at(0.8, 0.05)[0] < 0.0);
     // Inside the core Vr = (r/rc) Vr(rc), so the downdraft is uniform there.
@@ -206,6 +212,7 @@ fn non_finite_points_do_not_panic() {
         [0.1, 0.1, f64::INFINITY],
         [f64::INFINITY, 0.0, 0.0],
     ] {
+        let p = Vec3::from(p);
         let _ = w.velocity(p, 0.0);
         let _ = w.pressure(p, 0.0);
         let _ = w.pressure_gradient(p, 0.0);
@@ -261,7 +268,7 @@ fn time_velocity() {
     for i in 0..n {
         let f = i as f64 / n as f64;
         let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-        acc += w.velocity(std::hint::black_box(p), 0.0)[2];
+        acc += w.velocity(std::hint::black_box(Vec3::from(p)), 0.0)[2];
     }
     let dt = t0.elapsed().as_secs_f64();
     println!(

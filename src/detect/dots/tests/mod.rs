@@ -12,6 +12,7 @@ use super::*;
 use crate::synth::camera::PinholeCamera;
 use crate::synth::render::raster::bounding_box;
 use crate::synth::render::{dot_outline, render_dots, RenderSpec};
+use crate::Vec3;
 use image::GrayImage;
 
 /// Illumination fall-off of the uneven-lighting cases (the darkest corner
@@ -91,8 +92,12 @@ impl Scene {
             ]
         };
         PinholeCamera {
-            centre_m: [-self.dist * st, self.dist * (1.0 - ct), 0.0],
-            axes: [mix(cr, right, -sr, down), mix(sr, right, cr, down), forward],
+            centre_m: Vec3::new(-self.dist * st, self.dist * (1.0 - ct), 0.0),
+            axes: [
+                Vec3::from(mix(cr, right, -sr, down)),
+                Vec3::from(mix(sr, right, cr, down)),
+                Vec3::from(forward),
+            ],
             f_px: self.f,
             cx_px: self.cx,
             cy_px: self.cy,

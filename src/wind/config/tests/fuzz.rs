@@ -75,7 +75,7 @@ proptest! {
             }
         }
         if let Ok(c) = parse(&text) {
-            let _ = c.build().map(|w| w.velocity([0.3, 0.1, 0.2], 0.0));
+            let _ = c.build().map(|w| w.velocity(crate::Vec3::new(0.3, 0.1, 0.2), 0.0));
         }
     }
 
