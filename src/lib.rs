@@ -6,19 +6,33 @@
 //! (2012), *Experimental and analytical trajectories of simplified debris models
 //! in tornado winds* (Iowa State University).
 //!
-//! The pipeline stages are one module each:
+//! Every module, one job each (the design notes behind them are in
+//! `docs/design.md`):
 //!
-//! | stage | module |
+//! | job | module |
 //! |---|---|
-//! | pixel → grid coordinates, per camera | [`grid`] |
+//! | grid dots, debris object and sync light found in camera images | [`detect`] |
+//! | pixel → grid coordinates, per camera | [`gridmap`] |
 //! | two grid points → a 3D point | [`triangulate`] |
 //! | pixel logs → a 3D track in the vortex frame | [`track`] |
 //! | hanging-object stereo check (study Table 2.2) | [`validate`] |
-//! | synthetic cameras, grids and paths with known truth | [`synth`] |
-//! | the CSV and TOML file contracts | [`io`] |
+//! | synthetic cameras, grids, paths and rendered frames with known truth | [`synth`] |
 //! | the rig description | [`rig`] |
 //! | the debris object and its start | [`object`] |
+//! | wind fields: the study's vortex, analytic vortices, tables, translation | [`wind`] |
+//! | drag, pressure force and cylinder coefficients | [`aero`] |
+//! | Newton's law for the objects in the inertial vortex frame | [`flight`] |
+//! | generic trajectory machinery: state, integrators, run loop, ensembles | [`sim`] |
+//! | hanging-object equilibria (study Tables 3.2, 3.3) | [`equilibrium`] |
+//! | experiment against simulation: tables and figures | [`compare`] |
+//! | self-contained HTML and Markdown reports | [`report`] |
 //! | Tachikawa scaling, swirl ratio | [`scaling`] |
+//! | the CSV and TOML file contracts, outputs that never clobber inputs | [`io`] |
+//! | error locations, input-fault verdicts, cause chains | [`error`] |
+//! | Hermite, bracket and bilinear interpolation | [`interp`] |
+//! | the median | [`stats`] |
+//! | seeded random streams | [`rng`] |
+//! | lengths and masses with unit suffixes | [`units`] |
 //!
 //! # Conventions
 //!
@@ -63,6 +77,7 @@ pub mod aero;
 pub mod compare;
 pub mod detect;
 pub mod equilibrium;
+pub mod error;
 pub mod flight;
 pub mod gridmap;
 pub mod interp;

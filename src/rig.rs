@@ -1,5 +1,5 @@
 //! The stereo rig: camera positions, grid plane and frame rate (study
-//! section 2.1.1-2.1.2, NOTES §2-§3).
+//! section 2.1.1-2.1.2, docs/design.md §2-§3).
 //!
 //! The rig frame has its origin at the canonical camera-1 position, `x`
 //! along the baseline, `y` toward the grid plane `y = l`, `z` up. The study's

@@ -58,20 +58,9 @@ enum Command {
     Bench(bench::Args),
 }
 
-/// The error and its causes, skipping a cause whose text the message before
-/// it already quotes (many messages embed their source).
+/// The error and its causes, each once.
 fn describe_error(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let c = cause.to_string();
-        if !text.contains(&c) {
-            if !text.is_empty() {
-                text.push_str(": ");
-            }
-            text.push_str(&c);
-        }
-    }
-    text
+    debristrack::error::describe_chain(e.as_ref())
 }
 
 /// Parse, run, and map the outcome to an exit code.

@@ -1,4 +1,4 @@
-//! `debristrack track`: two pixel logs to one 3D track (NOTES §3).
+//! `debristrack track`: two pixel logs to one 3D track (docs/design.md §3).
 
 use super::exit::usage;
 use anyhow::{Context, Result};

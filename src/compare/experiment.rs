@@ -29,7 +29,7 @@ pub struct Experiment {
 
 impl Experiment {
     /// Experimental final velocity: distance between the last two points
-    /// times the frame rate implied by their times (NOTES §8).
+    /// times the frame rate implied by their times (docs/design.md §8).
     pub fn final_velocity_mps(&self) -> Option<f64> {
         let n = self.times_s.len();
         if n < 2 {

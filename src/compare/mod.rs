@@ -1,5 +1,5 @@
-//! Experiment against simulation (study section 4.1, Tables 4.1-4.6; NOTES
-//! §8).
+//! Experiment against simulation (study section 4.1, Tables 4.1-4.6;
+//! docs/design.md §8).
 //!
 //! The simulation starts at rest at the experiment's first point (or a given
 //! start) and is interpolated at the experimental times, never snapped to

@@ -14,7 +14,7 @@
 //!
 //! Each sub-module works on decoded 8-bit grayscale images with `image`,
 //! `imageproc`, `nalgebra` and [`crate::stats`]; reading files and writing
-//! the CSV contracts of NOTES §3 is the command line's job.
+//! the CSV contracts of docs/design.md §3 is the command line's job.
 
 pub mod dots;
 pub mod frames;

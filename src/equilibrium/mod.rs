@@ -1,5 +1,5 @@
 //! Hanging-object equilibria (study sections 3.2.2.2 and 3.2.3.2, Tables 3.2
-//! and 3.3; NOTES §9).
+//! and 3.3; docs/design.md §9).
 //!
 //! An object on a string from the vortex axis circles steadily. The string
 //! pulls only radially and vertically, so the object moves with the wind

@@ -1,5 +1,5 @@
 //! Solving a list of hanging-object rows (the study's Tables 3.2 and 3.3;
-//! Eq. 3.27 / 3.57 through [`super::solve_hang`]; NOTES §9).
+//! Eq. 3.27 / 3.57 through [`super::solve_hang`]; docs/design.md §9).
 //!
 //! [`solve_rows`] takes a checked [`HangRowsConfig`]: the rows (from
 //! [`super::table`] or one case built by the caller), a folder of vortex
@@ -85,13 +85,13 @@ pub enum HangRowsError {
         seen: Vec<String>,
     },
     /// A vortex file is bad.
-    #[error("{0}")]
-    Wind(#[source] WindError),
+    #[error(transparent)]
+    Wind(WindError),
     /// A row's object is impossible.
-    #[error("{0}")]
-    Object(#[source] ObjectError),
+    #[error(transparent)]
+    Object(ObjectError),
     /// A row has no equilibrium.
-    #[error("line {line}: {source}")]
+    #[error("line {line}")]
     Solve {
         /// The row's line in its table (0: a single case).
         line: usize,

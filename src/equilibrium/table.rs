@@ -4,7 +4,7 @@
 //! [,thesis_calculated_r_mm][,thesis_percent_difference]`.
 //!
 //! `h` is the vertical drop from the suspension point; the measured radius,
-//! when absent, is `sqrt(l^2 - h^2)` (NOTES §9).
+//! when absent, is `sqrt(l^2 - h^2)` (docs/design.md §9).
 
 use crate::io::csv::{CsvError, CsvReader, Finite};
 use serde::Deserialize;

@@ -1,5 +1,5 @@
 //! Newton's law for the debris objects, written in the inertial vortex frame
-//! in Cartesian coordinates (NOTES §7):
+//! in Cartesian coordinates (docs/design.md §7):
 //!
 //! `m a = drag(U) + pressure force + buoyancy + gravity`, `U = V_wind - v`.
 //!

@@ -1,6 +1,6 @@
 //! Physics acceptance tests of the Newton force models: closed-form flights,
 //! the pressure force's sign, the polar form of the inertial equations of
-//! motion on a computed path (NOTES §7), and the cylinder's attitude.
+//! motion on a computed path (docs/design.md §7), and the cylinder's attitude.
 
 use super::cylinder::CylinderDynamics;
 use super::pressure::PressureForce;

@@ -1,4 +1,4 @@
-//! Pixel-to-grid mapping for one camera (study section 2.1.2, NOTES §4).
+//! Pixel-to-grid mapping for one camera (study section 2.1.2, docs/design.md §4).
 //!
 //! Each camera films the flat background grid: dark dots on a square lattice
 //! (0.127 m in the study). The study read an object's grid coordinates off the

@@ -20,6 +20,7 @@
 //! object and start are lives in [`crate::object`]; flying them is left to
 //! the callers.
 
+use crate::error::Location;
 use crate::io::toml_error::parse_toml;
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
@@ -42,7 +43,7 @@ pub struct CaseSpec {
 #[derive(Debug, Error)]
 pub enum CaseError {
     /// The file cannot be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read")]
     Read {
         /// File.
         path: PathBuf,
@@ -50,19 +51,15 @@ pub enum CaseError {
         source: std::io::Error,
     },
     /// Syntax, unknown or missing keys.
-    #[error("{path}:{line}:{column}: {message}")]
+    #[error("{at}: {message}")]
     Parse {
-        /// File.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// Message.
+        /// Where: file, line and column.
+        at: Location,
+        /// The parser's message.
         message: String,
     },
     /// A quantity that cannot be read.
-    #[error("{context}: {source}")]
+    #[error("{context}")]
     Unit {
         /// Where.
         context: String,
@@ -142,9 +139,7 @@ pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
 /// Parse case TOML text (named `path` in errors).
 pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
     let t: CaseToml = parse_toml(text).map_err(|f| CaseError::Parse {
-        path: path.to_path_buf(),
-        line: f.line,
-        column: f.column,
+        at: Location::new(path, f.line, f.column),
         message: f.message,
     })?;
     let ctx = |k: &str| format!("{}: [object] {k}", path.display());

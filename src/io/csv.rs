@@ -1,5 +1,5 @@
 //! The crate's one CSV reader, on the `csv` crate (rust-csv), for every file
-//! of NOTES §3 and every numeric table (drag curves, cylinder coefficients,
+//! of docs/design.md §3 and every numeric table (drag curves, cylinder coefficients,
 //! Vz tables, hanging tables, experiment series).
 //!
 //! Lines starting with `#` (after blanks) and blank lines are comments.

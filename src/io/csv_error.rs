@@ -11,7 +11,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum CsvError {
     /// The file cannot be opened.
-    #[error("{path}: cannot open: {source}")]
+    #[error("{path}: cannot open")]
     Open {
         /// File.
         path: PathBuf,
@@ -19,7 +19,7 @@ pub enum CsvError {
         source: std::io::Error,
     },
     /// Reading failed (including text that is not UTF-8).
-    #[error("{path}:{line}: cannot read: {source}")]
+    #[error("{path}:{line}: cannot read")]
     Read {
         /// File.
         path: PathBuf,

@@ -1,5 +1,5 @@
 //! Writing CSV with `csv::Writer` and serde `Serialize` rows, byte for byte
-//! as the files of NOTES §3 have always been written.
+//! as the files of docs/design.md §3 have always been written.
 //!
 //! Floats are written with a fixed number of decimals by [`Fixed`] (the
 //! golden files pin them); a header comes from the caller's column list so

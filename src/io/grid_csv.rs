@@ -1,4 +1,4 @@
-//! Grid-dot CSV, one file per camera: `d_m,h_m,u_px,v_px` (NOTES §3).
+//! Grid-dot CSV, one file per camera: `d_m,h_m,u_px,v_px` (docs/design.md §3).
 
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};

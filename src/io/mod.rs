@@ -1,4 +1,4 @@
-//! The file contracts of NOTES §3: grid-dot CSVs, pixel logs, track CSVs and
+//! The file contracts of docs/design.md §3: grid-dot CSVs, pixel logs, track CSVs and
 //! the rig TOML, plus atomic output.
 //!
 //! Every CSV is read by the one reader of [`csv`] (on the `csv` crate), which

@@ -26,7 +26,7 @@ pub enum OutputError {
         path: PathBuf,
     },
     /// The temporary file could not be made.
-    #[error("cannot create an output file beside {path}: {source}")]
+    #[error("cannot create an output file beside {path}")]
     Create {
         /// The target path.
         path: PathBuf,
@@ -34,7 +34,7 @@ pub enum OutputError {
         source: std::io::Error,
     },
     /// The finished file could not be put in place.
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}")]
     Commit {
         /// The target path.
         path: PathBuf,

@@ -1,4 +1,4 @@
-//! Pixel log, one file per camera: `frame,u_px,v_px` (NOTES §3). Frames with
+//! Pixel log, one file per camera: `frame,u_px,v_px` (docs/design.md §3). Frames with
 //! no detection are absent. Frames must increase strictly down the file: the
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on.

@@ -1,8 +1,9 @@
-//! Reading `rig.toml` (NOTES §3). Missing keys, unknown keys and bad values
+//! Reading `rig.toml` (docs/design.md §3). Missing keys, unknown keys and bad values
 //! are errors naming the file, and for syntax faults the line and column.
 
 pub use super::toml_error::line_col;
 use super::toml_error::parse_toml;
+use crate::error::Location;
 use crate::rig::{Rig, RigError, RigToml};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -11,7 +12,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RigFileError {
     /// The file cannot be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read")]
     Read {
         /// File.
         path: PathBuf,
@@ -19,19 +20,15 @@ pub enum RigFileError {
         source: std::io::Error,
     },
     /// TOML syntax, a missing or unknown key, or a wrong type.
-    #[error("{path}:{line}:{column}: {message}")]
+    #[error("{at}: {message}")]
     Parse {
-        /// File.
-        path: PathBuf,
-        /// 1-based line (0 if unknown).
-        line: usize,
-        /// 1-based column (0 if unknown).
-        column: usize,
+        /// Where: file, line and column.
+        at: Location,
         /// The parser's message.
         message: String,
     },
     /// A value out of range.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Invalid {
         /// File.
         path: PathBuf,
@@ -52,9 +49,7 @@ pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
 /// Parse and validate rig TOML text (named `path` in errors).
 pub fn parse_rig(path: &Path, text: &str) -> Result<Rig, RigFileError> {
     let t: RigToml = parse_toml(text).map_err(|f| RigFileError::Parse {
-        path: path.to_path_buf(),
-        line: f.line,
-        column: f.column,
+        at: Location::new(path, f.line, f.column),
         message: f.message,
     })?;
     Rig::from_toml(&t).map_err(|source| RigFileError::Invalid {

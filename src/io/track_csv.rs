@@ -1,4 +1,4 @@
-//! Track CSV (NOTES §3), written by `track` (and later `simulate`), read by
+//! Track CSV (docs/design.md §3), written by `track` (and later `simulate`), read by
 //! `validate-stereo` and comparisons.
 //!
 //! Columns, vortex frame: `time_s,frame,x_m,y_m,z_m,radius_m,theta_rad,

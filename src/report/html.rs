@@ -267,7 +267,7 @@ pub fn page(
         s.push_str(&comparison(it, slug));
         s.push_str("</section>\n");
     }
-    s.push_str("<footer><p class=\"note\">% diff = 100 (numerical &minus; experimental) / experimental. Radial location = distance from the vortex origin on the floor. The simulation starts at rest and is interpolated at the experimental times. Final time: the experiment's last observed frame; the simulation's ground impact (or its time limit). Final velocity: experimental = distance between the last two frames times the frame rate. The ensemble band is the per-time spread of seeded turbulent runs (NOTES §11).</p></footer>\n");
+    s.push_str("<footer><p class=\"note\">% diff = 100 (numerical &minus; experimental) / experimental. Radial location = distance from the vortex origin on the floor. The simulation starts at rest and is interpolated at the experimental times. Final time: the experiment's last observed frame; the simulation's ground impact (or its time limit). Final velocity: experimental = distance between the last two frames times the frame rate. The ensemble band is the per-time spread of seeded turbulent runs (docs/design.md §11).</p></footer>\n");
     let _ = write!(s, "<script>{MEASURE}</script>\n</body></html>\n");
     s
 }

@@ -1,5 +1,5 @@
 //! Self-contained reports of experiment-against-simulation comparisons
-//! (NOTES §8, §11).
+//! (docs/design.md §8, §11).
 //!
 //! [`write_report`] turns one or more finished comparisons
 //! ([`crate::compare::CompareRun`]) into a folder:
@@ -89,7 +89,7 @@ pub enum ReportError {
     #[error("a report needs at least one experiment")]
     NoItems,
     /// Reading or writing failed.
-    #[error("{path}: {source}")]
+    #[error("{path}")]
     Io {
         /// The file or folder.
         path: PathBuf,

@@ -1,5 +1,5 @@
 //! Tachikawa scaling of debris models and the swirl ratio of a vortex
-//! (study section 2.1.3, Eq. 2.11-2.13, Tables 2.1 and 2.4; NOTES §10).
+//! (study section 2.1.3, Eq. 2.11-2.13, Tables 2.1 and 2.4; docs/design.md §10).
 //!
 //! The Tachikawa number `K = rho V^2 A / (2 m g)` (Eq. 2.12) compares
 //! aerodynamic force with weight. Holding it equal between model and

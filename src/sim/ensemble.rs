@@ -1,4 +1,4 @@
-//! Seeded ensembles of runs reduced to per-time quantile bands (NOTES §11).
+//! Seeded ensembles of runs reduced to per-time quantile bands (docs/design.md §11).
 //!
 //! Each member `i` gets the seed [`member_seed`]`(seed, i)`, a fixed mix, so
 //! results do not depend on thread count or scheduling. A member pushes

@@ -3,7 +3,7 @@
 //!
 //! This module knows no physics. A force model implements [`Dynamics`]
 //! (accelerations at `(t, state)`, ground clearance, whether it rotates) and
-//! [`simulate`] integrates it in the inertial vortex frame of NOTES §7:
+//! [`simulate`] integrates it in the inertial vortex frame of docs/design.md §7:
 //! Newton's law written there in Cartesian coordinates needs no centripetal
 //! or Coriolis terms, so the integrators only ever see `x'' = a(t, x, x')`
 //! plus, for rotating bodies, `q' = ½ q ⊗ (0, ω)` and `ω' = α(t, state)`.
@@ -13,12 +13,12 @@
 //!   [`Integrator::Rk4`] is classic RK4; [`Integrator::Adaptive`]
 //!   (the default) is Dormand-Prince 5(4) with error control.
 //! - Ground impact is located inside the step by dense output and root
-//!   finding, not taken as the first step below the floor (NOTES §7).
-//! - Fixed-rate samples fall exactly on `t0 + k / hz` (NOTES §8).
+//!   finding, not taken as the first step below the floor (docs/design.md §7).
+//! - Fixed-rate samples fall exactly on `t0 + k / hz` (docs/design.md §8).
 //! - [`turbulence`] provides seeded Ornstein-Uhlenbeck velocity
 //!   perturbations, stronger inside the core, precomputed on a tick grid so
 //!   that the deterministic integrators see a continuous function of time
-//!   (NOTES §11); [`ensemble`] runs seeded members in parallel and reduces
+//!   (docs/design.md §11); [`ensemble`] runs seeded members in parallel and reduces
 //!   them to quantile bands with bounded memory.
 //!
 //! Left to callers: the force model (drag, pressure, buoyancy, gravity,

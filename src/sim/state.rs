@@ -33,7 +33,7 @@ pub(crate) const QUAT: usize = 6;
 pub(crate) const OMEGA: usize = 10;
 
 /// Position, velocity and attitude of a debris object in the inertial
-/// vortex frame (NOTES §2, §7).
+/// vortex frame (docs/design.md §2, §7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State {
     /// Centre of mass in the vortex frame, m.
@@ -49,7 +49,7 @@ pub struct State {
 
 impl State {
     /// At rest at `position_m`, identity attitude, no spin (the study's
-    /// release condition, NOTES §8).
+    /// release condition, docs/design.md §8).
     pub fn at_rest(position_m: Vec3) -> Self {
         State {
             position_m,

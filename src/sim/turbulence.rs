@@ -1,4 +1,4 @@
-//! Turbulent velocity perturbations (NOTES §11): Ornstein-Uhlenbeck
+//! Turbulent velocity perturbations (docs/design.md §11): Ornstein-Uhlenbeck
 //! processes, seeded, stronger inside the vortex core.
 //!
 //! **Intensity** is the standard deviation of each velocity component as a

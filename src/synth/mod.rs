@@ -7,7 +7,7 @@
 //! camera's pixel log holds its projection in every frame where it is in the
 //! image, optionally with Gaussian pixel noise and random dropped frames, all
 //! from one seed. Camera 2's frame numbers are offset by the sync frames
-//! (NOTES §3), so `track` must pair them as a lab would.
+//! (docs/design.md §3), so `track` must pair them as a lab would.
 //!
 //! This is the test bed of the stereo pipeline: every accuracy figure of the
 //! project is measured on scenes made here. Writing the files is

@@ -1,4 +1,4 @@
-//! Writing a synthetic scene as the files of NOTES §3 plus `truth.csv` and a
+//! Writing a synthetic scene as the files of docs/design.md §3 plus `truth.csv` and a
 //! `scene.toml` that records how it was made and how to track it.
 
 use super::{Scene, SceneSpec};
@@ -12,7 +12,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum SceneWriteError {
     /// The folder could not be made.
-    #[error("cannot create folder {path}: {source}")]
+    #[error("cannot create folder {path}")]
     Folder {
         /// Folder.
         path: PathBuf,
@@ -23,7 +23,7 @@ pub enum SceneWriteError {
     #[error(transparent)]
     Output(#[from] OutputError),
     /// A write failed.
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Write {
         /// File.
         path: PathBuf,

@@ -1,5 +1,5 @@
 //! Pixel logs of two cameras to one 3D track in the vortex frame (study
-//! section 2.1.1-2.1.2, NOTES §3).
+//! section 2.1.1-2.1.2, docs/design.md §3).
 //!
 //! Frames are paired by the sync frames: camera-1 frame `f` pairs with
 //! camera-2 frame `f - sync1 + sync2`. Time zero is the first paired frame;
@@ -72,7 +72,7 @@ pub enum TrackError {
     #[error(transparent)]
     Log(#[from] CsvError),
     /// A pixel could not be mapped to the grid.
-    #[error("{path}:{line}: camera {camera}, frame {frame}: {source}")]
+    #[error("{path}:{line}: camera {camera}, frame {frame}")]
     Map {
         /// The log file.
         path: PathBuf,
@@ -86,7 +86,7 @@ pub enum TrackError {
         source: GridError,
     },
     /// Two rays gave no point.
-    #[error("camera-1 frame {frame1} ({path1} line {line1}) with camera-2 frame {frame2} ({path2} line {line2}): {source}")]
+    #[error("camera-1 frame {frame1} ({path1} line {line1}) with camera-2 frame {frame2} ({path2} line {line2})")]
     Triangulate {
         /// Camera-1 frame.
         frame1: i64,
@@ -119,7 +119,7 @@ pub enum TrackError {
     #[error("stride must be at least 1, got {0}")]
     Stride(u32),
     /// The sink failed (e.g. the output could not be written).
-    #[error("writing the track: {0}")]
+    #[error("writing the track")]
     Write(#[from] std::io::Error),
 }
 

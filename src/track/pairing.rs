@@ -1,4 +1,4 @@
-//! Streaming pairing of two pixel logs by their sync frames (NOTES §3).
+//! Streaming pairing of two pixel logs by their sync frames (docs/design.md §3).
 //!
 //! A camera-1 frame `f` and a camera-2 frame `g` show the same instant when
 //! `f - sync1 == g - sync2`; that difference is the pair's key. Both logs are

@@ -1,6 +1,6 @@
 //! The general method: the shortest segment between the rays
 //! camera 1 -> grid point 1 and camera 2 -> grid point 2; its midpoint is the
-//! object, its length the `miss` figure (NOTES §5).
+//! object, its length the `miss` figure (docs/design.md §5).
 
 use super::{TriangulateError, MIN_RAY_ANGLE_RAD};
 use crate::Vec3;

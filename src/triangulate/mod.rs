@@ -1,5 +1,5 @@
 //! Two grid points, one per camera, to one 3D point (study Eq. 2.1-2.10,
-//! NOTES §5).
+//! docs/design.md §5).
 //!
 //! Each camera's ray runs from its projection centre through the grid point
 //! where it sees the object. Two methods:

@@ -2,7 +2,7 @@
 //! the origin, camera 2 at `(d, 0, 0)`, grid plane `y = l`.
 //!
 //! `theta1 = atan2(l, d1)` and `theta2 = atan2(l, d - d2)` replace the
-//! study's `tan^-1` with its "add pi/2" patch (NOTES §5): atan2 is right for
+//! study's `tan^-1` with its "add pi/2" patch (docs/design.md §5): atan2 is right for
 //! `d1 < 0` and `d2 > d` alike. The horizontal distances `r1`, `r2` follow from
 //! the sine rule in the triangle camera 1 - camera 2 - object (Eq. 2.3, 2.5,
 //! 2.7); heights from the elevation angles `beta1`, `beta2` (Eq. 2.4, 2.6).

@@ -36,7 +36,7 @@ impl ParamError {
 #[derive(Debug, Error)]
 pub enum WindError {
     /// A file cannot be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read")]
     Read {
         /// File.
         path: PathBuf,

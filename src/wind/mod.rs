@@ -1,6 +1,6 @@
 //! Wind fields of laboratory tornado vortices: velocity, static pressure and
 //! its gradient at any point and time, for the trajectory simulator and the
-//! hanging-object equilibrium (study section 3.1; NOTES §6, §9).
+//! hanging-object equilibrium (study section 3.1; docs/design.md §6, §9).
 //!
 //! # Conventions
 //!
@@ -109,7 +109,7 @@ pub use vz_table::{VerticalOverride, VzTable, WithVertical};
 
 /// Step of the central-difference [`WindField::pressure_gradient`] default, m.
 pub const PRESSURE_GRADIENT_STEP_M: f64 = 1e-4;
-/// Default air density, kg/m^3 (NOTES §7).
+/// Default air density, kg/m^3 (docs/design.md §7).
 pub const DEFAULT_AIR_DENSITY_KGPM3: f64 = 1.2;
 
 /// A steady or moving wind field in the vortex frame (origin at the vortex

@@ -115,7 +115,7 @@ pub enum FramesError {
         dir: PathBuf,
     },
     /// The frame folder (or an entry in it) cannot be read.
-    #[error("cannot read frame folder {}: {source}", dir.display())]
+    #[error("cannot read frame folder {}", dir.display())]
     DirUnreadable {
         /// The folder.
         dir: PathBuf,

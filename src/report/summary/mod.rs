@@ -1,4 +1,4 @@
-//! The summary table across a report's experiments, said once (NOTES §8).
+//! The summary table across a report's experiments, said once (docs/design.md §8).
 //!
 //! One row struct, [`SummaryRow`], holds an experiment's results (the
 //! study's section 4.1 figures: mean and largest |% difference| of the

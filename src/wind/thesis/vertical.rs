@@ -1,5 +1,5 @@
 //! Height tables of the study's vortex for Vz from mass continuity (section
-//! 3.1; the study gives no Vz formula, NOTES §6).
+//! 3.1; the study gives no Vz formula, docs/design.md §6).
 //!
 //! Continuity `(1/r) d(r Vr)/dr + dVz/dz = 0` with `Vz = 0` on the floor
 //! gives `Vz = -Vmax (1/x) dm/dx` with each station profile of Eq. 3.4

@@ -1,0 +1,221 @@
+//! Error plumbing shared by every stage: where in a file a fault sits
+//! ([`Location`]), whether an error is the fault of the caller's input
+//! ([`InputFault`], [`is_input_fault`]), and the one way to print an error
+//! with its causes ([`describe_chain`]).
+//!
+//! Conventions every stage's error enum follows:
+//!
+//! * A variant's message says what went wrong *here*; it never repeats its
+//!   `source`. The cause is reached through [`std::error::Error::source`] and
+//!   printed by [`describe_chain`], so each cause appears once.
+//! * A variant that only forwards another error is `#[error(transparent)]`.
+//! * Input faults (a bad file, value or request: exit code 2 at the command
+//!   line) are told apart from system faults (a full disk, a failed write:
+//!   exit code 1) by the stage's [`InputFault`] implementation.
+//!
+//! No thesis equation lives here. Mapping a fault to an exit code is left to
+//! the caller (the command line does it in `cli/exit.rs`).
+
+use std::error::Error;
+use std::fmt;
+use std::path::PathBuf;
+
+/// A place in a file: path, 1-based line and 1-based column. A line or
+/// column of 0 means "not known" and is left out of the display, which is
+/// `file:line:column`, `file:line` or `file`.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Location {
+    /// File.
+    pub path: PathBuf,
+    /// 1-based line, 0 when not known.
+    pub line: usize,
+    /// 1-based column, 0 when not known.
+    pub column: usize,
+}
+
+impl Location {
+    /// A place at `line`, `column` of `path`.
+    pub fn new(path: impl Into<PathBuf>, line: usize, column: usize) -> Self {
+        Location {
+            path: path.into(),
+            line,
+            column,
+        }
+    }
+
+    /// The whole file.
+    pub fn file(path: impl Into<PathBuf>) -> Self {
+        Location::new(path, 0, 0)
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.path.display())?;
+        if self.line > 0 {
+            write!(f, ":{}", self.line)?;
+            if self.column > 0 {
+                write!(f, ":{}", self.column)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether an error is the fault of the caller's input (a bad file, value
+/// or request) rather than of the system.
+pub trait InputFault {
+    /// True for a fault of the input or request.
+    fn is_input_fault(&self) -> bool;
+}
+
+/// Implements [`InputFault`] as "always the input's fault".
+macro_rules! input_fault_always {
+    ($($t:ty),* $(,)?) => {
+        $(impl InputFault for $t {
+            fn is_input_fault(&self) -> bool {
+                true
+            }
+        })*
+    };
+}
+
+input_fault_always!(
+    crate::io::CsvError,
+    crate::io::RigFileError,
+    crate::io::case_toml::CaseError,
+    crate::object::ObjectError,
+    crate::gridmap::GridError,
+    crate::triangulate::TriangulateError,
+    crate::units::UnitError,
+    crate::validate::ValidateError,
+    crate::synth::SynthError,
+    crate::scaling::ScalingError,
+    crate::wind::WindError,
+    crate::aero::AeroError,
+    crate::detect::dots::DetectGridError,
+    crate::detect::frames::FramesError,
+);
+
+impl InputFault for crate::io::OutputError {
+    fn is_input_fault(&self) -> bool {
+        self.is_usage()
+    }
+}
+
+impl InputFault for crate::equilibrium::rows::HangRowsError {
+    fn is_input_fault(&self) -> bool {
+        self.is_usage()
+    }
+}
+
+impl InputFault for crate::sim::SimError {
+    fn is_input_fault(&self) -> bool {
+        matches!(
+            self,
+            crate::sim::SimError::Config { .. } | crate::sim::SimError::StartBelowFloor { .. }
+        )
+    }
+}
+
+impl InputFault for crate::compare::CompareError {
+    /// Every compare fault is the input's, except a simulation that failed
+    /// for a reason other than its configuration.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::compare::CompareError::Sim(s) => s.is_input_fault(),
+            _ => true,
+        }
+    }
+}
+
+impl InputFault for crate::track::TrackError {
+    /// Every track fault is the input's, except a failed write.
+    fn is_input_fault(&self) -> bool {
+        !matches!(self, crate::track::TrackError::Write(_))
+    }
+}
+
+/// The verdict of the crate's own error types on `cause`: `Some(true)` for an
+/// input fault, `Some(false)` for a system fault, `None` for an error type
+/// this crate does not define (such as [`std::io::Error`]).
+pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
+    macro_rules! try_types {
+        ($($t:ty),* $(,)?) => {
+            $(if let Some(e) = cause.downcast_ref::<$t>() {
+                return Some(e.is_input_fault());
+            })*
+        };
+    }
+    try_types!(
+        crate::io::CsvError,
+        crate::io::RigFileError,
+        crate::io::OutputError,
+        crate::io::case_toml::CaseError,
+        crate::object::ObjectError,
+        crate::gridmap::GridError,
+        crate::triangulate::TriangulateError,
+        crate::units::UnitError,
+        crate::validate::ValidateError,
+        crate::synth::SynthError,
+        crate::scaling::ScalingError,
+        crate::sim::SimError,
+        crate::wind::WindError,
+        crate::aero::AeroError,
+        crate::compare::CompareError,
+        crate::track::TrackError,
+        crate::equilibrium::rows::HangRowsError,
+        crate::detect::dots::DetectGridError,
+        crate::detect::frames::FramesError,
+    );
+    None
+}
+
+/// `e` and its causes, joined by `": "`, each cause once (a cause whose text
+/// the message so far already contains is skipped).
+pub fn describe_chain(e: &(dyn Error + 'static)) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let s = c.to_string();
+        if !text.contains(&s) {
+            text.push_str(": ");
+            text.push_str(&s);
+        }
+        cause = c.source();
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn location_leaves_out_unknown_parts() {
+        assert_eq!(Location::new("a.csv", 3, 7).to_string(), "a.csv:3:7");
+        assert_eq!(Location::new("a.csv", 3, 0).to_string(), "a.csv:3");
+        assert_eq!(Location::file("a.csv").to_string(), "a.csv");
+    }
+
+    #[test]
+    fn chain_prints_each_cause_once() {
+        let e = crate::io::CsvError::Open {
+            path: "x.csv".into(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        };
+        assert_eq!(describe_chain(&e), "x.csv: cannot open: no such file");
+        assert_eq!(is_input_fault(&e), Some(true));
+        let io = std::io::Error::other("disk");
+        assert_eq!(is_input_fault(&io), None);
+    }
+
+    #[test]
+    fn sim_faults_are_told_apart() {
+        let bad = crate::sim::SimError::Config {
+            what: "dt_s must be > 0",
+            value: -1.0,
+        };
+        assert_eq!(is_input_fault(&bad), Some(true));
+    }
+}
