@@ -146,11 +146,10 @@ fn header_faults_keep_their_messages() {
 #[test]
 fn not_utf8_is_a_read_fault_at_its_line() {
     let bytes = b"d_m,h_m,u_px,v_px\n0,0,1,1\n0,\xff,1,1\n";
-    let e = parse_grid_dots(Path::new("g.csv"), &bytes[..])
-        .unwrap_err()
-        .to_string();
+    let e = parse_grid_dots(Path::new("g.csv"), &bytes[..]).unwrap_err();
+    assert_eq!(e.to_string(), "g.csv:3: cannot read");
     assert_eq!(
-        e,
+        crate::error::describe_chain(&e),
         "g.csv:3: cannot read: stream did not contain valid UTF-8"
     );
 }

@@ -24,7 +24,7 @@ pub const MIN_IMAGE_SIDE_PX: u32 = 8;
 /// Most pixels accepted in one image (the label image counts in `u32`).
 pub const MAX_IMAGE_PIXELS: u64 = u32::MAX as u64;
 
-/// Settings of [`detect_grid`] / [`find_dot_centres`].
+/// Settings of [`super::detect_grid`] / [`super::find_dot_centres`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridDetectOptions {
     /// Lattice spacing of the dots, m. Default [`DEFAULT_SPACING_M`].
@@ -163,7 +163,7 @@ pub struct Rejected {
     pub reason: RejectReason,
 }
 
-/// Result of [`detect_grid`].
+/// Result of [`super::detect_grid`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridDetection {
     /// Placed dots, sorted by row then column.
