@@ -13,10 +13,8 @@ use image::{GrayImage, Luma};
 
 use super::super::camera::PinholeCamera;
 use super::raster::{self, blur_rect, gaussian_kernel, inside_image, NoiseTable, Plane};
-use super::{
-    dot_outline, full_rect, illumination, paint, scaled_camera, RenderError, RenderSpec,
-    RenderedDot, NOISE_TABLE_STREAM,
-};
+use super::shade::{full_rect, illumination, paint, NOISE_TABLE_STREAM};
+use super::{dot_outline, scaled_camera, RenderError, RenderSpec, RenderedDot};
 use crate::rng::Rng;
 use crate::Vec3;
 

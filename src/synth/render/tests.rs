@@ -1,6 +1,8 @@
 use super::write::{frame_name, write_rendered, FrameFormat};
 use super::*;
+use crate::synth::camera::PinholeCamera;
 use crate::synth::{generate_scene, make_cameras, SceneSpec};
+use image::GrayImage;
 
 fn default_cams() -> (SceneSpec, [PinholeCamera; 2]) {
     let s = SceneSpec::default();
