@@ -12,9 +12,9 @@
 //!   off from it on.
 //!
 //! Every shape is drawn as its true projection through
-//! [`PinholeCamera::project`] (distortion included): a dot's outline is
-//! [`OUTLINE_POINTS`] points of its circle on the grid plane, the sphere's is
-//! its limb circle (where the tangent cone from the camera centre touches
+//! [`PinholeCamera::project`](super::camera::PinholeCamera::project)
+//! (distortion included): a dot's outline is [`OUTLINE_POINTS`] points of its
+//! circle on the grid plane, the sphere's is its limb circle (where the tangent cone from the camera centre touches
 //! it). Each outline polygon is rasterised with exact area coverage (the
 //! polygon clipped to every pixel square), so an edge pixel's gray level is
 //! the covered share mixed between the two levels. Truth is the polygon's
