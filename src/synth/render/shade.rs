@@ -11,7 +11,8 @@ use super::raster::{self, for_each_coverage, Plane, Rect};
 /// Stream selector mixed into the seed for the noise table.
 pub(super) const NOISE_TABLE_STREAM: u64 = 0x6e6f_6973_6574_6162;
 
-/// The illumination factor of every pixel (see [`RenderSpec::uneven_light`](super::RenderSpec::uneven_light)).
+/// The illumination factor of every pixel (see
+/// [`RenderSpec::uneven_light`](super::RenderSpec::uneven_light)).
 pub(super) fn illumination(w: usize, h: usize, uneven: f64) -> Plane {
     let mut p = Plane::filled(w, h, 1.0);
     if uneven <= 0.0 {
