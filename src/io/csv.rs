@@ -52,11 +52,16 @@ impl<'de> Deserialize<'de> for Finite {
 /// `\n`, it is one past the record's last line, and the record spans one
 /// line more than the newlines inside its quoted fields.
 pub fn record_start_line(after: &csv::Position, record: &csv::ByteRecord) -> usize {
+    let to_usize = |l: u64| usize::try_from(l).unwrap_or(usize::MAX);
+    let after = to_usize(after.line());
+    // Fast path: the record is the one line where the parser began.
+    if let Some(start) = record.position().map(|p| to_usize(p.line())) {
+        if after == start + 1 {
+            return start;
+        }
+    }
     let inner = record.as_slice().iter().filter(|&&b| b == b'\n').count();
-    usize::try_from(after.line())
-        .unwrap_or(usize::MAX)
-        .saturating_sub(1 + inner)
-        .max(1)
+    after.saturating_sub(1 + inner).max(1)
 }
 
 /// The line just past the end of `text`, as an editor counts lines (for
@@ -72,15 +77,18 @@ pub struct CsvReader<R> {
     path: PathBuf,
     inner: Source<R>,
     /// Trimmed header names (for deserialising by name).
-    header: csv::ByteRecord,
+    header: csv::StringRecord,
     /// The header line as written, trimmed (for messages).
     header_text: String,
     names: Vec<String>,
     /// Header columns that rows are read from (the rest are ignored).
     used: Vec<bool>,
     header_line: usize,
-    raw: csv::ByteRecord,
-    trimmed: csv::ByteRecord,
+    raw: csv::StringRecord,
+    /// The current record with its fields trimmed, when any needs it.
+    trimmed: csv::StringRecord,
+    /// Whether `trimmed` (rather than `raw`) holds the current fields.
+    use_trimmed: bool,
     line: usize,
 }
 
@@ -129,18 +137,19 @@ impl<R: Read> CsvReader<R> {
         let mut r = CsvReader {
             path: path.to_path_buf(),
             inner,
-            header: csv::ByteRecord::new(),
+            header: csv::StringRecord::new(),
             header_text: String::new(),
             names: Vec::new(),
             used: Vec::new(),
             header_line: 0,
-            raw: csv::ByteRecord::new(),
-            trimmed: csv::ByteRecord::new(),
+            raw: csv::StringRecord::new(),
+            trimmed: csv::StringRecord::new(),
+            use_trimmed: false,
             line: 0,
         };
         if r.next_record()? {
             r.header_line = r.line;
-            r.header = r.trimmed.clone();
+            r.header = r.fields().clone();
             r.header_text = r.record_text();
             r.names = (0..r.len()).map(|i| r.field(i).to_string()).collect();
             r.used = vec![true; r.names.len()];
@@ -220,39 +229,54 @@ impl<R: Read> CsvReader<R> {
     /// the end. The record is checked to be UTF-8.
     pub fn next_record(&mut self) -> Result<bool, CsvError> {
         loop {
-            let more = self.inner.read_byte_record(&mut self.raw).map_err(|e| {
-                let line = e.position().map_or(self.line + 1, |p| p.line() as usize);
+            let read = self.inner.read_record(&mut self.raw);
+            let after = self.inner.position();
+            let more = read.map_err(|e| {
+                let line = match e.kind() {
+                    // The record was read but is not text: its line is known.
+                    csv::ErrorKind::Utf8 { .. } => (after.line() as usize).saturating_sub(1),
+                    _ => self.line + 1,
+                };
+                let source = match e.into_kind() {
+                    csv::ErrorKind::Io(e) => e,
+                    _ => std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        "stream did not contain valid UTF-8",
+                    ),
+                };
                 CsvError::Read {
                     path: self.path.clone(),
-                    line,
-                    source: e.into(),
+                    line: line.max(1),
+                    source,
                 }
             })?;
             if !more {
                 return Ok(false);
             }
-            self.line = record_start_line(self.inner.position(), &self.raw);
-            let text = std::str::from_utf8(self.raw.as_slice()).map_err(|_| CsvError::Read {
-                path: self.path.clone(),
-                line: self.line,
-                source: std::io::Error::new(
-                    std::io::ErrorKind::InvalidData,
-                    "stream did not contain valid UTF-8",
-                ),
-            })?;
-            let first = self
-                .raw
-                .get(0)
-                .map_or("", |f| std::str::from_utf8(f).unwrap_or("").trim_start());
-            let blank = self.raw.len() <= 1 && text.trim().is_empty();
+            self.line = record_start_line(after, self.raw.as_byte_record());
+            let first = self.raw.get(0).unwrap_or("").trim_start();
+            let blank = self.raw.len() <= 1 && first.is_empty();
             if blank || first.starts_with('#') {
                 continue;
             }
-            self.trimmed.clear();
-            for f in self.raw.iter() {
-                self.trimmed.push_field(f.trim_ascii());
+            let padded = |f: &str| f.trim().len() != f.len();
+            self.use_trimmed = self.raw.iter().any(padded);
+            if self.use_trimmed {
+                self.trimmed.clear();
+                for f in self.raw.iter() {
+                    self.trimmed.push_field(f.trim());
+                }
             }
             return Ok(true);
+        }
+    }
+
+    /// The current record's fields, trimmed.
+    fn fields(&self) -> &csv::StringRecord {
+        if self.use_trimmed {
+            &self.trimmed
+        } else {
+            &self.raw
         }
     }
 
@@ -263,43 +287,30 @@ impl<R: Read> CsvReader<R> {
 
     /// Fields in the current record.
     pub fn len(&self) -> usize {
-        self.trimmed.len()
+        self.fields().len()
     }
 
     /// Whether the current record has no fields.
     pub fn is_empty(&self) -> bool {
-        self.trimmed.is_empty()
+        self.fields().is_empty()
     }
 
     /// Field `i` of the current record, trimmed ("" past the end).
     pub fn field(&self, i: usize) -> &str {
-        self.trimmed
-            .get(i)
-            .and_then(|f| std::str::from_utf8(f).ok())
-            .unwrap_or("")
+        self.fields().get(i).unwrap_or("")
     }
 
     /// The 1-based character column where field `i`'s trimmed text starts
     /// on its line (exact for unquoted fields).
     pub fn char_column(&self, i: usize) -> usize {
-        let text = |f: &[u8]| std::str::from_utf8(f).unwrap_or("").to_string();
-        let before: usize = self
-            .raw
-            .iter()
-            .take(i)
-            .map(|f| text(f).chars().count() + 1)
-            .sum();
-        let own = self.raw.get(i).map_or(String::new(), text);
+        let before: usize = self.raw.iter().take(i).map(|f| f.chars().count() + 1).sum();
+        let own = self.raw.get(i).unwrap_or("");
         before + own.chars().count() - own.trim_start().chars().count() + 1
     }
 
     /// The current record as a line of text, trimmed.
     pub fn record_text(&self) -> String {
-        let fields: Vec<&str> = self
-            .raw
-            .iter()
-            .map(|f| std::str::from_utf8(f).unwrap_or(""))
-            .collect();
+        let fields: Vec<&str> = self.raw.iter().collect();
         fields.join(",").trim().to_string()
     }
 
@@ -319,7 +330,7 @@ impl<R: Read> CsvReader<R> {
     /// The current record as a row struct, its fields matched to columns by
     /// header name (the header must have been checked).
     pub fn deserialize<T: DeserializeOwned>(&self) -> Result<T, CsvError> {
-        self.trimmed
+        self.fields()
             .deserialize(Some(&self.header))
             .map_err(|e| self.value_error(&e))
     }
