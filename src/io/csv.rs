@@ -259,7 +259,14 @@ impl<R: Read> CsvReader<R> {
             if blank || first.starts_with('#') {
                 continue;
             }
-            let padded = |f: &str| f.trim().len() != f.len();
+            // A field needs trimming only if it starts or ends with blank
+            // (or non-ASCII, which may be Unicode blank) text.
+            let odd = |c: &u8| c.is_ascii_whitespace() || !c.is_ascii();
+            let padded = |f: &str| {
+                let b = f.as_bytes();
+                (b.first().is_some_and(odd) || b.last().is_some_and(odd))
+                    && f.trim().len() != f.len()
+            };
             self.use_trimmed = self.raw.iter().any(padded);
             if self.use_trimmed {
                 self.trimmed.clear();
