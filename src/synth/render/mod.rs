@@ -77,7 +77,7 @@ pub enum RenderError {
         why: &'static str,
     },
     /// A folder could not be made.
-    #[error("cannot create folder {path}: {source}")]
+    #[error("cannot create folder {path}")]
     Folder {
         /// Folder.
         path: std::path::PathBuf,
@@ -88,7 +88,7 @@ pub enum RenderError {
     #[error(transparent)]
     Output(#[from] crate::io::OutputError),
     /// A write failed.
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Write {
         /// File.
         path: std::path::PathBuf,
@@ -96,7 +96,7 @@ pub enum RenderError {
         source: std::io::Error,
     },
     /// An image could not be encoded.
-    #[error("encoding {path}: {source}")]
+    #[error("encoding {path}")]
     Encode {
         /// File.
         path: std::path::PathBuf,
