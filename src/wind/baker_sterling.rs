@@ -37,7 +37,7 @@
 //! Below the floor (`z < 0`) the field is that at `z = 0`, where it vanishes.
 
 use super::thesis::positive;
-use super::{from_cylindrical, height_above_floor, ParamError, WindField};
+use super::{eval_axisymmetric, height_above_floor, ParamError, WindField, BELOW_FLOOR_NOTE};
 use crate::Vec3;
 
 /// Baker & Sterling (2017) vortex (`alpha = beta = 1`, `gamma = 2`).
@@ -102,9 +102,7 @@ impl BakerSterlingVortex {
 
 impl WindField for BakerSterlingVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
-        let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
-        from_cylindrical(p, vr, vt, vz)
+        eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
 
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
@@ -151,7 +149,7 @@ impl WindField for BakerSterlingVortex {
                 self.rho
             ),
             "formulas from public implementations, continuity verified; check against the paper".to_string(),
-            "below the floor (z < 0) the field is evaluated at z = 0".to_string(),
+            BELOW_FLOOR_NOTE.to_string(),
         ]
     }
     fn is_axisymmetric_steady(&self) -> bool {
@@ -187,14 +185,7 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let s = Sampling {
-            seed: 11,
-            count: 300,
-            r_min_m: 0.01,
-            r_span_m: 2.0,
-            z_min_m: 0.01,
-            z_span_m: 1.5,
-        };
+        let s = Sampling::around_core(11);
         assert_divergence_free(&vortex(), &s, &|_| false, 1e-5);
     }
 

@@ -22,8 +22,8 @@
 //! Below the floor (`z < 0`) the field is that at `z = 0`.
 
 use super::special::e1_minus_e1_double;
-use super::thesis::positive;
-use super::{from_cylindrical, height_above_floor, ParamError, WindField};
+use super::thesis::{nonnegative, validate_scales};
+use super::{eval_axisymmetric, height_above_floor, ParamError, WindField, BELOW_FLOOR_NOTE};
 use crate::Vec3;
 
 /// `rc / delta`: the root `X` of `exp(X^2) = 1 + 2 X^2`.
@@ -50,16 +50,8 @@ impl BurgersRottVortex {
         inflow_per_s: f64,
         air_density_kgpm3: f64,
     ) -> Result<Self, ParamError> {
-        positive("core_radius_m", core_radius_m)?;
-        positive("v_theta_max_mps", v_theta_max_mps)?;
-        positive("air_density_kgpm3", air_density_kgpm3)?;
-        if !(inflow_per_s.is_finite() && inflow_per_s >= 0.0) {
-            return Err(ParamError::new(
-                "burgers_rott.inflow_per_s",
-                inflow_per_s,
-                "must be finite and >= 0",
-            ));
-        }
+        validate_scales(core_radius_m, v_theta_max_mps, air_density_kgpm3)?;
+        nonnegative("burgers_rott.inflow_per_s", inflow_per_s)?;
         let x2 = CORE_OVER_DELTA * CORE_OVER_DELTA;
         Ok(BurgersRottVortex {
             rc: core_radius_m,
@@ -103,9 +95,7 @@ impl BurgersRottVortex {
 
 impl WindField for BurgersRottVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
-        let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
-        from_cylindrical(p, vr, vt, vz)
+        eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
 
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
@@ -153,15 +143,10 @@ impl WindField for BurgersRottVortex {
                 self.rho,
                 self.pressure(Vec3::zeros(), 0.0)
             ),
-            "below the floor (z < 0) the field is evaluated at z = 0".to_string(),
+            BELOW_FLOOR_NOTE.to_string(),
         ]
     }
-    fn is_axisymmetric_steady(&self) -> bool {
-        true
-    }
-    fn pressure_is_radial(&self) -> bool {
-        true
-    }
+    impl_steady_radial_flags!();
 }
 
 #[cfg(test)]
@@ -189,14 +174,7 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let s = Sampling {
-            seed: 5,
-            count: 300,
-            r_min_m: 0.01,
-            r_span_m: 2.0,
-            z_min_m: 0.01,
-            z_span_m: 1.5,
-        };
+        let s = Sampling::around_core(5);
         assert_divergence_free(&vortex(), &s, &|_| false, 1e-6);
     }
 

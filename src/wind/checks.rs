@@ -8,6 +8,7 @@
 //! Vtheta) is left to that model's tests.
 
 use super::{central_gradient, to_cylindrical, WindField, PRESSURE_GRADIENT_STEP_M};
+use crate::rng::Rng;
 use crate::Vec3;
 
 /// Step of the finite-difference divergence and cyclostrophic checks, m.
@@ -35,25 +36,11 @@ pub fn cyclostrophic_residual(w: &dyn WindField, rho: f64, r: f64, z: f64, phi: 
     dpdr - rho * vt * vt / r
 }
 
-/// A small deterministic pseudo-random sequence in [0, 1) (tests only).
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    /// Next value in [0, 1).
-    pub fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Random points for [`worst_divergence`]: `count` points with radius
 /// `r_min_m + r_span_m u`, any azimuth, height `z_min_m + z_span_m u`.
 #[derive(Debug, Clone, Copy)]
 pub struct Sampling {
-    /// Seed of the [`Lcg`].
+    /// Seed of the [`Rng`].
     pub seed: u64,
     /// Points drawn.
     pub count: usize,
@@ -67,15 +54,39 @@ pub struct Sampling {
     pub z_span_m: f64,
 }
 
+/// Points drawn by [`Sampling::around_core`].
+pub const CORE_SAMPLE_COUNT: usize = 300;
+/// Smallest radius and height of [`Sampling::around_core`], m.
+pub const CORE_SAMPLE_MIN_M: f64 = 0.01;
+/// Radius range of [`Sampling::around_core`], m.
+pub const CORE_SAMPLE_R_SPAN_M: f64 = 2.0;
+/// Height range of [`Sampling::around_core`], m.
+pub const CORE_SAMPLE_Z_SPAN_M: f64 = 1.5;
+
+impl Sampling {
+    /// The analytic models' divergence sample: [`CORE_SAMPLE_COUNT`] points
+    /// out to 2 m from the axis and up to 1.5 m, from `seed`.
+    pub fn around_core(seed: u64) -> Self {
+        Sampling {
+            seed,
+            count: CORE_SAMPLE_COUNT,
+            r_min_m: CORE_SAMPLE_MIN_M,
+            r_span_m: CORE_SAMPLE_R_SPAN_M,
+            z_min_m: CORE_SAMPLE_MIN_M,
+            z_span_m: CORE_SAMPLE_Z_SPAN_M,
+        }
+    }
+}
+
 /// Largest `|div V|` (1/s) of `w` over the points of `s`, leaving out those
 /// whose radius `skip_radius` rejects (e.g. next to a kink of the profile).
 pub fn worst_divergence(w: &dyn WindField, s: &Sampling, skip_radius: &dyn Fn(f64) -> bool) -> f64 {
-    let mut rng = Lcg(s.seed);
+    let mut rng = Rng::seed_from(s.seed);
     let mut worst = 0.0f64;
     for _ in 0..s.count {
-        let r = s.r_min_m + s.r_span_m * rng.next();
-        let phi = std::f64::consts::TAU * rng.next();
-        let z = s.z_min_m + s.z_span_m * rng.next();
+        let r = s.r_min_m + s.r_span_m * rng.uniform();
+        let phi = std::f64::consts::TAU * rng.uniform();
+        let z = s.z_min_m + s.z_span_m * rng.uniform();
         if skip_radius(r) {
             continue;
         }

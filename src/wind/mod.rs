@@ -79,6 +79,19 @@
 
 use crate::Vec3;
 
+/// Inside an `impl WindField`: the flags of a steady axisymmetric model whose
+/// pressure depends on the radius only (both `true`).
+macro_rules! impl_steady_radial_flags {
+    () => {
+        fn is_axisymmetric_steady(&self) -> bool {
+            true
+        }
+        fn pressure_is_radial(&self) -> bool {
+            true
+        }
+    };
+}
+
 pub mod baker_sterling;
 pub mod burgers_rott;
 #[cfg(test)]
@@ -214,6 +227,17 @@ pub(crate) fn from_cylindrical(p: Vec3, vr: f64, vtheta: f64, vz: f64) -> Vec3 {
         Vec3::new(0.0, 0.0, vz)
     }
 }
+
+/// Velocity at `p` of an axisymmetric model given by its cylindrical
+/// components `(Vr, Vtheta, Vz)` as a function of radius and height.
+pub(crate) fn eval_axisymmetric(p: Vec3, cylindrical: impl Fn(f64, f64) -> Vec3) -> Vec3 {
+    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+    let [vr, vt, vz]: [f64; 3] = cylindrical(r, p[2]).into();
+    from_cylindrical(p, vr, vt, vz)
+}
+
+/// Last line of every model's [`WindField::describe`]: what it does below the floor.
+pub(crate) const BELOW_FLOOR_NOTE: &str = "below the floor (z < 0) the field is evaluated at z = 0";
 
 /// Height at which the models are evaluated: `z` itself, or the floor (0)
 /// for points below it (and for NaN).

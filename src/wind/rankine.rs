@@ -21,8 +21,8 @@
 //!
 //! Below the floor (`z < 0`) the field is that at `z = 0`.
 
-use super::thesis::positive;
-use super::{from_cylindrical, height_above_floor, ParamError, WindField};
+use super::thesis::{nonnegative, validate_scales};
+use super::{eval_axisymmetric, height_above_floor, ParamError, WindField, BELOW_FLOOR_NOTE};
 use crate::Vec3;
 
 /// Rankine vortex with optional divergence-free inflow (module docs).
@@ -43,16 +43,8 @@ impl RankineVortex {
         inflow_per_s: f64,
         air_density_kgpm3: f64,
     ) -> Result<Self, ParamError> {
-        positive("core_radius_m", core_radius_m)?;
-        positive("v_theta_max_mps", v_theta_max_mps)?;
-        positive("air_density_kgpm3", air_density_kgpm3)?;
-        if !(inflow_per_s.is_finite() && inflow_per_s >= 0.0) {
-            return Err(ParamError::new(
-                "rankine.inflow_per_s",
-                inflow_per_s,
-                "must be finite and >= 0",
-            ));
-        }
+        validate_scales(core_radius_m, v_theta_max_mps, air_density_kgpm3)?;
+        nonnegative("rankine.inflow_per_s", inflow_per_s)?;
         Ok(RankineVortex {
             rc: core_radius_m,
             vmax: v_theta_max_mps,
@@ -83,9 +75,7 @@ impl RankineVortex {
 
 impl WindField for RankineVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
-        let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
-        from_cylindrical(p, vr, vt, vz)
+        eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
 
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
@@ -132,15 +122,10 @@ impl WindField for RankineVortex {
                 self.rho,
                 -self.rho * self.vmax * self.vmax
             ),
-            "below the floor (z < 0) the field is evaluated at z = 0".to_string(),
+            BELOW_FLOOR_NOTE.to_string(),
         ]
     }
-    fn is_axisymmetric_steady(&self) -> bool {
-        true
-    }
-    fn pressure_is_radial(&self) -> bool {
-        true
-    }
+    impl_steady_radial_flags!();
 }
 
 #[cfg(test)]
@@ -168,14 +153,7 @@ mod tests {
 
     #[test]
     fn divergence_is_zero() {
-        let s = Sampling {
-            seed: 3,
-            count: 300,
-            r_min_m: 0.01,
-            r_span_m: 2.0,
-            z_min_m: 0.01,
-            z_span_m: 1.5,
-        };
+        let s = Sampling::around_core(3);
         // The core edge is a kink: the stencil straddles it.
         assert_divergence_free(&vortex(), &s, &|r| (r - 0.4).abs() < 1e-3, 1e-6);
     }

@@ -14,7 +14,9 @@ use super::schema::{ModelKind, PressureModel, VerticalSource, VortexConfig};
 use crate::io::toml_error::line_col;
 use crate::wind::cubic::{CubicPressure, EQ_3_18};
 use crate::wind::error::{ParamError, WindError};
-use crate::wind::thesis::{positive, validate_stations, RadialStation, TABLE_3_1};
+use crate::wind::thesis::{
+    nonnegative, positive, validate_scales, validate_stations, RadialStation, TABLE_3_1,
+};
 use crate::wind::translating::Translation;
 use std::collections::BTreeMap;
 use toml::de::{DeTable, DeValue};
@@ -54,13 +56,13 @@ impl VortexConfig {
     }
 
     fn check(&self) -> Result<(), ParamError> {
-        positive("core_radius_m", self.core_radius_m)?;
-        positive("v_theta_max_mps", self.v_theta_max_mps)?;
-        positive("air_density_kgpm3", self.air_density_kgpm3)?;
+        validate_scales(
+            self.core_radius_m,
+            self.v_theta_max_mps,
+            self.air_density_kgpm3,
+        )?;
         if let Some(s) = self.swirl_ratio {
-            if !(s.is_finite() && s >= 0.0) {
-                return Err(ParamError::new("swirl_ratio", s, "must be finite and >= 0"));
-            }
+            nonnegative("swirl_ratio", s)?;
         }
         let model = self.model;
         let only_for = |present: bool, key: &str, owner: ModelKind| -> Result<(), ParamError> {
@@ -230,14 +232,5 @@ fn collect_keys(
         if let DeValue::Table(inner) = value.get_ref() {
             collect_keys(inner, &name, text, out);
         }
-    }
-}
-
-/// `value` must be finite and >= 0.
-fn nonnegative(key: &str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(ParamError::new(key, value, "must be finite and >= 0"))
     }
 }

@@ -63,7 +63,7 @@ pub use tangential::{
 };
 pub use vertical::{ERFC_NEGLIGIBLE_ARG, MIN_TABLE_CELLS, TABLE_CELLS, Z_OVER_RC_TABLE_CAP};
 
-use super::{from_cylindrical, height_above_floor, ParamError, WindField};
+use super::{eval_axisymmetric, height_above_floor, ParamError, WindField, BELOW_FLOOR_NOTE};
 use crate::interp::{
     eval_hermite_basis, eval_hermite_basis_slope, find_bracket, interpolate_hermite,
 };
@@ -115,9 +115,7 @@ impl ThesisVortex {
         air_density_kgpm3: f64,
         cells: usize,
     ) -> Result<Self, ParamError> {
-        positive("core_radius_m", core_radius_m)?;
-        positive("v_theta_max_mps", v_theta_max_mps)?;
-        positive("air_density_kgpm3", air_density_kgpm3)?;
+        validate_scales(core_radius_m, v_theta_max_mps, air_density_kgpm3)?;
         if cells < MIN_TABLE_CELLS {
             return Err(ParamError::new(
                 "table_cells",
@@ -208,11 +206,31 @@ pub(crate) fn positive(key: &str, value: f64) -> Result<(), ParamError> {
     }
 }
 
+/// `value` must be finite and >= 0.
+pub(crate) fn nonnegative(key: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(key, value, "must be finite and >= 0"))
+    }
+}
+
+/// The scales every vortex model takes, checked in this order: core radius
+/// (m), peak tangential speed (m/s) and air density (kg/m^3), each finite
+/// and > 0.
+pub(crate) fn validate_scales(
+    core_radius_m: f64,
+    v_theta_max_mps: f64,
+    air_density_kgpm3: f64,
+) -> Result<(), ParamError> {
+    positive("core_radius_m", core_radius_m)?;
+    positive("v_theta_max_mps", v_theta_max_mps)?;
+    positive("air_density_kgpm3", air_density_kgpm3)
+}
+
 impl WindField for ThesisVortex {
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
-        let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        let [vr, vt, vz]: [f64; 3] = self.cylindrical(r, p[2]).into();
-        from_cylindrical(p, vr, vt, vz)
+        eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
 
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
@@ -273,15 +291,10 @@ impl WindField for ThesisVortex {
                 self.rho,
                 -self.rho * self.vmax * self.vmax * pressure_deficit_shape(0.0)
             ),
-            "below the floor (z < 0) the field is evaluated at z = 0".to_string(),
+            BELOW_FLOOR_NOTE.to_string(),
         ]
     }
-    fn is_axisymmetric_steady(&self) -> bool {
-        true
-    }
-    fn pressure_is_radial(&self) -> bool {
-        true
-    }
+    impl_steady_radial_flags!();
 }
 
 #[cfg(test)]
