@@ -160,9 +160,7 @@ impl WindField for BakerSterlingVortex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::checks::{
-        assert_cyclostrophic, assert_divergence_free, assert_gradient_matches_difference, Sampling,
-    };
+    use crate::wind::checks::*;
     use approx::assert_relative_eq;
 
     fn vortex() -> BakerSterlingVortex {

@@ -94,6 +94,7 @@ impl BurgersRottVortex {
 }
 
 impl WindField for BurgersRottVortex {
+    impl_steady_radial_flags!();
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
@@ -146,15 +147,12 @@ impl WindField for BurgersRottVortex {
             BELOW_FLOOR_NOTE.to_string(),
         ]
     }
-    impl_steady_radial_flags!();
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wind::checks::{
-        assert_cyclostrophic, assert_divergence_free, assert_gradient_matches_difference, Sampling,
-    };
+    use crate::wind::checks::*;
     use approx::assert_relative_eq;
 
     fn vortex() -> BurgersRottVortex {

@@ -229,20 +229,12 @@ impl<W: WindField> WithCubicPressure<W> {
 }
 
 impl<W: WindField> WindField for WithCubicPressure<W> {
-    fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner.velocity(p, t)
-    }
+    forward_wind_field!(inner: velocity, core_radius_m, centre_m, is_axisymmetric_steady);
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
         self.cubic.at(p)
     }
     fn pressure_gradient(&self, p: Vec3, _t: f64) -> Vec3 {
         self.cubic.gradient(p)
-    }
-    fn core_radius_m(&self) -> f64 {
-        self.inner.core_radius_m()
-    }
-    fn centre_m(&self, t: f64) -> Vec3 {
-        self.inner.centre_m(t)
     }
     fn describe(&self) -> Vec<String> {
         let mut lines: Vec<String> = self
@@ -253,9 +245,6 @@ impl<W: WindField> WindField for WithCubicPressure<W> {
             .collect();
         lines.push(self.cubic.describe());
         lines
-    }
-    fn is_axisymmetric_steady(&self) -> bool {
-        self.inner.is_axisymmetric_steady()
     }
     fn pressure_is_radial(&self) -> bool {
         // The cubic is a function of the distance from the axis only.

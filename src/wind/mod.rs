@@ -92,6 +92,49 @@ macro_rules! impl_steady_radial_flags {
     };
 }
 
+/// Inside an `impl WindField` for a wrapper: the listed methods, each
+/// passed on unchanged to the wrapped field `self.$inner`.
+macro_rules! forward_wind_field {
+    ($inner:ident: $($method:ident),+ $(,)?) => {
+        $(forward_wind_field!(@one $inner $method);)+
+    };
+    (@one $inner:ident velocity) => {
+        fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
+            self.$inner.velocity(p, t)
+        }
+    };
+    (@one $inner:ident pressure) => {
+        fn pressure(&self, p: Vec3, t: f64) -> f64 {
+            self.$inner.pressure(p, t)
+        }
+    };
+    (@one $inner:ident pressure_gradient) => {
+        fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
+            self.$inner.pressure_gradient(p, t)
+        }
+    };
+    (@one $inner:ident core_radius_m) => {
+        fn core_radius_m(&self) -> f64 {
+            self.$inner.core_radius_m()
+        }
+    };
+    (@one $inner:ident centre_m) => {
+        fn centre_m(&self, t: f64) -> Vec3 {
+            self.$inner.centre_m(t)
+        }
+    };
+    (@one $inner:ident is_axisymmetric_steady) => {
+        fn is_axisymmetric_steady(&self) -> bool {
+            self.$inner.is_axisymmetric_steady()
+        }
+    };
+    (@one $inner:ident pressure_is_radial) => {
+        fn pressure_is_radial(&self) -> bool {
+            self.$inner.pressure_is_radial()
+        }
+    };
+}
+
 pub mod baker_sterling;
 pub mod burgers_rott;
 #[cfg(test)]

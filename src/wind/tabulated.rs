@@ -125,15 +125,7 @@ impl WindField for TabulatedWind<'_> {
             None => self.inner.velocity(p, t),
         }
     }
-    fn pressure(&self, p: Vec3, t: f64) -> f64 {
-        self.inner.pressure(p, t)
-    }
-    fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner.pressure_gradient(p, t)
-    }
-    fn core_radius_m(&self) -> f64 {
-        self.inner.core_radius_m()
-    }
+    forward_wind_field!(inner: pressure, pressure_gradient, core_radius_m, pressure_is_radial);
     fn describe(&self) -> Vec<String> {
         let mut lines = self.inner.describe();
         lines.push(format!(
@@ -148,9 +140,6 @@ impl WindField for TabulatedWind<'_> {
     }
     fn is_axisymmetric_steady(&self) -> bool {
         true
-    }
-    fn pressure_is_radial(&self) -> bool {
-        self.inner.pressure_is_radial()
     }
 }
 

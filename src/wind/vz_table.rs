@@ -316,6 +316,7 @@ impl<W: WindField> WithVertical<W> {
 }
 
 impl<W: WindField> WindField for WithVertical<W> {
+    forward_wind_field!(inner: is_axisymmetric_steady, pressure_is_radial);
     fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
         let mut v = self.inner.velocity(p, t);
         v[2] = match &self.vertical {
@@ -326,18 +327,7 @@ impl<W: WindField> WindField for WithVertical<W> {
         };
         v
     }
-    fn pressure(&self, p: Vec3, t: f64) -> f64 {
-        self.inner.pressure(p, t)
-    }
-    fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner.pressure_gradient(p, t)
-    }
-    fn core_radius_m(&self) -> f64 {
-        self.inner.core_radius_m()
-    }
-    fn centre_m(&self, t: f64) -> Vec3 {
-        self.inner.centre_m(t)
-    }
+    forward_wind_field!(inner: pressure, pressure_gradient, core_radius_m, centre_m);
     fn describe(&self) -> Vec<String> {
         let mut lines: Vec<String> = self
             .inner
@@ -359,12 +349,6 @@ impl<W: WindField> WindField for WithVertical<W> {
             ),
         });
         lines
-    }
-    fn is_axisymmetric_steady(&self) -> bool {
-        self.inner.is_axisymmetric_steady()
-    }
-    fn pressure_is_radial(&self) -> bool {
-        self.inner.pressure_is_radial()
     }
 }
 

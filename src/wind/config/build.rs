@@ -97,30 +97,11 @@ struct Labelled {
 }
 
 impl WindField for Labelled {
-    fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner.velocity(p, t)
-    }
-    fn pressure(&self, p: Vec3, t: f64) -> f64 {
-        self.inner.pressure(p, t)
-    }
-    fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
-        self.inner.pressure_gradient(p, t)
-    }
-    fn core_radius_m(&self) -> f64 {
-        self.inner.core_radius_m()
-    }
-    fn centre_m(&self, t: f64) -> Vec3 {
-        self.inner.centre_m(t)
-    }
+    forward_wind_field!(inner: velocity, pressure, pressure_gradient, core_radius_m, centre_m);
+    forward_wind_field!(inner: is_axisymmetric_steady, pressure_is_radial);
     fn describe(&self) -> Vec<String> {
         let mut lines = self.header.clone();
         lines.extend(self.inner.describe());
         lines
-    }
-    fn is_axisymmetric_steady(&self) -> bool {
-        self.inner.is_axisymmetric_steady()
-    }
-    fn pressure_is_radial(&self) -> bool {
-        self.inner.pressure_is_radial()
     }
 }

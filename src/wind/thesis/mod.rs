@@ -229,6 +229,7 @@ pub(crate) fn validate_scales(
 }
 
 impl WindField for ThesisVortex {
+    impl_steady_radial_flags!();
     fn velocity(&self, p: Vec3, _t: f64) -> Vec3 {
         eval_axisymmetric(p, |r, z| self.cylindrical(r, z))
     }
@@ -294,7 +295,6 @@ impl WindField for ThesisVortex {
             BELOW_FLOOR_NOTE.to_string(),
         ]
     }
-    impl_steady_radial_flags!();
 }
 
 #[cfg(test)]
