@@ -2,7 +2,7 @@
 
 use super::exit::usage;
 use super::model_args::{
-    case_from_args, vortex_from_args, EnsembleArgs, ModelArgs, ObjectArgs, StartArgs,
+    case_from_args, vortex_from_args, EnsembleArgs, FlightArgs, ModelArgs, ObjectArgs, StartArgs,
 };
 use super::simulate::model_from_args;
 use anyhow::Result;
@@ -47,13 +47,7 @@ pub struct Args {
     #[arg(long, value_name = "E.csv")]
     pub experiment: PathBuf,
     #[command(flatten)]
-    pub object: ObjectArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
-    #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub ensemble: EnsembleArgs,
+    pub flight: FlightArgs,
     /// Output format (default: md on a terminal, csv otherwise).
     #[arg(long, value_enum)]
     pub format: Option<Format>,
@@ -106,14 +100,14 @@ pub fn build_run(
 
 /// Run `compare`.
 pub fn run(a: Args) -> Result<()> {
-    if !a.object.is_given() {
+    if !a.flight.object.is_given() {
         return Err(usage(
             "give the object: --case FILE, or --object with --diameter and --mass",
         ));
     }
     if let Some(o) = &a.output {
-        let mut inputs = vec![a.experiment.as_path(), a.model.vortex.as_path()];
-        inputs.extend(a.object.case.as_deref());
+        let mut inputs = vec![a.experiment.as_path(), a.flight.model.vortex.as_path()];
+        inputs.extend(a.flight.object.case.as_deref());
         ensure_not_input(o, &inputs)?;
     }
     let name = a
@@ -125,10 +119,10 @@ pub fn run(a: Args) -> Result<()> {
     let run = build_run(
         &name,
         &a.experiment,
-        &a.object,
-        &a.start,
-        &a.model,
-        &a.ensemble,
+        &a.flight.object,
+        &a.flight.start,
+        &a.flight.model,
+        &a.flight.ensemble,
     )?;
     let format = a.format.unwrap_or(if std::io::stdout().is_terminal() {
         Format::Md

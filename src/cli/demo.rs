@@ -152,13 +152,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
 #[derive(Debug, clap::Parser)]
 struct CompareFlags {
     #[command(flatten)]
-    object: super::model_args::ObjectArgs,
-    #[command(flatten)]
-    start: super::model_args::StartArgs,
-    #[command(flatten)]
-    model: super::model_args::ModelArgs,
-    #[command(flatten)]
-    ensemble: super::model_args::EnsembleArgs,
+    flight: super::model_args::FlightArgs,
 }
 
 /// Members of the demo's turbulent ensembles.
@@ -214,8 +208,14 @@ fn compare_experiments(
             ]);
         }
         let f = CompareFlags::try_parse_from(&words).map_err(|e| usage(e.to_string()))?;
-        let run =
-            super::compare::build_run(name, &exp, &f.object, &f.start, &f.model, &f.ensemble)?;
+        let run = super::compare::build_run(
+            name,
+            &exp,
+            &f.flight.object,
+            &f.flight.start,
+            &f.flight.model,
+            &f.flight.ensemble,
+        )?;
         let path = out.join(format!("{name}-compare.md"));
         write_text(&path, &markdown(&run))?;
         let c = &run.comparison;

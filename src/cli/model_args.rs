@@ -209,6 +209,20 @@ pub struct EnsembleArgs {
     pub turbulence_time: Option<Vec<f64>>,
 }
 
+/// Every flag of a simulated flight: object, start, models and ensemble
+/// (shared by `simulate`, `compare` and `report`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct FlightArgs {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    #[command(flatten)]
+    pub start: StartArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub ensemble: EnsembleArgs,
+}
+
 /// The case from the flags (or the case file), with start overrides.
 pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result<CaseSpec> {
     let mut case = match &o.case {

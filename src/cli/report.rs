@@ -3,7 +3,7 @@
 
 use super::compare::build_run;
 use super::exit::usage;
-use super::model_args::{EnsembleArgs, ModelArgs, ObjectArgs, StartArgs};
+use super::model_args::{FlightArgs, ObjectArgs};
 use anyhow::{Context, Result};
 use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
 use serde::Deserialize;
@@ -51,13 +51,7 @@ pub struct Args {
     #[arg(long)]
     pub title: Option<String>,
     #[command(flatten)]
-    pub object: ObjectArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
-    #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub ensemble: EnsembleArgs,
+    pub flight: FlightArgs,
 }
 
 /// A batch file.
@@ -142,7 +136,7 @@ fn report_err(e: ReportError) -> anyhow::Error {
 pub fn run(a: Args) -> Result<()> {
     check_output_dir(&a.out, a.force).map_err(report_err)?;
     let (batch_title, jobs) = match &a.batch {
-        Some(b) => read_batch(b, &a.object)?,
+        Some(b) => read_batch(b, &a.flight.object)?,
         None => {
             let jobs = a
                 .experiment
@@ -150,7 +144,7 @@ pub fn run(a: Args) -> Result<()> {
                 .map(|f| Job {
                     name: None,
                     file: f.clone(),
-                    object: a.object.clone(),
+                    object: a.flight.object.clone(),
                 })
                 .collect();
             (None, jobs)
@@ -168,9 +162,9 @@ pub fn run(a: Args) -> Result<()> {
             &stem(&job.file),
             &job.file,
             &job.object,
-            &a.start,
-            &a.model,
-            &a.ensemble,
+            &a.flight.start,
+            &a.flight.model,
+            &a.flight.ensemble,
         )
         .with_context(|| format!("experiment {}", job.file.display()))?;
         if let Some(n) = &job.name {
@@ -180,7 +174,7 @@ pub fn run(a: Args) -> Result<()> {
         if let Some(c) = &job.object.case {
             extra.push(format!("case file: {}", c.display()));
         }
-        extra.push(format!("vortex file: {}", a.model.vortex.display()));
+        extra.push(format!("vortex file: {}", a.flight.model.vortex.display()));
         if let Some(b) = &a.batch {
             extra.push(format!("batch file: {}", b.display()));
         }

@@ -4,7 +4,7 @@
 use super::exit::usage;
 use super::model_args::{
     case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
-    ModelArgs, ObjectArgs, StartArgs,
+    FlightArgs, ModelArgs,
 };
 use anyhow::Result;
 use debristrack::flight::Air;
@@ -32,13 +32,7 @@ use std::path::PathBuf;
 )]
 pub struct Args {
     #[command(flatten)]
-    pub object: ObjectArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
-    #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub ensemble: EnsembleArgs,
+    pub flight: FlightArgs,
     /// Output sample rate, Hz (default: every integrator step; 30 for ensembles).
     #[arg(long, value_name = "HZ")]
     pub sample_rate: Option<f64>,
@@ -69,25 +63,25 @@ pub fn model_from_args(m: &ModelArgs, e: &EnsembleArgs, sample: SampleMode) -> R
 
 /// Run `simulate`.
 pub fn run(a: Args) -> Result<()> {
-    let case = case_from_args(&a.object, &a.start, true)?;
+    let case = case_from_args(&a.flight.object, &a.flight.start, true)?;
     if let Some(hz) = a.sample_rate {
         if !(hz.is_finite() && hz > 0.0) {
             return Err(usage("--sample-rate must be a positive number of Hz"));
         }
     }
-    let mut inputs: Vec<PathBuf> = vec![a.model.vortex.clone()];
-    inputs.extend(a.object.case.clone());
+    let mut inputs: Vec<PathBuf> = vec![a.flight.model.vortex.clone()];
+    inputs.extend(a.flight.object.case.clone());
     if let Some(o) = &a.output {
         ensure_not_input(o, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
     }
-    let vortex = vortex_from_args(&a.model)?;
+    let vortex = vortex_from_args(&a.flight.model)?;
     let wind = vortex.build()?;
-    let sample = match (a.sample_rate, a.ensemble.ensemble) {
+    let sample = match (a.sample_rate, a.flight.ensemble.ensemble) {
         (Some(hz), _) => SampleMode::Rate(hz),
         (None, Some(_)) => SampleMode::Rate(30.0),
         (None, None) => SampleMode::EveryStep,
     };
-    let model = model_from_args(&a.model, &a.ensemble, sample)?;
+    let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
     if !a.quiet {
         eprintln!(
@@ -105,12 +99,12 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     let mut out = Output::create(a.output.as_deref())?;
-    match a.ensemble.ensemble {
+    match a.flight.ensemble.ensemble {
         None => {
             write_track_header(out.writer(), false)?;
             let mut err: Option<std::io::Error> = None;
             let w = out.writer();
-            let outcome = flight.fly(&case.start, a.ensemble.seed, &mut |s| {
+            let outcome = flight.fly(&case.start, a.flight.ensemble.seed, &mut |s| {
                 if err.is_none() {
                     let row = TrackRow {
                         time_s: s.t_s,
@@ -152,7 +146,8 @@ pub fn run(a: Args) -> Result<()> {
                 .collect();
             let progress = std::io::stderr().is_terminal() && !a.quiet;
             let start = case.start;
-            let summary = flight.run_ensemble(&start, n, a.ensemble.seed, &times, progress)?;
+            let summary =
+                flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
             let w = out.writer();
             writeln!(
                 w,
@@ -177,7 +172,7 @@ pub fn run(a: Args) -> Result<()> {
                     "  ensemble: {} members ({} failed), seed {}, quantile resolution {:.2} mm",
                     summary.members,
                     summary.failed,
-                    a.ensemble.seed,
+                    a.flight.ensemble.seed,
                     summary.resolution[0] * 1e3
                 );
                 if let Some(f) = &summary.first_error {
