@@ -5,9 +5,9 @@
 use super::radial::{band_points, draw_bands, time_span};
 use super::{
     chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite, legend,
-    plot_err, span, svg, Figure, GUIDE_COLOUR, PLOT_SIZE,
+    list_path_data, plot_err, span, svg, Figure, GUIDE_COLOUR, PLOT_SIZE,
 };
-use crate::report::csv::{BAND_CSV, EXPERIMENT_CSV, SIMULATION_CSV};
+use crate::report::csv::BAND_CSV;
 use crate::report::{ReportError, ReportItem};
 use plotters::prelude::*;
 
@@ -49,10 +49,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         draw_experiment(&mut chart, &exp, WHAT)?;
         legend(&mut chart, WHAT, corner)
     })?;
-    let mut data = vec![format!("{slug}/{SIMULATION_CSV}")];
-    if !exp.is_empty() {
-        data.push(format!("{slug}/{EXPERIMENT_CSV}"));
-    }
+    let mut data = list_path_data(slug, !exp.is_empty());
     if item.band.is_some() {
         data.push(format!("{slug}/{BAND_CSV}"));
     }

@@ -10,6 +10,7 @@ mod plan;
 mod radial;
 mod view3d;
 
+use super::csv::{EXPERIMENT_CSV, SIMULATION_CSV};
 use super::{ReportError, ReportItem};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -86,6 +87,20 @@ pub fn render_all(item: &ReportItem, slug: &str) -> Result<Vec<Figure>, ReportEr
         view3d::figure(item, slug)?,
     ])
 }
+
+/// Data files behind a path figure: the simulation's, and the experiment's
+/// when it has positions.
+pub(crate) fn list_path_data(slug: &str, has_experiment: bool) -> Vec<String> {
+    let mut data = vec![format!("{slug}/{SIMULATION_CSV}")];
+    if has_experiment {
+        data.push(format!("{slug}/{EXPERIMENT_CSV}"));
+    }
+    data
+}
+
+/// Caption note of the plan and 3D views when the experiment has no positions.
+pub(crate) const NO_POSITIONS_NOTE: &str =
+    " The experiment file has no positions (a radial-location series), so only the simulated path is drawn.";
 
 /// The plotting error for `what`.
 pub(crate) fn plot_err<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> ReportError + '_ {

@@ -4,10 +4,9 @@
 
 use super::{
     chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite, legend,
-    plot_err, span, svg, Figure, CIRCLE_SEGMENTS, CORE_COLOUR, GUIDE_COLOUR, MARGIN, PLOT_SIZE,
-    START_COLOUR, X_LABEL_AREA, Y_LABEL_AREA,
+    list_path_data, plot_err, span, svg, Figure, CIRCLE_SEGMENTS, CORE_COLOUR, GUIDE_COLOUR,
+    MARGIN, NO_POSITIONS_NOTE, PLOT_SIZE, START_COLOUR, X_LABEL_AREA, Y_LABEL_AREA,
 };
-use crate::report::csv::{EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
 use plotters::prelude::*;
 
@@ -107,12 +106,9 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, START_COLOUR.filled()));
         legend(&mut chart, WHAT, corner)
     })?;
-    let mut data = vec![format!("{slug}/{SIMULATION_CSV}")];
-    if !exp.is_empty() {
-        data.push(format!("{slug}/{EXPERIMENT_CSV}"));
-    }
+    let data = list_path_data(slug, !exp.is_empty());
     let note = if exp.is_empty() {
-        " The experiment file has no positions (a radial-location series), so only the simulated path is drawn."
+        NO_POSITIONS_NOTE
     } else {
         ""
     };

@@ -4,11 +4,10 @@
 
 use super::plan::circle;
 use super::{
-    dense_path, plot_err, span, svg, tick, Figure, CORE_COLOUR, EXPERIMENT_COLOUR, FONT,
-    GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, PLOT_SIZE, POINT_SIZE, SHADOW_COLOUR,
-    SIMULATION_COLOUR, START_COLOUR, TICK_FONT,
+    dense_path, list_path_data, plot_err, span, svg, tick, Figure, CORE_COLOUR, EXPERIMENT_COLOUR,
+    FONT, GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, NO_POSITIONS_NOTE, PLOT_SIZE, POINT_SIZE,
+    SHADOW_COLOUR, SIMULATION_COLOUR, START_COLOUR, TICK_FONT,
 };
-use crate::report::csv::{EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
 use crate::Vec3;
 use plotters::coord::Shift;
@@ -228,12 +227,9 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .map_err(plot_err(WHAT))?;
         Ok(())
     })?;
-    let mut data = vec![format!("{slug}/{SIMULATION_CSV}")];
-    if !exp.is_empty() {
-        data.push(format!("{slug}/{EXPERIMENT_CSV}"));
-    }
+    let data = list_path_data(slug, !exp.is_empty());
     let note = if exp.is_empty() {
-        " The experiment file has no positions (a radial-location series), so only the simulated path is drawn."
+        NO_POSITIONS_NOTE
     } else {
         ""
     };
