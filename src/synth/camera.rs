@@ -94,6 +94,28 @@ impl PinholeCamera {
     }
 }
 
+/// Focal length of [`hd_camera_at_origin`], px.
+#[cfg(test)]
+pub(crate) const TEST_FOCAL_PX: f64 = 1700.0;
+/// Radial distortion `k1` of [`hd_camera_at_origin`].
+#[cfg(test)]
+pub(crate) const TEST_K1: f64 = -0.08;
+
+/// A 1920x1080 test camera at the origin looking at `target`, with
+/// [`TEST_FOCAL_PX`] and [`TEST_K1`] (tests only).
+#[cfg(test)]
+pub(crate) fn hd_camera_at_origin(target: Vec3) -> Option<PinholeCamera> {
+    PinholeCamera::look_at(
+        Vec3::zeros(),
+        target,
+        TEST_FOCAL_PX,
+        1920,
+        1080,
+        TEST_K1,
+        0.0,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,16 +123,7 @@ mod tests {
 
     #[test]
     fn target_projects_to_the_principal_point_and_axes_are_orthonormal() {
-        let cam = PinholeCamera::look_at(
-            Vec3::zeros(),
-            Vec3::new(0.9, 3.0, 0.4),
-            1700.0,
-            1920,
-            1080,
-            -0.08,
-            0.0,
-        )
-        .unwrap();
+        let cam = hd_camera_at_origin(Vec3::new(0.9, 3.0, 0.4)).unwrap();
         let px = cam.project(Vec3::new(0.9, 3.0, 0.4)).unwrap();
         assert_relative_eq!(px[0], 960.0, epsilon = 1e-9);
         assert_relative_eq!(px[1], 540.0, epsilon = 1e-9);

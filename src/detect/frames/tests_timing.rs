@@ -5,7 +5,7 @@
 
 use super::runs::label_runs;
 use super::Roi;
-use crate::synth::camera::PinholeCamera;
+use crate::synth::camera::hd_camera_at_origin;
 use crate::synth::render::{FrameRenderer, RenderSpec};
 use crate::Vec3;
 use image::{GrayImage, Luma};
@@ -20,16 +20,7 @@ const LEVEL: i16 = 10;
 #[test]
 #[ignore = "timing; run with --release -- --ignored --nocapture"]
 fn run_labeller_timing() {
-    let cam = PinholeCamera::look_at(
-        Vec3::zeros(),
-        Vec3::new(0.0, 3.0, 0.0),
-        1700.0,
-        1920,
-        1080,
-        -0.08,
-        0.0,
-    )
-    .unwrap();
+    let cam = hd_camera_at_origin(Vec3::new(0.0, 3.0, 0.0)).unwrap();
     let spec = RenderSpec {
         noise_sigma: 2.0,
         ..RenderSpec::default()
