@@ -1,13 +1,13 @@
 //! Ensembles: determinism, quantiles of a known distribution, fill-forward
 //! after landing, failures and coverage.
 
-use super::fixtures::SwirlSphere;
+use super::fixtures::{fly_member, SwirlSphere};
 use crate::rng::Rng;
 use crate::sim::ensemble::{EnsembleOptions, MemberFailure};
 use crate::sim::quantiles::{HistogramRange, QUANTILE_LEVELS};
 use crate::sim::{
-    member_seed, run_ensemble, run_ensemble_with, simulate, Accel, Dynamics, EnsembleSummary,
-    Integrator, RunConfig, SampleMode, SimError, State, TurbulenceSpec, TurbulentWind,
+    member_seed, run_ensemble, run_ensemble_with, Accel, Dynamics, EnsembleSummary, Integrator,
+    RunConfig, SampleMode, SimError, State, TurbulenceSpec, TurbulentWind,
 };
 use crate::Vec3;
 use approx::assert_abs_diff_eq;
@@ -71,17 +71,7 @@ fn turbulent_member(
         t_max_s: t_max,
         sample: SampleMode::Rate(30.0),
     };
-    simulate(
-        &d,
-        State::at_rest(Vec3::new(0.305, 0.0, 0.2795)),
-        0.0,
-        &cfg,
-        &mut |s| {
-            let x = s.state.position_m;
-            push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
-        },
-    )?;
-    Ok(())
+    fly_member(&d, Vec3::new(0.305, 0.0, 0.2795), &cfg, push)
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Simple force models with known solutions.
 
-use crate::sim::{Accel, Dynamics, State};
+use crate::sim::{simulate, Accel, Dynamics, RunConfig, SimError, State};
 use crate::Vec3;
 
 pub const G: f64 = 9.81;
@@ -197,4 +197,19 @@ impl Dynamics for SwirlSphere {
     fn rotates(&self) -> bool {
         false
     }
+}
+
+/// Fly one ensemble member from rest at `start` and push its samples as
+/// `(t, [radial location, radius, height])`.
+pub fn fly_member<D: Dynamics + ?Sized>(
+    d: &D,
+    start: Vec3,
+    cfg: &RunConfig,
+    push: &mut dyn FnMut(f64, [f64; 3]),
+) -> Result<(), SimError> {
+    simulate(d, State::at_rest(start), 0.0, cfg, &mut |s| {
+        let x = s.state.position_m;
+        push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
+    })?;
+    Ok(())
 }

@@ -1,6 +1,6 @@
 //! Hand-run timings (no assertions on time): `cargo test --release -- --ignored --nocapture timing`.
 
-use super::fixtures::SwirlSphere;
+use super::fixtures::{fly_member, SwirlSphere};
 use crate::sim::{simulate, Accel, Dynamics, Integrator, RunConfig, SampleMode, State};
 use crate::Vec3;
 use std::hint::black_box;
@@ -130,17 +130,7 @@ fn timing_ensemble_10k_members_40_times() {
         &times,
         |i, _, push| {
             let z0 = 0.2 + 0.5 * (i % 100) as f64 / 100.0;
-            simulate(
-                &d,
-                State::at_rest(Vec3::new(0.305, 0.0, z0)),
-                0.0,
-                &cfg,
-                &mut |s| {
-                    let x = s.state.position_m;
-                    push(s.t_s, [x.norm(), x[0].hypot(x[1]), x[2]]);
-                },
-            )?;
-            Ok(())
+            fly_member(&d, Vec3::new(0.305, 0.0, z0), &cfg, push)
         },
         false,
     )
