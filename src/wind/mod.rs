@@ -79,6 +79,62 @@
 
 use crate::Vec3;
 
+/// Inside an `impl WindField`: the flags of a steady axisymmetric model whose
+/// pressure depends on the radius only (both `true`).
+macro_rules! impl_steady_radial_flags {
+    () => {
+        fn is_axisymmetric_steady(&self) -> bool {
+            true
+        }
+        fn pressure_is_radial(&self) -> bool {
+            true
+        }
+    };
+}
+
+/// Inside an `impl WindField` for a wrapper: the listed methods, each
+/// passed on unchanged to the wrapped field `self.$inner`.
+macro_rules! forward_wind_field {
+    ($inner:ident: $($method:ident),+ $(,)?) => {
+        $(forward_wind_field!(@one $inner $method);)+
+    };
+    (@one $inner:ident velocity) => {
+        fn velocity(&self, p: Vec3, t: f64) -> Vec3 {
+            self.$inner.velocity(p, t)
+        }
+    };
+    (@one $inner:ident pressure) => {
+        fn pressure(&self, p: Vec3, t: f64) -> f64 {
+            self.$inner.pressure(p, t)
+        }
+    };
+    (@one $inner:ident pressure_gradient) => {
+        fn pressure_gradient(&self, p: Vec3, t: f64) -> Vec3 {
+            self.$inner.pressure_gradient(p, t)
+        }
+    };
+    (@one $inner:ident core_radius_m) => {
+        fn core_radius_m(&self) -> f64 {
+            self.$inner.core_radius_m()
+        }
+    };
+    (@one $inner:ident centre_m) => {
+        fn centre_m(&self, t: f64) -> Vec3 {
+            self.$inner.centre_m(t)
+        }
+    };
+    (@one $inner:ident is_axisymmetric_steady) => {
+        fn is_axisymmetric_steady(&self) -> bool {
+            self.$inner.is_axisymmetric_steady()
+        }
+    };
+    (@one $inner:ident pressure_is_radial) => {
+        fn pressure_is_radial(&self) -> bool {
+            self.$inner.pressure_is_radial()
+        }
+    };
+}
+
 pub mod baker_sterling;
 pub mod burgers_rott;
 #[cfg(test)]
@@ -214,6 +270,17 @@ pub(crate) fn from_cylindrical(p: Vec3, vr: f64, vtheta: f64, vz: f64) -> Vec3 {
         Vec3::new(0.0, 0.0, vz)
     }
 }
+
+/// Velocity at `p` of an axisymmetric model given by its cylindrical
+/// components `(Vr, Vtheta, Vz)` as a function of radius and height.
+pub(crate) fn eval_axisymmetric(p: Vec3, cylindrical: impl Fn(f64, f64) -> Vec3) -> Vec3 {
+    let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+    let [vr, vt, vz]: [f64; 3] = cylindrical(r, p[2]).into();
+    from_cylindrical(p, vr, vt, vz)
+}
+
+/// Last line of every model's [`WindField::describe`]: what it does below the floor.
+pub(crate) const BELOW_FLOOR_NOTE: &str = "below the floor (z < 0) the field is evaluated at z = 0";
 
 /// Height at which the models are evaluated: `z` itself, or the floor (0)
 /// for points below it (and for NaN).
