@@ -102,6 +102,20 @@ pub(crate) fn list_path_data(slug: &str, has_experiment: bool) -> Vec<String> {
 pub(crate) const NO_POSITIONS_NOTE: &str =
     " The experiment file has no positions (a radial-location series), so only the simulated path is drawn.";
 
+/// [`list_path_data`] and the caption note of the plan and 3D views
+/// ([`NO_POSITIONS_NOTE`] when the experiment has no positions).
+pub(crate) fn list_path_data_and_note(
+    slug: &str,
+    has_experiment: bool,
+) -> (Vec<String>, &'static str) {
+    let note = if has_experiment {
+        ""
+    } else {
+        NO_POSITIONS_NOTE
+    };
+    (list_path_data(slug, has_experiment), note)
+}
+
 /// The plotting error for `what`.
 pub(crate) fn plot_err<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> ReportError + '_ {
     move |e| ReportError::Plot {

@@ -4,8 +4,8 @@
 
 use super::{
     chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite, legend,
-    list_path_data, plot_err, span, svg, Figure, CIRCLE_SEGMENTS, CORE_COLOUR, GUIDE_COLOUR,
-    MARGIN, NO_POSITIONS_NOTE, PLOT_SIZE, START_COLOUR, X_LABEL_AREA, Y_LABEL_AREA,
+    list_path_data_and_note, plot_err, span, svg, Figure, CIRCLE_SEGMENTS, CORE_COLOUR,
+    GUIDE_COLOUR, MARGIN, PLOT_SIZE, START_COLOUR, X_LABEL_AREA, Y_LABEL_AREA,
 };
 use crate::report::{ReportError, ReportItem};
 use plotters::prelude::*;
@@ -106,12 +106,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, START_COLOUR.filled()));
         legend(&mut chart, WHAT, corner)
     })?;
-    let data = list_path_data(slug, !exp.is_empty());
-    let note = if exp.is_empty() {
-        NO_POSITIONS_NOTE
-    } else {
-        ""
-    };
+    let (data, note) = list_path_data_and_note(slug, !exp.is_empty());
     Ok(Figure {
         id: format!("{slug}-plan"),
         title: "Plan view (x-y, from above)".into(),

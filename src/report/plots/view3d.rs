@@ -4,8 +4,8 @@
 
 use super::plan::circle;
 use super::{
-    dense_path, list_path_data, plot_err, span, svg, tick, Figure, CORE_COLOUR, EXPERIMENT_COLOUR,
-    FONT, GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, NO_POSITIONS_NOTE, PLOT_SIZE, POINT_SIZE,
+    dense_path, list_path_data_and_note, plot_err, span, svg, tick, Figure, CORE_COLOUR,
+    EXPERIMENT_COLOUR, FONT, GUIDE_COLOUR, LEGEND_FONT, LINE_WIDTH, MARGIN, PLOT_SIZE, POINT_SIZE,
     SHADOW_COLOUR, SIMULATION_COLOUR, START_COLOUR, TICK_FONT,
 };
 use crate::report::{ReportError, ReportItem};
@@ -227,12 +227,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .map_err(plot_err(WHAT))?;
         Ok(())
     })?;
-    let data = list_path_data(slug, !exp.is_empty());
-    let note = if exp.is_empty() {
-        NO_POSITIONS_NOTE
-    } else {
-        ""
-    };
+    let (data, note) = list_path_data_and_note(slug, !exp.is_empty());
     Ok(Figure {
         id: format!("{slug}-3d"),
         title: "3D view (vortex frame)".into(),
