@@ -69,7 +69,8 @@ pub trait InputFault {
     fn is_input_fault(&self) -> bool;
 }
 
-/// Implements [`InputFault`] as "always the input's fault".
+/// Implements [`InputFault`] as "always the input's fault" for each type,
+/// and writes `verdict_of_always`, which recognises exactly those types.
 macro_rules! input_fault_always {
     ($($t:ty),* $(,)?) => {
         $(impl InputFault for $t {
@@ -77,6 +78,14 @@ macro_rules! input_fault_always {
                 true
             }
         })*
+
+        /// `Some(true)` when `cause` is one of the always-input error types.
+        fn verdict_of_always(cause: &(dyn Error + 'static)) -> Option<bool> {
+            $(if cause.is::<$t>() {
+                return Some(true);
+            })*
+            None
+        }
     };
 }
 
@@ -147,26 +156,15 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
             })*
         };
     }
+    if let Some(v) = verdict_of_always(cause) {
+        return Some(v);
+    }
     try_types!(
-        crate::io::CsvError,
-        crate::io::RigFileError,
         crate::io::OutputError,
-        crate::io::case_toml::CaseError,
-        crate::object::ObjectError,
-        crate::gridmap::GridError,
-        crate::triangulate::TriangulateError,
-        crate::units::UnitError,
-        crate::validate::ValidateError,
-        crate::synth::SynthError,
-        crate::scaling::ScalingError,
         crate::sim::SimError,
-        crate::wind::WindError,
-        crate::aero::AeroError,
         crate::compare::CompareError,
         crate::track::TrackError,
         crate::equilibrium::rows::HangRowsError,
-        crate::detect::dots::DetectGridError,
-        crate::detect::frames::FramesError,
     );
     None
 }

@@ -178,22 +178,14 @@ fn markdown(rows: &[Solved], header: &[String]) -> String {
                 w.length_m.map_or("-".into(), |l| format!("{:.1}", l * 1e3))
             );
         }
+        let [m, sw, vm, h, l, mr, cr] = r.shown_values();
         let _ = write!(
             s,
-            " {:.2} | {} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0} | {:+.2} |",
-            w.mass_kg * 1e3,
-            w.swirl_ratio,
-            w.v_theta_max_mps,
-            w.drop_m * 1e3,
-            w.string_length_m * 1e3,
-            w.measured_r_m * 1e3,
-            r.calculated_r_m * 1e3,
-            pct
+            " {m:.2} | {sw} | {vm:.2} | {h:.0} | {l:.0} | {mr:.0} | {cr:.0} | {pct:+.2} |"
         );
         if thesis {
-            match w.thesis_r_m {
-                Some(t) => {
-                    let tp = 100.0 * (t - w.measured_r_m) / w.measured_r_m;
+            match w.thesis_r_m.zip(r.thesis_percent()) {
+                Some((t, tp)) => {
                     worst_thesis = worst_thesis.max(tp.abs());
                     let _ = write!(s, " {:.0} | {:+.2} |", t * 1e3, tp);
                 }
@@ -223,13 +215,11 @@ fn csv(rows: &[Solved]) -> String {
     for r in rows {
         let w = &r.row;
         let pct = r.percent();
-        let (tr, tp) = match w.thesis_r_m {
-            Some(t) => (
-                format!("{:.1}", t * 1e3),
-                format!("{:.3}", 100.0 * (t - w.measured_r_m) / w.measured_r_m),
-            ),
+        let (tr, tp) = match w.thesis_r_m.zip(r.thesis_percent()) {
+            Some((t, p)) => (format!("{:.1}", t * 1e3), format!("{p:.3}")),
             None => (String::new(), String::new()),
         };
+        let [mass, swirl, vmax, drop, string, measured, calculated] = r.shown_values();
         let _ = writeln!(
             s,
             "{},{:.2},{},{:.3},{},{},{:.1},{:.1},{:.1},{:.2},{:.3},{},{},{}",
@@ -237,13 +227,13 @@ fn csv(rows: &[Solved]) -> String {
             w.diameter_m * 1e3,
             w.length_m
                 .map_or(String::new(), |l| format!("{:.2}", l * 1e3)),
-            w.mass_kg * 1e3,
-            w.swirl_ratio,
-            w.v_theta_max_mps,
-            w.drop_m * 1e3,
-            w.string_length_m * 1e3,
-            w.measured_r_m * 1e3,
-            r.calculated_r_m * 1e3,
+            mass,
+            swirl,
+            vmax,
+            drop,
+            string,
+            measured,
+            calculated,
             pct,
             tr,
             tp,

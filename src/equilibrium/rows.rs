@@ -123,6 +123,27 @@ impl Solved {
     pub fn percent(&self) -> f64 {
         100.0 * (self.calculated_r_m - self.row.measured_r_m) / self.row.measured_r_m
     }
+
+    /// The study's own `% diff` of its printed r against the measured r.
+    pub fn thesis_percent(&self) -> Option<f64> {
+        let m = self.row.measured_r_m;
+        self.row.thesis_r_m.map(|t| 100.0 * (t - m) / m)
+    }
+
+    /// The table's shown values: mass (g), swirl ratio, Vmax (m/s), drop h
+    /// (mm), string length l (mm), measured and calculated r (mm).
+    pub fn shown_values(&self) -> [f64; 7] {
+        let w = &self.row;
+        [
+            w.mass_kg * 1e3,
+            w.swirl_ratio,
+            w.v_theta_max_mps,
+            w.drop_m * 1e3,
+            w.string_length_m * 1e3,
+            w.measured_r_m * 1e3,
+            self.calculated_r_m * 1e3,
+        ]
+    }
 }
 
 /// The solved rows and the model lines of a run.
