@@ -20,12 +20,11 @@
 //! object and start are lives in [`crate::object`]; flying them is left to
 //! the callers.
 
-use crate::error::Location;
-use crate::io::toml_error::parse_toml;
+use crate::io::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// A whole case.
@@ -42,22 +41,9 @@ pub struct CaseSpec {
 /// A bad object, start or case file.
 #[derive(Debug, Error)]
 pub enum CaseError {
-    /// The file cannot be read.
-    #[error("{path}: cannot read")]
-    Read {
-        /// File.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// Syntax, unknown or missing keys.
-    #[error("{at}: {message}")]
-    Parse {
-        /// Where: file, line and column.
-        at: Location,
-        /// The parser's message.
-        message: String,
-    },
+    /// The file cannot be read, or its TOML does not deserialise.
+    #[error(transparent)]
+    File(#[from] TomlFileError),
     /// A quantity that cannot be read.
     #[error("{context}")]
     Unit {
@@ -129,19 +115,13 @@ fn mass(q: &Quantity, context: &str) -> Result<f64, CaseError> {
 
 /// Read a case file.
 pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_toml_text(path)?;
     parse_case(path, &text)
 }
 
 /// Parse case TOML text (named `path` in errors).
 pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
-    let t: CaseToml = parse_toml(text).map_err(|f| CaseError::Parse {
-        at: Location::new(path, f.line, f.column),
-        message: f.message,
-    })?;
+    let t: CaseToml = parse_toml_file(path, text)?;
     let ctx = |k: &str| format!("{}: [object] {k}", path.display());
     let object = ObjectSpec::new(
         t.object.kind,

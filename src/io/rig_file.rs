@@ -2,8 +2,7 @@
 //! are errors naming the file, and for syntax faults the line and column.
 
 pub use super::toml_error::line_col;
-use super::toml_error::parse_toml;
-use crate::error::Location;
+use super::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
 use crate::rig::{Rig, RigError, RigToml};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -11,22 +10,9 @@ use thiserror::Error;
 /// A rig file that cannot be used.
 #[derive(Debug, Error)]
 pub enum RigFileError {
-    /// The file cannot be read.
-    #[error("{path}: cannot read")]
-    Read {
-        /// File.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// TOML syntax, a missing or unknown key, or a wrong type.
-    #[error("{at}: {message}")]
-    Parse {
-        /// Where: file, line and column.
-        at: Location,
-        /// The parser's message.
-        message: String,
-    },
+    /// The file cannot be read, or its TOML does not deserialise.
+    #[error(transparent)]
+    File(#[from] TomlFileError),
     /// A value out of range.
     #[error("{path}")]
     Invalid {
@@ -39,19 +25,13 @@ pub enum RigFileError {
 
 /// Read and validate a rig file.
 pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RigFileError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read_toml_text(path)?;
     parse_rig(path, &text)
 }
 
 /// Parse and validate rig TOML text (named `path` in errors).
 pub fn parse_rig(path: &Path, text: &str) -> Result<Rig, RigFileError> {
-    let t: RigToml = parse_toml(text).map_err(|f| RigFileError::Parse {
-        at: Location::new(path, f.line, f.column),
-        message: f.message,
-    })?;
+    let t: RigToml = parse_toml_file(path, text)?;
     Rig::from_toml(&t).map_err(|source| RigFileError::Invalid {
         path: path.to_path_buf(),
         source,

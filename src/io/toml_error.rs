@@ -2,10 +2,52 @@
 //! the rig, case and vortex readers ([`parse_toml`]) and the byte offset to
 //! line and column conversion ([`line_col`]).
 //!
-//! Left to callers: naming the file and wrapping a [`TomlFault`] in their
-//! own error type, and checking the ranges of the values.
+//! [`read_toml_text`] and [`parse_toml_file`] add the file's name, giving the
+//! one [`TomlFileError`] that the rig and case readers wrap.
+//!
+//! Left to callers: checking the ranges of the values.
 
+use crate::error::Location;
 use serde::de::DeserializeOwned;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// A TOML file that cannot be read, or whose text does not deserialise.
+#[derive(Debug, Error)]
+pub enum TomlFileError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read")]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// Syntax, a missing or unknown key, or a wrong type.
+    #[error("{at}: {message}")]
+    Parse {
+        /// Where: file, line and column.
+        at: Location,
+        /// The parser's message.
+        message: String,
+    },
+}
+
+/// The text of the TOML file at `path`.
+pub fn read_toml_text(path: &Path) -> Result<String, TomlFileError> {
+    std::fs::read_to_string(path).map_err(|source| TomlFileError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Deserialise TOML `text`, named `path` in errors, into `T`.
+pub fn parse_toml_file<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T, TomlFileError> {
+    parse_toml(text).map_err(|f| TomlFileError::Parse {
+        at: Location::new(path, f.line, f.column),
+        message: f.message,
+    })
+}
 
 /// A TOML text that does not deserialise: syntax, an unknown or missing key,
 /// or a value of the wrong type.
