@@ -4,17 +4,13 @@
 
 mod common;
 
-use common::{expect_2, run, text};
+use common::{expect_2, run, run_in, text};
 
 /// Run in a temporary folder (the samples are given by absolute path) and
 /// expect clap's refusal of `value` for `flag`.
 fn expect_invalid(args: &[&str], value: &str, flag: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_debristrack"))
-        .current_dir(dir.path())
-        .args(args)
-        .output()
-        .unwrap();
+    let o = run_in(dir.path(), args);
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
     let want = format!("error: invalid value '{value}' for '{flag} <");

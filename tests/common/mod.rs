@@ -13,8 +13,13 @@ pub fn root() -> PathBuf {
 
 /// Run `debristrack` with `args` from the repository root.
 pub fn run(args: &[&str]) -> Output {
+    run_in(&root(), args)
+}
+
+/// Run `debristrack` with `args` from the folder `dir`.
+pub fn run_in(dir: &std::path::Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_debristrack"))
-        .current_dir(root())
+        .current_dir(dir)
         .args(args)
         .output()
         .expect("run debristrack")
