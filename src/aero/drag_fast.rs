@@ -43,6 +43,18 @@ impl FastDragCurve {
     }
 }
 
+impl FastDragCurve {
+    /// The same table with every `Cd` times `k` (a calibration multiplier,
+    /// `parameters.cd_scale`); `k = 1` returns it unchanged.
+    pub fn scaled(mut self, k: f64) -> Self {
+        if k != 1.0 {
+            self.cd.iter_mut().for_each(|c| *c *= k);
+            self.source = format!("{} times {k} (cd_scale)", self.source);
+        }
+        self
+    }
+}
+
 impl DragCurve for FastDragCurve {
     #[inline]
     fn cd(&self, re: f64) -> f64 {

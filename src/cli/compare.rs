@@ -75,10 +75,10 @@ pub fn build_run(
     let vortex = vortex_from_args(model)?;
     let wind = vortex.build()?;
     // The mean-wind flight has no turbulence; the ensemble has.
-    let mut fm = model_from_args(model, ens, SampleMode::EveryStep)?;
+    let mut fm = model_from_args(model, ens, SampleMode::EveryStep, &vortex)?;
     let turbulence = fm.turbulence.take();
     let flight = Flight::new(case.object, wind.as_ref(), &fm)?;
-    let tm = model_from_args(model, ens, SampleMode::EveryStep)?;
+    let tm = model_from_args(model, ens, SampleMode::EveryStep, &vortex)?;
     let tflight = match turbulence {
         Some(_) => Some(Flight::new(case.object, wind.as_ref(), &tm)?),
         None => None,

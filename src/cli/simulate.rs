@@ -11,6 +11,7 @@ use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::{ensure_not_input, write_track_header, write_track_row, Output, TrackRow};
 use debristrack::sim::{RunConfig, SampleMode};
+use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -44,8 +45,14 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Build the flight model from the shared flags.
-pub fn model_from_args(m: &ModelArgs, e: &EnsembleArgs, sample: SampleMode) -> Result<FlightModel> {
+/// Build the flight model from the shared flags and the vortex (which sets
+/// the coefficient multiplier `parameters.cd_scale`).
+pub fn model_from_args(
+    m: &ModelArgs,
+    e: &EnsembleArgs,
+    sample: SampleMode,
+    vortex: &VortexConfig,
+) -> Result<FlightModel> {
     Ok(FlightModel {
         air: Air::default(),
         run: RunConfig {
@@ -58,6 +65,7 @@ pub fn model_from_args(m: &ModelArgs, e: &EnsembleArgs, sample: SampleMode) -> R
         pressure_force: !m.forces.no_pressure_force,
         turbulence: turbulence_from_args(e)?,
         tabulate_wind: !m.exact_wind,
+        cd_scale: vortex.cd_scale(),
     })
 }
 
@@ -81,7 +89,7 @@ pub fn run(a: Args) -> Result<()> {
         (None, Some(_)) => SampleMode::Rate(30.0),
         (None, None) => SampleMode::EveryStep,
     };
-    let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample)?;
+    let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample, &vortex)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
     if !a.quiet {
         eprintln!(

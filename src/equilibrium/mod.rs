@@ -114,11 +114,12 @@ pub fn solve_hang(
         PressureForce::Off
     } else {
         match object.kind {
-            ObjectKind::Sphere => PressureForce::for_sphere(
-                wind,
-                object.diameter_m / 2.0,
-                SphereQuadrature::default(),
-            ),
+            // The solver asks for a few hundred points, fewer than a radial
+            // table has nodes, so the quadrature is done at each.
+            ObjectKind::Sphere => PressureForce::Quadrature {
+                radius_m: object.diameter_m / 2.0,
+                quad: SphereQuadrature::default(),
+            },
             ObjectKind::Cylinder => PressureForce::Gradient {
                 volume_m3: cylinder_volume(
                     object.diameter_m,

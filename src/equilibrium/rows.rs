@@ -236,8 +236,26 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
             described.push(path.clone());
         }
         let object = object_of(row).map_err(HangRowsError::Object)?;
-        let eq =
-            solve_hang(&object, row.string_length_m, wind.as_ref(), &setup).map_err(|source| {
+        let k = vortex.cd_scale();
+        let (drag, coefficients);
+        let scaled = if k == 1.0 {
+            None
+        } else {
+            drag = cfg.drag.clone().scaled(k);
+            coefficients = cfg.coefficients.scaled(k);
+            Some(HangSetup {
+                drag: &drag,
+                coefficients: &coefficients,
+                ..setup
+            })
+        };
+        let eq = solve_hang(
+            &object,
+            row.string_length_m,
+            wind.as_ref(),
+            scaled.as_ref().unwrap_or(&setup),
+        )
+        .map_err(|source| {
                 HangRowsError::Solve {
                     line: row.line,
                     source,

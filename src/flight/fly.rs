@@ -6,9 +6,8 @@ use super::cylinder::CylinderDynamics;
 use super::pressure::PressureForce;
 use super::sphere::SphereDynamics;
 use super::{Air, Flow};
-use crate::aero::cylinder::cylinder_volume;
 use crate::aero::drag_fast::FastDragCurve;
-use crate::aero::{CylinderCoefficients, DragCurve, SphereQuadrature, StandardDragCurve};
+use crate::aero::{CylinderCoefficients, DragCurve, StandardDragCurve};
 use crate::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::sim::{
     run_ensemble, simulate, EnsembleSummary, Outcome, RunConfig, Sample, SimError, State,
@@ -34,6 +33,9 @@ pub struct FlightModel {
     pub turbulence: Option<TurbulenceSpec>,
     /// Tabulate a steady axisymmetric wind for speed ([`TabulatedWind`]).
     pub tabulate_wind: bool,
+    /// Multiplier of the sphere's drag coefficient and of every cylinder
+    /// coefficient (a vortex file's `parameters.cd_scale`; 1: as tabulated).
+    pub cd_scale: f64,
 }
 
 impl Default for FlightModel {
@@ -46,6 +48,7 @@ impl Default for FlightModel {
             pressure_force: true,
             turbulence: None,
             tabulate_wind: true,
+            cd_scale: 1.0,
         }
     }
 }
@@ -64,6 +67,7 @@ pub struct Flight<'a> {
     pressure: PressureForce,
     fast: Option<TabulatedWind<'a>>,
     drag: FastDragCurve,
+    coefficients: CylinderCoefficients,
 }
 
 impl<'a> Flight<'a> {
@@ -73,21 +77,36 @@ impl<'a> Flight<'a> {
         wind: &'a dyn WindField,
         model: &'a FlightModel,
     ) -> Result<Self, SimError> {
+        let pressure = PressureForce::for_object(&object, wind, model.pressure_force);
+        Self::from_parts(
+            object,
+            wind,
+            model,
+            pressure,
+            FastDragCurve::new(model.drag.as_ref()),
+        )
+    }
+
+    /// As [`Flight::new`] with the pressure force and the (unscaled) drag
+    /// table given: a caller that flies many vortices sharing one pressure
+    /// field (a fit) builds them once. `model.cd_scale` is applied here.
+    pub fn from_parts(
+        object: ObjectSpec,
+        wind: &'a dyn WindField,
+        model: &'a FlightModel,
+        pressure: PressureForce,
+        drag: FastDragCurve,
+    ) -> Result<Self, SimError> {
         model.run.validate()?;
         if let Some(t) = &model.turbulence {
             t.validate()?;
         }
-        let pressure = match (model.pressure_force, object.kind) {
-            (false, _) => PressureForce::Off,
-            (true, ObjectKind::Sphere) => PressureForce::for_sphere(
-                wind,
-                object.diameter_m / 2.0,
-                SphereQuadrature::default(),
-            ),
-            (true, ObjectKind::Cylinder) => PressureForce::Gradient {
-                volume_m3: cylinder_volume(object.diameter_m, object.length_m.unwrap_or(0.0)),
-            },
-        };
+        if !(model.cd_scale.is_finite() && model.cd_scale > 0.0) {
+            return Err(SimError::Config {
+                what: "cd_scale (finite, > 0)",
+                value: model.cd_scale,
+            });
+        }
         let fast = if model.tabulate_wind {
             TabulatedWind::new(wind)
         } else {
@@ -99,7 +118,8 @@ impl<'a> Flight<'a> {
             model,
             pressure,
             fast,
-            drag: FastDragCurve::new(model.drag.as_ref()),
+            drag: drag.scaled(model.cd_scale),
+            coefficients: model.coefficients.scaled(model.cd_scale),
         })
     }
 
@@ -136,7 +156,7 @@ impl<'a> Flight<'a> {
             ObjectKind::Cylinder => {
                 let d = CylinderDynamics {
                     flow,
-                    coefficients: &self.model.coefficients,
+                    coefficients: &self.coefficients,
                     pressure: &self.pressure,
                     air: self.model.air,
                     diameter_m: o.diameter_m,
@@ -200,7 +220,7 @@ impl<'a> Flight<'a> {
             ObjectKind::Sphere => lines.push(format!("drag: {}", self.drag.describe())),
             ObjectKind::Cylinder => lines.push(format!(
                 "cylinder coefficients: {}",
-                m.coefficients.describe()
+                self.coefficients.describe()
             )),
         }
         lines.push(self.pressure.describe());

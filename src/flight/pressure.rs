@@ -9,7 +9,9 @@
 //! same integral, not a gradient approximation. Other bodies (cylinders) use
 //! `-Volume grad P` at the centre, which is exact for linear fields.
 
+use crate::aero::cylinder::cylinder_volume;
 use crate::aero::{sphere_pressure_force, SphereQuadrature};
+use crate::object::{ObjectKind, ObjectSpec};
 use crate::wind::WindField;
 use crate::Vec3;
 
@@ -59,6 +61,20 @@ impl PressureForce {
             })
             .collect();
         PressureForce::Radial { force_n }
+    }
+
+    /// The pressure force of `object` in `wind` (`Off` when `on` is false):
+    /// the tabulated quadrature for a sphere, `-V grad P` for a cylinder.
+    pub fn for_object(object: &ObjectSpec, wind: &dyn WindField, on: bool) -> Self {
+        match (on, object.kind) {
+            (false, _) => PressureForce::Off,
+            (true, ObjectKind::Sphere) => {
+                Self::for_sphere(wind, object.diameter_m / 2.0, SphereQuadrature::default())
+            }
+            (true, ObjectKind::Cylinder) => PressureForce::Gradient {
+                volume_m3: cylinder_volume(object.diameter_m, object.length_m.unwrap_or(0.0)),
+            },
+        }
     }
 
     /// Force on the body centred at `p` at time `t`, N.

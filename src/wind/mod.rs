@@ -142,12 +142,14 @@ pub(crate) mod checks;
 pub mod config;
 pub mod cubic;
 pub mod error;
+pub mod params;
 pub mod rankine;
 pub mod special;
 pub mod tabulated;
 pub mod thesis;
 pub mod translating;
 pub mod uniform;
+pub mod updraft;
 pub mod vz_table;
 
 pub use baker_sterling::BakerSterlingVortex;
@@ -158,9 +160,11 @@ pub use config::{
 };
 pub use cubic::{CubicPressure, WithCubicPressure};
 pub use error::{ParamError, WindError};
+pub use params::{ParamSlot, ParamSpec, ParametersConfig, UpdraftMode};
 pub use rankine::RankineVortex;
 pub use thesis::{RadialStation, ThesisVortex};
 pub use translating::{Translating, Translation};
+pub use updraft::{Tuned, Updraft};
 pub use vz_table::{VerticalOverride, VzTable, WithVertical};
 
 /// Step of the central-difference [`WindField::pressure_gradient`] default, m.

@@ -139,6 +139,19 @@ impl CylinderCoefficients {
         }
     }
 
+    /// The same table with every force and moment coefficient times `k` (a
+    /// calibration multiplier, `parameters.cd_scale`); `k = 1` returns a copy.
+    pub fn scaled(&self, k: f64) -> Self {
+        let mut c = self.clone();
+        if k != 1.0 {
+            c.values
+                .iter_mut()
+                .for_each(|v| v.iter_mut().for_each(|x| *x *= k));
+            c.source = format!("{} times {k} (cd_scale)", c.source);
+        }
+        c
+    }
+
     /// One line saying where the table came from (for run reports).
     pub fn describe(&self) -> String {
         format!(

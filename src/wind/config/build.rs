@@ -14,6 +14,8 @@ use crate::wind::rankine::RankineVortex;
 use crate::wind::thesis::ThesisVortex;
 use crate::wind::translating::{Translating, Translation};
 use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
+use crate::wind::params::UpdraftMode;
+use crate::wind::updraft::{Tuned, Updraft};
 use crate::wind::WindField;
 use crate::Vec3;
 
@@ -26,10 +28,19 @@ impl VortexConfig {
         let (rc, vmax) = (self.core_radius_m, self.v_theta_max_mps);
         let inv = |e: ParamError| self.invalid(e);
         let mut field: Box<dyn WindField> = match self.model {
-            ModelKind::Thesis => Box::new(
-                ThesisVortex::new(rc, vmax, &self.thesis_stations().map_err(inv)?, rho)
-                    .map_err(inv)?,
-            ),
+            ModelKind::Thesis => {
+                let stations = self.thesis_stations().map_err(inv)?;
+                let scale = self
+                    .parameters
+                    .vr_scale
+                    .clone()
+                    .unwrap_or_else(|| vec![1.0; stations.len()]);
+                Box::new(
+                    ThesisVortex::new(rc, vmax, &stations, rho)
+                        .and_then(|v| v.with_tuning(self.parameters.decay_exponent, &scale))
+                        .map_err(inv)?,
+                )
+            }
             ModelKind::Rankine => {
                 let alpha = self.rankine.as_ref().map_or(0.0, |r| r.inflow_per_s);
                 Box::new(RankineVortex::new(rc, vmax, alpha, rho).map_err(inv)?)
@@ -56,6 +67,19 @@ impl VortexConfig {
             }
             _ => {}
         }
+        let p = &self.parameters;
+        let updraft = (p.updraft_mps != 0.0).then(|| {
+            Updraft::new(
+                p.updraft_mps,
+                p.updraft_radius_m,
+                p.updraft_width_m,
+                p.updraft_depth_m,
+                p.updraft_peak_m,
+            )
+        });
+        if p.floor_layer_m > 0.0 || updraft.is_some() || p.updraft_mode == UpdraftMode::Replace {
+            field = Box::new(Tuned::new(field, p.floor_layer_m, updraft, p.updraft_mode));
+        }
         if self.pressure.model == PressureModel::Cubic {
             field = Box::new(WithCubicPressure::new(field, self.cubic().map_err(inv)?));
         }
@@ -80,6 +104,17 @@ impl VortexConfig {
         }
         if let Some(s) = self.swirl_ratio {
             header.push(format!("swirl ratio (informational): {s}"));
+        }
+        if p.cd_scale != 1.0 {
+            header.push(format!(
+                "aerodynamic coefficients times {} (parameters.cd_scale; applied by the force model)",
+                p.cd_scale
+            ));
+        }
+        if let Some(prov) = &self.provenance {
+            for (k, v) in prov {
+                header.push(format!("provenance {k}: {}", v));
+            }
         }
         Ok(Box::new(Labelled {
             inner: field,

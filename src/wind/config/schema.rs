@@ -7,6 +7,7 @@
 
 use crate::wind::cubic::EQ_3_18;
 use crate::wind::thesis::{RadialStation, TABLE_3_1};
+use crate::wind::params::ParametersConfig;
 use crate::wind::DEFAULT_AIR_DENSITY_KGPM3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -227,6 +228,13 @@ pub struct VortexConfig {
     /// Optional translation of the vortex centre.
     #[serde(default)]
     pub translation: Option<TranslationConfig>,
+    /// The unmeasured parts of the wind ([`crate::wind::params`]).
+    #[serde(default)]
+    pub parameters: ParametersConfig,
+    /// Where a fitted file came from (data, objective, free parameters,
+    /// tool version); informational, shown in run headers.
+    #[serde(default)]
+    pub provenance: Option<BTreeMap<String, toml::Value>>,
     #[serde(skip)]
     pub(super) origin: Origin,
 }
@@ -253,6 +261,8 @@ impl VortexConfig {
             burgers_rott: None,
             baker_sterling: None,
             translation: None,
+            parameters: ParametersConfig::default(),
+            provenance: None,
             origin: Origin {
                 built_in: Some("built in code"),
                 ..Origin::default()

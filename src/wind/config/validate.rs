@@ -159,7 +159,7 @@ impl VortexConfig {
         if let Some(t) = &self.translation {
             Translation::new(t.start_m, t.velocity_mps)?;
         }
-        Ok(())
+        self.check_parameters()
     }
 
     pub(super) fn thesis_stations(&self) -> Result<Vec<RadialStation>, ParamError> {

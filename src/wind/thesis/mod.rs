@@ -59,7 +59,8 @@ mod vertical;
 pub(crate) use radial::validate_stations;
 pub use radial::{RadialStation, MAX_STATIONS, TABLE_3_1};
 pub use tangential::{
-    v_theta_shape, FLAT_END_OVER_RC, FLAT_END_PRINTED_OVER_RC, OUTER_COEFFICIENT, OUTER_EXPONENT,
+    v_theta_shape, TangentialShape, MAX_DECAY_EXPONENT, MIN_DECAY_EXPONENT, FLAT_END_OVER_RC, FLAT_END_PRINTED_OVER_RC, OUTER_COEFFICIENT,
+    OUTER_EXPONENT,
 };
 pub use vertical::{ERFC_NEGLIGIBLE_ARG, MIN_TABLE_CELLS, TABLE_CELLS, Z_OVER_RC_TABLE_CAP};
 
@@ -69,8 +70,8 @@ use crate::interp::{
 };
 use crate::Vec3;
 use radial::{build_node_slopes, NodeSlope};
-use tangential::{pressure_deficit_shape, x_v_slope};
-use vertical::HeightTables;
+use std::sync::Arc;
+use vertical::{shared_tables, HeightTables};
 
 /// The study's trajectory vortex (see the module docs for every choice).
 #[derive(Debug, Clone)]
@@ -80,11 +81,17 @@ pub struct ThesisVortex {
     rho: f64,
     stations: Vec<RadialStation>,
     xs: Vec<f64>,
+    /// Vtheta's shape (Eq. 3.1-3.3, outer decay exponent).
+    shape: TangentialShape,
+    /// Multiplier of each station's Vr (1: Table 3.1 as printed).
+    vr_scale: Vec<f64>,
+    /// `vr_scale_j x_j v(x_j)`: multiplies station `j`'s height tables.
+    weights: Vec<f64>,
     /// Slope of `m` at each station node.
     slopes: Vec<NodeSlope>,
     /// `x_K v(x_K)`: normalises the tail shape `x v(x) / (x_K v(x_K))`.
     tail_norm: f64,
-    tables: HeightTables,
+    tables: Arc<HeightTables>,
 }
 
 impl ThesisVortex {
@@ -125,20 +132,70 @@ impl ThesisVortex {
         }
         validate_stations(stations)?;
         let xs: Vec<f64> = stations.iter().map(|s| s.r_over_rc).collect();
-        let last = xs.len() - 1;
-        let xk = xs[last];
-        let tail_norm = xk * v_theta_shape(xk);
-        let slopes = build_node_slopes(&xs, tail_norm);
-        Ok(ThesisVortex {
+        let mut v = ThesisVortex {
             rc: core_radius_m,
             vmax: v_theta_max_mps,
             rho: air_density_kgpm3,
             stations: stations.to_vec(),
-            slopes,
-            tail_norm,
             xs,
-            tables: HeightTables::build(stations, cells),
-        })
+            shape: TangentialShape::EQ_3_3,
+            vr_scale: vec![1.0; stations.len()],
+            weights: Vec::new(),
+            slopes: Vec::new(),
+            tail_norm: 1.0,
+            tables: shared_tables(stations, cells),
+        };
+        v.update_shape();
+        Ok(v)
+    }
+
+    /// The same vortex with outer decay exponent `decay_exponent` (Eq. 3.3
+    /// has 0.9) and each station's Vr multiplied by `vr_scale[j]` (sign
+    /// included; Vz follows by continuity). `vr_scale` needs one value per
+    /// station.
+    pub fn with_tuning(mut self, decay_exponent: f64, vr_scale: &[f64]) -> Result<Self, ParamError> {
+        self.shape = TangentialShape::with_decay_exponent(decay_exponent).ok_or_else(|| {
+            ParamError::new(
+                "parameters.decay_exponent",
+                decay_exponent,
+                format!("must be in {MIN_DECAY_EXPONENT}..={MAX_DECAY_EXPONENT}"),
+            )
+        })?;
+        if vr_scale.len() != self.stations.len() {
+            return Err(ParamError::new(
+                "parameters.vr_scale",
+                format!("{} values", vr_scale.len()),
+                format!("needs one value per radial station ({})", self.stations.len()),
+            ));
+        }
+        if let Some(i) = vr_scale.iter().position(|s| !s.is_finite()) {
+            return Err(ParamError::new(
+                format!("parameters.vr_scale[{i}]"),
+                vr_scale[i],
+                "must be finite",
+            ));
+        }
+        self.vr_scale = vr_scale.to_vec();
+        self.update_shape();
+        Ok(self)
+    }
+
+    /// Recompute what depends on the tangential shape and the Vr scales.
+    fn update_shape(&mut self) {
+        let xk = self.xs[self.xs.len() - 1];
+        self.tail_norm = xk * self.shape.v(xk);
+        self.slopes = build_node_slopes(&self.xs, self.tail_norm, &self.shape);
+        self.weights = self
+            .xs
+            .iter()
+            .zip(&self.vr_scale)
+            .map(|(&x, &s)| s * x * self.shape.v(x))
+            .collect();
+    }
+
+    /// The tangential shape in use.
+    pub fn tangential_shape(&self) -> TangentialShape {
+        self.shape
     }
 
     /// The radial stations in use.
@@ -155,7 +212,7 @@ impl ThesisVortex {
     pub fn cylindrical(&self, r: f64, z: f64) -> Vec3 {
         let x = r.abs() / self.rc;
         let zeta = height_above_floor(z) / self.rc;
-        let v = v_theta_shape(x);
+        let v = self.shape.v(x);
         let (vr, vz) = self.radial_vertical(x, zeta, v);
         Vec3::new(vr, self.vmax * v, vz)
     }
@@ -168,11 +225,12 @@ impl ThesisVortex {
         let last = xs.len() - 1;
         if x >= xs[last] {
             // Eq. 3.4 with the last station's constants, Vmax(r) = Vtheta(r).
-            self.tables.eval(zeta, last, last, &mut m, &mut g);
-            let xv_slope = if x >= FLAT_END_OVER_RC {
-                (1.0 + OUTER_EXPONENT) * v
+            self.tables
+                .eval(zeta, last, last, &self.weights, &mut m, &mut g);
+            let xv_slope = if x >= self.shape.flat_end() {
+                self.shape.x_v_slope_outer(v)
             } else {
-                x_v_slope(x)
+                self.shape.x_v_slope(x)
             };
             let vr = self.vmax * m[last] * v / self.tail_norm;
             let vz = -self.vmax * g[last] * xv_slope / (self.tail_norm * x);
@@ -180,15 +238,16 @@ impl ThesisVortex {
         }
         if x < xs[0] {
             // Vr(x) = (x / x_1) Vr(x_1): m = M_1 (x / x_1)^2, Vz uniform.
-            self.tables.eval(zeta, 0, 0, &mut m, &mut g);
+            self.tables.eval(zeta, 0, 0, &self.weights, &mut m, &mut g);
             let inv = 1.0 / (xs[0] * xs[0]);
             return (self.vmax * m[0] * x * inv, -2.0 * self.vmax * g[0] * inv);
         }
         // xs[0] <= x < xs[last]: the station interval holding x.
         let (i, t) = find_bracket(xs, x);
         let (s0, s1) = (self.slopes[i], self.slopes[i + 1]);
+        let (lo, hi) = (s0.lo.min(i), s1.hi.max(i + 1));
         self.tables
-            .eval(zeta, s0.lo.min(i), s1.hi.max(i + 1), &mut m, &mut g);
+            .eval(zeta, lo, hi, &self.weights, &mut m, &mut g);
         let h = xs[i + 1] - xs[i];
         let (b, db) = (eval_hermite_basis(t), eval_hermite_basis_slope(t));
         let mm = interpolate_hermite(b, m[i], s0.of(&m), m[i + 1], s1.of(&m), h);
@@ -236,7 +295,7 @@ impl WindField for ThesisVortex {
 
     fn pressure(&self, p: Vec3, _t: f64) -> f64 {
         let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
-        -self.rho * self.vmax * self.vmax * pressure_deficit_shape(r / self.rc)
+        -self.rho * self.vmax * self.vmax * self.shape.pressure_deficit(r / self.rc)
     }
 
     fn pressure_gradient(&self, p: Vec3, _t: f64) -> Vec3 {
@@ -244,7 +303,7 @@ impl WindField for ThesisVortex {
         if r == 0.0 || !r.is_finite() {
             return Vec3::zeros();
         }
-        let vt = self.vmax * v_theta_shape(r / self.rc);
+        let vt = self.vmax * self.shape.v(r / self.rc);
         let dpdr = self.rho * vt * vt / r;
         Vec3::new(dpdr * p[0] / r, dpdr * p[1] / r, 0.0)
     }
@@ -266,17 +325,37 @@ impl WindField for ThesisVortex {
                 "wind model: thesis vortex (Crawford 2012 section 3.1), rc = {} m, Vtheta_max = {} m/s",
                 self.rc, self.vmax
             ),
-            format!(
-                "Vtheta: Eq. 3.1-3.3, linear to rc, flat to {FLAT_END_OVER_RC:.6} rc (printed 1.224; \
-                 where 1.2 (r/rc)^-0.9 = 1, so Vtheta is continuous), 1.2 (r/rc)^-0.9 Vmax beyond; constant with height"
-            ),
+            if self.shape == TangentialShape::EQ_3_3 {
+                format!(
+                    "Vtheta: Eq. 3.1-3.3, linear to rc, flat to {FLAT_END_OVER_RC:.6} rc (printed 1.224; \
+                     where 1.2 (r/rc)^-0.9 = 1, so Vtheta is continuous), 1.2 (r/rc)^-0.9 Vmax beyond; constant with height"
+                )
+            } else {
+                let b = self.shape.decay_exponent();
+                format!(
+                    "Vtheta: Eq. 3.1-3.3 with outer decay exponent {b} (printed 0.9): linear to rc, flat to {:.6} rc \
+                     (where 1.2 (r/rc)^-{b} = 1), 1.2 (r/rc)^-{b} Vmax beyond; constant with height",
+                    self.shape.flat_end()
+                )
+            },
             format!(
                 "Vr: Eq. 3.4, Vr = C1 (z/rc)^n erfc(C2 z/rc) Vtheta(r) at r/rc = [{}], C1 = [{}], C2 = [{}], n = [{}]",
                 list(|s| s.r_over_rc),
                 list(|s| s.c1),
                 list(|s| s.c2),
                 list(|s| s.n)
-            ),
+            ) + &if self.vr_scale.iter().all(|&k| k == 1.0) {
+                String::new()
+            } else {
+                format!(
+                    ", each station's Vr times [{}] (parameters.vr_scale)",
+                    self.vr_scale
+                        .iter()
+                        .map(|k| format!("{k}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            },
             "Vr between stations: C1 cubic Hermite in r of r*Vr (Catmull-Rom slopes); inside the first station \
              Vr = (r/r1) Vr(r1, z) (zero on the axis); past the last station its constants with Vmax(r) = Vtheta(r)"
                 .to_string(),
@@ -290,7 +369,7 @@ impl WindField for ThesisVortex {
                 "pressure: cyclostrophic dP/dr = rho Vtheta^2 / r, rho = {} kg/m^3, P -> 0 far away, P(0) = {:.2} Pa; \
                  constant with height",
                 self.rho,
-                -self.rho * self.vmax * self.vmax * pressure_deficit_shape(0.0)
+                -self.rho * self.vmax * self.vmax * self.shape.pressure_deficit(0.0)
             ),
             BELOW_FLOOR_NOTE.to_string(),
         ]

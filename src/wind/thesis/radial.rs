@@ -11,7 +11,7 @@
 //! Left to callers: the height profiles' tables ([`super::vertical`]) and
 //! evaluating the interpolation ([`super::ThesisVortex`]).
 
-use super::tangential::x_v_slope;
+use super::tangential::TangentialShape;
 use crate::wind::special::erfc;
 use crate::wind::ParamError;
 
@@ -91,8 +91,12 @@ impl NodeSlope {
 
 /// The slope of `m` at each station node `xs` (at least one, increasing):
 /// the core's at the first, Catmull-Rom inside, the tail's at the last
-/// (`tail_norm = x_K v(x_K)`).
-pub(super) fn build_node_slopes(xs: &[f64], tail_norm: f64) -> Vec<NodeSlope> {
+/// (`tail_norm = x_K v(x_K)` for the tangential `shape`).
+pub(super) fn build_node_slopes(
+    xs: &[f64],
+    tail_norm: f64,
+    shape: &TangentialShape,
+) -> Vec<NodeSlope> {
     let last = xs.len() - 1;
     let xk = xs[last];
     (0..=last)
@@ -101,7 +105,7 @@ pub(super) fn build_node_slopes(xs: &[f64], tail_norm: f64) -> Vec<NodeSlope> {
                 // Matches the tail m = M_K x v(x) / (x_K v(x_K)).
                 NodeSlope {
                     lo: last,
-                    w_lo: x_v_slope(xk) / tail_norm,
+                    w_lo: shape.x_v_slope(xk) / tail_norm,
                     hi: last,
                     w_hi: 0.0,
                 }

@@ -4,20 +4,64 @@
 //! Continuity `(1/r) d(r Vr)/dr + dVz/dz = 0` with `Vz = 0` on the floor
 //! gives `Vz = -Vmax (1/x) dm/dx` with each station profile of Eq. 3.4
 //! replaced by its height integral. Per station `j` this module tabulates
-//! `M_j = x_j v(x_j) f_j(zeta)` and `G_j = int_0^zeta M_j` on a grid uniform
+//! `f_j(zeta)` and `F_j = int_0^zeta f_j` on a grid uniform
 //! in `u = sqrt(zeta)` (fine near the floor, where `zeta^n` with small `n` is
 //! steep), each with its exact `u`-derivative, integrating cell by cell with
 //! 5-point Gauss-Legendre; they are read back by cubic Hermite
 //! interpolation ([`crate::interp`]) and held at their last values above
-//! the table, where `erfc` is negligible.
+//! the table, where `erfc` is negligible. The station weights
+//! (`x_j v(x_j)` times any Vr scale) multiply the values read back, so the
+//! tables depend on `C1`, `C2`, `n` and the cell count only: [`shared_tables`]
+//! keeps the last few built and hands them out again, which makes a vortex
+//! with another `rc`, `Vmax`, decay exponent or Vr scale cheap to build (a
+//! fit builds thousands).
 //!
 //! Left to callers: combining the stations in `r` ([`super::radial`]) and
 //! scaling by `Vmax`.
 
 use super::radial::{RadialStation, MAX_STATIONS};
-use super::tangential::v_theta_shape;
 use crate::interp::{eval_hermite_basis, interpolate_hermite};
 use crate::wind::special::erfc;
+use std::sync::{Arc, Mutex};
+
+/// How many distinct height tables [`shared_tables`] keeps.
+pub const SHARED_TABLES_KEPT: usize = 8;
+
+/// Identity of a table: the bits of every station's `C1`, `C2`, `n`, and
+/// the cell count.
+type TableKey = (Vec<[u64; 3]>, usize);
+
+/// The tables built most recently, newest last.
+static SHARED: Mutex<Vec<(TableKey, Arc<HeightTables>)>> = Mutex::new(Vec::new());
+
+/// The height tables of `stations` with `cells` cells: a kept copy when one
+/// was built for the same `C1`, `C2`, `n`, else a new one (kept too).
+pub(super) fn shared_tables(stations: &[RadialStation], cells: usize) -> Arc<HeightTables> {
+    let key: TableKey = (
+        stations
+            .iter()
+            .map(|s| [s.c1.to_bits(), s.c2.to_bits(), s.n.to_bits()])
+            .collect(),
+        cells,
+    );
+    // A poisoned lock only means another thread panicked mid-push; the
+    // list is still a valid cache.
+    let mut kept = SHARED.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
+        let hit = kept.remove(i);
+        let tables = Arc::clone(&hit.1);
+        kept.push(hit);
+        return tables;
+    }
+    drop(kept);
+    let tables = Arc::new(HeightTables::build(stations, cells));
+    let mut kept = SHARED.lock().unwrap_or_else(|p| p.into_inner());
+    if kept.len() >= SHARED_TABLES_KEPT {
+        kept.remove(0);
+    }
+    kept.push((key, Arc::clone(&tables)));
+    tables
+}
 
 /// Cells of the height table (uniform in `sqrt(z/rc)`).
 pub const TABLE_CELLS: usize = 2048;
@@ -41,8 +85,8 @@ const GAUSS_LEGENDRE_5: [(f64, f64); 5] = [
     (0.906_179_845_938_664, 0.236_926_885_056_189_1),
 ];
 
-/// Height tables of every station: `M_j = x_j v(x_j) f_j` and its integral
-/// `G_j = int_0^zeta M_j`, each with its `u`-derivative, on `u = sqrt(zeta)`.
+/// Height tables of every station: `f_j` and its integral
+/// `F_j = int_0^zeta f_j`, each with its `u`-derivative, on `u = sqrt(zeta)`.
 #[derive(Clone)]
 pub(super) struct HeightTables {
     stations: usize,
@@ -75,8 +119,7 @@ impl HeightTables {
         let k_count = stations.len();
         let mut nodes = vec![[0.0; 4]; (cells + 1) * k_count];
         for (j, st) in stations.iter().enumerate() {
-            let w = st.r_over_rc * v_theta_shape(st.r_over_rc);
-            let m_at = |u: f64| w * st.profile(u * u);
+            let m_at = |u: f64| st.profile(u * u);
             let dm_du = |u: f64| {
                 let zeta = u * u;
                 let e = erfc(st.c2 * zeta);
@@ -93,7 +136,7 @@ impl HeightTables {
                     du.powf(2.0 * st.n) * erfc(st.c2 * du * du) / du
                 };
                 let second = -2.0 * u * zeta.powf(st.n) * st.c2 * g;
-                w * st.c1 * (first + second)
+                st.c1 * (first + second)
             };
             let mut g_acc = 0.0;
             for k in 0..=cells {
@@ -129,13 +172,14 @@ impl HeightTables {
         u * u
     }
 
-    /// `M_j(zeta)` into `m[j]` and `G_j(zeta)` into `g[j]` for stations
-    /// `lo..=hi`.
+    /// `weights[j] f_j(zeta)` into `m[j]` and `weights[j] F_j(zeta)` into
+    /// `g[j]` for stations `lo..=hi`.
     pub(super) fn eval(
         &self,
         zeta: f64,
         lo: usize,
         hi: usize,
+        weights: &[f64],
         m: &mut [f64; MAX_STATIONS],
         g: &mut [f64; MAX_STATIONS],
     ) {
@@ -148,8 +192,9 @@ impl HeightTables {
                 return;
             };
             // Slopes are pre-scaled by the cell width.
-            m[j] = interpolate_hermite(h, a[0], a[1], b[0], b[1], 1.0);
-            g[j] = interpolate_hermite(h, a[2], a[3], b[2], b[3], 1.0);
+            let w = weights.get(j).copied().unwrap_or(0.0);
+            m[j] = w * interpolate_hermite(h, a[0], a[1], b[0], b[1], 1.0);
+            g[j] = w * interpolate_hermite(h, a[2], a[3], b[2], b[3], 1.0);
         }
     }
 

@@ -1,0 +1,463 @@
+//! The unmeasured parts of a vortex as named parameters: what each means,
+//! its default (the behaviour before any fit), its physical bounds, and how
+//! to read and set it on a [`VortexConfig`] (docs/design.md §14).
+//!
+//! The study measured Vz, the low-swirl profiles and the drag it flew with,
+//! but printed only parts of them. Each part it did not print, or printed as
+//! a fit, is a parameter here, set in the vortex file's `[parameters]` table
+//! (or the top-level `core_radius_m` / `v_theta_max_mps`):
+//!
+//! | name | meaning | default | bounds |
+//! |---|---|---|---|
+//! | `rc` | core radius (radius of peak Vtheta), m | file | 0.10..0.90 |
+//! | `vmax` | peak tangential speed, m/s | file | 1..15 |
+//! | `decay_exponent` | `b` of Eq. 3.3, `Vtheta = 1.2 Vmax (r/rc)^-b` outside | 0.9 | 0.3..1.5 |
+//! | `floor_layer_m` | depth of a near-floor layer where Vtheta falls to 0, `1 - exp(-z/d)` | 0 (none) | 0..0.30 |
+//! | `vr_scale_J` | multiplier of Table 3.1 station J's Vr (sign included) | 1 | -3..3 |
+//! | `updraft_mps` | peak speed of the annular updraft | 0 | -6..6 |
+//! | `updraft_radius_m` | radius of the annulus' peak | 0.40 | 0..0.90 |
+//! | `updraft_width_m` | Gaussian half-width of the annulus | 0.20 | 0.05..0.90 |
+//! | `updraft_depth_m` | near-floor depth over which it rises from 0 | 0.05 | 0.01..0.50 |
+//! | `updraft_peak_m` | height of its peak | 0.30 | 0.05..1.50 |
+//! | `cd_scale` | multiplier of the sphere Cd and every cylinder coefficient | 1 | 0.5..2 |
+//!
+//! The bounds come from the simulator: its fan duct is 1.83 m across, so no
+//! core or annulus lies beyond 0.9 m; Table 2.1's peak speeds are 6.9-9.7
+//! m/s; its flow rate `Q` (7.6 m^3/s for Vane 5) spread over the duct is a
+//! mean updraft of about 3 m/s, and an annulus may run twice that (the
+//! updraft's flux is also checked against `flow_rate_m3ps` when the file
+//! gives it). Vr scales beyond 3 would make the radial flow faster than the
+//! swirl. Left to callers: choosing which parameters to free and fitting
+//! them ([`crate::fit`]).
+
+use super::config::VortexConfig;
+use super::error::ParamError;
+use super::thesis::TABLE_3_1;
+use super::ModelKind;
+use serde::Deserialize;
+
+/// Default outer decay exponent (Eq. 3.3).
+pub const DEFAULT_DECAY_EXPONENT: f64 = 0.9;
+/// Default radius of the updraft annulus' peak, m (the Vane-5 core radius).
+pub const DEFAULT_UPDRAFT_RADIUS_M: f64 = 0.40;
+/// Default half-width of the annulus, m.
+pub const DEFAULT_UPDRAFT_WIDTH_M: f64 = 0.20;
+/// Default near-floor depth of the updraft, m.
+pub const DEFAULT_UPDRAFT_DEPTH_M: f64 = 0.05;
+/// Default height of the updraft's peak, m.
+pub const DEFAULT_UPDRAFT_PEAK_M: f64 = 0.30;
+
+/// How the parametric updraft combines with the model's own Vz.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UpdraftMode {
+    /// Added to the model's Vz, with the radial flow that feeds it by
+    /// continuity (the field stays divergence-free).
+    #[default]
+    Add,
+    /// Replaces the model's Vz (its radial flow is kept, so continuity no
+    /// longer holds: said in the run header).
+    Replace,
+}
+
+/// `[parameters]`: the unmeasured parts of the wind (module docs).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParametersConfig {
+    /// `b` of Eq. 3.3.
+    #[serde(default = "default_decay")]
+    pub decay_exponent: f64,
+    /// Near-floor layer depth of Vtheta, m (0: none).
+    #[serde(default)]
+    pub floor_layer_m: f64,
+    /// Vr multiplier per radial station (None: all 1).
+    #[serde(default)]
+    pub vr_scale: Option<Vec<f64>>,
+    /// Add to or replace the model's Vz.
+    #[serde(default)]
+    pub updraft_mode: UpdraftMode,
+    /// Peak updraft speed, m/s (0: none).
+    #[serde(default)]
+    pub updraft_mps: f64,
+    /// Radius of the annulus' peak, m.
+    #[serde(default = "default_updraft_radius")]
+    pub updraft_radius_m: f64,
+    /// Half-width of the annulus, m.
+    #[serde(default = "default_updraft_width")]
+    pub updraft_width_m: f64,
+    /// Near-floor depth, m.
+    #[serde(default = "default_updraft_depth")]
+    pub updraft_depth_m: f64,
+    /// Height of the peak, m.
+    #[serde(default = "default_updraft_peak")]
+    pub updraft_peak_m: f64,
+    /// Multiplier of the aerodynamic coefficients.
+    #[serde(default = "one")]
+    pub cd_scale: f64,
+    /// The simulator's flow rate `Q`, m^3/s (Table 2.1), for the flux check.
+    #[serde(default)]
+    pub flow_rate_m3ps: Option<f64>,
+}
+
+fn default_decay() -> f64 {
+    DEFAULT_DECAY_EXPONENT
+}
+fn default_updraft_radius() -> f64 {
+    DEFAULT_UPDRAFT_RADIUS_M
+}
+fn default_updraft_width() -> f64 {
+    DEFAULT_UPDRAFT_WIDTH_M
+}
+fn default_updraft_depth() -> f64 {
+    DEFAULT_UPDRAFT_DEPTH_M
+}
+fn default_updraft_peak() -> f64 {
+    DEFAULT_UPDRAFT_PEAK_M
+}
+fn one() -> f64 {
+    1.0
+}
+
+impl Default for ParametersConfig {
+    fn default() -> Self {
+        ParametersConfig {
+            decay_exponent: DEFAULT_DECAY_EXPONENT,
+            floor_layer_m: 0.0,
+            vr_scale: None,
+            updraft_mode: UpdraftMode::Add,
+            updraft_mps: 0.0,
+            updraft_radius_m: DEFAULT_UPDRAFT_RADIUS_M,
+            updraft_width_m: DEFAULT_UPDRAFT_WIDTH_M,
+            updraft_depth_m: DEFAULT_UPDRAFT_DEPTH_M,
+            updraft_peak_m: DEFAULT_UPDRAFT_PEAK_M,
+            cd_scale: 1.0,
+            flow_rate_m3ps: None,
+        }
+    }
+}
+
+/// Which value a parameter is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamSlot {
+    /// `core_radius_m`.
+    CoreRadius,
+    /// `v_theta_max_mps`.
+    VThetaMax,
+    /// `parameters.decay_exponent`.
+    DecayExponent,
+    /// `parameters.floor_layer_m`.
+    FloorLayer,
+    /// `parameters.vr_scale[j]` (0-based station).
+    VrScale(usize),
+    /// `parameters.updraft_mps`.
+    UpdraftSpeed,
+    /// `parameters.updraft_radius_m`.
+    UpdraftRadius,
+    /// `parameters.updraft_width_m`.
+    UpdraftWidth,
+    /// `parameters.updraft_depth_m`.
+    UpdraftDepth,
+    /// `parameters.updraft_peak_m`.
+    UpdraftPeak,
+    /// `parameters.cd_scale`.
+    CdScale,
+}
+
+/// One named parameter: its meaning, unit and physical bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamSpec {
+    /// The name `fit --free` takes.
+    pub name: String,
+    /// Which value.
+    pub slot: ParamSlot,
+    /// Unit, for tables.
+    pub unit: &'static str,
+    /// What it means, one line.
+    pub meaning: &'static str,
+    /// Lowest physical value.
+    pub min: f64,
+    /// Highest physical value.
+    pub max: f64,
+}
+
+/// Every name with its slot, unit, meaning and bounds; `vr_scale_J` for
+/// stations `J = 1..=stations`.
+pub fn param_specs(stations: usize) -> Vec<ParamSpec> {
+    let mut v = vec![
+        spec("rc", ParamSlot::CoreRadius, "m", "core radius (radius of peak Vtheta)", 0.10, 0.90),
+        spec("vmax", ParamSlot::VThetaMax, "m/s", "peak tangential speed", 1.0, 15.0),
+        spec("decay_exponent", ParamSlot::DecayExponent, "", "outer decay exponent b of Eq. 3.3 (Vtheta ~ r^-b beyond the core)", 0.3, 1.5),
+        spec("floor_layer_m", ParamSlot::FloorLayer, "m", "depth of the near-floor layer of Vtheta, 1 - exp(-z/d)", 0.0, 0.30),
+    ];
+    for j in 0..stations {
+        v.push(ParamSpec {
+            name: format!("vr_scale_{}", j + 1),
+            slot: ParamSlot::VrScale(j),
+            unit: "",
+            meaning: "multiplier of this radial station's Vr (Eq. 3.4), sign included",
+            min: -3.0,
+            max: 3.0,
+        });
+    }
+    v.extend([
+        spec("updraft_mps", ParamSlot::UpdraftSpeed, "m/s", "peak speed of the annular updraft", -6.0, 6.0),
+        spec("updraft_radius_m", ParamSlot::UpdraftRadius, "m", "radius of the updraft annulus' peak", 0.0, 0.90),
+        spec("updraft_width_m", ParamSlot::UpdraftWidth, "m", "Gaussian half-width of the annulus", 0.05, 0.90),
+        spec("updraft_depth_m", ParamSlot::UpdraftDepth, "m", "near-floor depth over which the updraft rises from zero", 0.01, 0.50),
+        spec("updraft_peak_m", ParamSlot::UpdraftPeak, "m", "height of the updraft's peak", 0.05, 1.50),
+        spec("cd_scale", ParamSlot::CdScale, "", "multiplier of the sphere's Cd and the cylinder's coefficients", 0.5, 2.0),
+    ]);
+    v
+}
+
+fn spec(
+    name: &str,
+    slot: ParamSlot,
+    unit: &'static str,
+    meaning: &'static str,
+    min: f64,
+    max: f64,
+) -> ParamSpec {
+    ParamSpec {
+        name: name.to_string(),
+        slot,
+        unit,
+        meaning,
+        min,
+        max,
+    }
+}
+
+/// Other spellings accepted for a name (the file's keys).
+pub fn canonical_name(name: &str) -> &str {
+    match name {
+        "core_radius_m" => "rc",
+        "v_theta_max_mps" => "vmax",
+        other => other,
+    }
+}
+
+impl VortexConfig {
+    /// How many radial stations the thesis model has (0 for other models).
+    pub fn station_count(&self) -> usize {
+        match self.model {
+            ModelKind::Thesis => self
+                .radial
+                .as_ref()
+                .map_or(TABLE_3_1.len(), |r| r.r_over_rc.len()),
+            _ => 0,
+        }
+    }
+
+    /// The parameters this configuration's model has.
+    pub fn param_specs(&self) -> Vec<ParamSpec> {
+        let mut v = param_specs(self.station_count());
+        if self.model != ModelKind::Thesis {
+            v.retain(|s| s.slot != ParamSlot::DecayExponent);
+        }
+        v
+    }
+
+    /// The spec named `name` (either spelling), or why there is none.
+    pub fn param_spec(&self, name: &str) -> Result<ParamSpec, ParamError> {
+        let want = canonical_name(name);
+        if let Some(s) = self.param_specs().into_iter().find(|s| s.name == want) {
+            return Ok(s);
+        }
+        let known = param_specs(self.station_count().max(TABLE_3_1.len()));
+        let reason = if known.iter().any(|s| s.name == want) {
+            format!(
+                "is not a parameter of this vortex (model = \"{}\", {} radial stations)",
+                self.model.name(),
+                self.station_count()
+            )
+        } else {
+            format!(
+                "is not a parameter name; known: {}",
+                self.param_specs()
+                    .iter()
+                    .map(|s| s.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        };
+        Err(ParamError::new("parameter", name, reason))
+    }
+
+    /// The value in `slot`.
+    pub fn param(&self, slot: ParamSlot) -> f64 {
+        let p = &self.parameters;
+        match slot {
+            ParamSlot::CoreRadius => self.core_radius_m,
+            ParamSlot::VThetaMax => self.v_theta_max_mps,
+            ParamSlot::DecayExponent => p.decay_exponent,
+            ParamSlot::FloorLayer => p.floor_layer_m,
+            ParamSlot::VrScale(j) => p
+                .vr_scale
+                .as_ref()
+                .and_then(|v| v.get(j).copied())
+                .unwrap_or(1.0),
+            ParamSlot::UpdraftSpeed => p.updraft_mps,
+            ParamSlot::UpdraftRadius => p.updraft_radius_m,
+            ParamSlot::UpdraftWidth => p.updraft_width_m,
+            ParamSlot::UpdraftDepth => p.updraft_depth_m,
+            ParamSlot::UpdraftPeak => p.updraft_peak_m,
+            ParamSlot::CdScale => p.cd_scale,
+        }
+    }
+
+    /// Set the value in `slot` (checked by [`VortexConfig::validate`] and
+    /// [`VortexConfig::build`], not here).
+    pub fn set_param(&mut self, slot: ParamSlot, value: f64) {
+        let stations = self.station_count();
+        let p = &mut self.parameters;
+        match slot {
+            ParamSlot::CoreRadius => self.core_radius_m = value,
+            ParamSlot::VThetaMax => self.v_theta_max_mps = value,
+            ParamSlot::DecayExponent => p.decay_exponent = value,
+            ParamSlot::FloorLayer => p.floor_layer_m = value,
+            ParamSlot::VrScale(j) => {
+                let v = p.vr_scale.get_or_insert_with(|| vec![1.0; stations]);
+                if let Some(x) = v.get_mut(j) {
+                    *x = value;
+                }
+            }
+            ParamSlot::UpdraftSpeed => p.updraft_mps = value,
+            ParamSlot::UpdraftRadius => p.updraft_radius_m = value,
+            ParamSlot::UpdraftWidth => p.updraft_width_m = value,
+            ParamSlot::UpdraftDepth => p.updraft_depth_m = value,
+            ParamSlot::UpdraftPeak => p.updraft_peak_m = value,
+            ParamSlot::CdScale => p.cd_scale = value,
+        }
+    }
+
+    /// The multiplier of the aerodynamic coefficients (`parameters.cd_scale`).
+    pub fn cd_scale(&self) -> f64 {
+        self.parameters.cd_scale
+    }
+
+    /// Range checks of `[parameters]` (part of [`VortexConfig::validate`]).
+    pub(super) fn check_parameters(&self) -> Result<(), ParamError> {
+        let p = &self.parameters;
+        let finite_in = |key: &str, v: f64, lo: f64, hi: f64| -> Result<(), ParamError> {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(ParamError::new(
+                    format!("parameters.{key}"),
+                    v,
+                    format!("must be finite and in {lo}..={hi}"),
+                ))
+            }
+        };
+        if self.model == ModelKind::Thesis {
+            finite_in(
+                "decay_exponent",
+                p.decay_exponent,
+                super::thesis::MIN_DECAY_EXPONENT,
+                super::thesis::MAX_DECAY_EXPONENT,
+            )?;
+            if let Some(v) = &p.vr_scale {
+                if v.len() != self.station_count() {
+                    return Err(ParamError::new(
+                        "parameters.vr_scale",
+                        format!("{} values", v.len()),
+                        format!(
+                            "needs one value per radial station ({})",
+                            self.station_count()
+                        ),
+                    ));
+                }
+                if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(ParamError::new(
+                        format!("parameters.vr_scale[{i}]"),
+                        v[i],
+                        "must be finite",
+                    ));
+                }
+            }
+        } else {
+            if p.decay_exponent != DEFAULT_DECAY_EXPONENT {
+                return Err(ParamError::new(
+                    "parameters.decay_exponent",
+                    p.decay_exponent,
+                    format!("applies to model = \"thesis\" only, not \"{}\"", self.model.name()),
+                ));
+            }
+            if p.vr_scale.is_some() {
+                return Err(ParamError::new(
+                    "parameters.vr_scale",
+                    "[...]",
+                    format!("applies to model = \"thesis\" only, not \"{}\"", self.model.name()),
+                ));
+            }
+        }
+        finite_in("floor_layer_m", p.floor_layer_m, 0.0, f64::MAX)?;
+        finite_in("updraft_mps", p.updraft_mps, f64::MIN, f64::MAX)?;
+        finite_in("updraft_radius_m", p.updraft_radius_m, 0.0, f64::MAX)?;
+        for (key, v) in [
+            ("updraft_width_m", p.updraft_width_m),
+            ("updraft_depth_m", p.updraft_depth_m),
+            ("updraft_peak_m", p.updraft_peak_m),
+            ("cd_scale", p.cd_scale),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ParamError::new(
+                    format!("parameters.{key}"),
+                    v,
+                    "must be finite and > 0",
+                ));
+            }
+        }
+        if p.updraft_peak_m / p.updraft_depth_m > super::updraft::MAX_PEAK_OVER_DEPTH {
+            return Err(ParamError::new(
+                "parameters.updraft_peak_m",
+                p.updraft_peak_m,
+                format!(
+                    "must be at most {} times updraft_depth_m ({})",
+                    super::updraft::MAX_PEAK_OVER_DEPTH,
+                    p.updraft_depth_m
+                ),
+            ));
+        }
+        if let Some(q) = p.flow_rate_m3ps {
+            if !(q.is_finite() && q > 0.0) {
+                return Err(ParamError::new(
+                    "parameters.flow_rate_m3ps",
+                    q,
+                    "must be finite and > 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_name_reads_back_what_was_set() {
+        let mut c = VortexConfig::thesis_vane5();
+        for (k, s) in c.param_specs().into_iter().enumerate() {
+            let v = 0.5 * (s.min + s.max) + 0.001 * k as f64;
+            c.set_param(s.slot, v);
+            assert_eq!(c.param(s.slot), v, "{}", s.name);
+            assert!(s.min < s.max, "{}", s.name);
+        }
+        assert_eq!(c.param_spec("core_radius_m").map(|s| s.slot), Ok(ParamSlot::CoreRadius));
+    }
+
+    #[test]
+    fn unknown_and_foreign_names_are_refused() {
+        let c = VortexConfig::thesis_vane5();
+        let e = c.param_spec("vr_scale_9").map(|_| ()).unwrap_err();
+        assert!(e.reason.contains("not a parameter of this vortex"), "{}", e.reason);
+        let e = c.param_spec("nonsense").map(|_| ()).unwrap_err();
+        assert!(e.reason.contains("known: rc, vmax"), "{}", e.reason);
+        let r = VortexConfig::new(ModelKind::Rankine, 0.4, 9.7);
+        assert!(r.param_spec("decay_exponent").is_err());
+        assert!(r.param_spec("updraft_mps").is_ok());
+    }
+}
