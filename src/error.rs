@@ -93,6 +93,7 @@ input_fault_always!(
     crate::io::CsvError,
     crate::io::RigFileError,
     crate::io::case_toml::CaseError,
+    crate::io::batch::BatchError,
     crate::object::ObjectError,
     crate::gridmap::GridError,
     crate::triangulate::TriangulateError,
@@ -165,6 +166,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         crate::compare::CompareError,
         crate::track::TrackError,
         crate::equilibrium::rows::HangRowsError,
+        crate::fit::FitError,
     );
     None
 }

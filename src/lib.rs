@@ -22,6 +22,7 @@
 //! | wind fields: the study's vortex, analytic vortices, tables, translation | [`wind`] |
 //! | drag, pressure force and cylinder coefficients | [`aero`] |
 //! | Newton's law for the objects in the inertial vortex frame | [`flight`] |
+//! | Learning the unmeasured vortex parameters from experiments | [`fit`] |
 //! | generic trajectory machinery: state, integrators, run loop, ensembles | [`sim`] |
 //! | hanging-object equilibria (study Tables 3.2, 3.3) | [`equilibrium`] |
 //! | experiment against simulation: tables and figures | [`compare`] |
@@ -78,6 +79,7 @@ pub mod compare;
 pub mod detect;
 pub mod equilibrium;
 pub mod error;
+pub mod fit;
 pub mod flight;
 pub mod gridmap;
 pub mod interp;

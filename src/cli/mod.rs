@@ -12,6 +12,7 @@ pub mod detect_args;
 pub mod detect_grid;
 pub mod detect_object;
 pub mod exit;
+pub mod fit;
 pub mod format;
 pub mod hang;
 pub mod model_args;
@@ -52,6 +53,7 @@ enum Command {
     Simulate(simulate::Args),
     Compare(compare::Args),
     Hang(hang::Args),
+    Fit(fit::Args),
     Report(report::Args),
     Scale(scale::ScaleArgs),
     Swirl(scale::SwirlArgs),
@@ -76,6 +78,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Demo(a) => demo::run(a),
+        Command::Fit(a) => fit::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Track(a) => track::run(a),
         Command::DetectGrid(a) => detect_grid::run(a),

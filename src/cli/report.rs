@@ -5,8 +5,8 @@ use super::compare::build_run;
 use super::exit::usage;
 use super::model_args::{FlightArgs, ObjectArgs};
 use anyhow::{Context, Result};
+use debristrack::io::batch::read_batch;
 use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// Write a report folder comparing measured trajectories with the
@@ -54,24 +54,6 @@ pub struct Args {
     pub flight: FlightArgs,
 }
 
-/// A batch file.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Batch {
-    title: Option<String>,
-    #[serde(default)]
-    experiment: Vec<BatchEntry>,
-}
-
-/// One experiment of a batch.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BatchEntry {
-    name: Option<String>,
-    file: PathBuf,
-    case: Option<PathBuf>,
-}
-
 /// One experiment to fly: display name (None: as `build_run` chooses),
 /// file, and the object flags (with the case file resolved).
 struct Job {
@@ -80,37 +62,19 @@ struct Job {
     object: ObjectArgs,
 }
 
-fn resolve(base: &Path, p: &Path) -> PathBuf {
-    if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        base.join(p)
-    }
-}
-
-fn read_batch(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Job>)> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    let batch: Batch =
-        toml::from_str(&text).map_err(|e| usage(format!("{}: {e}", path.display())))?;
-    if batch.experiment.is_empty() {
-        return Err(usage(format!(
-            "{}: no [[experiment]] entries; a batch needs at least one",
-            path.display()
-        )));
-    }
-    let base = path.parent().unwrap_or(Path::new(""));
+fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Job>)> {
+    let batch = read_batch(path).map_err(|e| usage(e.to_string()))?;
     let jobs = batch
-        .experiment
+        .experiments
         .into_iter()
         .map(|e| {
             let mut o = object.clone();
-            if let Some(c) = &e.case {
-                o.case = Some(resolve(base, c));
+            if let Some(c) = e.case {
+                o.case = Some(c);
             }
             Job {
                 name: e.name,
-                file: resolve(base, &e.file),
+                file: e.file,
                 object: o,
             }
         })
@@ -136,7 +100,7 @@ fn report_err(e: ReportError) -> anyhow::Error {
 pub fn run(a: Args) -> Result<()> {
     check_output_dir(&a.out, a.force).map_err(report_err)?;
     let (batch_title, jobs) = match &a.batch {
-        Some(b) => read_batch(b, &a.flight.object)?,
+        Some(b) => read_jobs(b, &a.flight.object)?,
         None => {
             let jobs = a
                 .experiment
@@ -239,7 +203,7 @@ mod tests {
             "title = \"T\"\n[[experiment]]\nname = \"A\"\nfile = \"a.csv\"\ncase = \"sub/a.toml\"\n[[experiment]]\nfile = \"/abs/b.csv\"\n",
         )
         .expect("write");
-        let (title, jobs) = read_batch(&path, &no_object()).expect("batch");
+        let (title, jobs) = read_jobs(&path, &no_object()).expect("batch");
         assert_eq!(title.as_deref(), Some("T"));
         assert_eq!(jobs.len(), 2);
         assert_eq!(jobs[0].name.as_deref(), Some("A"));
@@ -254,18 +218,15 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("b.toml");
         std::fs::write(&path, "[[experiment]]\nfile = \"a.csv\"\ncolour = 1\n").expect("write");
-        let e = read_batch(&path, &no_object()).err().expect("unknown key");
+        let e = read_jobs(&path, &no_object()).err().expect("unknown key");
         let msg = format!("{e:#}");
         assert!(
-            msg.contains("b.toml")
-                && msg.contains("line 3")
-                && msg.contains("column 1")
-                && msg.contains("colour"),
+            msg.contains("b.toml:3:1") && msg.contains("colour"),
             "{msg}"
         );
         assert_eq!(crate::cli::exit::code_for(&e), 2);
         std::fs::write(&path, "title = \"x\"\n").expect("write");
-        let e = read_batch(&path, &no_object()).err().expect("no entries");
+        let e = read_jobs(&path, &no_object()).err().expect("no entries");
         assert!(format!("{e}").contains("no [[experiment]]"));
     }
 }

@@ -255,12 +255,10 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
             wind.as_ref(),
             scaled.as_ref().unwrap_or(&setup),
         )
-        .map_err(|source| {
-                HangRowsError::Solve {
-                    line: row.line,
-                    source,
-                }
-            })?;
+        .map_err(|source| HangRowsError::Solve {
+            line: row.line,
+            source,
+        })?;
         solved.push(Solved {
             row: *row,
             calculated_r_m: eq.r_m,

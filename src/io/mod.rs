@@ -12,6 +12,7 @@
 //! What the columns mean is documented in [`crate`]'s Conventions; what the
 //! numbers are checked against (lattices, geometry) is left to the stages.
 
+pub mod batch;
 pub mod case_toml;
 pub mod csv;
 pub mod csv_error;

@@ -184,10 +184,38 @@ pub struct ParamSpec {
 /// stations `J = 1..=stations`.
 pub fn param_specs(stations: usize) -> Vec<ParamSpec> {
     let mut v = vec![
-        spec("rc", ParamSlot::CoreRadius, "m", "core radius (radius of peak Vtheta)", 0.10, 0.90),
-        spec("vmax", ParamSlot::VThetaMax, "m/s", "peak tangential speed", 1.0, 15.0),
-        spec("decay_exponent", ParamSlot::DecayExponent, "", "outer decay exponent b of Eq. 3.3 (Vtheta ~ r^-b beyond the core)", 0.3, 1.5),
-        spec("floor_layer_m", ParamSlot::FloorLayer, "m", "depth of the near-floor layer of Vtheta, 1 - exp(-z/d)", 0.0, 0.30),
+        spec(
+            "rc",
+            ParamSlot::CoreRadius,
+            "m",
+            "core radius (radius of peak Vtheta)",
+            0.10,
+            0.90,
+        ),
+        spec(
+            "vmax",
+            ParamSlot::VThetaMax,
+            "m/s",
+            "peak tangential speed",
+            1.0,
+            15.0,
+        ),
+        spec(
+            "decay_exponent",
+            ParamSlot::DecayExponent,
+            "",
+            "outer decay exponent b of Eq. 3.3 (Vtheta ~ r^-b beyond the core)",
+            0.3,
+            1.5,
+        ),
+        spec(
+            "floor_layer_m",
+            ParamSlot::FloorLayer,
+            "m",
+            "depth of the near-floor layer of Vtheta, 1 - exp(-z/d)",
+            0.0,
+            0.30,
+        ),
     ];
     for j in 0..stations {
         v.push(ParamSpec {
@@ -200,12 +228,54 @@ pub fn param_specs(stations: usize) -> Vec<ParamSpec> {
         });
     }
     v.extend([
-        spec("updraft_mps", ParamSlot::UpdraftSpeed, "m/s", "peak speed of the annular updraft", -6.0, 6.0),
-        spec("updraft_radius_m", ParamSlot::UpdraftRadius, "m", "radius of the updraft annulus' peak", 0.0, 0.90),
-        spec("updraft_width_m", ParamSlot::UpdraftWidth, "m", "Gaussian half-width of the annulus", 0.05, 0.90),
-        spec("updraft_depth_m", ParamSlot::UpdraftDepth, "m", "near-floor depth over which the updraft rises from zero", 0.01, 0.50),
-        spec("updraft_peak_m", ParamSlot::UpdraftPeak, "m", "height of the updraft's peak", 0.05, 1.50),
-        spec("cd_scale", ParamSlot::CdScale, "", "multiplier of the sphere's Cd and the cylinder's coefficients", 0.5, 2.0),
+        spec(
+            "updraft_mps",
+            ParamSlot::UpdraftSpeed,
+            "m/s",
+            "peak speed of the annular updraft",
+            -6.0,
+            6.0,
+        ),
+        spec(
+            "updraft_radius_m",
+            ParamSlot::UpdraftRadius,
+            "m",
+            "radius of the updraft annulus' peak",
+            0.0,
+            0.90,
+        ),
+        spec(
+            "updraft_width_m",
+            ParamSlot::UpdraftWidth,
+            "m",
+            "Gaussian half-width of the annulus",
+            0.05,
+            0.90,
+        ),
+        spec(
+            "updraft_depth_m",
+            ParamSlot::UpdraftDepth,
+            "m",
+            "near-floor depth over which the updraft rises from zero",
+            0.01,
+            0.50,
+        ),
+        spec(
+            "updraft_peak_m",
+            ParamSlot::UpdraftPeak,
+            "m",
+            "height of the updraft's peak",
+            0.05,
+            1.50,
+        ),
+        spec(
+            "cd_scale",
+            ParamSlot::CdScale,
+            "",
+            "multiplier of the sphere's Cd and the cylinder's coefficients",
+            0.5,
+            2.0,
+        ),
     ]);
     v
 }
@@ -381,14 +451,20 @@ impl VortexConfig {
                 return Err(ParamError::new(
                     "parameters.decay_exponent",
                     p.decay_exponent,
-                    format!("applies to model = \"thesis\" only, not \"{}\"", self.model.name()),
+                    format!(
+                        "applies to model = \"thesis\" only, not \"{}\"",
+                        self.model.name()
+                    ),
                 ));
             }
             if p.vr_scale.is_some() {
                 return Err(ParamError::new(
                     "parameters.vr_scale",
                     "[...]",
-                    format!("applies to model = \"thesis\" only, not \"{}\"", self.model.name()),
+                    format!(
+                        "applies to model = \"thesis\" only, not \"{}\"",
+                        self.model.name()
+                    ),
                 ));
             }
         }
@@ -446,14 +522,21 @@ mod tests {
             assert_eq!(c.param(s.slot), v, "{}", s.name);
             assert!(s.min < s.max, "{}", s.name);
         }
-        assert_eq!(c.param_spec("core_radius_m").map(|s| s.slot), Ok(ParamSlot::CoreRadius));
+        assert_eq!(
+            c.param_spec("core_radius_m").map(|s| s.slot),
+            Ok(ParamSlot::CoreRadius)
+        );
     }
 
     #[test]
     fn unknown_and_foreign_names_are_refused() {
         let c = VortexConfig::thesis_vane5();
         let e = c.param_spec("vr_scale_9").map(|_| ()).unwrap_err();
-        assert!(e.reason.contains("not a parameter of this vortex"), "{}", e.reason);
+        assert!(
+            e.reason.contains("not a parameter of this vortex"),
+            "{}",
+            e.reason
+        );
         let e = c.param_spec("nonsense").map(|_| ()).unwrap_err();
         assert!(e.reason.contains("known: rc, vmax"), "{}", e.reason);
         let r = VortexConfig::new(ModelKind::Rankine, 0.4, 9.7);

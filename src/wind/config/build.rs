@@ -10,12 +10,12 @@ use crate::wind::baker_sterling::BakerSterlingVortex;
 use crate::wind::burgers_rott::BurgersRottVortex;
 use crate::wind::cubic::WithCubicPressure;
 use crate::wind::error::{ParamError, WindError};
+use crate::wind::params::UpdraftMode;
 use crate::wind::rankine::RankineVortex;
 use crate::wind::thesis::ThesisVortex;
 use crate::wind::translating::{Translating, Translation};
-use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
-use crate::wind::params::UpdraftMode;
 use crate::wind::updraft::{Tuned, Updraft};
+use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
 use crate::wind::WindField;
 use crate::Vec3;
 

@@ -6,8 +6,8 @@
 //! building the field ([`super::build`]).
 
 use crate::wind::cubic::EQ_3_18;
-use crate::wind::thesis::{RadialStation, TABLE_3_1};
 use crate::wind::params::ParametersConfig;
+use crate::wind::thesis::{RadialStation, TABLE_3_1};
 use crate::wind::DEFAULT_AIR_DENSITY_KGPM3;
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -59,8 +59,8 @@ mod vertical;
 pub(crate) use radial::validate_stations;
 pub use radial::{RadialStation, MAX_STATIONS, TABLE_3_1};
 pub use tangential::{
-    v_theta_shape, TangentialShape, MAX_DECAY_EXPONENT, MIN_DECAY_EXPONENT, FLAT_END_OVER_RC, FLAT_END_PRINTED_OVER_RC, OUTER_COEFFICIENT,
-    OUTER_EXPONENT,
+    v_theta_shape, TangentialShape, FLAT_END_OVER_RC, FLAT_END_PRINTED_OVER_RC, MAX_DECAY_EXPONENT,
+    MIN_DECAY_EXPONENT, OUTER_COEFFICIENT, OUTER_EXPONENT,
 };
 pub use vertical::{ERFC_NEGLIGIBLE_ARG, MIN_TABLE_CELLS, TABLE_CELLS, Z_OVER_RC_TABLE_CAP};
 
@@ -153,7 +153,11 @@ impl ThesisVortex {
     /// has 0.9) and each station's Vr multiplied by `vr_scale[j]` (sign
     /// included; Vz follows by continuity). `vr_scale` needs one value per
     /// station.
-    pub fn with_tuning(mut self, decay_exponent: f64, vr_scale: &[f64]) -> Result<Self, ParamError> {
+    pub fn with_tuning(
+        mut self,
+        decay_exponent: f64,
+        vr_scale: &[f64],
+    ) -> Result<Self, ParamError> {
         self.shape = TangentialShape::with_decay_exponent(decay_exponent).ok_or_else(|| {
             ParamError::new(
                 "parameters.decay_exponent",
@@ -165,7 +169,10 @@ impl ThesisVortex {
             return Err(ParamError::new(
                 "parameters.vr_scale",
                 format!("{} values", vr_scale.len()),
-                format!("needs one value per radial station ({})", self.stations.len()),
+                format!(
+                    "needs one value per radial station ({})",
+                    self.stations.len()
+                ),
             ));
         }
         if let Some(i) = vr_scale.iter().position(|s| !s.is_finite()) {

@@ -1,0 +1,439 @@
+//! `debristrack fit`: learn the unmeasured vortex parameters from measured
+//! flights and hanging tables, with standard errors and cross-validation.
+
+use super::exit::usage;
+use super::model_args::{ForceArgs, DEFAULT_VORTEX};
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use debristrack::aero::drag_fast::FastDragCurve;
+use debristrack::aero::DragCurve;
+use debristrack::fit::data::{check_points, free_params, load_flights, load_hang, parse_bound};
+use debristrack::fit::problem::Weights;
+use debristrack::fit::vortex_out::{fitted_vortex_text, Provenance};
+use debristrack::fit::write::{csv, json, markdown, table_rows};
+use debristrack::fit::{
+    recommended_free, run_fit, FitOptions, FitReport, FitRequest, Item, Problem,
+};
+use debristrack::io::batch::read_batch;
+use debristrack::io::{ensure_not_input, Output};
+use debristrack::units::parse_length_m;
+use debristrack::wind::VortexConfig;
+use std::path::{Path, PathBuf};
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FitFormat {
+    /// Markdown: parameters, correlations, warnings, residual tables.
+    Md,
+    /// CSV: the residual table (one row per frame quantity or hanging row).
+    Csv,
+    /// JSON: everything.
+    Json,
+}
+
+/// Cross-validation scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CrossValidate {
+    /// Leave one out: each experiment (flights) or row (hanging tables) is
+    /// predicted by a fit made without it.
+    Loo,
+}
+
+/// Estimate the parts of the vortex the study measured but did not print
+/// (Vz, the low-swirl profiles, the drag it flew with) from experiments, by
+/// bounded Levenberg-Marquardt least squares from several starts.
+///
+/// Data: flights from a batch file (--batch, as `report --batch`; each
+/// entry needs its case, and may give final_time_s and final_velocity_mps,
+/// the measured landing time and speed, which become residuals too), and
+/// hanging tables (--hang, shaped like the study's Tables 3.2 and 3.3; each
+/// row in the --vortex-dir file of its swirl ratio, with the row's Vmax).
+/// Residuals are (predicted - measured) / sigma at the experimental frame
+/// times: x, y, z for a track, the radial location for a bare series. After
+/// a simulated landing the object stays where it landed, so a model that
+/// lands early pays for every frame it misses.
+///
+/// Parameters (--free; without it the recommended set for the data is used
+/// and named on stderr): rc, vmax, decay_exponent, floor_layer_m,
+/// vr_scale_1..vr_scale_4, updraft_mps, updraft_radius_m, updraft_width_m,
+/// updraft_depth_m, updraft_peak_m, cd_scale. Each has physical default
+/// bounds (printed in the report); --bound NAME=MIN:MAX narrows them.
+///
+/// The report gives each estimate with its standard error (scaled by the
+/// residuals' spread), the correlation matrix, warnings for parameters the
+/// data cannot determine or that end on a bound, and the residual tables
+/// with the starting values, fitted (in-sample) and, with --cross-validate
+/// loo, left out. --predict TABLE.csv adds rows that are predicted, never
+/// fitted (e.g. fit on the spheres, predict the cylinders). --write-vortex
+/// writes the fitted vortex file with its provenance, for simulate,
+/// compare, report and hang.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  debristrack fit --batch samples/thesis/tests.toml --cross-validate loo\n  debristrack fit --batch samples/thesis/tests.toml --free updraft_mps,updraft_radius_m --write-vortex my-vortex.toml\n  debristrack fit --hang samples/thesis/hang-spheres.csv --per-swirl --cross-validate loo --format csv\n  debristrack fit --hang samples/thesis/hang-spheres.csv --per-swirl --predict samples/thesis/hang-cylinders.csv"
+)]
+pub struct Args {
+    /// Measured flights: a batch TOML (as `report --batch`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub batch: Option<PathBuf>,
+    /// A hanging table to fit (repeatable).
+    #[arg(long, value_name = "TABLE.csv")]
+    pub hang: Vec<PathBuf>,
+    /// A hanging table to predict, not fit (repeatable).
+    #[arg(long, value_name = "TABLE.csv")]
+    pub predict: Vec<PathBuf>,
+    /// Free parameters, comma-separated (default: the recommended set).
+    #[arg(long, value_name = "P1,P2", value_delimiter = ',')]
+    pub free: Vec<String>,
+    /// Narrow a parameter's bounds, NAME=MIN:MAX (repeatable).
+    #[arg(long, value_name = "NAME=MIN:MAX")]
+    pub bound: Vec<String>,
+    /// Fit each swirl ratio of the hanging rows on its own.
+    #[arg(long)]
+    pub per_swirl: bool,
+    /// Use only hanging rows at this swirl ratio.
+    #[arg(long)]
+    pub swirl: Option<f64>,
+    /// Cross-validate.
+    #[arg(long, value_enum)]
+    pub cross_validate: Option<CrossValidate>,
+    /// Vortex of the flights.
+    #[arg(long, value_name = "V.toml", default_value = DEFAULT_VORTEX)]
+    pub vortex: PathBuf,
+    /// Folder of the hanging rows' vortex files (vortex-*.toml with a swirl_ratio).
+    #[arg(long, value_name = "DIR", default_value = "calibration")]
+    pub vortex_dir: PathBuf,
+    /// Height of the hanging rows' suspension point above the floor.
+    #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
+    pub suspension_height: f64,
+    #[command(flatten)]
+    pub forces: ForceArgs,
+    /// Number of starts (the file's values, then random points inside the bounds).
+    #[arg(long, default_value_t = debristrack::fit::solve::DEFAULT_STARTS)]
+    pub starts: usize,
+    /// Seed of the random starts.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Sigma of a tracked position or radial location (weights its residual).
+    #[arg(long, default_value = "10mm", value_parser = parse_length_m)]
+    pub sigma_position: f64,
+    /// Sigma of a landing time, s.
+    #[arg(long, default_value_t = debristrack::fit::problem::DEFAULT_SIGMA_FINAL_TIME_S)]
+    pub sigma_final_time: f64,
+    /// Sigma of a landing speed, m/s.
+    #[arg(long, default_value_t = debristrack::fit::problem::DEFAULT_SIGMA_FINAL_VELOCITY_MPS)]
+    pub sigma_final_velocity: f64,
+    /// Sigma of a hanging radius.
+    #[arg(long, default_value = "10mm", value_parser = parse_length_m)]
+    pub sigma_hang_radius: f64,
+    /// Write the fitted vortex file here (a folder when fitting per swirl).
+    #[arg(long, value_name = "OUT.toml")]
+    pub write_vortex: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = FitFormat::Md)]
+    pub format: FitFormat,
+    /// Output file (default: standard output).
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: Option<PathBuf>,
+}
+
+/// Run `fit`.
+pub fn run(a: Args) -> Result<()> {
+    for (name, v) in [
+        ("--sigma-position", a.sigma_position),
+        ("--sigma-final-time", a.sigma_final_time),
+        ("--sigma-final-velocity", a.sigma_final_velocity),
+        ("--sigma-hang-radius", a.sigma_hang_radius),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(usage(format!("{name} must be a positive number, not {v}")));
+        }
+    }
+    if a.starts == 0 {
+        return Err(usage("--starts needs at least 1"));
+    }
+    let mut items: Vec<Item> = Vec::new();
+    let mut data = Vec::new();
+    let flight_vortex = if a.batch.is_some() {
+        Some(
+            VortexConfig::read(&a.vortex)
+                .with_context(|| format!("reading {}", a.vortex.display()))?,
+        )
+    } else {
+        None
+    };
+    if let (Some(b), Some(v)) = (&a.batch, &flight_vortex) {
+        let batch = read_batch(b)?;
+        data.push(format!("batch file {}", b.display()));
+        for e in &batch.experiments {
+            data.push(format!(
+                "experiment {}{}{}",
+                e.file.display(),
+                e.final_time_s
+                    .map_or(String::new(), |t| format!(", final time {t} s")),
+                e.final_velocity_mps
+                    .map_or(String::new(), |v| format!(", final velocity {v} m/s"))
+            ));
+        }
+        items.extend(load_flights(&batch, v)?);
+    }
+    for t in &a.hang {
+        items.extend(load_hang(t, &a.vortex_dir, a.swirl)?);
+        data.push(format!("hanging table {}", t.display()));
+    }
+    let mut predict = Vec::new();
+    for t in &a.predict {
+        predict.extend(load_hang(t, &a.vortex_dir, a.swirl)?);
+        data.push(format!("predicted (not fitted) table {}", t.display()));
+    }
+    if items.is_empty() {
+        return Err(usage(
+            "no data: give --batch FILE.toml (flights) and/or --hang TABLE.csv",
+        ));
+    }
+    let has_flights = items.iter().any(|i| matches!(i, Item::Flight(_)));
+    let names: Vec<String> = if a.free.is_empty() {
+        let rec: Vec<String> = recommended_free(has_flights)
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        eprintln!(
+            "fit: no --free given; freeing the recommended set for {}: {}",
+            if has_flights {
+                "flights"
+            } else {
+                "hanging tables"
+            },
+            rec.join(",")
+        );
+        rec
+    } else {
+        a.free.iter().map(|s| s.trim().to_string()).collect()
+    };
+    let bounds = a
+        .bound
+        .iter()
+        .map(|b| parse_bound(b))
+        .collect::<Result<Vec<_>, _>>()?;
+    let all: Vec<Item> = items.iter().chain(&predict).cloned().collect();
+    let free = free_params(&names, &bounds, &all)?;
+    check_points(&items, free.len())?;
+    let mut inputs: Vec<&Path> = vec![a.vortex.as_path()];
+    inputs.extend(a.batch.as_deref());
+    inputs.extend(a.hang.iter().map(PathBuf::as_path));
+    inputs.extend(a.predict.iter().map(PathBuf::as_path));
+    for o in a.output.iter().chain(&a.write_vortex) {
+        ensure_not_input(o, &inputs).or_else(|e| {
+            if o.is_dir() && Some(o) == a.write_vortex.as_ref() {
+                Ok(())
+            } else {
+                Err(e)
+            }
+        })?;
+    }
+    let mut problem = Problem::new(items, free);
+    problem.weights = Weights {
+        position_m: a.sigma_position,
+        final_time_s: a.sigma_final_time,
+        final_velocity_mps: a.sigma_final_velocity,
+        hang_radius_m: a.sigma_hang_radius,
+    };
+    problem.drag = FastDragCurve::new(a.forces.drag_curve()?.as_ref());
+    problem.coefficients = a.forces.cylinder_table()?;
+    problem.pressure_force = !a.forces.no_pressure_force;
+    problem.suspension_height_m = a.suspension_height;
+    let options = FitOptions {
+        starts: a.starts,
+        seed: a.seed,
+    };
+    let report = run_fit(FitRequest {
+        problem,
+        per_swirl: a.per_swirl,
+        cross_validate: a.cross_validate.is_some(),
+        predict,
+        options,
+    })?;
+    let header = header_lines(&a, &report, &data);
+    print_summary(&report);
+    let text = match a.format {
+        FitFormat::Md => markdown(&report, &header),
+        FitFormat::Csv => csv(&report).map_err(usage)?,
+        FitFormat::Json => json(&report, &header),
+    };
+    if let Some(dest) = &a.write_vortex {
+        write_vortices(dest, &report, &data)?;
+    }
+    let mut out = Output::create(a.output.as_deref())?;
+    out.writer().write_all(text.as_bytes())?;
+    out.finish()?;
+    Ok(())
+}
+
+fn header_lines(a: &Args, report: &FitReport, data: &[String]) -> Vec<String> {
+    let p = &report.problem;
+    let mut h: Vec<String> = data.iter().map(|d| format!("data: {d}")).collect();
+    if a.batch.is_some() {
+        h.push(format!("flights' vortex: {}", a.vortex.display()));
+    }
+    if !a.hang.is_empty() {
+        h.push(format!(
+            "hanging rows' vortices: the files of {} by swirl ratio; suspension point {} m above the floor",
+            a.vortex_dir.display(),
+            a.suspension_height
+        ));
+    }
+    h.push(format!(
+        "objective: sum of ((predicted - measured) / sigma)^2; sigmas: position {} m, final time {} s, final velocity {} m/s, hanging radius {} m",
+        p.weights.position_m, p.weights.final_time_s, p.weights.final_velocity_mps, p.weights.hang_radius_m
+    ));
+    h.push(format!(
+        "free: {}",
+        p.free
+            .iter()
+            .map(|f| format!("{} in {}..{}", f.spec.name, f.min, f.max))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    h.push(format!(
+        "solver: Levenberg-Marquardt (levenberg-marquardt crate), bounds by a sine transform, {} starts (the file's values, then seeded random points, seed {}), forward-difference Jacobian",
+        report.options.starts, report.options.seed
+    ));
+    h.push(format!(
+        "force model: sphere drag {}; {}; {}; flights: adaptive Dormand-Prince, 3 s limit, exact wind",
+        p.drag.describe(),
+        p.coefficients.describe(),
+        if p.pressure_force { "pressure force on" } else { "pressure force off" }
+    ));
+    h.push(format!(
+        "cross-validation: {}",
+        if report.cross_validated {
+            "leave one out (each experiment or hanging row predicted by a fit without it)"
+        } else {
+            "none (give --cross-validate loo)"
+        }
+    ));
+    h.push(format!("debristrack {}", env!("CARGO_PKG_VERSION")));
+    h
+}
+
+fn print_summary(report: &FitReport) {
+    let rows = table_rows(report);
+    for g in &report.groups {
+        let r = &g.result;
+        let est: Vec<String> = report
+            .problem
+            .free
+            .iter()
+            .enumerate()
+            .map(|(k, f)| {
+                format!(
+                    "{} = {:.4}{}",
+                    f.spec.name,
+                    r.params[k],
+                    r.std_errors[k].map_or(" (no std error)".into(), |e| format!(" +- {e:.4}"))
+                )
+            })
+            .collect();
+        eprintln!(
+            "fit [{}]: {}; cost {:.3} -> {:.3}",
+            g.label,
+            est.join(", "),
+            r.initial_cost,
+            r.cost
+        );
+        for w in &r.warnings {
+            eprintln!("  warning: {w}");
+        }
+        let mine: Vec<_> = rows
+            .iter()
+            .filter(|t| t.group == g.label && t.role == "fitted")
+            .collect();
+        let mean = |f: &dyn Fn(&&&debristrack::fit::write::TableRow) -> Option<f64>| {
+            let v: Vec<f64> = mine
+                .iter()
+                .filter_map(|t| f(&t).map(|x| (100.0 * (x - t.measured) / t.measured).abs()))
+                .filter(|x| x.is_finite())
+                .collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let fmt = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.1} %"));
+        eprintln!(
+            "  mean |% diff|: starting values {}, fitted (in-sample) {}, leave-one-out {}",
+            fmt(mean(&|t| Some(t.default))),
+            fmt(mean(&|t| Some(t.fitted))),
+            fmt(mean(&|t| t.loo))
+        );
+    }
+}
+
+/// Write the fitted vortex file(s): one per group, each from its own base file.
+fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()> {
+    let several = report.groups.len() > 1;
+    for g in &report.groups {
+        let Some(&first) = g.items.first() else {
+            continue;
+        };
+        let base = report.problem.items[first].vortex();
+        let Some(src) = base.source_path() else {
+            return Err(usage(
+                "the starting vortex came from no file; nothing to rewrite",
+            ));
+        };
+        let text =
+            std::fs::read_to_string(src).with_context(|| format!("reading {}", src.display()))?;
+        let rows = table_rows(report);
+        let mine: Vec<_> = rows
+            .iter()
+            .filter(|t| t.group == g.label && t.role == "fitted")
+            .collect();
+        let mean = |pick: &dyn Fn(&debristrack::fit::write::TableRow) -> Option<f64>| {
+            let v: Vec<f64> = mine
+                .iter()
+                .filter_map(|t| pick(t).map(|x| (100.0 * (x - t.measured) / t.measured).abs()))
+                .filter(|x| x.is_finite())
+                .collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let prov = Provenance {
+            data: data.to_vec(),
+            objective: format!(
+                "least squares of (predicted - measured)/sigma, sigmas position {} m, final time {} s, final velocity {} m/s, hanging radius {} m; group {}",
+                report.problem.weights.position_m, report.problem.weights.final_time_s,
+                report.problem.weights.final_velocity_mps, report.problem.weights.hang_radius_m, g.label
+            ),
+            in_sample: vec![format!("mean |% diff| fitted {} (in-sample, not a validation)", mean(&|t| Some(t.fitted)).map_or("-".into(), |x| format!("{x:.2} %")))],
+            cross_validation: match mean(&|t| t.loo) {
+                Some(x) => vec![format!("leave-one-out mean |% diff| {x:.2} %")],
+                None => vec!["not run".into()],
+            },
+            warnings: g.result.warnings.clone(),
+        };
+        let out_text = fitted_vortex_text(
+            src,
+            &text,
+            base,
+            &report.problem,
+            &g.result.params,
+            &g.result.std_errors,
+            &prov,
+        )?;
+        let path = if several || dest.is_dir() {
+            let stem = src
+                .file_stem()
+                .map_or("vortex".into(), |s| s.to_string_lossy().into_owned());
+            dest.join(format!("{stem}-fitted.toml"))
+        } else {
+            dest.to_path_buf()
+        };
+        if path == src {
+            return Err(usage(format!(
+                "{}: would overwrite the starting vortex file",
+                path.display()
+            )));
+        }
+        let mut out = Output::create(Some(&path))?;
+        out.writer().write_all(out_text.as_bytes())?;
+        out.finish()?;
+        eprintln!("fit: wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,190 @@
+//! Learning the unmeasured parts of a vortex from experiments: bounded
+//! least squares of named vortex parameters ([`crate::wind::params`]) to
+//! measured flights and hanging tables, with standard errors, correlations,
+//! identifiability warnings and leave-one-out cross-validation
+//! (docs/design.md §14). The study fitted nothing; its Eq. 3.1-3.4 are the
+//! starting model.
+//!
+//! * [`data`] reads the experiments (a batch file) and hanging tables into
+//!   [`problem::Item`]s.
+//! * [`problem`] predicts every observation for a parameter vector.
+//! * [`solve`] runs Levenberg-Marquardt from several starts and computes
+//!   the uncertainty.
+//! * [`cross`] does leave-one-out: each held-out item is predicted by a fit
+//!   made without it.
+//! * [`write`] renders Markdown, CSV and JSON; [`vortex_out`] writes the
+//!   fitted vortex file with its provenance.
+//!
+//! Left to callers: which parameters to free (a recommendation is in
+//! [`recommended_free`]) and where to write.
+
+pub mod cross;
+pub mod data;
+pub mod problem;
+pub mod run;
+pub mod solve;
+pub mod vortex_out;
+pub mod write;
+
+pub use problem::{FreeParam, Item, Problem, Weights};
+pub use run::{run_fit, FitGroup, FitReport, FitRequest};
+pub use solve::{fit, FitOptions, FitResult};
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// The free set `fit` uses for flights when `--free` is not given: the
+/// annular updraft the spheres need to stay aloft (its speed, radius and
+/// width) and the outflow at the core radius that carries them outward.
+pub const RECOMMENDED_FLIGHT_FREE: [&str; 4] = [
+    "updraft_mps",
+    "updraft_radius_m",
+    "updraft_width_m",
+    "vr_scale_1",
+];
+/// The free set for hanging tables: the core radius (not printed for the
+/// low-swirl vortices) and an updraft (the light spheres need an upward or
+/// outward force the printed profiles lack).
+pub const RECOMMENDED_HANG_FREE: [&str; 2] = ["rc", "updraft_mps"];
+
+/// The recommended free set for the data given.
+pub fn recommended_free(has_flights: bool) -> &'static [&'static str] {
+    if has_flights {
+        &RECOMMENDED_FLIGHT_FREE
+    } else {
+        &RECOMMENDED_HANG_FREE
+    }
+}
+
+/// Why a fit cannot be made.
+#[derive(Debug, Error)]
+pub enum FitError {
+    /// A parameter name the vortex model does not have.
+    #[error("free parameter {name:?} {reason}")]
+    Param {
+        /// As given.
+        name: String,
+        /// Why.
+        reason: String,
+    },
+    /// Bounds that leave no room.
+    #[error("bounds of {name}: min {min} must be below max {max}")]
+    Bounds {
+        /// Parameter.
+        name: String,
+        /// Lower.
+        min: f64,
+        /// Upper.
+        max: f64,
+    },
+    /// A malformed `--bound`.
+    #[error("--bound {text:?}: expected NAME=MIN:MAX with finite numbers, e.g. rc=0.2:0.6")]
+    BoundSyntax {
+        /// As given.
+        text: String,
+    },
+    /// An experiment with fewer points than free parameters.
+    #[error("{path}: {points} points, fewer than the {free} free parameters")]
+    TooFewPoints {
+        /// File.
+        path: PathBuf,
+        /// Points.
+        points: usize,
+        /// Free parameters.
+        free: usize,
+    },
+    /// Not more observations than free parameters overall.
+    #[error("{observations} observations cannot determine {free} free parameters")]
+    TooFewObservations {
+        /// Observations.
+        observations: usize,
+        /// Free parameters.
+        free: usize,
+    },
+    /// No free parameter.
+    #[error("no free parameters")]
+    NoFreeParameters,
+    /// An experiment without a case.
+    #[error("{path}: experiment {name:?} has no case file (object and start); add `case = ...` to its batch entry")]
+    NoCase {
+        /// Batch file.
+        path: PathBuf,
+        /// Experiment.
+        name: String,
+    },
+    /// A hanging row without a measured radius.
+    #[error("{path}:{line}: no measured_r_mm, so the row has nothing to fit")]
+    NoMeasured {
+        /// Table.
+        path: PathBuf,
+        /// Line.
+        line: usize,
+    },
+    /// A requested swirl ratio with no row.
+    #[error("{path}: no row has swirl ratio {swirl} (rows have {have})")]
+    NoRowsForSwirl {
+        /// Table.
+        path: PathBuf,
+        /// Swirl asked for.
+        swirl: f64,
+        /// Swirls present.
+        have: String,
+    },
+    /// A predicted row whose swirl ratio no fitted group has.
+    #[error("{path}:{line}: swirl ratio {swirl} has no fitted group (fitted: {fitted}); fit a table with rows at this swirl ratio or drop --per-swirl")]
+    NoGroupForSwirl {
+        /// Table.
+        path: PathBuf,
+        /// Line.
+        line: usize,
+        /// Swirl.
+        swirl: f64,
+        /// Groups fitted.
+        fitted: String,
+    },
+    /// `vmax` freed for hanging rows, which set it per row.
+    #[error(
+        "vmax is set by each hanging row (its v_theta_max_mps); it cannot be free in a hanging fit"
+    )]
+    VmaxInHang,
+    /// Nothing to fit.
+    #[error("no data: give --batch FILE.toml (flights) and/or --hang TABLE.csv")]
+    NoData,
+    /// Reading data failed.
+    #[error(transparent)]
+    Batch(#[from] crate::io::batch::BatchError),
+    /// A case file.
+    #[error(transparent)]
+    Case(#[from] crate::io::case_toml::CaseError),
+    /// An experiment file.
+    #[error(transparent)]
+    Compare(#[from] crate::compare::CompareError),
+    /// A hanging table.
+    #[error(transparent)]
+    Csv(#[from] crate::io::CsvError),
+    /// Hanging rows' vortex files or objects.
+    #[error(transparent)]
+    HangRows(#[from] crate::equilibrium::rows::HangRowsError),
+    /// The vortex.
+    #[error(transparent)]
+    Wind(#[from] crate::wind::WindError),
+    /// The fitted vortex file could not be written back as it was meant.
+    #[error("{path}: the fitted file does not read back as written ({why})")]
+    Rewrite {
+        /// File.
+        path: PathBuf,
+        /// What differs.
+        why: String,
+    },
+}
+
+impl crate::error::InputFault for FitError {
+    fn is_input_fault(&self) -> bool {
+        match self {
+            FitError::Compare(e) => crate::error::InputFault::is_input_fault(e),
+            FitError::HangRows(e) => e.is_usage(),
+            FitError::Rewrite { .. } => false,
+            _ => true,
+        }
+    }
+}

@@ -1,0 +1,177 @@
+//! A whole `fit` run: one fit per group of items (all items, or one group
+//! per swirl ratio), the observations before and after, leave-one-out when
+//! asked, and predictions of held-back tables (e.g. fit on the spheres,
+//! predict the cylinders).
+//!
+//! Left to callers: rendering ([`super::write`]) and the vortex file
+//! ([`super::vortex_out`]).
+
+use super::cross::{leave_one_out, HeldOut};
+use super::problem::{Item, ItemEval, Problem};
+use super::solve::{fit, FitOptions, FitResult};
+use super::FitError;
+use crate::equilibrium::rows::SWIRL_MATCH_TOL;
+
+/// What to fit.
+#[derive(Debug, Clone)]
+pub struct FitRequest {
+    /// Data, free parameters, weights, force model.
+    pub problem: Problem,
+    /// Fit each swirl ratio of the hanging rows on its own.
+    pub per_swirl: bool,
+    /// Run leave-one-out.
+    pub cross_validate: bool,
+    /// Items predicted, not fitted (by the group of their swirl ratio when
+    /// fitting per swirl, else by the one fit).
+    pub predict: Vec<Item>,
+    /// Solver options.
+    pub options: FitOptions,
+}
+
+/// One group's fit.
+#[derive(Debug, Clone)]
+pub struct FitGroup {
+    /// "all", or "swirl 0.08".
+    pub label: String,
+    /// Its swirl ratio, when fitted per swirl.
+    pub swirl: Option<f64>,
+    /// Items of the problem in the group.
+    pub items: Vec<usize>,
+    /// The fit.
+    pub result: FitResult,
+    /// Each item's observations with the starting values.
+    pub before: Vec<ItemEval>,
+    /// With the estimate.
+    pub after: Vec<ItemEval>,
+    /// Leave-one-out, when asked.
+    pub held_out: Option<Vec<HeldOut>>,
+    /// Predicted items (indices into [`FitReport::predicted`]) and their
+    /// observations before and with the estimate.
+    pub predictions: Vec<(usize, ItemEval, ItemEval)>,
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct FitReport {
+    /// The problem fitted.
+    pub problem: Problem,
+    /// The groups.
+    pub groups: Vec<FitGroup>,
+    /// The items predicted.
+    pub predicted: Vec<Item>,
+    /// Whether leave-one-out ran.
+    pub cross_validated: bool,
+    /// Solver options.
+    pub options: FitOptions,
+}
+
+fn swirl_of(item: &Item) -> Option<f64> {
+    match item {
+        Item::Hang(h) => Some(h.row.swirl_ratio),
+        Item::Flight(_) => None,
+    }
+}
+
+/// Run `req`.
+pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
+    let problem = &req.problem;
+    if problem.items.is_empty() {
+        return Err(FitError::NoData);
+    }
+    let mut groups: Vec<(String, Option<f64>, Vec<usize>)> = Vec::new();
+    if req.per_swirl {
+        for (i, item) in problem.items.iter().enumerate() {
+            let s = swirl_of(item);
+            match groups.iter_mut().find(|g| match (g.1, s) {
+                (Some(a), Some(b)) => (a - b).abs() <= SWIRL_MATCH_TOL,
+                (None, None) => true,
+                _ => false,
+            }) {
+                Some(g) => g.2.push(i),
+                None => groups.push((
+                    s.map_or("flights".into(), |s| format!("swirl {s}")),
+                    s,
+                    vec![i],
+                )),
+            }
+        }
+    } else {
+        groups.push(("all".into(), None, (0..problem.items.len()).collect()));
+    }
+    let mut out = Vec::with_capacity(groups.len());
+    for (label, swirl, items) in groups {
+        let result = fit(problem, &items, &req.options, None)?;
+        let before = items
+            .iter()
+            .map(|&i| problem.eval_item(i, &problem.initial(&[i])))
+            .collect();
+        let after = items
+            .iter()
+            .map(|&i| problem.eval_item(i, &result.params))
+            .collect();
+        let held_out = if req.cross_validate {
+            Some(leave_one_out(
+                problem,
+                &items,
+                &result.params,
+                &req.options,
+            )?)
+        } else {
+            None
+        };
+        out.push(FitGroup {
+            label,
+            swirl,
+            items,
+            result,
+            before,
+            after,
+            held_out,
+            predictions: Vec::new(),
+        });
+    }
+    // Predictions: evaluate each held-back item in a copy of the problem.
+    let mut side = problem.clone();
+    side.items = req.predict.clone();
+    for (k, item) in req.predict.iter().enumerate() {
+        let s = swirl_of(item);
+        let g = if req.per_swirl {
+            out.iter_mut().position(|g| match (g.swirl, s) {
+                (Some(a), Some(b)) => (a - b).abs() <= SWIRL_MATCH_TOL,
+                (None, None) => true,
+                _ => false,
+            })
+        } else {
+            Some(0)
+        };
+        let Some(g) = g else {
+            let (path, line) = match item {
+                Item::Hang(h) => (h.name.clone(), h.row.line),
+                Item::Flight(f) => (f.name.clone(), 0),
+            };
+            return Err(FitError::NoGroupForSwirl {
+                path: path
+                    .rsplit_once(':')
+                    .map_or(path.clone(), |p| p.0.to_string())
+                    .into(),
+                line,
+                swirl: s.unwrap_or(f64::NAN),
+                fitted: out
+                    .iter()
+                    .map(|g| g.label.clone())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        };
+        let before = side.eval_item(k, &side.initial(&[k]));
+        let after = side.eval_item(k, &out[g].result.params);
+        out[g].predictions.push((k, before, after));
+    }
+    Ok(FitReport {
+        problem: req.problem,
+        groups: out,
+        predicted: req.predict,
+        cross_validated: req.cross_validate,
+        options: req.options,
+    })
+}
