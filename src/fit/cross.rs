@@ -32,7 +32,7 @@ pub fn leave_one_out(
     let mut out = Vec::with_capacity(subset.len());
     for &held in subset {
         let rest: Vec<usize> = subset.iter().copied().filter(|&i| i != held).collect();
-        if problem.count_obs(&rest) <= problem.free.len() {
+        if problem.count_obs(&rest) < problem.free.len() {
             out.push(HeldOut {
                 item: held,
                 params: None,

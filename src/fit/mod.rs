@@ -33,15 +33,13 @@ pub use solve::{fit, FitOptions, FitResult};
 use std::path::PathBuf;
 use thiserror::Error;
 
-/// The free set `fit` uses for flights when `--free` is not given: the
-/// annular updraft the spheres need to stay aloft (its speed, radius and
-/// width) and the outflow at the core radius that carries them outward.
-pub const RECOMMENDED_FLIGHT_FREE: [&str; 4] = [
-    "updraft_mps",
-    "updraft_radius_m",
-    "updraft_width_m",
-    "vr_scale_1",
-];
+/// The free set `fit` uses for flights when `--free` is not given, chosen
+/// by leave-one-test-out error on the study's Tests 1 and 2 among the sets
+/// tried (docs/design.md §14): the radial flow at the core radius (its sign
+/// turns the core's continuity downdraft into an updraft), an annular
+/// updraft (speed and radius) and the drag multiplier.
+pub const RECOMMENDED_FLIGHT_FREE: [&str; 4] =
+    ["vr_scale_1", "updraft_mps", "updraft_radius_m", "cd_scale"];
 /// The free set for hanging tables: the core radius (not printed for the
 /// low-swirl vortices) and an updraft (the light spheres need an upward or
 /// outward force the printed profiles lack).
@@ -94,7 +92,7 @@ pub enum FitError {
         free: usize,
     },
     /// Not more observations than free parameters overall.
-    #[error("{observations} observations cannot determine {free} free parameters")]
+    #[error("{observations} observations cannot determine {free} free parameters; free fewer or add data")]
     TooFewObservations {
         /// Observations.
         observations: usize,
@@ -177,6 +175,9 @@ pub enum FitError {
         why: String,
     },
 }
+
+#[cfg(test)]
+mod tests;
 
 impl crate::error::InputFault for FitError {
     fn is_input_fault(&self) -> bool {

@@ -113,7 +113,7 @@ pub fn fit(
     if n == 0 {
         return Err(FitError::NoFreeParameters);
     }
-    if m <= n {
+    if m < n {
         return Err(FitError::TooFewObservations {
             observations: m,
             free: n,
@@ -150,8 +150,13 @@ pub fn fit(
     let cost = cost_of(&r);
     let j = jacobian(problem, subset, &best, &r);
     let dof = (m - n) as f64;
-    let s2 = cost / dof;
-    let (std_errors, correlation, condition, warnings) = uncertainty(problem, &best, &j, s2);
+    let s2 = if dof > 0.0 { cost / dof } else { f64::NAN };
+    let (std_errors, correlation, condition, mut warnings) = uncertainty(problem, &best, &j, s2);
+    if dof == 0.0 {
+        warnings.push(format!(
+            "{m} observations for {n} free parameters leave no degrees of freedom: the fit is exact and has no standard errors"
+        ));
+    }
     Ok(FitResult {
         params: best,
         std_errors,

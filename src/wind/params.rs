@@ -335,7 +335,10 @@ impl VortexConfig {
             return Ok(s);
         }
         let known = param_specs(self.station_count().max(TABLE_3_1.len()));
-        let reason = if known.iter().any(|s| s.name == want) {
+        let station = want
+            .strip_prefix("vr_scale_")
+            .is_some_and(|n| n.parse::<usize>().is_ok());
+        let reason = if station || known.iter().any(|s| s.name == want) {
             format!(
                 "is not a parameter of this vortex (model = \"{}\", {} radial stations)",
                 self.model.name(),

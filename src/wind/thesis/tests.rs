@@ -153,7 +153,7 @@ fn height_integral_of_a_linear_profile_is_exact() {
     let w = ThesisVortex::new(1.0, 1.0, &st, 1.2).unwrap();
     let top = w.tables.zeta_max();
     let (mut m, mut g) = ([0.0; MAX_STATIONS], [0.0; MAX_STATIONS]);
-    w.tables.eval(top, 0, 0, &mut m, &mut g);
+    w.tables.eval(top, 0, 0, &w.weights, &mut m, &mut g);
     let wgt = 2.0 * v_theta_shape(2.0);
     assert_relative_eq!(g[0], wgt / (4.0 * 3.74 * 3.74), max_relative = 1e-12);
 }
