@@ -21,6 +21,8 @@ pub enum Which {
     Sim(super::bench_sim::SimArgs),
     /// Decode vs decode + object detection on rendered 1920x1080 frames.
     Detect(DetectArgs),
+    /// A 4-parameter vortex fit to two flights with leave-one-out.
+    Fit(super::bench_fit::FitBenchArgs),
 }
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
@@ -230,5 +232,6 @@ pub fn run(a: Args) -> Result<()> {
         Which::Stereo(s) => stereo(&s),
         Which::Sim(s) => super::bench_sim::run(&s),
         Which::Detect(d) => detect(&d),
+        Which::Fit(f) => super::bench_fit::run(&f),
     }
 }

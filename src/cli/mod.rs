@@ -4,6 +4,7 @@
 //! or usage, 1 any other failure.
 
 pub mod bench;
+pub mod bench_fit;
 pub mod bench_sim;
 pub mod calibrate;
 pub mod compare;

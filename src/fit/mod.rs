@@ -23,6 +23,7 @@ pub mod data;
 pub mod problem;
 pub mod run;
 pub mod solve;
+pub mod synthetic;
 pub mod vortex_out;
 pub mod write;
 

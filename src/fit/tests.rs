@@ -11,77 +11,18 @@ use crate::rng::Rng;
 use crate::wind::VortexConfig;
 use crate::Vec3;
 
-/// Frame rate of the synthetic tracks, Hz (the study's cameras).
-const FRAME_HZ: f64 = 30.0;
-/// Frames per synthetic track (0.4 s).
-const FRAMES: usize = 13;
 /// Position noise, m.
 const NOISE_M: f64 = 0.002;
 
-fn sphere() -> ObjectSpec {
-    ObjectSpec::new(
-        ObjectKind::Sphere,
-        0.0254,
-        None,
-        0.00019,
-        RotationMode::Fixed,
-    )
-    .unwrap()
-}
-
-/// Flights from `starts` (r0, h0) with empty tracks, in the Vane-5 vortex.
-fn flights(starts: &[(f64, f64)]) -> Vec<Item> {
-    let o = sphere();
-    starts
-        .iter()
-        .enumerate()
-        .map(|(k, &(r0, h0))| {
-            let times: Vec<f64> = (0..FRAMES).map(|i| i as f64 / FRAME_HZ).collect();
-            Item::Flight(FlightItem {
-                name: format!("synthetic {k}"),
-                experiment: Experiment {
-                    source: format!("synthetic-{k}.csv").into(),
-                    radial_m: vec![0.0; times.len()],
-                    positions_m: Some(vec![Vec3::zeros(); times.len()]),
-                    times_s: times,
-                    thesis_m: None,
-                },
-                object: o,
-                start: StartSpec::new(&o, r0, h0, 0.0).unwrap(),
-                final_time_s: None,
-                final_velocity_mps: None,
-                vortex: VortexConfig::thesis_vane5(),
-            })
-        })
-        .collect()
-}
-
 fn problem(starts: &[(f64, f64)], free: &[&str]) -> Problem {
-    let items = flights(starts);
-    let names: Vec<String> = free.iter().map(|s| s.to_string()).collect();
-    let free = free_params(&names, &[], &items).unwrap();
-    Problem::new(items, free)
+    synthetic_problem(starts, free).unwrap()
 }
 
-/// Fill `p`'s tracks with its own prediction at `truth` plus noise.
 fn observe(p: &mut Problem, truth: &[f64], seed: u64) {
-    let mut rng = Rng::seed_from(seed);
     for i in 0..p.items.len() {
-        let e = p.eval_item(i, truth);
-        assert!(e.failure.is_none(), "{:?}", e.failure);
-        let Item::Flight(f) = &mut p.items[i] else {
-            unreachable!()
-        };
-        let ps = f.experiment.positions_m.as_mut().unwrap();
-        for (k, q) in ps.iter_mut().enumerate() {
-            *q = Vec3::new(
-                e.obs[3 * k].predicted + NOISE_M * rng.normal(),
-                e.obs[3 * k + 1].predicted + NOISE_M * rng.normal(),
-                e.obs[3 * k + 2].predicted + NOISE_M * rng.normal(),
-            );
-            f.experiment.radial_m[k] = q.norm();
-        }
+        assert!(p.eval_item(i, truth).failure.is_none());
     }
+    synthetic::observe(p, truth, NOISE_M, seed);
 }
 
 const STARTS: [(f64, f64); 3] = [(0.305, 0.2795), (0.381, 0.2795), (0.381, 0.1525)];
