@@ -122,7 +122,7 @@ pub fn free_params(
                 reason: "has a --bound but is not free".into(),
             });
         };
-        if !(lo < hi) {
+        if lo.partial_cmp(hi) != Some(std::cmp::Ordering::Less) {
             return Err(FitError::Bounds {
                 name: name.clone(),
                 min: *lo,

@@ -324,7 +324,7 @@ fn uncertainty(problem: &Problem, p: &[f64], j: &DMatrix<f64>, s2: f64) -> Uncer
     let mut warnings = Vec::new();
     let norms: Vec<f64> = (0..n).map(|c| j.column(c).norm()).collect();
     for (c, &nrm) in norms.iter().enumerate() {
-        if !(nrm > 0.0) {
+        if nrm.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             warnings.push(format!(
                 "{} is not determined by the data: changing it changes no residual",
                 names[c]

@@ -2,14 +2,9 @@
 //! standard errors, standard errors against the scatter over noise seeds,
 //! and the identifiability warning.
 
-use super::data::free_params;
-use super::problem::{FlightItem, Item, Problem};
+use super::problem::Problem;
 use super::solve::{fit, FitOptions};
-use crate::compare::Experiment;
-use crate::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
-use crate::rng::Rng;
-use crate::wind::VortexConfig;
-use crate::Vec3;
+use super::synthetic::{self, synthetic_problem};
 
 /// Position noise, m.
 const NOISE_M: f64 = 0.002;
