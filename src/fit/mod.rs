@@ -25,6 +25,7 @@ pub mod run;
 pub mod solve;
 pub mod synthetic;
 pub mod vortex_out;
+pub mod weights;
 pub mod write;
 
 pub use problem::{FreeParam, Item, Problem, Weights};

@@ -61,6 +61,7 @@
 mod build;
 mod schema;
 mod validate;
+mod validate_params;
 
 pub use schema::{
     BakerSterlingConfig, BurgersRottConfig, ModelKind, PressureConfig, PressureModel, RadialConfig,
