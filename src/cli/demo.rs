@@ -155,6 +155,12 @@ struct CompareFlags {
     flight: super::model_args::FlightArgs,
 }
 
+/// The as-printed vortex, compared beside the default (fitted) one.
+const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
+
+/// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio.
+const FITTED_LOW_SWIRL_DIR: &str = "calibration/fitted";
+
 /// Members of the demo's turbulent ensembles.
 const DEMO_ENSEMBLE: &str = "300";
 
@@ -178,27 +184,54 @@ fn compare_experiments(
     let mut runs = Vec::new();
     let thesis = samples.join("thesis");
     let sim_track = out.join("simflight-track.csv");
+    let printed = Some(PRINTED_VORTEX);
     let cases = [
         (
             "test1",
             thesis.join("test1.csv"),
             thesis.join("test1.toml"),
             true,
+            None,
+        ),
+        (
+            "test1-printed",
+            thesis.join("test1.csv"),
+            thesis.join("test1.toml"),
+            false,
+            printed,
         ),
         (
             "test2",
             thesis.join("test2.csv"),
             thesis.join("test2.toml"),
             true,
+            None,
         ),
-        ("simflight", sim_track, thesis.join("test2.toml"), false),
+        (
+            "test2-printed",
+            thesis.join("test2.csv"),
+            thesis.join("test2.toml"),
+            false,
+            printed,
+        ),
+        // Made by the simulator in the as-printed vortex: flown in it again.
+        (
+            "simflight",
+            sim_track,
+            thesis.join("test2.toml"),
+            false,
+            printed,
+        ),
     ];
-    for (name, exp, case, band) in cases {
+    for (name, exp, case, band, vortex) in cases {
         let mut words: Vec<String> = vec![
             "compare".into(),
             "--case".into(),
             case.display().to_string(),
         ];
+        if let Some(v) = vortex {
+            words.extend(["--vortex".into(), v.into()]);
+        }
         if band {
             words.extend([
                 "--ensemble".into(),
@@ -216,6 +249,10 @@ fn compare_experiments(
             &f.flight.model,
             &f.flight.ensemble,
         )?;
+        let mut run = run;
+        if vortex.is_some() {
+            run.name = format!("{} [as-printed vortex]", run.name);
+        }
         let path = out.join(format!("{name}-compare.md"));
         write_text(&path, &markdown(&run))?;
         let c = &run.comparison;
@@ -246,20 +283,37 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
         hang: super::hang::Args,
     }
     let mut lines = Vec::new();
-    for name in ["hang-spheres", "hang-cylinders"] {
-        let table = samples.join("thesis").join(format!("{name}.csv"));
-        let f = HangFlags::try_parse_from(["hang", "--table", &table.display().to_string()])
+    // As printed (the default folder), then the low-swirl vortices fitted
+    // to both tables (in-sample: see the README for the cross-validated figures).
+    for (dir, suffix, note) in [
+        ("calibration", "", "as-printed low-swirl vortices"),
+        (
+            FITTED_LOW_SWIRL_DIR,
+            "-fitted",
+            "fitted low-swirl vortices, in-sample",
+        ),
+    ] {
+        for name in ["hang-spheres", "hang-cylinders"] {
+            let table = samples.join("thesis").join(format!("{name}.csv"));
+            let f = HangFlags::try_parse_from([
+                "hang",
+                "--table",
+                &table.display().to_string(),
+                "--vortex-dir",
+                dir,
+            ])
             .map_err(|e| usage(e.to_string()))?;
-        let run = super::hang::solve_args(&f.hang)?;
-        let solved = &run.solved;
-        let path = out.join(format!("{name}.md"));
-        write_text(&path, &super::hang::markdown_of(solved, &run.models))?;
-        let worst = solved.iter().map(|s| s.percent().abs()).fold(0.0, f64::max);
-        lines.push(format!(
-            "{name}: {} rows, largest |% diff| of the equilibrium radius {worst:.1} % (study: 7.4 %; see README) -> {}",
-            solved.len(),
-            path.display()
-        ));
+            let run = super::hang::solve_args(&f.hang)?;
+            let solved = &run.solved;
+            let path = out.join(format!("{name}{suffix}.md"));
+            write_text(&path, &super::hang::markdown_of(solved, &run.models))?;
+            let worst = solved.iter().map(|s| s.percent().abs()).fold(0.0, f64::max);
+            lines.push(format!(
+                "{name}{suffix}: {} rows, largest |% diff| of the equilibrium radius {worst:.1} % ({note}; study: 7.4 %; see README) -> {}",
+                solved.len(),
+                path.display()
+            ));
+        }
     }
     Ok(lines)
 }

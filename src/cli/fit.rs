@@ -2,7 +2,7 @@
 //! flights and hanging tables, with standard errors and cross-validation.
 
 use super::exit::usage;
-use super::model_args::{ForceArgs, DEFAULT_VORTEX};
+use super::model_args::{ForceArgs, PRINTED_VORTEX};
 use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::aero::drag_fast::FastDragCurve;
@@ -97,7 +97,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub cross_validate: Option<CrossValidate>,
     /// Vortex of the flights.
-    #[arg(long, value_name = "V.toml", default_value = DEFAULT_VORTEX)]
+    #[arg(long, value_name = "V.toml", default_value = PRINTED_VORTEX)]
     pub vortex: PathBuf,
     /// Folder of the hanging rows' vortex files (vortex-*.toml with a swirl_ratio).
     #[arg(long, value_name = "DIR", default_value = "calibration")]

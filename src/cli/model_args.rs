@@ -19,8 +19,13 @@ use debristrack::units::{parse_length_m, parse_mass_kg};
 use debristrack::wind::{PressureModel, VortexConfig};
 use std::path::PathBuf;
 
-/// The vortex file shipped for the study's trajectory tests.
-pub const DEFAULT_VORTEX: &str = "calibration/vortex-vane5.toml";
+/// The default vortex of the flight commands: the study's Vane-5 vortex with
+/// its unmeasured parts fitted to Tests 1 and 2 (`debristrack fit`), which
+/// predicts each test better than the as-printed one when fitted on the
+/// other alone (README, "Accuracy and speed").
+pub const DEFAULT_VORTEX: &str = "calibration/vortex-vane5-fitted.toml";
+/// The study's Vane-5 vortex as printed (Eq. 3.1-3.4, continuity Vz, Eq. 3.18).
+pub const PRINTED_VORTEX: &str = "calibration/vortex-vane5.toml";
 /// Default turbulence intensities (inside, outside rc), fraction of the local wind speed.
 pub const DEFAULT_TURBULENCE: [f64; 2] = [0.20, 0.10];
 /// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
@@ -160,7 +165,8 @@ impl ForceArgs {
 /// Vortex and force-model choices.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {
-    /// Vortex description (TOML).
+    /// Vortex description (TOML). The default is fitted to the study's
+    /// Tests 1 and 2; the as-printed vortex is calibration/vortex-vane5.toml.
     #[arg(long, value_name = "V.toml", default_value = DEFAULT_VORTEX)]
     pub vortex: PathBuf,
     /// Vertical wind: as the vortex file says, or override.

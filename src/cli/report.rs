@@ -24,10 +24,12 @@ use std::path::{Path, PathBuf};
 ///
 /// --batch FILE.toml runs several experiments into one report with a
 /// summary table across them; its shape is shown below. The model flags
-/// apply to every experiment of a batch.
+/// apply to every experiment of a batch. --baseline-vortex V.toml flies each
+/// experiment a second time in that vortex, so a fitted and a default model
+/// stand side by side (each item's name ends in its vortex file's name).
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests"
+    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
 )]
 pub struct Args {
     /// A measured trajectory (track CSV or radial-location series); repeat for several.
@@ -50,6 +52,10 @@ pub struct Args {
     /// Page title (default: the batch file's title, or the experiment's name).
     #[arg(long)]
     pub title: Option<String>,
+    /// Also fly every experiment in this vortex and show it beside the
+    /// --vortex model (e.g. the as-printed vortex beside a fitted one).
+    #[arg(long, value_name = "V.toml")]
+    pub baseline_vortex: Option<PathBuf>,
     #[command(flatten)]
     pub flight: FlightArgs,
 }
@@ -115,42 +121,56 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     let mut items: Vec<ReportItem> = Vec::with_capacity(jobs.len());
+    let mut models = vec![(a.flight.model.clone(), None)];
+    if let Some(b) = &a.baseline_vortex {
+        let mut m = a.flight.model.clone();
+        m.vortex = b.clone();
+        models[0].1 = Some(stem(&a.flight.model.vortex));
+        models.push((m, Some(stem(b))));
+    }
+    let mut item_jobs: Vec<&Job> = Vec::new();
     for job in &jobs {
-        if !job.object.is_given() {
-            return Err(usage(format!(
+        for (model, label) in &models {
+            if !job.object.is_given() {
+                return Err(usage(format!(
                 "{}: give the object: --case FILE, or --object with --diameter and --mass (or `case` in the batch file)",
                 job.file.display()
             )));
+            }
+            let mut item = build_run(
+                &stem(&job.file),
+                &job.file,
+                &job.object,
+                &a.flight.start,
+                model,
+                &a.flight.ensemble,
+            )
+            .with_context(|| format!("experiment {}", job.file.display()))?;
+            if let Some(n) = &job.name {
+                item.name = n.clone();
+            }
+            if let Some(l) = label {
+                item.name = format!("{} [{l}]", item.name);
+            }
+            let mut extra = Vec::new();
+            if let Some(c) = &job.object.case {
+                extra.push(format!("case file: {}", c.display()));
+            }
+            extra.push(format!("vortex file: {}", model.vortex.display()));
+            if let Some(b) = &a.batch {
+                extra.push(format!("batch file: {}", b.display()));
+            }
+            // Before the version line, which closes the inputs.
+            let at = item.inputs.len().saturating_sub(1);
+            item.inputs.splice(at..at, extra);
+            items.push(item);
+            item_jobs.push(job);
         }
-        let mut item = build_run(
-            &stem(&job.file),
-            &job.file,
-            &job.object,
-            &a.flight.start,
-            &a.flight.model,
-            &a.flight.ensemble,
-        )
-        .with_context(|| format!("experiment {}", job.file.display()))?;
-        if let Some(n) = &job.name {
-            item.name = n.clone();
-        }
-        let mut extra = Vec::new();
-        if let Some(c) = &job.object.case {
-            extra.push(format!("case file: {}", c.display()));
-        }
-        extra.push(format!("vortex file: {}", a.flight.model.vortex.display()));
-        if let Some(b) = &a.batch {
-            extra.push(format!("batch file: {}", b.display()));
-        }
-        // Before the version line, which closes the inputs.
-        let at = item.inputs.len().saturating_sub(1);
-        item.inputs.splice(at..at, extra);
-        items.push(item);
     }
     // Tell repeated names apart by their files.
     for i in 0..items.len() {
         if items.iter().filter(|o| o.name == items[i].name).count() > 1 {
-            items[i].name = format!("{} ({})", items[i].name, stem(&jobs[i].file));
+            items[i].name = format!("{} ({})", items[i].name, stem(&item_jobs[i].file));
         }
     }
     let title = a

@@ -92,7 +92,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     pub case: Option<PathBuf>,
     /// With --path simulated: the vortex.
-    #[arg(long, value_name = "V.toml", default_value = super::model_args::DEFAULT_VORTEX)]
+    #[arg(long, value_name = "V.toml", default_value = super::model_args::PRINTED_VORTEX)]
     pub vortex: PathBuf,
     /// Also render what the cameras see: grid1.png, grid2.png (the dot grid),
     /// frames1/frame_NNNNN.png, frames2/... (grid removed: the object, a
