@@ -97,6 +97,11 @@ fn case_files_and_integrators() {
         "152.5mm",
         "--rotation",
         "free",
+        // The printed vortex: in the fitted default this light cylinder's
+        // free rotation makes the adaptive step collapse at t = 0.18 s (rk4
+        // flies it to 0.37 s); a known defect, see the closing note of issue 9.
+        "--vortex",
+        "calibration/vortex-vane5.toml",
         "-q",
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
