@@ -100,7 +100,11 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
     }
     let mut out = Vec::with_capacity(groups.len());
     for (label, swirl, items) in groups {
-        let result = fit(problem, &items, &req.options, None)?;
+        let mut result = fit(problem, &items, &req.options, None)?;
+        if let Some(&first) = items.first() {
+            let fitted = problem.vortex_at(problem.items[first].vortex(), &result.params);
+            result.warnings.extend(fitted.flux_warning());
+        }
         let before = items
             .iter()
             .map(|&i| problem.eval_item(i, &problem.initial(&[i])))

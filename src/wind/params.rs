@@ -404,6 +404,33 @@ impl VortexConfig {
         }
     }
 
+    /// The annular updraft the parameters describe (None when its speed is 0).
+    pub fn updraft(&self) -> Option<super::updraft::Updraft> {
+        let p = &self.parameters;
+        (p.updraft_mps != 0.0).then(|| {
+            super::updraft::Updraft::new(
+                p.updraft_mps,
+                p.updraft_radius_m,
+                p.updraft_width_m,
+                p.updraft_depth_m,
+                p.updraft_peak_m,
+            )
+        })
+    }
+
+    /// A warning when the updraft's volume flux through its peak height
+    /// exceeds the simulator's flow rate `parameters.flow_rate_m3ps` (Table
+    /// 2.1's Q), which no part of the flow can carry in a closed simulator.
+    pub fn flux_warning(&self) -> Option<String> {
+        let q = self.parameters.flow_rate_m3ps?;
+        let flux = self.updraft()?.peak_flux_m3ps();
+        (flux.abs() > q).then(|| {
+            format!(
+                "the updraft carries {flux:.2} m^3/s through its peak height, more than the simulator's flow rate Q = {q} m^3/s (parameters.flow_rate_m3ps): physically implausible, the family may be compensating for something it lacks"
+            )
+        })
+    }
+
     /// The multiplier of the aerodynamic coefficients (`parameters.cd_scale`).
     pub fn cd_scale(&self) -> f64 {
         self.parameters.cd_scale
@@ -427,6 +454,22 @@ mod tests {
             c.param_spec("core_radius_m").map(|s| s.slot),
             Ok(ParamSlot::CoreRadius)
         );
+    }
+
+    #[test]
+    fn an_updraft_beyond_the_flow_rate_is_flagged() {
+        let mut c = VortexConfig::thesis_vane5();
+        assert_eq!(c.flux_warning(), None);
+        c.parameters.updraft_mps = 6.0;
+        c.parameters.updraft_radius_m = 0.6;
+        c.parameters.updraft_width_m = 0.3;
+        assert_eq!(c.flux_warning(), None, "no Q given");
+        c.parameters.flow_rate_m3ps = Some(7.6);
+        let flux = c.updraft().map(|u| u.peak_flux_m3ps()).unwrap_or(0.0);
+        assert!(flux > 7.6, "{flux}");
+        assert!(c.flux_warning().is_some_and(|w| w.contains("Q = 7.6")));
+        c.parameters.flow_rate_m3ps = Some(100.0);
+        assert_eq!(c.flux_warning(), None);
     }
 
     #[test]

@@ -14,7 +14,7 @@ use crate::wind::params::UpdraftMode;
 use crate::wind::rankine::RankineVortex;
 use crate::wind::thesis::ThesisVortex;
 use crate::wind::translating::{Translating, Translation};
-use crate::wind::updraft::{Tuned, Updraft};
+use crate::wind::updraft::Tuned;
 use crate::wind::vz_table::{VerticalOverride, VzTable, WithVertical};
 use crate::wind::WindField;
 use crate::Vec3;
@@ -68,15 +68,7 @@ impl VortexConfig {
             _ => {}
         }
         let p = &self.parameters;
-        let updraft = (p.updraft_mps != 0.0).then(|| {
-            Updraft::new(
-                p.updraft_mps,
-                p.updraft_radius_m,
-                p.updraft_width_m,
-                p.updraft_depth_m,
-                p.updraft_peak_m,
-            )
-        });
+        let updraft = self.updraft();
         if p.floor_layer_m > 0.0 || updraft.is_some() || p.updraft_mode == UpdraftMode::Replace {
             field = Box::new(Tuned::new(field, p.floor_layer_m, updraft, p.updraft_mode));
         }
@@ -110,6 +102,9 @@ impl VortexConfig {
                 "aerodynamic coefficients times {} (parameters.cd_scale; applied by the force model)",
                 p.cd_scale
             ));
+        }
+        if let Some(w) = self.flux_warning() {
+            header.push(format!("warning: {w}"));
         }
         if let Some(prov) = &self.provenance {
             for (k, v) in prov {
