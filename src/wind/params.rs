@@ -460,6 +460,7 @@ mod tests {
     fn an_updraft_beyond_the_flow_rate_is_flagged() {
         let mut c = VortexConfig::thesis_vane5();
         assert_eq!(c.flux_warning(), None);
+        c.parameters.flow_rate_m3ps = None;
         c.parameters.updraft_mps = 6.0;
         c.parameters.updraft_radius_m = 0.6;
         c.parameters.updraft_width_m = 0.3;

@@ -239,6 +239,9 @@ pub struct VortexConfig {
     pub(super) origin: Origin,
 }
 
+/// The simulator's flow rate at the Vane-5 setting, m^3/s (Table 2.1).
+pub const VANE5_FLOW_RATE_M3PS: f64 = 7.6;
+
 fn default_air_density() -> f64 {
     DEFAULT_AIR_DENSITY_KGPM3
 }
@@ -272,7 +275,7 @@ impl VortexConfig {
 
     /// The built-in default: the same vortex as `calibration/vortex-vane5.toml`
     /// (rc 0.40 m, Vmax 9.7 m/s, swirl 0.65, Table 3.1, continuity Vz,
-    /// Eq. 3.18 pressure).
+    /// Eq. 3.18 pressure, flow rate Q = 7.6 m^3/s).
     pub fn thesis_vane5() -> Self {
         let mut c = VortexConfig::new(ModelKind::Thesis, 0.40, 9.7);
         c.swirl_ratio = Some(0.65);
@@ -282,6 +285,7 @@ impl VortexConfig {
             cubic: Some(EQ_3_18),
             cubic_clamp_m: None,
         };
+        c.parameters.flow_rate_m3ps = Some(VANE5_FLOW_RATE_M3PS);
         c.origin.built_in =
             Some("built-in Vane-5 default (the calibration/vortex-vane5.toml vortex)");
         c
