@@ -7,11 +7,15 @@ use common::{expect_2, run, text};
 use std::fs;
 
 #[test]
-fn sphere_table_leave_one_row_out_stays_within_ten_percent() {
+fn hanging_tables_leave_one_row_out_stay_within_ten_percent() {
+    // Tables 3.2 and 3.3 fitted jointly per swirl ratio, each row predicted
+    // by a fit without it.
     let o = run(&[
         "fit",
         "--hang",
         "samples/thesis/hang-spheres.csv",
+        "--hang",
+        "samples/thesis/hang-cylinders.csv",
         "--per-swirl",
         "--cross-validate",
         "loo",
@@ -23,7 +27,7 @@ fn sphere_table_leave_one_row_out_stays_within_ten_percent() {
     let err = text(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(
-        err.contains("recommended set for hanging tables: rc,updraft_mps"),
+        err.contains("recommended set for hanging tables: rc,updraft_mps,updraft_radius_m"),
         "{err}"
     );
     let out = text(&o.stdout);
@@ -51,7 +55,7 @@ fn sphere_table_leave_one_row_out_stays_within_ten_percent() {
                 .unwrap_or(f64::NAN)
         })
         .collect();
-    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.len(), 18);
     for (k, p) in rows.iter().enumerate() {
         assert!(p.abs() <= 10.0, "row {k}: {p} % ({out})");
     }

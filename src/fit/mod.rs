@@ -43,9 +43,11 @@ use thiserror::Error;
 pub const RECOMMENDED_FLIGHT_FREE: [&str; 4] =
     ["vr_scale_1", "updraft_mps", "updraft_radius_m", "cd_scale"];
 /// The free set for hanging tables: the core radius (not printed for the
-/// low-swirl vortices) and an updraft (the light spheres need an upward or
-/// outward force the printed profiles lack).
-pub const RECOMMENDED_HANG_FREE: [&str; 2] = ["rc", "updraft_mps"];
+/// low-swirl vortices) and an annular updraft's speed and radius (the light
+/// objects need an upward or outward force the printed profiles lack).
+/// Chosen by leave-one-row-out on Tables 3.2 and 3.3 fitted jointly per
+/// swirl ratio, among the sets tried (docs/design.md §14).
+pub const RECOMMENDED_HANG_FREE: [&str; 3] = ["rc", "updraft_mps", "updraft_radius_m"];
 
 /// The recommended free set for the data given.
 pub fn recommended_free(has_flights: bool) -> &'static [&'static str] {
