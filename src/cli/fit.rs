@@ -2,7 +2,7 @@
 //! flights and hanging tables, with standard errors and cross-validation.
 
 use super::exit::usage;
-use super::model_args::{ForceArgs, PRINTED_VORTEX};
+use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
 use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::aero::drag_fast::FastDragCurve;
@@ -10,9 +10,9 @@ use debristrack::aero::DragCurve;
 use debristrack::fit::data::{check_points, free_params, load_flights, load_hang, parse_bound};
 use debristrack::fit::problem::Weights;
 use debristrack::fit::vortex_out::{fitted_vortex_text, Provenance};
-use debristrack::fit::write::{csv, json, markdown, table_rows};
+use debristrack::fit::write::{csv, json, markdown, mean_abs_percent, table_rows, TableRow};
 use debristrack::fit::{
-    recommended_free, run_fit, FitOptions, FitReport, FitRequest, Item, Problem,
+    recommended_free, run_fit, FitGroup, FitOptions, FitReport, FitRequest, Item, Problem,
 };
 use debristrack::io::batch::read_batch;
 use debristrack::io::{ensure_not_input, Output};
@@ -99,12 +99,8 @@ pub struct Args {
     /// Vortex of the flights.
     #[arg(long, value_name = "V.toml", default_value = PRINTED_VORTEX)]
     pub vortex: PathBuf,
-    /// Folder of the hanging rows' vortex files (vortex-*.toml with a swirl_ratio).
-    #[arg(long, value_name = "DIR", default_value = "calibration")]
-    pub vortex_dir: PathBuf,
-    /// Height of the hanging rows' suspension point above the floor.
-    #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
-    pub suspension_height: f64,
+    #[command(flatten)]
+    pub vortices: HangVortexArgs,
     #[command(flatten)]
     pub forces: ForceArgs,
     /// Number of starts (the file's values, then random points inside the bounds).
@@ -177,12 +173,12 @@ pub fn run(a: Args) -> Result<()> {
         items.extend(load_flights(&batch, v)?);
     }
     for t in &a.hang {
-        items.extend(load_hang(t, &a.vortex_dir, a.swirl)?);
+        items.extend(load_hang(t, &a.vortices.vortex_dir, a.swirl)?);
         data.push(format!("hanging table {}", t.display()));
     }
     let mut predict = Vec::new();
     for t in &a.predict {
-        predict.extend(load_hang(t, &a.vortex_dir, a.swirl)?);
+        predict.extend(load_hang(t, &a.vortices.vortex_dir, a.swirl)?);
         data.push(format!("predicted (not fitted) table {}", t.display()));
     }
     if items.is_empty() {
@@ -240,7 +236,7 @@ pub fn run(a: Args) -> Result<()> {
     problem.drag = FastDragCurve::new(a.forces.drag_curve()?.as_ref());
     problem.coefficients = a.forces.cylinder_table()?;
     problem.pressure_force = !a.forces.no_pressure_force;
-    problem.suspension_height_m = a.suspension_height;
+    problem.suspension_height_m = a.vortices.suspension_height;
     let options = FitOptions {
         starts: a.starts,
         seed: a.seed,
@@ -277,8 +273,8 @@ fn header_lines(a: &Args, report: &FitReport, data: &[String]) -> Vec<String> {
     if !a.hang.is_empty() {
         h.push(format!(
             "hanging rows' vortices: the files of {} by swirl ratio; suspension point {} m above the floor",
-            a.vortex_dir.display(),
-            a.suspension_height
+            a.vortices.vortex_dir.display(),
+            a.vortices.suspension_height
         ));
     }
     h.push(format!(
@@ -343,31 +339,32 @@ fn print_summary(report: &FitReport) {
         for w in &r.warnings {
             eprintln!("  warning: {w}");
         }
-        let mine: Vec<_> = rows
-            .iter()
-            .filter(|t| t.group == g.label && t.role == "fitted")
-            .collect();
-        let mean = |f: &dyn Fn(&&&debristrack::fit::write::TableRow) -> Option<f64>| {
-            let v: Vec<f64> = mine
-                .iter()
-                .filter_map(|t| f(&t).map(|x| (100.0 * (x - t.measured) / t.measured).abs()))
-                .filter(|x| x.is_finite())
-                .collect();
-            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-        };
-        let fmt = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.1} %"));
+        let mine = fitted_rows(&rows, g);
         eprintln!(
             "  mean |% diff|: starting values {}, fitted (in-sample) {}, leave-one-out {}",
-            fmt(mean(&|t| Some(t.default))),
-            fmt(mean(&|t| Some(t.fitted))),
-            fmt(mean(&|t| t.loo))
+            percent_text(mean_abs_percent(&mine, |t| Some(t.default)), 1),
+            percent_text(mean_abs_percent(&mine, |t| Some(t.fitted)), 1),
+            percent_text(mean_abs_percent(&mine, |t| t.loo), 1)
         );
     }
+}
+
+/// The fitted (not predicted) rows of group `g`.
+fn fitted_rows<'a>(rows: &'a [TableRow], g: &FitGroup) -> Vec<&'a TableRow> {
+    rows.iter()
+        .filter(|t| t.group == g.label && t.role == "fitted")
+        .collect()
+}
+
+/// `x` as a percentage with `decimals` decimals, or "-".
+fn percent_text(x: Option<f64>, decimals: usize) -> String {
+    x.map_or("-".into(), |x| format!("{x:.decimals$} %"))
 }
 
 /// Write the fitted vortex file(s): one per group, each from its own base file.
 fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()> {
     let several = report.groups.len() > 1;
+    let rows = table_rows(report);
     for g in &report.groups {
         let Some(&first) = g.items.first() else {
             continue;
@@ -380,19 +377,7 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
         };
         let text =
             std::fs::read_to_string(src).with_context(|| format!("reading {}", src.display()))?;
-        let rows = table_rows(report);
-        let mine: Vec<_> = rows
-            .iter()
-            .filter(|t| t.group == g.label && t.role == "fitted")
-            .collect();
-        let mean = |pick: &dyn Fn(&debristrack::fit::write::TableRow) -> Option<f64>| {
-            let v: Vec<f64> = mine
-                .iter()
-                .filter_map(|t| pick(t).map(|x| (100.0 * (x - t.measured) / t.measured).abs()))
-                .filter(|x| x.is_finite())
-                .collect();
-            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-        };
+        let mine = fitted_rows(&rows, g);
         let prov = Provenance {
             data: data.to_vec(),
             objective: format!(
@@ -400,8 +385,11 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
                 report.problem.weights.position_m, report.problem.weights.final_time_s,
                 report.problem.weights.final_velocity_mps, report.problem.weights.hang_radius_m, g.label
             ),
-            in_sample: vec![format!("mean |% diff| fitted {} (in-sample, not a validation)", mean(&|t| Some(t.fitted)).map_or("-".into(), |x| format!("{x:.2} %")))],
-            cross_validation: match mean(&|t| t.loo) {
+            in_sample: vec![format!(
+                "mean |% diff| fitted {} (in-sample, not a validation)",
+                percent_text(mean_abs_percent(&mine, |t| Some(t.fitted)), 2)
+            )],
+            cross_validation: match mean_abs_percent(&mine, |t| t.loo) {
                 Some(x) => vec![format!("leave-one-out mean |% diff| {x:.2} %")],
                 None => vec!["not run".into()],
             },

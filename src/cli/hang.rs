@@ -6,7 +6,7 @@
 
 use super::exit::usage;
 use super::format::TableFormat;
-use super::model_args::{ForceArgs, ObjectArg, ObjectShapeArgs};
+use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
 use anyhow::Result;
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
@@ -58,12 +58,8 @@ pub struct Args {
     /// Single case: maximum tangential speed, m/s.
     #[arg(long)]
     pub vmax: Option<f64>,
-    /// Folder of vortex files (vortex-*.toml with a swirl_ratio).
-    #[arg(long, value_name = "DIR", default_value = "calibration")]
-    pub vortex_dir: PathBuf,
-    /// Height of the suspension point above the floor (the study does not give it).
-    #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
-    pub suspension_height: f64,
+    #[command(flatten)]
+    pub vortices: HangVortexArgs,
     #[command(flatten)]
     pub forces: ForceArgs,
     /// Output format.
@@ -136,8 +132,8 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
     }
     Ok(HangRowsConfig::new(
         rows,
-        a.vortex_dir.clone(),
-        a.suspension_height,
+        a.vortices.vortex_dir.clone(),
+        a.vortices.suspension_height,
         a.forces.drag_curve()?.as_ref(),
         a.forces.cylinder_table()?,
         !a.forces.no_pressure_force,

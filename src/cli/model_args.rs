@@ -162,6 +162,18 @@ impl ForceArgs {
     }
 }
 
+/// Where hanging rows find their vortices and hang from: shared by `hang`
+/// and `fit --hang`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct HangVortexArgs {
+    /// Folder of vortex files (vortex-*.toml with a swirl_ratio).
+    #[arg(long, value_name = "DIR", default_value = "calibration")]
+    pub vortex_dir: PathBuf,
+    /// Height of the suspension point above the floor (the study does not give it).
+    #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
+    pub suspension_height: f64,
+}
+
 /// Vortex and force-model choices.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {

@@ -65,6 +65,15 @@ pub struct FitReport {
     pub options: FitOptions,
 }
 
+/// Whether two items' swirl ratios (None: a flight) put them in one group.
+fn same_group(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() <= SWIRL_MATCH_TOL,
+        (None, None) => true,
+        _ => false,
+    }
+}
+
 fn swirl_of(item: &Item) -> Option<f64> {
     match item {
         Item::Hang(h) => Some(h.row.swirl_ratio),
@@ -82,11 +91,7 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
     if req.per_swirl {
         for (i, item) in problem.items.iter().enumerate() {
             let s = swirl_of(item);
-            match groups.iter_mut().find(|g| match (g.1, s) {
-                (Some(a), Some(b)) => (a - b).abs() <= SWIRL_MATCH_TOL,
-                (None, None) => true,
-                _ => false,
-            }) {
+            match groups.iter_mut().find(|g| same_group(g.1, s)) {
                 Some(g) => g.2.push(i),
                 None => groups.push((
                     s.map_or("flights".into(), |s| format!("swirl {s}")),
@@ -140,11 +145,7 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
     for (k, item) in req.predict.iter().enumerate() {
         let s = swirl_of(item);
         let g = if req.per_swirl {
-            out.iter_mut().position(|g| match (g.swirl, s) {
-                (Some(a), Some(b)) => (a - b).abs() <= SWIRL_MATCH_TOL,
-                (None, None) => true,
-                _ => false,
-            })
+            out.iter().position(|g| same_group(g.swirl, s))
         } else {
             Some(0)
         };

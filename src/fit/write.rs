@@ -136,9 +136,12 @@ fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
     x.map_or("-".into(), f)
 }
 
-/// Mean |% difference| of `values(row)` against the measured value over the
-/// rows of `item` for `quantity`.
-fn mean_abs_pct(rows: &[&TableRow], pick: impl Fn(&TableRow) -> Option<f64>) -> Option<f64> {
+/// Mean |% difference| of `pick(row)` against each row's measured value,
+/// over the rows where it is given and finite.
+pub fn mean_abs_percent(
+    rows: &[&TableRow],
+    pick: impl Fn(&TableRow) -> Option<f64>,
+) -> Option<f64> {
     let v: Vec<f64> = rows
         .iter()
         .filter_map(|r| pick(r).map(|x| pct(x, r.measured).abs()))
@@ -281,10 +284,10 @@ fn summary_table(s: &mut String, rows: &[&TableRow], loo: bool) {
             s,
             "| {item} | {role} | {q} | {} | {} | {} |",
             sel.len(),
-            opt(mean_abs_pct(&sel, |r| Some(r.default)), |x| format!(
+            opt(mean_abs_percent(&sel, |r| Some(r.default)), |x| format!(
                 "{x:.1}"
             )),
-            opt(mean_abs_pct(&sel, |r| Some(r.fitted)), |x| format!(
+            opt(mean_abs_percent(&sel, |r| Some(r.fitted)), |x| format!(
                 "{x:.1}"
             ))
         );
@@ -292,7 +295,7 @@ fn summary_table(s: &mut String, rows: &[&TableRow], loo: bool) {
             let _ = write!(
                 s,
                 " {} |",
-                opt(mean_abs_pct(&sel, |r| r.loo), |x| format!("{x:.1}"))
+                opt(mean_abs_percent(&sel, |r| r.loo), |x| format!("{x:.1}"))
             );
         }
         s.push('\n');
