@@ -34,8 +34,10 @@ pub enum Format {
 /// study's tables; a thesis_numerical_radial_location_m column is set beside
 /// ours). The simulation starts at rest at the experiment's first point
 /// (a bare series needs --r0/--h0 or a case file's start) and is
-/// interpolated at the experimental times. Rows run until either trajectory
-/// reaches the ground; final time and final velocity follow. With
+/// interpolated at the experimental times. Every experimental row is
+/// compared: after a simulated landing the simulation is held at its impact
+/// point and the row is marked "(landed)"; final time and final velocity
+/// follow. With
 /// --ensemble N the 5-95 % band and the share of experimental points inside
 /// it are added.
 #[derive(Debug, clap::Args)]

@@ -38,7 +38,8 @@ pub fn markdown(run: &CompareRun) -> String {
                 opt(r.thesis_percent, 1)
             );
         }
-        let _ = write!(s, " {:.3} | {:+.1} |", r.numerical_m, r.percent);
+        let mark = if r.simulated_landed { " (landed)" } else { "" };
+        let _ = write!(s, " {:.3}{mark} | {:+.1} |", r.numerical_m, r.percent);
         if band {
             match r.band_m {
                 Some(b) => {
@@ -76,8 +77,15 @@ pub fn markdown(run: &CompareRun) -> String {
     if c.rows_after_landing > 0 {
         let _ = writeln!(
             s,
-            "{} experimental points come after the simulated landing and are not compared.",
+            "{} row(s) marked (landed) come after the simulated landing: the simulation is held at its impact point there.",
             c.rows_after_landing
+        );
+    }
+    if c.rows_beyond_simulation > 0 {
+        let _ = writeln!(
+            s,
+            "{} experimental point(s) come after the simulation's time limit and are not compared.",
+            c.rows_beyond_simulation
         );
     }
     if let Some(cov) = c.band_coverage {
@@ -107,6 +115,7 @@ struct CompareCsvRow {
     experimental_radial_location_m: Fixed<6>,
     numerical_radial_location_m: Fixed<6>,
     percent_difference: Fixed<4>,
+    simulated_landed: u8,
     #[serde(skip_serializing_if = "Option::is_none")]
     thesis_numerical_radial_location_m: Option<Option<Fixed<6>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -125,6 +134,7 @@ pub fn csv(run: &CompareRun) -> String {
         "experimental_radial_location_m",
         "numerical_radial_location_m",
         "percent_difference",
+        "simulated_landed",
     ];
     if thesis {
         columns.extend([
@@ -146,6 +156,7 @@ pub fn csv(run: &CompareRun) -> String {
         experimental_radial_location_m: Fixed(r.experimental_m),
         numerical_radial_location_m: Fixed(r.numerical_m),
         percent_difference: Fixed(r.percent),
+        simulated_landed: u8::from(r.simulated_landed),
         thesis_numerical_radial_location_m: thesis.then(|| r.thesis_m.map(Fixed)),
         thesis_percent_difference: thesis.then(|| r.thesis_percent.map(Fixed)),
         band_m: band.then(|| r.band_m.map_or([None; 5], |b| b.map(|v| Some(Fixed(v))))),
@@ -171,6 +182,7 @@ pub fn json(run: &CompareRun) -> String {
                 "thesis_numerical_radial_location_m": r.thesis_m,
                 "thesis_percent_difference": r.thesis_percent,
                 "band_m": r.band_m,
+                "simulated_landed": r.simulated_landed,
             })
         })
         .collect();
@@ -186,6 +198,7 @@ pub fn json(run: &CompareRun) -> String {
         "thesis_mean_abs_percent_difference": c.thesis_mean_abs_percent,
         "band_coverage": c.band_coverage,
         "rows_after_landing": c.rows_after_landing,
+        "rows_beyond_simulation": c.rows_beyond_simulation,
         "inputs": run.inputs,
         "models": run.models,
     });

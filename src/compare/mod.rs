@@ -4,8 +4,9 @@
 //! The simulation starts at rest at the experiment's first point (or a given
 //! start) and is interpolated at the experimental times, never snapped to
 //! the nearest step. Each row holds the experimental radial location, the
-//! numerical one and their % difference relative to the experiment, until
-//! either trajectory reaches the ground; then come the final time (ground
+//! numerical one and their % difference relative to the experiment, for
+//! every experimental time: after a simulated landing the simulation is held
+//! at its impact point and the row is marked; then come the final time (ground
 //! impact, or the last observed frame) and the final velocity (experimental:
 //! distance between the last two frames times the frame rate). With an
 //! ensemble, each row also carries the 5-95 % band and the summary the share

@@ -1,6 +1,11 @@
 //! The comparison itself: the simulated path interpolated at the
 //! experimental times (cubic Hermite on position with the velocity as its
 //! derivative), % differences, final rows and summary figures.
+//!
+//! Every experimental row is compared. After a simulated landing the object
+//! stays at its impact point (as in `fit`): a model that lands early pays
+//! for every row it misses instead of dropping them. Only a simulation cut
+//! by its time limit before the experiment ends leaves rows uncompared.
 
 use super::{CompareError, Experiment};
 use crate::interp::{eval_hermite_basis, find_bracket, interpolate_hermite};
@@ -73,6 +78,9 @@ pub struct ComparisonRow {
     pub thesis_percent: Option<f64>,
     /// Ensemble 5/25/50/75/95 % radial locations, m.
     pub band_m: Option<[f64; 5]>,
+    /// The simulated object had landed by this time and is held at its
+    /// impact point.
+    pub simulated_landed: bool,
 }
 
 /// An experimental figure beside the simulated one.
@@ -99,10 +107,13 @@ impl FinalFigure {
 /// A finished comparison.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
-    /// Rows until either trajectory reaches the ground.
+    /// One row per experimental time (see the module doc).
     pub rows: Vec<ComparisonRow>,
-    /// Experimental points after the simulated landing (left out of the rows).
+    /// Rows after the simulated landing (compared with the impact point).
     pub rows_after_landing: usize,
+    /// Experimental points after a simulation cut by its time limit (not
+    /// compared).
+    pub rows_beyond_simulation: usize,
     /// Final time, s (experiment: last observed frame or impact).
     pub final_time: FinalFigure,
     /// Final speed, m/s.
@@ -134,10 +145,12 @@ pub fn compare(
         return Err(CompareError::NeverFlies { t_s: sim.end_s() });
     }
     let mut rows = Vec::new();
-    let mut after = 0;
+    let mut beyond = 0;
+    let impact = sim.positions_m.last().copied().filter(|_| sim.landed);
     for (k, &t) in exp.times_s.iter().enumerate() {
-        let Some(p) = sim.position_at(t) else {
-            after += 1;
+        let landed = impact.is_some() && t > sim.end_s();
+        let Some(p) = sim.position_at(t).or(impact) else {
+            beyond += 1;
             continue;
         };
         let e = exp.radial_m[k];
@@ -155,6 +168,7 @@ pub fn compare(
             thesis_m,
             thesis_percent: thesis_m.map(|v| pct(v, e)),
             band_m: band.and_then(|b| b.quantiles.get(k).map(|q| q[0])),
+            simulated_landed: landed,
         });
     }
     let m = rows.len().max(1) as f64;
@@ -179,11 +193,13 @@ pub fn compare(
             .count();
         inside as f64 / m
     });
+    let after = rows.iter().filter(|r| r.simulated_landed).count();
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
     let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
     Ok(Comparison {
         rows,
         rows_after_landing: after,
+        rows_beyond_simulation: beyond,
         final_time: FinalFigure::new(exp_end, sim.end_s()),
         final_velocity: exp
             .final_velocity_mps()
@@ -202,7 +218,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
-    fn hermite_is_exact_for_cubics_and_rows_stop_at_landing() {
+    fn hermite_is_exact_for_cubics_and_rows_hold_the_impact_point() {
         // x(t) = t^3 - t: Hermite with exact velocities is exact.
         let mut sim = SimulatedPath::default();
         for k in 0..=10 {
@@ -224,9 +240,29 @@ mod tests {
             thesis_m: Some(vec![1.1, 1.05, f64::NAN, 1.2]),
         };
         let c = compare(&exp, &sim, None).unwrap();
-        assert_eq!(c.rows.len(), 3);
+        assert_eq!(c.rows.len(), 4);
         assert_eq!(c.rows_after_landing, 1);
+        assert_eq!(c.rows_beyond_simulation, 0);
         assert_eq!(c.rows[2].thesis_m, None);
+        assert!(!c.rows[2].simulated_landed && c.rows[3].simulated_landed);
+        // After landing the simulation stays at its impact point x(1) = 1.
+        assert_relative_eq!(
+            c.rows[3].numerical_m,
+            (1.0f64 + 0.25).sqrt(),
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(
+            c.rows[3].percent,
+            pct((1.25f64).sqrt(), 1.3),
+            epsilon = 1e-12
+        );
+        // A simulation cut by its time limit compares nothing after its end.
+        sim.landed = false;
+        let c = compare(&exp, &sim, None).unwrap();
+        assert_eq!(
+            (c.rows.len(), c.rows_after_landing, c.rows_beyond_simulation),
+            (3, 0, 1)
+        );
         assert_relative_eq!(c.final_time.numerical, 1.0);
         assert_relative_eq!(c.final_time.experimental, 1.2);
         let r1 = &c.rows[1];

@@ -183,7 +183,16 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
                 pct(r.thesis_percent)
             );
         }
-        let _ = write!(s, "{}{}", num(r.numerical_m, 3), pct(Some(r.percent)));
+        if r.simulated_landed {
+            let _ = write!(
+                s,
+                "<td class=\"num landed\" title=\"simulation landed: impact point\">{:.3} (landed)</td>{}",
+                r.numerical_m,
+                pct(Some(r.percent))
+            );
+        } else {
+            let _ = write!(s, "{}{}", num(r.numerical_m, 3), pct(Some(r.percent)));
+        }
         if band {
             for j in 0..5 {
                 let _ = write!(
@@ -204,8 +213,15 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
     if c.rows_after_landing > 0 {
         let _ = writeln!(
             s,
-            "<p class=\"note\">{} experimental point(s) come after the simulated landing and are not compared.</p>",
+            "<p class=\"note\">{} row(s) come after the simulated landing: the simulation is held at its impact point there.</p>",
             c.rows_after_landing
+        );
+    }
+    if c.rows_beyond_simulation > 0 {
+        let _ = writeln!(
+            s,
+            "<p class=\"note\">{} experimental point(s) come after the simulation's time limit and are not compared.</p>",
+            c.rows_beyond_simulation
         );
     }
     s

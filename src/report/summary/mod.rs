@@ -27,9 +27,9 @@ pub use write::{summary_csv, summary_html, summary_json, summary_markdown};
 pub struct SummaryRow {
     /// The experiment's name.
     pub name: String,
-    /// Compared rows (before the simulated landing).
+    /// Compared rows (every experimental time within the simulation).
     pub rows: usize,
-    /// Experimental points after the simulated landing.
+    /// Rows after the simulated landing (compared with the impact point).
     pub rows_after_landing: usize,
     /// Mean |% difference| of the radial location.
     pub mean_abs_percent_difference: f64,
