@@ -59,16 +59,16 @@ fn detect(a: &DetectArgs) -> Result<()> {
     let opts = ObjectOptions::default();
     let _warm = bench_detect(&frames, &background, &opts)?;
     let r = bench_detect(&frames, &background, &opts)?;
-    println!(
+    outln!(
         "detect: {} rendered 1920x1080 PNG frames with {BENCH_FRAME_NOISE} gray levels of noise (rendered in {:.1} s), one thread",
         r.frames, render_s
-    );
-    println!("  decode alone: {:.1} frames/s", r.decode_fps);
-    println!(
+    )?;
+    outln!("  decode alone: {:.1} frames/s", r.decode_fps)?;
+    outln!(
         "  decode + detect: {:.1} frames/s; ratio (decode + detect) / decode = {:.2} (target <= 1.3)",
         r.decode_detect_fps, r.ratio
-    );
-    println!("  detection alone: {:.0} frames/s", r.detect_fps);
+    )?;
+    outln!("  detection alone: {:.0} frames/s", r.detect_fps)?;
     // Memory: a folder run over the frames, then over four times as many.
     let rss = || peak_rss_mb().map_or("n/a".to_string(), |m| format!("{m:.1} MB"));
     let one =
@@ -77,12 +77,12 @@ fn detect(a: &DetectArgs) -> Result<()> {
     let many: Vec<_> = (0..4).flat_map(|_| frames.iter().cloned()).collect();
     let four =
         debristrack::detect::frames::detect_objects(&many, &background, &opts, false, &|_| {})?;
-    println!(
+    outln!(
         "  parallel folder run: {} frames -> peak RSS {after_one}; {} frames -> peak RSS {} (flat: frames are decoded one at a time)",
         one.hits.len() + one.skipped.len(),
         four.hits.len() + four.skipped.len(),
         rss()
-    );
+    )?;
     Ok(())
 }
 
@@ -179,13 +179,13 @@ fn stereo(a: &StereoArgs) -> Result<()> {
         best = best.min(t0.elapsed().as_secs_f64());
     }
     let rate = pairs.len() as f64 / best;
-    println!(
+    outln!(
         "stereo: method {}, local mapping, {} point pairs per pass, best of {} passes, one thread",
         method.name(),
         pairs.len(),
         a.passes.max(1)
-    );
-    println!("  mapping (2 cameras) + triangulation: {:.2} million points/s ({:.0} ns/point; target >= 2 million/s)", rate / 1e6, 1e9 / rate);
+    )?;
+    outln!("  mapping (2 cameras) + triangulation: {:.2} million points/s ({:.0} ns/point; target >= 2 million/s)", rate / 1e6, 1e9 / rate)?;
 
     // Memory: stream a short and a long log through `track`.
     let dir = tempfile::tempdir()?;
@@ -214,15 +214,15 @@ fn stereo(a: &StereoArgs) -> Result<()> {
             &mut |row| debristrack::io::write_track_row(&mut sink, row),
         )?;
         let secs = t0.elapsed().as_secs_f64();
-        println!(
+        outln!(
             "  track of {} frames (read, pair, map, triangulate, difference, format): {:.2} s, {:.0} frames/s; peak RSS so far {}",
             s.rows,
             secs,
             s.rows as f64 / secs,
             peak_rss_mb().map_or("n/a".to_string(), |m| format!("{m:.1} MB"))
-        );
+        )?;
     }
-    println!("  (peak RSS is flat in the number of frames when the two track lines show the same figure)");
+    outln!("  (peak RSS is flat in the number of frames when the two track lines show the same figure)")?;
     Ok(())
 }
 

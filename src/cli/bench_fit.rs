@@ -46,28 +46,28 @@ pub fn run(a: &FitBenchArgs) -> Result<()> {
         best = best.min(t.elapsed().as_secs_f64());
         last = Some((r, loo));
     }
-    println!(
+    outln!(
         "fit: 4 free parameters ({}), 2 synthetic 30 Hz tracks of 13 frames (the study's Test 1 and 2 starts, Vane-5 vortex, 2 mm noise), {} starts, with leave-one-out",
         FREE.join(", "),
         opts.starts
-    );
-    println!(
+    )?;
+    outln!(
         "fit: full fit + leave-one-out in {best:.3} s (best of {}); target <= 2 s",
         a.repeats.max(1)
-    );
+    )?;
     if let Some((r, loo)) = last {
         for (k, name) in FREE.iter().enumerate() {
-            println!(
+            outln!(
                 "fit:   {name} = {:.4} {} (true {})",
                 r.params[k],
                 r.std_errors[k].map_or("(no std error)".into(), |e| format!("+- {e:.4}")),
                 TRUTH[k]
-            );
+            )?;
         }
-        println!(
+        outln!(
             "fit:   leave-one-out fits: {}",
             loo.iter().filter(|h| h.params.is_some()).count()
-        );
+        )?;
     }
     Ok(())
 }

@@ -61,13 +61,13 @@ pub fn run(a: &SimArgs) -> Result<()> {
         steps = o.steps;
         t_end = o.end.t_s();
     }
-    println!("sim: Test-1 sphere (25.4 mm, 0.19 g, r0 305 mm, h0 279.5 mm), thesis vortex vane 5, rk4 dt 0.0035 s");
-    println!(
+    outln!("sim: Test-1 sphere (25.4 mm, 0.19 g, r0 305 mm, h0 279.5 mm), thesis vortex vane 5, rk4 dt 0.0035 s")?;
+    outln!(
         "  one flight to ground impact at t = {t_end:.4} s ({steps} steps): {:.1} us (best of {}; target <= 30 us); one-off setup {:.1} ms",
         best * 1e6,
         a.repeats.max(1),
         build_s * 1e3
-    );
+    )?;
 
     let turbulent = FlightModel {
         turbulence: Some(TurbulenceSpec {
@@ -88,7 +88,7 @@ pub fn run(a: &SimArgs) -> Result<()> {
     let t0 = Instant::now();
     let summary = flight.run_ensemble(&start, a.members, 7, &times, false)?;
     let secs = t0.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "  turbulent ensemble of {} members (rk4 dt 0.0035 s, intensity {}/{} inside/outside rc, {} threads): {:.2} s (target <= 1.5 s on 2 cores); {} failed",
         summary.members + summary.failed,
         DEFAULT_TURBULENCE[0],
@@ -96,10 +96,10 @@ pub fn run(a: &SimArgs) -> Result<()> {
         rayon::current_num_threads(),
         secs,
         summary.failed
-    );
-    println!(
+    )?;
+    outln!(
         "  peak RSS of this process: {} (target <= 50 MB)",
         peak_rss_mb().map_or("n/a".into(), |m| format!("{m:.1} MB"))
-    );
+    )?;
     Ok(())
 }

@@ -66,9 +66,9 @@ pub fn run(a: Args) -> Result<()> {
     let rig = a.rig.as_deref().map(read_rig).transpose()?;
     match a.format {
         Format::Csv => {
-            println!("{CSV_HEADER}");
+            outln!("{CSV_HEADER}")?;
             for (i, p, r) in &rows {
-                println!(
+                outln!(
                     "{},{},{},{},{},{:.6},{},{:.4},{:.4},{:.4},{:.4}",
                     i,
                     p.display(),
@@ -81,24 +81,24 @@ pub fn run(a: Args) -> Result<()> {
                     r.loo_max_mm,
                     r.global_rms_mm,
                     r.global_max_mm
-                );
+                )?;
             }
         }
         Format::Md => {
-            print!("{}", md_table(&rows));
-            println!();
-            println!("Local LOO: each dot predicted by a homography of its 8 neighbours without it (twice the cell size, so an upper bound on the local map's error).");
-            println!("Global: one normalised-DLT homography fitted to all dots; its excess over the local figure is lens distortion.");
+            out!("{}", md_table(&rows))?;
+            outln!()?;
+            outln!("Local LOO: each dot predicted by a homography of its 8 neighbours without it (twice the cell size, so an upper bound on the local map's error).")?;
+            outln!("Global: one normalised-DLT homography fitted to all dots; its excess over the local figure is lens distortion.")?;
             for (i, _, r) in &rows {
                 if r.skipped_cells > 0 {
-                    println!("camera {i}: {} folded or non-convex cells skipped (their pixels use the global map and are flagged extrapolated)", r.skipped_cells);
+                    outln!("camera {i}: {} folded or non-convex cells skipped (their pixels use the global map and are flagged extrapolated)", r.skipped_cells)?;
                 }
                 if r.loo_count < r.dot_count {
-                    println!("camera {i}: {} of {} dots had enough neighbours for the leave-one-out figure", r.loo_count, r.dot_count);
+                    outln!("camera {i}: {} of {} dots had enough neighbours for the leave-one-out figure", r.loo_count, r.dot_count)?;
                 }
             }
             if let Some(rig) = rig {
-                println!(
+                outln!(
                     "rig: {} Hz, baseline d = {} m, grid distance l = {} m, camera 1 at {:?} m (vortex frame), camera 1 {:?} m and camera 2 {:?} m (rig frame){}",
                     rig.frame_rate_hz,
                     rig.baseline_m,
@@ -107,7 +107,7 @@ pub fn run(a: Args) -> Result<()> {
                     rig.camera1_rig_m,
                     rig.camera2_rig_m,
                     if rig.is_canonical() { ", canonical" } else { ", general (midpoint triangulation only)" }
-                );
+                )?;
             }
         }
     }

@@ -388,9 +388,8 @@ pub fn run(a: Args) -> Result<()> {
         true,
     )?;
     lines.push(format!("report: {}", report.index().display()));
-    let mut stdout = std::io::stdout().lock();
     for l in lines {
-        writeln!(stdout, "{l}")?;
+        outln!("{l}")?;
     }
     Ok(())
 }

@@ -82,7 +82,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut out = Output::create(a.output.as_deref())?;
     write_grid_dots(&mut out, &dots)?;
     out.finish()?;
-    eprintln!(
+    errln!(
         "detect-grid: {} dots placed, {} components, {} rejected; median spacing {:.1} px, threshold window {} px",
         det.dots.len(),
         det.components,
@@ -91,9 +91,11 @@ pub fn run(a: Args) -> Result<()> {
         det.threshold_window_px
     );
     for r in &det.rejected {
-        eprintln!(
+        errln!(
             "  not placed: ({:.1}, {:.1}) px: {}",
-            r.u_px, r.v_px, r.reason
+            r.u_px,
+            r.v_px,
+            r.reason
         );
     }
     Ok(())

@@ -161,7 +161,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     if let Some(dir) = &a.overlays {
         write_overlays(dir, &frames, &run.hits)?;
     }
-    eprintln!(
+    errln!(
         "detect-object: {} frames, {} with the object, {} skipped, {} unreadable; background {}",
         frames.len(),
         run.hits.len(),
@@ -173,10 +173,10 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         )
     );
     for (frame, why) in &run.skipped {
-        eprintln!("  frame {frame}: {why}");
+        errln!("  frame {frame}: {why}");
     }
     for (path, why) in &run.bad_files {
-        eprintln!("  {}: unreadable, skipped: {why}", path.display());
+        errln!("  {}: unreadable, skipped: {why}", path.display());
     }
     Ok(())
 }
@@ -194,8 +194,8 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         }
         out.finish()?;
     }
-    println!("{}", sync.frame);
-    eprintln!(
+    outln!("{}", sync.frame)?;
+    errln!(
         "detect-sync: light off from frame {} (on level {:.1}, off level {:.1}, threshold {:.1}; {} frames)",
         sync.frame,
         sync.on_level,

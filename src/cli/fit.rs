@@ -192,7 +192,7 @@ pub fn run(a: Args) -> Result<()> {
             .iter()
             .map(|s| s.to_string())
             .collect();
-        eprintln!(
+        errln!(
             "fit: no --free given; freeing the recommended set for {}: {}",
             if has_flights {
                 "flights"
@@ -329,7 +329,7 @@ fn print_summary(report: &FitReport) {
                 )
             })
             .collect();
-        eprintln!(
+        errln!(
             "fit [{}]: {}; cost {:.3} -> {:.3}",
             g.label,
             est.join(", "),
@@ -337,10 +337,10 @@ fn print_summary(report: &FitReport) {
             r.cost
         );
         for w in &r.warnings {
-            eprintln!("  warning: {w}");
+            errln!("  warning: {w}");
         }
         let mine = fitted_rows(&rows, g);
-        eprintln!(
+        errln!(
             "  mean |% diff|: starting values {}, fitted (in-sample) {}, leave-one-out {}",
             percent_text(mean_abs_percent(&mine, |t| Some(t.default)), 1),
             percent_text(mean_abs_percent(&mine, |t| Some(t.fitted)), 1),
@@ -421,7 +421,7 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
         let mut out = Output::create(Some(&path))?;
         out.writer().write_all(out_text.as_bytes())?;
         out.finish()?;
-        eprintln!("fit: wrote {}", path.display());
+        errln!("fit: wrote {}", path.display());
     }
     Ok(())
 }

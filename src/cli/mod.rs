@@ -3,6 +3,32 @@
 //! Exit codes: 0 success (a closed output pipe counts as success), 2 bad input
 //! or usage, 1 any other failure.
 
+/// `println!` that returns the write's result (see [`out`]).
+macro_rules! outln {
+    () => {
+        $crate::cli::out::write_out(format_args!("\n"))
+    };
+    ($($t:tt)*) => {
+        $crate::cli::out::write_out(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+/// `print!` that returns the write's result (see [`out`]).
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::cli::out::write_out(format_args!($($t)*))
+    };
+}
+
+/// `eprintln!` that never panics (see [`out`]).
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::cli::out::write_err(format_args!("{}\n", format_args!($($t)*)))
+    };
+}
+
+pub mod out;
+
 pub mod bench;
 pub mod bench_fit;
 pub mod bench_sim;
@@ -100,7 +126,7 @@ pub fn main() -> ExitCode {
         Err(e) => {
             let code = exit::code_for(&e);
             if code != 0 {
-                eprintln!("error: {}", describe_error(&e));
+                errln!("error: {}", describe_error(&e));
             }
             ExitCode::from(code)
         }

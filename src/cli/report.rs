@@ -184,7 +184,7 @@ pub fn run(a: Args) -> Result<()> {
     let files = write_report(&a.out, &title, &items, a.force).map_err(report_err)?;
     for it in &items {
         let c = &it.comparison;
-        eprintln!(
+        errln!(
             "report: {}: {} rows, mean |% diff| {:.1} %, max {:.1} %, RMS {:.4} m{}",
             it.name,
             c.rows.len(),
@@ -197,7 +197,7 @@ pub fn run(a: Args) -> Result<()> {
             ))
         );
     }
-    println!("{}", files.index().display());
+    outln!("{}", files.index().display())?;
     Ok(())
 }
 

@@ -65,44 +65,45 @@ pub fn run_scale(a: ScaleArgs) -> Result<()> {
     }
     let p = prototype_of(&model, ll, lv).map_err(|e| usage(e.to_string()))?;
     let lm = mass_scale(ll, lv);
-    println!("| | model | prototype |\n|---|---|---|");
-    println!(
+    outln!("| | model | prototype |\n|---|---|---|")?;
+    outln!(
         "| diameter (m) | {:.4} | {:.3} |",
-        model.diameter_m, p.diameter_m
-    );
+        model.diameter_m,
+        p.diameter_m
+    )?;
     if let (Some(lm_), Some(lp)) = (model.length_m, p.length_m) {
-        println!("| length (m) | {lm_:.4} | {lp:.3} |");
+        outln!("| length (m) | {lm_:.4} | {lp:.3} |")?;
     }
-    println!("| mass (kg) | {:.3e} | {:.4} |", model.mass_kg, p.mass_kg);
-    println!(
+    outln!("| mass (kg) | {:.3e} | {:.4} |", model.mass_kg, p.mass_kg)?;
+    outln!(
         "| density (kg/m^3) | {:.2} | {:.2} |",
         model.density_kgpm3(),
         p.density_kgpm3()
-    );
-    println!(
+    )?;
+    outln!(
         "| wind speed (m/s) | {:.2} | {:.2} |",
         a.speed,
         a.speed / lv
-    );
-    println!(
+    )?;
+    outln!(
         "| Tachikawa number K | {:.3} | {:.3} |",
         model.tachikawa(a.speed, AIR_DENSITY_KGPM3),
         p.tachikawa(a.speed / lv, AIR_DENSITY_KGPM3)
-    );
-    println!();
-    println!(
+    )?;
+    outln!()?;
+    outln!(
         "lambda_L = {ll:.6} (1/{:.4}), lambda_V = {lv:.6}, lambda_mass = lambda_L^2 lambda_V^2 = {lm:.4e} (1/{:.0})",
         1.0 / ll,
         1.0 / lm
-    );
-    println!(
+    )?;
+    outln!(
         "K = rho V^2 A / (2 m g), rho = {AIR_DENSITY_KGPM3} kg/m^3, g = 9.81 m/s^2, A = {}",
         if model.length_m.is_some() {
             "D L (broadside)"
         } else {
             "pi D^2 / 4"
         }
-    );
+    )?;
     Ok(())
 }
 
@@ -110,9 +111,10 @@ pub fn run_scale(a: ScaleArgs) -> Result<()> {
 pub fn run_swirl(a: SwirlArgs) -> Result<()> {
     let rc = a.core_radius;
     let s = swirl_ratio(rc, a.vmax, a.flow_rate).map_err(|e| usage(e.to_string()))?;
-    println!(
+    outln!(
         "S = pi rc^2 Vmax / Q = pi x {rc}^2 x {} / {} = {s:.4}",
-        a.vmax, a.flow_rate
-    );
+        a.vmax,
+        a.flow_rate
+    )?;
     Ok(())
 }

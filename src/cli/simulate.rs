@@ -92,18 +92,18 @@ pub fn run(a: Args) -> Result<()> {
     let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample, &vortex)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
     if !a.quiet {
-        eprintln!(
+        errln!(
             "simulate: {}",
             case.name.as_deref().unwrap_or("case from the command line")
         );
-        eprintln!(
+        errln!(
             "  start at rest: r0 {:.1} mm, h0 {:.1} mm, theta0 {} rad",
             case.start.r0_m * 1e3,
             case.start.h0_m * 1e3,
             case.start.theta0_rad
         );
         for l in flight.describe() {
-            eprintln!("  {l}");
+            errln!("  {l}");
         }
     }
     let mut out = Output::create(a.output.as_deref())?;
@@ -132,7 +132,7 @@ pub fn run(a: Args) -> Result<()> {
             out.finish()?;
             if !a.quiet {
                 let st = outcome.end.state();
-                eprintln!(
+                errln!(
                     "  end: {} at t = {:.4} s, speed {:.3} m/s, radial location {:.4} m; {} steps ({} rejected)",
                     if outcome.end.landed() { "ground impact" } else { "time limit" },
                     outcome.end.t_s(),
@@ -176,7 +176,7 @@ pub fn run(a: Args) -> Result<()> {
             }
             out.finish()?;
             if !a.quiet {
-                eprintln!(
+                errln!(
                     "  ensemble: {} members ({} failed), seed {}, quantile resolution {:.2} mm",
                     summary.members,
                     summary.failed,
@@ -184,7 +184,7 @@ pub fn run(a: Args) -> Result<()> {
                     summary.resolution[0] * 1e3
                 );
                 if let Some(f) = &summary.first_error {
-                    eprintln!("  first failure: {f:?}");
+                    errln!("  first failure: {f:?}");
                 }
             }
         }

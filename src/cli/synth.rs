@@ -242,7 +242,7 @@ pub fn run(a: Args) -> Result<()> {
             RenderError::Range { .. } => usage(e.to_string()),
             e => anyhow::Error::new(e),
         })?;
-        eprintln!(
+        errln!(
             "synth: rendered {}x{} px, {} + {} frames ({} + {} with the object), {} + {} dots in {:.1} s",
             sum.image_px[0],
             sum.image_px[1],
@@ -255,7 +255,7 @@ pub fn run(a: Args) -> Result<()> {
             t0.elapsed().as_secs_f64()
         );
     }
-    eprintln!(
+    errln!(
         "synth: {} path, {} frames, {} + {} grid dots, {} + {} detections, k1 {}, noise {} px, seed {} -> {}",
         spec.path.name(),
         scene.truth.len(),
@@ -268,7 +268,7 @@ pub fn run(a: Args) -> Result<()> {
         spec.seed,
         a.out.display()
     );
-    eprintln!("reconstruct with:\n  {}", track_command(&a.out, &spec));
+    errln!("reconstruct with:\n  {}", track_command(&a.out, &spec));
     Ok(())
 }
 

@@ -183,8 +183,8 @@ pub fn run(a: Args) -> Result<()> {
     let run = TrackRun::from_args(&a)?;
     let summary = run.execute()?;
     if !a.quiet {
-        eprintln!("{}", run.describe());
-        eprintln!("{}", summary.describe(run.config.stride));
+        errln!("{}", run.describe());
+        errln!("{}", summary.describe(run.config.stride));
     }
     Ok(())
 }
