@@ -7,7 +7,6 @@ use debristrack::io::{read_track_points, Output};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
 use debristrack::track::TrackSummary;
 use debristrack::validate::check_hanging;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Run the whole chain on the bundled samples and print a one-screen summary.
