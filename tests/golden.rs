@@ -134,6 +134,9 @@ fn rendered_sample_is_what_synth_renders() {
             if e.path().is_dir() || e.file_name() == "scene.toml" {
                 continue; // scene.toml records the output path
             }
+            if e.file_name() == ".debristrack-manifest" {
+                continue; // the sample folder's manifest is checked below
+            }
             let want = golden.join(sub).join(e.file_name());
             assert!(
                 fs::read(e.path()).unwrap() == fs::read(&want).unwrap_or_default(),

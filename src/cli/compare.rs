@@ -10,7 +10,7 @@ use clap::ValueEnum;
 use debristrack::compare::format::{csv, json, markdown};
 use debristrack::compare::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
 use debristrack::flight::Flight;
-use debristrack::io::{ensure_not_input, Output};
+use debristrack::io::{Output, PathPlan};
 use debristrack::sim::SampleMode;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -107,11 +107,10 @@ pub fn run(a: Args) -> Result<()> {
             "give the object: --case FILE, or --object with --diameter and --mass",
         ));
     }
-    if let Some(o) = &a.output {
-        let mut inputs = vec![a.experiment.as_path(), a.flight.model.vortex.as_path()];
-        inputs.extend(a.flight.object.case.as_deref());
-        ensure_not_input(o, &inputs)?;
-    }
+    let mut plan = PathPlan::new();
+    plan.read(&a.experiment).write(a.output.as_ref());
+    a.flight.add_inputs(&mut plan);
+    plan.check()?;
     let name = a
         .experiment
         .file_stem()

@@ -3,7 +3,7 @@
 use super::exit::usage;
 use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
 use anyhow::{Context, Result};
-use debristrack::io::{read_track_points, Output};
+use debristrack::io::{read_track_points, Output, OutputDir, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
 use debristrack::track::TrackSummary;
 use debristrack::validate::check_hanging;
@@ -156,6 +156,9 @@ struct CompareFlags {
 
 /// The as-printed vortex, compared beside the default (fitted) one.
 const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
+
+/// The shipped calibration files the demo reads.
+const CALIBRATION_DIR: &str = "calibration";
 
 /// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio.
 const FITTED_LOW_SWIRL_DIR: &str = "calibration/fitted";
@@ -319,20 +322,20 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
 
 /// Run `demo`.
 pub fn run(a: Args) -> Result<()> {
-    if a.out.is_file() {
-        return Err(usage(format!(
-            "--out {} is a file; give a folder",
-            a.out.display()
-        )));
-    }
     if !a.samples.is_dir() {
         return Err(usage(format!(
             "samples folder {} not found: run from the repository root or pass --samples",
             a.samples.display()
         )));
     }
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    let mut plan = PathPlan::new();
+    plan.read_tree(&a.samples).write_dir(&a.out);
+    if Path::new(CALIBRATION_DIR).is_dir() {
+        plan.read_tree(CALIBRATION_DIR);
+    }
+    plan.check()?;
+    // Outputs stay only if the whole demo succeeds.
+    let guard = OutputDir::open(&a.out)?;
     let mut lines = vec![format!(
         "debristrack {} demo: samples from {}, outputs in {}",
         env!("CARGO_PKG_VERSION"),
@@ -387,6 +390,7 @@ pub fn run(a: Args) -> Result<()> {
         true,
     )?;
     lines.push(format!("report: {}", report.index().display()));
+    guard.commit()?;
     for l in lines {
         outln!("{l}")?;
     }

@@ -5,7 +5,7 @@ use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
 use debristrack::gridmap::GridDot;
-use debristrack::io::{ensure_not_input, write_grid_dots, Output};
+use debristrack::io::{write_grid_dots, Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
@@ -54,9 +54,11 @@ pub fn run(a: Args) -> Result<()> {
         return Err(usage("--spacing must be a positive length in m"));
     }
     let anchor = a.anchor;
-    for o in a.output.iter().chain(a.overlay.iter()) {
-        ensure_not_input(o, &[a.image.as_path()])?;
-    }
+    PathPlan::new()
+        .read(&a.image)
+        .write(a.output.as_ref())
+        .write(a.overlay.as_ref())
+        .check()?;
     let img = super::detect_args::read_gray(&a.image)?;
     let opts = GridDetectOptions {
         spacing_m: a.spacing,
@@ -68,19 +70,25 @@ pub fn run(a: Args) -> Result<()> {
     };
     let det = detect_grid(&img, &opts)?;
     let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
-    if let Some(p) = &a.overlay {
-        let overlay = draw_overlay(&img, &det);
-        let mut bytes = Vec::new();
-        overlay.write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )?;
-        let mut out = Output::create(Some(p))?;
-        out.writer().write_all(&bytes)?;
-        out.finish()?;
-    }
+    // Both outputs are written in full before either is put in place.
+    let overlay = match &a.overlay {
+        Some(p) => {
+            let mut bytes = Vec::new();
+            draw_overlay(&img, &det).write_to(
+                &mut std::io::Cursor::new(&mut bytes),
+                image::ImageFormat::Png,
+            )?;
+            let mut out = Output::create(Some(p))?;
+            out.writer().write_all(&bytes)?;
+            Some(out)
+        }
+        None => None,
+    };
     let mut out = Output::create(a.output.as_deref())?;
     write_grid_dots(&mut out, &dots)?;
+    if let Some(o) = overlay {
+        o.finish()?;
+    }
     out.finish()?;
     errln!(
         "detect-grid: {} dots placed, {} components, {} rejected; median spacing {:.1} px, threshold window {} px",

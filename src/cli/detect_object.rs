@@ -8,7 +8,7 @@ use debristrack::detect::frames::{
     brightness_trace, detect_objects, find_switch_off, list_frames, load_background,
     median_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
-use debristrack::io::{ensure_not_input, write_pixel_log, Output, PixelObs};
+use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -105,8 +105,6 @@ fn write_overlays(
     frames: &[debristrack::detect::frames::FrameFile],
     hits: &[(i64, [f64; 2])],
 ) -> Result<()> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
     for (frame, [u, v]) in hits {
         let Some(f) = frames.iter().find(|f| f.frame == *frame) else {
             continue;
@@ -128,9 +126,14 @@ fn write_overlays(
 /// Run `detect-object`.
 pub fn run_object(a: ObjectArgs) -> Result<()> {
     let frames = list_frames(&a.frames)?;
-    if let (Some(o), Some(b)) = (&a.output, &a.background) {
-        ensure_not_input(o, &[b.as_path()])?;
+    let mut plan = PathPlan::new();
+    plan.read_dir(&a.frames, frames.iter().map(|f| &f.path))
+        .read_opt(a.background.as_ref())
+        .write(a.output.as_ref());
+    if let Some(d) = &a.overlays {
+        plan.write_dir(d);
     }
+    plan.check()?;
     let background = match &a.background {
         Some(p) => load_background(p)?,
         None => median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?,
@@ -155,11 +158,21 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     })?;
     bar.finish_and_clear();
     let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
+    // Overlays first, the log last, and the overlay folder kept only when
+    // both are written: a failure leaves neither.
+    let overlays = match &a.overlays {
+        Some(dir) => {
+            let o = OutputDir::open(dir)?;
+            write_overlays(o.path(), &frames, &run.hits)?;
+            Some(o)
+        }
+        None => None,
+    };
     let mut out = Output::create(a.output.as_deref())?;
     write_pixel_log(&mut out, &obs)?;
     out.finish()?;
-    if let Some(dir) = &a.overlays {
-        write_overlays(dir, &frames, &run.hits)?;
+    if let Some(o) = overlays {
+        o.commit()?;
     }
     errln!(
         "detect-object: {} frames, {} with the object, {} skipped, {} unreadable; background {}",
@@ -184,6 +197,10 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
     let frames = list_frames(&a.frames)?;
+    PathPlan::new()
+        .read_dir(&a.frames, frames.iter().map(|f| &f.path))
+        .write(a.trace.as_ref())
+        .check()?;
     let trace = brightness_trace(&frames, a.roi)?;
     let sync = find_switch_off(&trace)?;
     if let Some(t) = &a.trace {

@@ -15,7 +15,7 @@ use debristrack::fit::{
     recommended_free, run_fit, FitGroup, FitOptions, FitReport, FitRequest, Item, Problem,
 };
 use debristrack::io::batch::read_batch;
-use debristrack::io::{ensure_not_input, Output};
+use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
 use debristrack::wind::VortexConfig;
 use std::path::{Path, PathBuf};
@@ -147,6 +147,7 @@ pub fn run(a: Args) -> Result<()> {
     if a.starts == 0 {
         return Err(usage("--starts needs at least 1"));
     }
+    let plan = plan_paths(&a)?;
     let mut items: Vec<Item> = Vec::new();
     let mut data = Vec::new();
     let flight_vortex = if a.batch.is_some() {
@@ -213,19 +214,6 @@ pub fn run(a: Args) -> Result<()> {
     let all: Vec<Item> = items.iter().chain(&predict).cloned().collect();
     let free = free_params(&names, &bounds, &all)?;
     check_points(&items, free.len())?;
-    let mut inputs: Vec<&Path> = vec![a.vortex.as_path()];
-    inputs.extend(a.batch.as_deref());
-    inputs.extend(a.hang.iter().map(PathBuf::as_path));
-    inputs.extend(a.predict.iter().map(PathBuf::as_path));
-    for o in a.output.iter().chain(&a.write_vortex) {
-        ensure_not_input(o, &inputs).or_else(|e| {
-            if o.is_dir() && Some(o) == a.write_vortex.as_ref() {
-                Ok(())
-            } else {
-                Err(e)
-            }
-        })?;
-    }
     let mut problem = Problem::new(items, free);
     problem.weights = Weights {
         position_m: a.sigma_position,
@@ -256,7 +244,7 @@ pub fn run(a: Args) -> Result<()> {
         FitFormat::Json => json(&report, &header),
     };
     if let Some(dest) = &a.write_vortex {
-        write_vortices(dest, &report, &data)?;
+        write_vortices(dest, &report, &data, &plan)?;
     }
     let mut out = Output::create(a.output.as_deref())?;
     out.writer().write_all(text.as_bytes())?;
@@ -362,9 +350,12 @@ fn percent_text(x: Option<f64>, decimals: usize) -> String {
 }
 
 /// Write the fitted vortex file(s): one per group, each from its own base file.
-fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()> {
+/// Every file is checked against `plan` (inputs, the main output) before
+/// any is written.
+fn write_vortices(dest: &Path, report: &FitReport, data: &[String], plan: &PathPlan) -> Result<()> {
     let several = report.groups.len() > 1;
     let rows = table_rows(report);
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
     for g in &report.groups {
         let Some(&first) = g.items.first() else {
             continue;
@@ -418,10 +409,43 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
                 path.display()
             )));
         }
-        let mut out = Output::create(Some(&path))?;
-        out.writer().write_all(out_text.as_bytes())?;
+        files.push((path, out_text));
+    }
+    let mut plan = plan.clone();
+    for (path, _) in &files {
+        plan.write(Some(path));
+    }
+    plan.check()?;
+    for (path, text) in &files {
+        let mut out = Output::create(Some(path))?;
+        out.writer().write_all(text.as_bytes())?;
         out.finish()?;
         errln!("fit: wrote {}", path.display());
     }
     Ok(())
+}
+
+/// What `fit` reads (the vortex, the batch and every file it names, the
+/// tables, the vortex folder, the force tables) and its main output.
+fn plan_paths(a: &Args) -> Result<PathPlan> {
+    let mut plan = PathPlan::new();
+    plan.read(&a.vortex).write(a.output.as_ref());
+    if let Some(b) = &a.batch {
+        plan.read(b);
+        if let Ok(batch) = read_batch(b) {
+            for e in &batch.experiments {
+                plan.read(&e.file).read_opt(e.case.as_ref());
+            }
+        }
+    }
+    for t in a.hang.iter().chain(&a.predict) {
+        plan.read(t);
+    }
+    a.vortices.add_inputs(&mut plan);
+    a.forces.add_inputs(&mut plan);
+    if let Some(w) = a.write_vortex.as_ref().filter(|w| !w.is_dir()) {
+        plan.clone().write(Some(w)).check()?;
+    }
+    plan.check()?;
+    Ok(plan)
 }

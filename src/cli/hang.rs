@@ -10,7 +10,7 @@ use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
 use anyhow::Result;
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
-use debristrack::io::{ensure_not_input, Output};
+use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -123,13 +123,15 @@ fn single_row(a: &Args) -> Result<HangRow> {
 /// The flags as a checked run: the rows (the table, or the single case),
 /// the models and the vortex folder. Refuses an output that is the table.
 pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
+    let mut plan = PathPlan::new();
+    plan.read_opt(a.table.as_ref()).write(a.output.as_ref());
+    a.vortices.add_inputs(&mut plan);
+    a.forces.add_inputs(&mut plan);
+    plan.check()?;
     let rows = match &a.table {
         Some(t) => read_hang_table(t)?,
         None => vec![single_row(a)?],
     };
-    if let (Some(o), Some(t)) = (&a.output, &a.table) {
-        ensure_not_input(o, &[t.as_path()])?;
-    }
     Ok(HangRowsConfig::new(
         rows,
         a.vortices.vortex_dir.clone(),

@@ -94,6 +94,9 @@ fn describe_error(e: &anyhow::Error) -> String {
 
 /// Parse, run, and map the outcome to an exit code.
 pub fn main() -> ExitCode {
+    // A run stopped by SIGINT/SIGTERM removes its unfinished outputs; without
+    // signals (an unusual platform) temporaries still go on every other exit.
+    let _ = debristrack::io::cleanup::install_signal_cleanup();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

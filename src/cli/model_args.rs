@@ -12,6 +12,7 @@ use debristrack::aero::{
     read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,
 };
 use debristrack::io::case_toml::{read_case, CaseSpec};
+use debristrack::io::PathPlan;
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
 use debristrack::sim::{Integrator, TurbulenceSpec};
@@ -151,6 +152,12 @@ pub struct ForceArgs {
 }
 
 impl ForceArgs {
+    /// The files these flags read.
+    pub fn add_inputs(&self, plan: &mut PathPlan) {
+        plan.read_opt(self.drag_table.as_ref())
+            .read_opt(self.coefficients.as_ref());
+    }
+
     /// The sphere drag curve: the `--drag-table`, or the standard curve.
     pub fn drag_curve(&self) -> Result<Box<dyn DragCurve>> {
         drag_curve(self.drag_table.as_deref())
@@ -172,6 +179,33 @@ pub struct HangVortexArgs {
     /// Height of the suspension point above the floor (the study does not give it).
     #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
     pub suspension_height: f64,
+}
+
+impl HangVortexArgs {
+    /// The files these flags read: every file of the vortex folder.
+    pub fn add_inputs(&self, plan: &mut PathPlan) {
+        plan.read_folder(&self.vortex_dir);
+    }
+}
+
+impl ModelArgs {
+    /// The files these flags read: the vortex file, the Vz table it names
+    /// or `--vz-table`, and the force tables.
+    pub fn add_inputs(&self, plan: &mut PathPlan) {
+        plan.read(&self.vortex).read_opt(self.vz_table.as_ref());
+        if let Ok(v) = VortexConfig::read(&self.vortex) {
+            plan.read_opt(v.vertical.table.as_ref());
+        }
+        self.forces.add_inputs(plan);
+    }
+}
+
+impl FlightArgs {
+    /// Every file a flight's flags read.
+    pub fn add_inputs(&self, plan: &mut PathPlan) {
+        plan.read_opt(self.object.case.as_ref());
+        self.model.add_inputs(plan);
+    }
 }
 
 /// Vortex and force-model choices.

@@ -6,6 +6,7 @@ use super::exit::usage;
 use super::model_args::{FlightArgs, ObjectArgs};
 use anyhow::{Context, Result};
 use debristrack::io::batch::read_batch;
+use debristrack::io::PathPlan;
 use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
 use std::path::{Path, PathBuf};
 
@@ -120,6 +121,15 @@ pub fn run(a: Args) -> Result<()> {
             (None, jobs)
         }
     };
+    let mut plan = PathPlan::new();
+    plan.read_opt(a.batch.as_ref())
+        .read_opt(a.baseline_vortex.as_ref())
+        .write_dir(&a.out);
+    a.flight.add_inputs(&mut plan);
+    for job in &jobs {
+        plan.read(&job.file).read_opt(job.object.case.as_ref());
+    }
+    plan.check()?;
     let mut items: Vec<ReportItem> = Vec::with_capacity(jobs.len());
     let mut models = vec![(a.flight.model.clone(), None)];
     if let Some(b) = &a.baseline_vortex {

@@ -9,7 +9,7 @@ use super::model_args::{
 use anyhow::Result;
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
-use debristrack::io::{ensure_not_input, write_track_header, write_track_row, Output, TrackRow};
+use debristrack::io::{write_track_header, write_track_row, Output, PathPlan, TrackRow};
 use debristrack::sim::{RunConfig, SampleMode};
 use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
@@ -77,11 +77,10 @@ pub fn run(a: Args) -> Result<()> {
             return Err(usage("--sample-rate must be a positive number of Hz"));
         }
     }
-    let mut inputs: Vec<PathBuf> = vec![a.flight.model.vortex.clone()];
-    inputs.extend(a.flight.object.case.clone());
-    if let Some(o) = &a.output {
-        ensure_not_input(o, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
-    }
+    let mut plan = PathPlan::new();
+    plan.write(a.output.as_ref());
+    a.flight.add_inputs(&mut plan);
+    plan.check()?;
     let vortex = vortex_from_args(&a.flight.model)?;
     let wind = vortex.build()?;
     let sample = match (a.sample_rate, a.flight.ensemble.ensemble) {

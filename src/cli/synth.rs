@@ -3,7 +3,7 @@
 use super::exit::usage;
 use anyhow::Result;
 use clap::ValueEnum;
-use debristrack::io::read_rig;
+use debristrack::io::{read_rig, OutputDir, PathPlan};
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{
     default_sync_roi, write_rendered, FrameFormat, RenderError, RenderSpec, DEFAULT_DOT_DIAMETER_M,
@@ -218,12 +218,14 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
 
 /// Run `synth`.
 pub fn run(a: Args) -> Result<()> {
-    if a.out.is_file() {
-        return Err(usage(format!(
-            "--out {} is a file; give a folder",
-            a.out.display()
-        )));
+    let mut plan = PathPlan::new();
+    plan.read_opt(a.rig.as_ref())
+        .read_opt(a.case.as_ref())
+        .write_dir(&a.out);
+    if a.case.is_some() {
+        plan.read(&a.vortex);
     }
+    plan.check()?;
     let spec = spec_from_args(&a)?;
     let render = if a.render {
         Some(render_spec_from_args(&a)?)
@@ -231,14 +233,16 @@ pub fn run(a: Args) -> Result<()> {
         None
     };
     let scene = generate_scene(&spec)?;
-    write_scene(&a.out, &spec, &scene)?;
+    // Every file goes into a folder that is kept only if all are written.
+    let out = OutputDir::open(&a.out)?;
+    write_scene(out.path(), &spec, &scene)?;
     if let Some(r) = render {
         let format = match a.frames_format {
             FramesFormatArg::Png => FrameFormat::Png,
             FramesFormatArg::Jpg => FrameFormat::Jpg,
         };
         let t0 = std::time::Instant::now();
-        let sum = write_rendered(&a.out, &spec, &scene, &r, format).map_err(|e| match e {
+        let sum = write_rendered(out.path(), &spec, &scene, &r, format).map_err(|e| match e {
             RenderError::Range { .. } => usage(e.to_string()),
             e => anyhow::Error::new(e),
         })?;
@@ -255,6 +259,7 @@ pub fn run(a: Args) -> Result<()> {
             t0.elapsed().as_secs_f64()
         );
     }
+    out.commit()?;
     errln!(
         "synth: {} path, {} frames, {} + {} grid dots, {} + {} detections, k1 {}, noise {} px, seed {} -> {}",
         spec.path.name(),

@@ -5,8 +5,7 @@ use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::{
-    ensure_not_input, read_grid_dots, read_rig, write_track_header, write_track_row, Output,
-    PixelLogReader,
+    read_grid_dots, read_rig, write_track_header, write_track_row, Output, PathPlan, PixelLogReader,
 };
 use debristrack::rig::Rig;
 use debristrack::track::{build_track, TrackConfig, TrackSummary};
@@ -121,10 +120,11 @@ impl TrackRun {
                 a.rig.display()
             )));
         }
-        if let Some(out) = &a.output {
-            let inputs = [&a.rig, &a.grid1, &a.grid2, &a.log1, &a.log2];
-            ensure_not_input(out, &inputs.map(PathBuf::as_path))?;
+        let mut plan = PathPlan::new();
+        for input in [&a.rig, &a.grid1, &a.grid2, &a.log1, &a.log2] {
+            plan.read(input);
         }
+        plan.write(a.output.as_ref()).check()?;
         Ok(TrackRun {
             rig,
             grids: [load_grid(&a.grid1)?, load_grid(&a.grid2)?],

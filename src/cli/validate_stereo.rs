@@ -2,7 +2,7 @@
 
 use super::format::TableFormat as Format;
 use anyhow::Result;
-use debristrack::io::{ensure_not_input, read_track_points, Output};
+use debristrack::io::{read_track_points, Output, PathPlan};
 use debristrack::units::parse_length_m;
 use debristrack::validate::{check_hanging, StereoCheck};
 use std::path::PathBuf;
@@ -73,9 +73,10 @@ pub fn csv(c: &StereoCheck) -> String {
 /// Run `validate-stereo`.
 pub fn run(a: Args) -> Result<()> {
     let (h, r) = (a.measured_height, a.measured_radius);
-    if let Some(o) = &a.output {
-        ensure_not_input(o, &[a.track.as_path()])?;
-    }
+    PathPlan::new()
+        .read(&a.track)
+        .write(a.output.as_ref())
+        .check()?;
     let track = read_track_points(&a.track)?;
     let check = check_hanging(&track, h, r)?;
     let text = match a.format {

@@ -7,13 +7,18 @@
 //! with `#` and blank lines are comments. CSVs are written with `csv::Writer`
 //! and serde rows ([`csv_write`]); writers go through [`output::Output`],
 //! which writes to a temporary file beside the target and renames it into
-//! place only when the whole output is written.
+//! place only when the whole output is written (special files and links are
+//! handled there). Every command states what it reads and writes in a
+//! [`paths::PathPlan`], checked before any work; output folders are
+//! [`output_dir::OutputDir`]s, marked by a manifest; [`cleanup`] removes
+//! temporaries when a signal stops the run.
 //!
 //! What the columns mean is documented in [`crate`]'s Conventions; what the
 //! numbers are checked against (lattices, geometry) is left to the stages.
 
 pub mod batch;
 pub mod case_toml;
+pub mod cleanup;
 pub mod csv;
 pub mod csv_error;
 #[cfg(test)]
@@ -21,6 +26,8 @@ mod csv_tests;
 pub mod csv_write;
 pub mod grid_csv;
 pub mod output;
+pub mod output_dir;
+pub mod paths;
 pub mod pixel_log;
 pub mod rig_file;
 pub mod toml_error;
@@ -28,7 +35,9 @@ pub mod track_csv;
 
 pub use csv::{CsvError, CsvReader};
 pub use grid_csv::{read_grid_dots, write_grid_dots};
-pub use output::{ensure_not_input, Output, OutputError};
+pub use output::{Output, OutputError};
+pub use output_dir::OutputDir;
+pub use paths::PathPlan;
 pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
 pub use rig_file::{read_rig, RigFileError};
 pub use track_csv::{

@@ -1,22 +1,59 @@
-//! Atomic output: a file is written to a temporary sibling and renamed into
-//! place by [`Output::finish`], so a failed run leaves no half-written file.
-//! Without a path, output goes to standard output.
+//! Safe output: a file is written to a temporary sibling and renamed into
+//! place by [`Output::finish`], so a failed run leaves no half-written file
+//! and the old content stays until the new one is complete. Without a path,
+//! output goes to standard output.
+//!
+//! The target decides how it is written:
+//!
+//! | target | written |
+//! |---|---|
+//! | absent | temporary beside it (mode 0644), renamed into place |
+//! | regular file | temporary beside it, given the file's own mode, renamed over it |
+//! | symbolic link | followed (up to [`MAX_SYMLINK_HOPS`]); the file it names is written as above, the link stays |
+//! | directory | refused ([`OutputError::IsDirectory`], exit 2) |
+//! | anything else (`/dev/null`, `/dev/full`, a FIFO, a socket) | opened and written directly: never replaced, renamed or removed |
+//!
+//! A write error (a full disk, `/dev/full`) is [`OutputError::Commit`], a
+//! system fault (exit 1). Temporaries are registered with
+//! [`super::cleanup`], so a run stopped by SIGINT/SIGTERM removes them too.
+//! Which paths a command may write at all (never an input, never twice) is
+//! [`super::paths`]; whole output folders are [`super::output_dir`].
 
+use super::cleanup::{register, Registered};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use tempfile::NamedTempFile;
 use thiserror::Error;
 
+/// Longest chain of symbolic links followed to an output's real target.
+pub const MAX_SYMLINK_HOPS: usize = 40;
+
 /// A fault in preparing or committing an output.
 #[derive(Debug, Error)]
 pub enum OutputError {
     /// The output path names one of the inputs.
-    #[error("output {output} is the input file {input}; refusing to overwrite an input")]
+    #[error("{}", is_input_message(output, input))]
     IsInput {
         /// The output path.
         output: PathBuf,
         /// The input it would overwrite.
+        input: PathBuf,
+    },
+    /// Two outputs of one run name the same file.
+    #[error("{}", same_output_message(first, second))]
+    SameOutput {
+        /// One output.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+    /// An output folder holds (or is) one of the inputs.
+    #[error("output folder {dir} holds the input {input}; choose a folder without inputs")]
+    InputInOutputDir {
+        /// The output folder.
+        dir: PathBuf,
+        /// The input inside it.
         input: PathBuf,
     },
     /// The output path is a directory.
@@ -25,15 +62,29 @@ pub enum OutputError {
         /// The path.
         path: PathBuf,
     },
-    /// The temporary file could not be made.
-    #[error("cannot create an output file beside {path}")]
+    /// Symbolic links that do not end.
+    #[error("output {path}: more than {MAX_SYMLINK_HOPS} symbolic links (a loop?)")]
+    SymlinkLoop {
+        /// The path.
+        path: PathBuf,
+    },
+    /// An output folder that debristrack did not write.
+    #[error("output folder {dir} {why}")]
+    NotOurs {
+        /// The folder.
+        dir: PathBuf,
+        /// What is in the way.
+        why: String,
+    },
+    /// The temporary file could not be made, or the target not opened.
+    #[error("cannot create an output file at {path}")]
     Create {
         /// The target path.
         path: PathBuf,
         /// Cause.
         source: std::io::Error,
     },
-    /// The finished file could not be put in place.
+    /// The finished file could not be written or put in place.
     #[error("cannot write {path}")]
     Commit {
         /// The target path.
@@ -49,31 +100,103 @@ impl OutputError {
     pub fn is_usage(&self) -> bool {
         matches!(
             self,
-            OutputError::IsInput { .. } | OutputError::IsDirectory { .. }
+            OutputError::IsInput { .. }
+                | OutputError::SameOutput { .. }
+                | OutputError::InputInOutputDir { .. }
+                | OutputError::IsDirectory { .. }
+                | OutputError::SymlinkLoop { .. }
+                | OutputError::NotOurs { .. }
         )
     }
 }
 
-/// Refuse an output path that is one of the inputs (compared after resolving
-/// links and relative parts) or a directory.
-pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<(), OutputError> {
-    if output.is_dir() {
-        return Err(OutputError::IsDirectory {
-            path: output.to_path_buf(),
-        });
+/// "output X is an input", naming the input's own spelling only when it
+/// differs.
+fn is_input_message(output: &Path, input: &Path) -> String {
+    if output == input {
+        format!(
+            "output {} is also an input; refusing to overwrite an input",
+            output.display()
+        )
+    } else {
+        format!(
+            "output {} is the input {}; refusing to overwrite an input",
+            output.display(),
+            input.display()
+        )
     }
-    let Ok(out) = fs::canonicalize(output) else {
-        return Ok(()); // does not exist yet, so it is no input
-    };
-    for input in inputs {
-        if fs::canonicalize(input).is_ok_and(|i| i == out) {
-            return Err(OutputError::IsInput {
-                output: output.to_path_buf(),
-                input: input.to_path_buf(),
-            });
+}
+
+/// "two outputs are one file", naming the second spelling only when it
+/// differs.
+fn same_output_message(first: &Path, second: &Path) -> String {
+    if first == second {
+        format!(
+            "{} is given for two outputs; give each output its own path",
+            first.display()
+        )
+    } else {
+        format!(
+            "outputs {} and {} are the same file; give each output its own path",
+            first.display(),
+            second.display()
+        )
+    }
+}
+
+/// What an output path is, once symbolic links are followed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Target {
+    /// Nothing there yet.
+    Absent(PathBuf),
+    /// A regular file, with its permissions.
+    Regular(PathBuf, fs::Permissions),
+    /// A device, FIFO or socket: written in place.
+    Special(PathBuf),
+}
+
+impl Target {
+    /// The path written.
+    pub fn path(&self) -> &Path {
+        match self {
+            Target::Absent(p) | Target::Regular(p, _) | Target::Special(p) => p,
         }
     }
-    Ok(())
+}
+
+/// Follow `path`'s symbolic links and say what it is; a directory is an
+/// error.
+pub fn resolve_target(path: &Path) -> Result<Target, OutputError> {
+    let mut p = path.to_path_buf();
+    for _ in 0..=MAX_SYMLINK_HOPS {
+        let meta = match fs::symlink_metadata(&p) {
+            Ok(m) => m,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Absent(p)),
+            Err(source) => return Err(OutputError::Create { path: p, source }),
+        };
+        let kind = meta.file_type();
+        if kind.is_symlink() {
+            let link = fs::read_link(&p).map_err(|source| OutputError::Create {
+                path: p.clone(),
+                source,
+            })?;
+            p = match p.parent() {
+                Some(dir) if link.is_relative() => dir.join(link),
+                _ => link,
+            };
+        } else if kind.is_dir() {
+            return Err(OutputError::IsDirectory {
+                path: path.to_path_buf(),
+            });
+        } else if kind.is_file() {
+            return Ok(Target::Regular(p, meta.permissions()));
+        } else {
+            return Ok(Target::Special(p));
+        }
+    }
+    Err(OutputError::SymlinkLoop {
+        path: path.to_path_buf(),
+    })
 }
 
 /// Where a command's main output goes.
@@ -84,7 +207,18 @@ pub enum Output {
     File {
         /// The temporary file.
         temp: BufWriter<NamedTempFile>,
-        /// The final path.
+        /// The final path (symbolic links followed).
+        target: PathBuf,
+        /// The mode the finished file gets.
+        mode: Option<fs::Permissions>,
+        /// Removal of the temporary on a signal.
+        registered: Registered,
+    },
+    /// A special file, written in place.
+    Special {
+        /// The open file.
+        file: BufWriter<fs::File>,
+        /// Its path.
         target: PathBuf,
     },
 }
@@ -92,14 +226,26 @@ pub enum Output {
 impl Output {
     /// Output to `path`, or to standard output when `None`.
     pub fn create(path: Option<&Path>) -> Result<Output, OutputError> {
-        let Some(target) = path else {
+        let Some(path) = path else {
             return Ok(Output::Stdout(BufWriter::new(std::io::stdout())));
         };
-        if target.is_dir() {
-            return Err(OutputError::IsDirectory {
-                path: target.to_path_buf(),
-            });
-        }
+        let (target, mode) = match resolve_target(path)? {
+            Target::Special(p) => {
+                let file = fs::OpenOptions::new()
+                    .write(true)
+                    .open(&p)
+                    .map_err(|source| OutputError::Create {
+                        path: p.clone(),
+                        source,
+                    })?;
+                return Ok(Output::Special {
+                    file: BufWriter::new(file),
+                    target: p,
+                });
+            }
+            Target::Regular(p, perm) => (p, Some(perm)),
+            Target::Absent(p) => (p, None),
+        };
         let dir = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
@@ -109,12 +255,15 @@ impl Output {
             .suffix(".part")
             .tempfile_in(dir)
             .map_err(|source| OutputError::Create {
-                path: target.to_path_buf(),
+                path: target.clone(),
                 source,
             })?;
+        let registered = register(temp.path());
         Ok(Output::File {
             temp: BufWriter::new(temp),
-            target: target.to_path_buf(),
+            target,
+            mode,
+            registered,
         })
     }
 
@@ -123,81 +272,58 @@ impl Output {
         match self {
             Output::Stdout(w) => w,
             Output::File { temp, .. } => temp,
+            Output::Special { file, .. } => file,
         }
     }
 
     /// Flush and, for a file, rename it into place.
     pub fn finish(self) -> Result<(), OutputError> {
+        let commit = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| OutputError::Commit { path, source }
+        };
         match self {
-            Output::Stdout(mut w) => w.flush().map_err(|source| OutputError::Commit {
-                path: PathBuf::from("<stdout>"),
-                source,
-            }),
-            Output::File { temp, target } => {
-                let temp = temp.into_inner().map_err(|e| OutputError::Commit {
-                    path: target.clone(),
-                    source: e.into_error(),
-                })?;
-                set_readable(temp.as_file()).map_err(|source| OutputError::Commit {
-                    path: target.clone(),
-                    source,
-                })?;
-                temp.persist(&target).map_err(|e| OutputError::Commit {
-                    path: target.clone(),
-                    source: e.error,
-                })?;
+            Output::Stdout(mut w) => w.flush().map_err(commit(Path::new("<stdout>"))),
+            Output::Special { mut file, target } => file.flush().map_err(commit(&target)),
+            Output::File {
+                temp,
+                target,
+                mode,
+                registered,
+            } => {
+                let temp = temp
+                    .into_inner()
+                    .map_err(|e| commit(&target)(e.into_error()))?;
+                set_mode(temp.as_file(), mode).map_err(commit(&target))?;
+                temp.persist(&target)
+                    .map_err(|e| commit(&target)(e.error))?;
+                drop(registered);
                 Ok(())
             }
         }
     }
 }
 
-/// Temporary files are created owner-only; outputs are ordinary files.
+/// Temporaries are created owner-only; a new output is an ordinary file
+/// (0644), a replaced one keeps its mode.
 #[cfg(unix)]
-fn set_readable(f: &fs::File) -> std::io::Result<()> {
+fn set_mode(f: &fs::File, mode: Option<fs::Permissions>) -> std::io::Result<()> {
     use std::os::unix::fs::PermissionsExt;
-    f.set_permissions(fs::Permissions::from_mode(OUTPUT_MODE))
+    f.set_permissions(mode.unwrap_or_else(|| fs::Permissions::from_mode(NEW_FILE_MODE)))
 }
 
 #[cfg(not(unix))]
-fn set_readable(_f: &fs::File) -> std::io::Result<()> {
-    Ok(())
+fn set_mode(f: &fs::File, mode: Option<fs::Permissions>) -> std::io::Result<()> {
+    match mode {
+        Some(m) => f.set_permissions(m),
+        None => Ok(()),
+    }
 }
 
-/// Permission bits of finished output files (owner writes, all read).
+/// Permission bits of new output files (owner writes, all read).
 #[cfg(unix)]
-const OUTPUT_MODE: u32 = 0o644;
+pub const NEW_FILE_MODE: u32 = 0o644;
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn unfinished_output_leaves_no_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let target = dir.path().join("out.csv");
-        {
-            let mut out = Output::create(Some(&target)).unwrap();
-            writeln!(out.writer(), "partial").unwrap();
-        }
-        assert!(!target.exists());
-        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
-        let mut out = Output::create(Some(&target)).unwrap();
-        writeln!(out.writer(), "whole").unwrap();
-        out.finish().unwrap();
-        assert_eq!(fs::read_to_string(&target).unwrap(), "whole\n");
-    }
-
-    #[test]
-    fn refuses_an_input_as_output() {
-        let dir = tempfile::tempdir().unwrap();
-        let input = dir.path().join("in.csv");
-        fs::write(&input, "x").unwrap();
-        let aliased = dir.path().join(".").join("in.csv");
-        assert!(matches!(
-            ensure_not_input(&aliased, &[&input]),
-            Err(OutputError::IsInput { .. })
-        ));
-        assert!(ensure_not_input(&dir.path().join("new.csv"), &[&input]).is_ok());
-    }
-}
+#[path = "output_tests.rs"]
+mod tests;

@@ -16,9 +16,12 @@
 //!
 //! `SLUG` is the experiment's name made file-safe. The folder is written
 //! under a temporary name beside the target and renamed into place, so a
-//! failed run leaves nothing half-written. An existing report is replaced
-//! only when asked (`force`), and a folder that does not look like a report
-//! (non-empty, without `index.html`) is never replaced.
+//! failed run (or a signal) leaves nothing half-written. The folder gets a
+//! manifest (`.debristrack-manifest`, see [`crate::io::output_dir`]) listing
+//! what it wrote. An existing report is replaced only when asked (`force`),
+//! and only if it has that manifest (or is empty): a folder debristrack did
+//! not write is never replaced. Files in an earlier report that its manifest
+//! does not list (the user's notes) are moved into the new one.
 
 mod csv;
 mod html;
@@ -28,6 +31,8 @@ pub mod summary;
 #[cfg(test)]
 mod tests;
 
+use crate::io::cleanup::register;
+use crate::io::output_dir::{list_files, read_manifest, write_manifest, MANIFEST_FILE};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -79,8 +84,8 @@ pub enum ReportError {
         /// The folder.
         path: PathBuf,
     },
-    /// The output folder exists, is not empty and holds no report.
-    #[error("{path}: exists, is not empty and holds no {INDEX_FILE}; refusing to replace a folder that is not a report, even with --force")]
+    /// The output folder exists, is not empty and holds no report manifest.
+    #[error("{path}: exists, is not empty and has no {MANIFEST_FILE}, so debristrack did not write it; refusing to replace it, even with --force")]
     NotAReport {
         /// The folder.
         path: PathBuf,
@@ -149,12 +154,32 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), ReportError> {
         .map_err(io_err(dir))?
         .next()
         .is_none();
-    if !empty && !dir.join(INDEX_FILE).is_file() {
+    if !empty && read_manifest(dir).is_none() {
         return Err(ReportError::NotAReport {
             path: dir.to_path_buf(),
         });
     }
     Ok(())
+}
+
+/// Move the files of an earlier report folder `old` that its manifest does
+/// not list (the user's own notes) into the new report `dir`, unless the
+/// new report has a file of that name.
+fn keep_unlisted_files(old: &Path, dir: &Path) {
+    let listed = read_manifest(old).unwrap_or_default();
+    let Ok(files) = list_files(old) else {
+        return;
+    };
+    for rel in files.keys().filter(|f| !listed.contains(f)) {
+        let to = dir.join(rel);
+        if to.exists() {
+            continue;
+        }
+        if let Some(p) = to.parent() {
+            let _ = std::fs::create_dir_all(p);
+        }
+        let _ = std::fs::rename(old.join(rel), &to);
+    }
 }
 
 /// A file-safe, lower-case name: letters and digits, other runs become `-`.
@@ -246,8 +271,10 @@ pub fn write_report(
     };
     let tmp = tempfile::Builder::new()
         .prefix(".debristrack-report-")
+        .suffix(".part")
         .tempdir_in(&parent)
         .map_err(io_err(&parent))?;
+    let _registered = register(tmp.path());
     let mut written = Vec::with_capacity(rendered.files.len());
     for (rel, text) in &rendered.files {
         let path = tmp.path().join(rel);
@@ -257,6 +284,10 @@ pub fn write_report(
         std::fs::write(&path, text).map_err(io_err(&path))?;
         written.push(rel.clone());
     }
+    write_manifest(tmp.path(), &written).map_err(|e| ReportError::Io {
+        path: tmp.path().join(MANIFEST_FILE),
+        source: std::io::Error::other(e.to_string()),
+    })?;
     // Move an earlier report aside, put the new one in place, then drop the
     // old one: at every moment `dir` is either the old report or the new.
     let old = if dir.exists() {
@@ -278,6 +309,9 @@ pub fn write_report(
         }
         let _ = std::fs::remove_dir_all(&new_dir);
         return Err(io_err(dir)(e));
+    }
+    if let Some(aside) = &old {
+        keep_unlisted_files(&aside.path().join("old"), dir);
     }
     drop(old); // removes the earlier report
     Ok(ReportFiles {
