@@ -105,7 +105,6 @@ fn report_err(e: ReportError) -> anyhow::Error {
 
 /// Run `report`.
 pub fn run(a: Args) -> Result<()> {
-    check_output_dir(&a.out, a.force).map_err(report_err)?;
     let (batch_title, jobs) = match &a.batch {
         Some(b) => read_jobs(b, &a.flight.object)?,
         None => {
@@ -130,6 +129,7 @@ pub fn run(a: Args) -> Result<()> {
         plan.read(&job.file).read_opt(job.object.case.as_ref());
     }
     plan.check()?;
+    check_output_dir(&a.out, a.force).map_err(report_err)?;
     let mut items: Vec<ReportItem> = Vec::with_capacity(jobs.len());
     let mut models = vec![(a.flight.model.clone(), None)];
     if let Some(b) = &a.baseline_vortex {

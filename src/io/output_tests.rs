@@ -83,8 +83,9 @@ fn special_files_are_written_in_place() {
     assert!(!fs::metadata("/dev/null").unwrap().is_file());
     if Path::new("/dev/full").exists() {
         let mut out = Output::create(Some(Path::new("/dev/full"))).unwrap();
-        let _ = out.writer().write_all(&[b'x'; 10_000]);
-        let e = out.finish().err().expect("a full device fails");
+        let wrote = out.writer().write_all(&[b'x'; 100]);
+        assert!(wrote.is_ok(), "buffered");
+        let e = out.finish().err().expect("a full device fails on flush");
         assert!(!e.is_usage(), "{e}");
     }
 }

@@ -280,8 +280,17 @@ fn an_existing_report_is_replaced_only_with_force() {
     );
     assert!(e.to_string().contains("--force"));
     assert!(out.join("stale.txt").exists(), "untouched without --force");
-    write_report(&out, "second", &items, true).expect("forced");
-    assert!(!out.join("stale.txt").exists(), "the old report is gone");
+    let renamed = vec![item("Test 2", false)];
+    write_report(&out, "second", &renamed, true).expect("forced");
+    assert!(
+        !out.join("test-1").exists(),
+        "the old report's files are gone"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("stale.txt")).expect("kept"),
+        "old",
+        "a file the report did not write is kept"
+    );
     let page = std::fs::read_to_string(out.join(INDEX_FILE)).expect("page");
     assert!(page.contains("<h1>second</h1>"));
     assert!(
@@ -306,6 +315,14 @@ fn an_existing_report_is_replaced_only_with_force() {
         "{e}"
     );
     assert!(foreign.join("data.csv").exists());
+    // index.html alone does not make a report (D3): only the manifest does.
+    let lookalike = dir.path().join("lookalike");
+    std::fs::create_dir(&lookalike).expect("mkdir");
+    std::fs::write(lookalike.join(INDEX_FILE), "<html>").expect("write");
+    std::fs::write(lookalike.join("notes.txt"), "mine").expect("write");
+    let e = write_report(&lookalike, "t", &items, true).expect_err("no manifest");
+    assert!(e.to_string().contains(".debristrack-manifest"), "{e}");
+    assert!(lookalike.join("notes.txt").exists());
 }
 
 #[test]
