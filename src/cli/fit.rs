@@ -20,6 +20,10 @@ use debristrack::units::parse_length_m;
 use debristrack::wind::VortexConfig;
 use std::path::{Path, PathBuf};
 
+/// Most starts of one fit: each is a whole Levenberg-Marquardt run, so
+/// the run time grows with it.
+pub const MAX_STARTS: usize = 200;
+
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum FitFormat {
@@ -103,7 +107,8 @@ pub struct Args {
     pub vortices: HangVortexArgs,
     #[command(flatten)]
     pub forces: ForceArgs,
-    /// Number of starts (the file's values, then random points inside the bounds).
+    /// Number of starts (the file's values, then random points inside the
+    /// bounds), at most 200.
     #[arg(long, default_value_t = debristrack::fit::solve::DEFAULT_STARTS)]
     pub starts: usize,
     /// Seed of the random starts.
@@ -144,8 +149,11 @@ pub fn run(a: Args) -> Result<()> {
             return Err(usage(format!("{name} must be a positive number, not {v}")));
         }
     }
-    if a.starts == 0 {
-        return Err(usage("--starts needs at least 1"));
+    if a.starts == 0 || a.starts > MAX_STARTS {
+        return Err(usage(format!(
+            "--starts must be 1..={MAX_STARTS} (each start is a whole fit), not {}",
+            a.starts
+        )));
     }
     let plan = plan_paths(&a)?;
     let mut items: Vec<Item> = Vec::new();
