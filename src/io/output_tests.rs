@@ -85,7 +85,7 @@ fn special_files_are_written_in_place() {
         let mut out = Output::create(Some(Path::new("/dev/full"))).unwrap();
         let wrote = out.writer().write_all(&[b'x'; 100]);
         assert!(wrote.is_ok(), "buffered");
-        let e = out.finish().err().expect("a full device fails on flush");
+        let e = out.finish().expect_err("a full device fails on flush");
         assert!(!e.is_usage(), "{e}");
     }
 }
