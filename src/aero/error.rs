@@ -301,7 +301,7 @@ pub(crate) fn parse_table(
 
 /// Reads a whole file to a string, mapping failures to [`AeroError::Io`].
 pub(crate) fn read_to_string(path: &Path) -> Result<String, AeroError> {
-    std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+    crate::io::bounded::read_text(path).map_err(|source| AeroError::Io {
         path: path.to_path_buf(),
         source,
     })

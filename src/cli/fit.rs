@@ -376,7 +376,7 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
             ));
         };
         let text =
-            std::fs::read_to_string(src).with_context(|| format!("reading {}", src.display()))?;
+            debristrack::io::bounded::read_text(src).with_context(|| format!("reading {}", src.display()))?;
         let mine = fitted_rows(&rows, g);
         let prov = Provenance {
             data: data.to_vec(),

@@ -6,7 +6,8 @@
 //! Quoted fields, CRLF line ends and a UTF-8 byte-order mark are accepted;
 //! fields and header names are trimmed. Rows are serde `Deserialize` structs
 //! read by header name from one reused record, so memory stays flat however
-//! long the file. Every fault names the file, the true 1-based line and, for
+//! long the file; a file is read through [`super::bounded::BoundedRead`], so
+//! an endless or binary file stops at a named limit. Every fault names the file, the true 1-based line and, for
 //! a bad value, the 1-based field number ("column") and the text.
 //!
 //! It implements no thesis equation. What the header must hold is checked
@@ -18,6 +19,8 @@ use serde::{Deserialize, Deserializer};
 use std::fs::File;
 use std::io::{BufReader, Chain, Read};
 use std::path::{Path, PathBuf};
+
+use super::bounded::BoundedRead;
 
 pub use super::csv_error::{CsvError, KIND_FRAME, KIND_NUMBER};
 
@@ -92,7 +95,7 @@ pub struct CsvReader<R> {
     line: usize,
 }
 
-impl CsvReader<BufReader<File>> {
+impl CsvReader<BufReader<BoundedRead<File>>> {
     /// Open `path` and check its header; see [`CsvReader::from_reader`].
     pub fn open(path: &Path, required: &[&str], allow_extra: bool) -> Result<Self, CsvError> {
         let mut r = Self::open_unchecked(path)?;
@@ -106,7 +109,7 @@ impl CsvReader<BufReader<File>> {
             path: path.to_path_buf(),
             source,
         })?;
-        CsvReader::start(path, BufReader::new(file))
+        CsvReader::start(path, BufReader::new(BoundedRead::new(file)))
     }
 }
 

@@ -13,6 +13,7 @@
 //! numbers are checked against (lattices, geometry) is left to the stages.
 
 pub mod batch;
+pub mod bounded;
 pub mod case_toml;
 pub mod csv;
 pub mod csv_error;

@@ -3,6 +3,7 @@
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on.
 
+use super::bounded::BoundedRead;
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};
 use super::output::Output;
@@ -50,7 +51,7 @@ pub struct PixelLogReader<R> {
     rows: usize,
 }
 
-impl PixelLogReader<BufReader<File>> {
+impl PixelLogReader<BufReader<BoundedRead<File>>> {
     /// Open a pixel log and check its header.
     pub fn open(path: &Path) -> Result<Self, CsvError> {
         Ok(Self::new(CsvReader::open(path, &LOG_COLUMNS, false)?))

@@ -35,7 +35,7 @@ pub enum TomlFileError {
 
 /// The text of the TOML file at `path`.
 pub fn read_toml_text(path: &Path) -> Result<String, TomlFileError> {
-    std::fs::read_to_string(path).map_err(|source| TomlFileError::Read {
+    crate::io::bounded::read_text(path).map_err(|source| TomlFileError::Read {
         path: path.to_path_buf(),
         source,
     })

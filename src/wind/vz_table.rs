@@ -45,7 +45,7 @@ pub struct VzTable {
 impl VzTable {
     /// Read and check a table file.
     pub fn read(path: &Path) -> Result<VzTable, WindError> {
-        let text = std::fs::read_to_string(path).map_err(|source| WindError::Read {
+        let text = crate::io::bounded::read_text(path).map_err(|source| WindError::Read {
             path: path.to_path_buf(),
             source,
         })?;

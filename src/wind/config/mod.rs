@@ -80,7 +80,7 @@ impl VortexConfig {
     /// Read a vortex file; a relative `vertical.table` is resolved against
     /// the file's folder.
     pub fn read(path: &Path) -> Result<VortexConfig, WindError> {
-        let text = std::fs::read_to_string(path).map_err(|source| WindError::Read {
+        let text = crate::io::bounded::read_text(path).map_err(|source| WindError::Read {
             path: path.to_path_buf(),
             source,
         })?;
