@@ -375,8 +375,8 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String]) -> Result<()
                 "the starting vortex came from no file; nothing to rewrite",
             ));
         };
-        let text =
-            debristrack::io::bounded::read_text(src).with_context(|| format!("reading {}", src.display()))?;
+        let text = debristrack::io::bounded::read_text(src)
+            .with_context(|| format!("reading {}", src.display()))?;
         let mine = fitted_rows(&rows, g);
         let prov = Provenance {
             data: data.to_vec(),

@@ -6,8 +6,8 @@ use clap::ValueEnum;
 use debristrack::io::read_rig;
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{
-    default_sync_roi, write_rendered, FrameFormat, RenderError, RenderSpec, DEFAULT_DOT_DIAMETER_M,
-    DEFAULT_OBJECT_DIAMETER_M,
+    check_render_size, default_sync_roi, write_rendered, FrameFormat, RenderError, RenderSpec,
+    DEFAULT_DOT_DIAMETER_M, DEFAULT_OBJECT_DIAMETER_M, MAX_IMAGE_SIDE_PX,
 };
 use debristrack::synth::write::{track_command, write_scene};
 use debristrack::synth::{generate_scene, SceneSpec};
@@ -64,10 +64,11 @@ pub struct Args {
     /// Focal length, px.
     #[arg(long, default_value_t = 1700.0)]
     pub focal_px: f64,
-    /// Image width, px.
+    /// Image width, px, 16 to 16384 (with --render, the rendered image,
+    /// width x height x scale^2, is at most 40 Mpx).
     #[arg(long, default_value_t = 1920)]
     pub width: u32,
-    /// Image height, px.
+    /// Image height, px, 16 to 16384.
     #[arg(long, default_value_t = 1080)]
     pub height: u32,
     /// Standard deviation of Gaussian noise on the object's pixels, px.
@@ -150,8 +151,12 @@ pub fn render_spec_from_args(a: &Args) -> Result<RenderSpec> {
         ..RenderSpec::default()
     };
     spec.validate().map_err(|e| usage(e.to_string()))?;
+    check_render_size(a.width, a.height, a.scale).map_err(|e| usage(e.to_string()))?;
     Ok(spec)
 }
+
+/// Smallest scene camera side, px.
+const MIN_SCENE_SIDE_PX: u32 = 16;
 
 /// Rate at which a simulated flight is sampled to make a synthetic path, Hz.
 pub const SIMULATED_PATH_RATE_HZ: f64 = 1000.0;
@@ -188,8 +193,12 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
         Some(p) => read_rig(p)?,
         None => debristrack::rig::Rig::thesis(),
     };
-    if a.width < 16 || a.height < 16 {
-        return Err(usage("--width and --height must be at least 16 px"));
+    let sides = MIN_SCENE_SIDE_PX..=MAX_IMAGE_SIDE_PX;
+    if !sides.contains(&a.width) || !sides.contains(&a.height) {
+        return Err(usage(format!(
+            "--width {} x --height {} is out of range: each must be in [{MIN_SCENE_SIDE_PX}, {MAX_IMAGE_SIDE_PX}] px (MAX_IMAGE_SIDE_PX)",
+            a.width, a.height
+        )));
     }
     Ok(SceneSpec {
         rig,
@@ -239,7 +248,7 @@ pub fn run(a: Args) -> Result<()> {
         };
         let t0 = std::time::Instant::now();
         let sum = write_rendered(&a.out, &spec, &scene, &r, format).map_err(|e| match e {
-            RenderError::Range { .. } => usage(e.to_string()),
+            RenderError::Range { .. } | RenderError::TooLarge { .. } => usage(e.to_string()),
             e => anyhow::Error::new(e),
         })?;
         errln!(

@@ -138,7 +138,10 @@ mod tests {
     fn limits_are_enforced_and_named() {
         assert_eq!(read_all(b"ab\ncd\n", 6, 2).unwrap(), b"ab\ncd\n");
         let e = read_all(b"ab\ncd\ne", 6, 2).unwrap_err().to_string();
-        assert!(e.contains("MAX_INPUT_BYTES") && e.contains("6 bytes"), "{e}");
+        assert!(
+            e.contains("MAX_INPUT_BYTES") && e.contains("6 bytes"),
+            "{e}"
+        );
         let e = read_all(b"abc\n", 100, 2).unwrap_err().to_string();
         assert!(e.contains("MAX_LINE_BYTES"), "{e}");
         assert_eq!(human_bytes(MAX_INPUT_BYTES), "256 MiB");

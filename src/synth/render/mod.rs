@@ -57,9 +57,9 @@ pub use frame::{render_frame, FrameRenderer, RenderedObject};
 pub use grid::{render_grid, RenderedDot};
 pub use outline::{dot_outline, sphere_outline, OUTLINE_POINTS};
 pub use spec::{
-    default_sync_roi, scaled_camera, RenderSpec, BACKGROUND_LEVEL, DEFAULT_DOT_DIAMETER_M,
-    DEFAULT_OBJECT_DIAMETER_M, DEFAULT_TEXTURE_GRAY, DOT_LEVEL, FULL_RES_SYNC_ROI, OBJECT_LEVEL,
-    SYNC_LEVEL,
+    check_render_size, default_sync_roi, scaled_camera, RenderSpec, BACKGROUND_LEVEL,
+    DEFAULT_DOT_DIAMETER_M, DEFAULT_OBJECT_DIAMETER_M, DEFAULT_TEXTURE_GRAY, DOT_LEVEL,
+    FULL_RES_SYNC_ROI, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE_PX, OBJECT_LEVEL, SYNC_LEVEL,
 };
 pub use write::{write_rendered, FrameFormat, RenderSummary};
 
@@ -75,6 +75,18 @@ pub enum RenderError {
         value: f64,
         /// The range.
         why: &'static str,
+    },
+    /// A rendered image larger than the limits.
+    #[error("a rendered image of {width} x {height} px is too large: the limit is {max_side} px a side (MAX_IMAGE_SIDE_PX) and {max_pixels} px in all (MAX_IMAGE_PIXELS); lower --width, --height or --scale")]
+    TooLarge {
+        /// Rendered width, px.
+        width: f64,
+        /// Rendered height, px.
+        height: f64,
+        /// [`MAX_IMAGE_SIDE_PX`].
+        max_side: u32,
+        /// [`MAX_IMAGE_PIXELS`].
+        max_pixels: u64,
     },
     /// A folder could not be made.
     #[error("cannot create folder {path}")]

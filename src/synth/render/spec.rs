@@ -36,6 +36,13 @@ const MAX_BLUR_SIGMA_PX: f64 = 50.0;
 const MAX_SCALE: f64 = 4.0;
 /// Smallest rendered image side, px.
 const MIN_IMAGE_SIDE_PX: u32 = 16;
+/// Largest image side, px, of a scene camera or a rendered image (16384:
+/// above any lab camera; a frame buffer of this side is still allocatable).
+pub const MAX_IMAGE_SIDE_PX: u32 = 16_384;
+/// Largest rendered image, in pixels (40 Mpx, 4x4 the study's 1920x1080
+/// cameras, i.e. [`MAX_SCALE`] at full resolution, plus margin): a render
+/// keeps a few `f32` planes of this size, so at most a few hundred MB.
+pub const MAX_IMAGE_PIXELS: u64 = 40_000_000;
 
 /// How to render.
 #[derive(Debug, Clone, PartialEq)]
@@ -173,6 +180,27 @@ impl RenderSpec {
     }
 }
 
+/// The rendered image size `[width, height]`, px, of a `width` x `height`
+/// camera at `scale`, checked against [`MAX_IMAGE_SIDE_PX`] and
+/// [`MAX_IMAGE_PIXELS`] before anything is allocated.
+pub fn check_render_size(width: u32, height: u32, scale: f64) -> Result<[u32; 2], RenderError> {
+    let side = |v: u32| (f64::from(v) * scale).round();
+    let (w, h) = (side(width), side(height));
+    let max_side = f64::from(MAX_IMAGE_SIDE_PX);
+    let ok =
+        scale.is_finite() && w <= max_side && h <= max_side && w * h <= MAX_IMAGE_PIXELS as f64;
+    if !ok {
+        return Err(RenderError::TooLarge {
+            width: w,
+            height: h,
+            max_side: MAX_IMAGE_SIDE_PX,
+            max_pixels: MAX_IMAGE_PIXELS,
+        });
+    }
+    // In range of u32: both are at most MAX_IMAGE_SIDE_PX and not negative.
+    Ok([w.max(0.0) as u32, h.max(0.0) as u32])
+}
+
 /// The camera of a render at `scale`: image size rounded, focal length and
 /// principal point scaled, distortion unchanged (it acts on normalised
 /// coordinates). Errors when the image gets smaller than 16 px.
@@ -183,8 +211,7 @@ pub fn scaled_camera(cam: &PinholeCamera, scale: f64) -> Result<PinholeCamera, R
         scale > 0.0 && scale <= MAX_SCALE,
         "must be in (0, 4]",
     )?;
-    let side = |v: u32| (f64::from(v) * scale).round() as u32;
-    let (w, h) = (side(cam.width_px), side(cam.height_px));
+    let [w, h] = check_render_size(cam.width_px, cam.height_px, scale)?;
     check(
         "scale",
         scale,
