@@ -23,6 +23,7 @@ fn sim(c: &mut Criterion) {
         integrator: Integrator::Rk4 { dt: 0.0035 },
         t_max_s: 3.0,
         sample: SampleMode::EveryStep,
+        ..RunConfig::default()
     };
     let model = FlightModel {
         run: rk4,

@@ -120,11 +120,25 @@ impl InputFault for crate::equilibrium::rows::HangRowsError {
 }
 
 impl InputFault for crate::sim::SimError {
+    /// Every simulation fault is the input's except a bad ensemble sample
+    /// (a fault of the code). A divergence or a step that shrank below its
+    /// floor counts as the input's: with every input within its physical
+    /// range the model stays finite, so a run that diverges was asked to fly
+    /// a configuration it cannot (an all-failed ensemble is judged by its
+    /// first failure).
     fn is_input_fault(&self) -> bool {
-        matches!(
-            self,
-            crate::sim::SimError::Config { .. } | crate::sim::SimError::StartBelowFloor { .. }
-        )
+        use crate::sim::SimError as E;
+        match self {
+            E::Config { .. }
+            | E::StartBelowFloor { .. }
+            | E::TooManySteps { .. }
+            | E::StepLimit { .. }
+            | E::TooManyMembers { .. }
+            | E::Diverged { .. }
+            | E::StepTooSmall { .. } => true,
+            E::AllMembersFailed { first, .. } => first.is_input_fault(),
+            E::BadSample { .. } => false,
+        }
     }
 }
 

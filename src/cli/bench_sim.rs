@@ -43,6 +43,7 @@ pub fn run(a: &SimArgs) -> Result<()> {
             integrator: Integrator::Rk4 { dt: 0.0035 },
             t_max_s: 3.0,
             sample: SampleMode::EveryStep,
+            ..RunConfig::default()
         },
         ..FlightModel::default()
     };
@@ -80,6 +81,7 @@ pub fn run(a: &SimArgs) -> Result<()> {
             integrator: Integrator::Rk4 { dt: 0.0035 },
             t_max_s: 1.5,
             sample: SampleMode::Rate(30.0),
+            ..RunConfig::default()
         },
         ..FlightModel::default()
     };

@@ -14,7 +14,7 @@ use debristrack::aero::{
 use debristrack::io::case_toml::{read_case, CaseSpec};
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
-use debristrack::sim::{Integrator, TurbulenceSpec};
+use debristrack::sim::{Integrator, TurbulenceSpec, DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};
 use debristrack::units::{parse_length_m, parse_mass_kg};
 use debristrack::wind::{PressureModel, VortexConfig};
 use std::path::PathBuf;
@@ -208,6 +208,11 @@ pub struct ModelArgs {
     /// Evaluate the exact vortex at every step instead of its bilinear table.
     #[arg(long)]
     pub exact_wind: bool,
+    /// Most integrator steps of one flight (accepted and rejected): a run
+    /// whose --t-max / --dt needs more is refused, an adaptive run that
+    /// takes more stops with an error.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
 }
 
 /// Turbulence and ensemble flags.
@@ -216,6 +221,9 @@ pub struct EnsembleArgs {
     /// Run N turbulent members and report per-time quantiles.
     #[arg(long, value_name = "N")]
     pub ensemble: Option<usize>,
+    /// Largest --ensemble accepted.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_MEMBERS)]
+    pub max_members: usize,
     /// Seed of the turbulence.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,

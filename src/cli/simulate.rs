@@ -10,7 +10,7 @@ use anyhow::Result;
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::{ensure_not_input, write_track_header, write_track_row, Output, TrackRow};
-use debristrack::sim::{RunConfig, SampleMode};
+use debristrack::sim::{check_ensemble_size, RunConfig, SampleMode};
 use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -53,13 +53,19 @@ pub fn model_from_args(
     sample: SampleMode,
     vortex: &VortexConfig,
 ) -> Result<FlightModel> {
+    if let Some(n) = e.ensemble {
+        check_ensemble_size(n, e.max_members)?;
+    }
+    let run = RunConfig {
+        integrator: integrator_from_args(m),
+        t_max_s: m.t_max,
+        sample,
+        max_steps: m.max_steps,
+    };
+    run.validate()?;
     Ok(FlightModel {
         air: Air::default(),
-        run: RunConfig {
-            integrator: integrator_from_args(m),
-            t_max_s: m.t_max,
-            sample,
-        },
+        run,
         drag: m.forces.drag_curve()?,
         coefficients: m.forces.cylinder_table()?,
         pressure_force: !m.forces.no_pressure_force,

@@ -214,6 +214,7 @@ impl Problem {
                 integrator: Integrator::adaptive(),
                 t_max_s: 3.0,
                 sample: SampleMode::EveryStep,
+                ..RunConfig::default()
             },
             drag: FastDragCurve::new(&StandardDragCurve),
             coefficients: CylinderCoefficients::builtin(),

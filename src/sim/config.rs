@@ -1,4 +1,5 @@
-//! What a run is asked to do: integrator, time limit, sampling.
+//! What a run is asked to do: integrator, time limit, sampling, and the
+//! most steps it may take.
 
 use super::integrate::Integrator;
 use super::SimError;
@@ -9,6 +10,11 @@ pub const DEFAULT_T_MAX_S: f64 = 10.0;
 pub const MAX_T_MAX_S: f64 = 1.0e4;
 /// Highest sample rate accepted by [`RunConfig::validate`], Hz.
 pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
+/// Default most integrator steps of one run ([`RunConfig::max_steps`]):
+/// one million, a 3 s flight at 3 µs steps (a thousand times finer than the
+/// study's 3.5 ms). A run of that many steps takes about a second and its
+/// every-step output is about 150 MB; a finer run needs a higher limit.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
 
 /// Which samples a run hands to its sink.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +39,10 @@ pub struct RunConfig {
     pub t_max_s: f64,
     /// Which samples to emit.
     pub sample: SampleMode,
+    /// Most integrator steps (accepted and rejected): a fixed-step run of
+    /// more than this is refused before it starts, an adaptive run that
+    /// needs more stops with [`SimError::StepLimit`].
+    pub max_steps: u64,
 }
 
 impl Default for RunConfig {
@@ -41,6 +51,7 @@ impl Default for RunConfig {
             integrator: Integrator::default(),
             t_max_s: DEFAULT_T_MAX_S,
             sample: SampleMode::EveryStep,
+            max_steps: DEFAULT_MAX_STEPS,
         }
     }
 }
@@ -56,6 +67,13 @@ impl RunConfig {
                 value: t,
             });
         }
+        let steps = self.min_steps();
+        if self.max_steps == 0 || steps > self.max_steps as f64 {
+            return Err(SimError::TooManySteps {
+                steps,
+                max_steps: self.max_steps,
+            });
+        }
         if let SampleMode::Rate(hz) = self.sample {
             if !(hz.is_finite() && hz > 0.0 && hz <= MAX_SAMPLE_RATE_HZ) {
                 return Err(SimError::Config {
@@ -65,5 +83,15 @@ impl RunConfig {
             }
         }
         Ok(())
+    }
+
+    /// The fewest steps the run can take: `t_max_s / dt` for a fixed step,
+    /// `t_max_s / dt_max` for the adaptive integrator (rounded up).
+    pub fn min_steps(&self) -> f64 {
+        let dt = match self.integrator {
+            Integrator::Thesis { dt } | Integrator::Rk4 { dt } => dt,
+            Integrator::Adaptive { dt_max, .. } => dt_max,
+        };
+        (self.t_max_s / dt).ceil()
     }
 }

@@ -29,6 +29,10 @@ use std::sync::Mutex;
 pub const GRID_TIME_TOL_S: f64 = 1e-9;
 /// Largest accumulator (histograms of one worker) accepted, bytes.
 pub const MAX_ACCUMULATOR_BYTES: usize = 1 << 30;
+/// Default largest ensemble (100 000 members): ten times the largest the
+/// study-style bands need (1000 members resolve the 5 % and 95 % quantiles
+/// to about 0.7 %); about two minutes on two cores at the default step.
+pub const DEFAULT_MAX_MEMBERS: usize = 100_000;
 /// Golden-ratio increment used to spread member indices before mixing.
 const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
 
@@ -296,6 +300,18 @@ impl<'a> Accumulator<'a> {
             self.keep_first(f);
         }
     }
+}
+
+/// `Ok` when an ensemble of `members` is within `max_members`
+/// ([`DEFAULT_MAX_MEMBERS`] unless raised), else [`SimError::TooManyMembers`].
+pub fn check_ensemble_size(members: usize, max_members: usize) -> Result<(), SimError> {
+    if members > max_members {
+        return Err(SimError::TooManyMembers {
+            members,
+            max_members,
+        });
+    }
+    Ok(())
 }
 
 fn validate(n: usize, times: &[f64], opts: &EnsembleOptions) -> Result<(), SimError> {

@@ -13,6 +13,31 @@ pub enum SimError {
         /// The offending value.
         value: f64,
     },
+    /// A run whose time limit and step need more steps than allowed.
+    #[error("t_max / dt needs {steps} steps, more than the limit max_steps = {max_steps} (raise it with --max-steps, or use a longer dt or a shorter t_max)")]
+    TooManySteps {
+        /// Steps the run needs at least.
+        steps: f64,
+        /// The limit.
+        max_steps: u64,
+    },
+    /// A run that reached its step limit before its end (adaptive steps
+    /// shrank, or were rejected, far more than expected).
+    #[error("the run took {max_steps} integrator steps (the limit max_steps, raise it with --max-steps) and reached only t = {t_s} s (stiff or discontinuous force model?)")]
+    StepLimit {
+        /// Time reached, s.
+        t_s: f64,
+        /// The limit.
+        max_steps: u64,
+    },
+    /// An ensemble larger than allowed.
+    #[error("an ensemble of {members} members is more than the limit max_members = {max_members} (raise it with --max-members)")]
+    TooManyMembers {
+        /// Members asked for.
+        members: usize,
+        /// The limit.
+        max_members: usize,
+    },
     /// The object starts (partly) below the floor.
     #[error("start is below the floor: ground clearance {clearance_m} m < 0")]
     StartBelowFloor {

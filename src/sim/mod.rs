@@ -40,10 +40,11 @@ pub mod turbulence;
 #[cfg(test)]
 mod tests;
 
-pub use config::{RunConfig, SampleMode};
+pub use config::{RunConfig, SampleMode, DEFAULT_MAX_STEPS};
 pub use dynamics::{Accel, Dynamics};
 pub use ensemble::{
-    member_seed, run_ensemble, run_ensemble_with, EnsembleOptions, EnsembleSummary, MemberFailure,
+    check_ensemble_size, member_seed, run_ensemble, run_ensemble_with, EnsembleOptions,
+    EnsembleSummary, MemberFailure, DEFAULT_MAX_MEMBERS,
 };
 pub use error::SimError;
 pub use integrate::Integrator;

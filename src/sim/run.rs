@@ -75,7 +75,9 @@ pub struct Outcome {
 /// the floor ([`SimError::StartBelowFloor`]); a non-finite state,
 /// acceleration or clearance, or a speed over [`super::MAX_SPEED_MPS`]
 /// ([`SimError::Diverged`]); an adaptive step below its floor
-/// ([`SimError::StepTooSmall`]). The loop itself does not allocate.
+/// ([`SimError::StepTooSmall`]); more than `cfg.max_steps` steps
+/// ([`SimError::TooManySteps`] before the start for a fixed step,
+/// [`SimError::StepLimit`] when reached). The loop itself does not allocate.
 pub fn simulate<D: Dynamics + ?Sized>(
     dynamics: &D,
     s0: State,
@@ -120,7 +122,7 @@ pub fn simulate<D: Dynamics + ?Sized>(
     // state size.
     macro_rules! run {
         ($stepper:expr) => {
-            drive(dynamics, $stepper, s0, c0, t0, t_end, cfg.sample, sink)
+            drive(dynamics, $stepper, s0, c0, (t0, t_end), cfg, sink)
         };
     }
     match cfg.integrator {
@@ -150,11 +152,11 @@ fn drive<D: Dynamics + ?Sized, S: Stepper>(
     mut stepper: S,
     s0: State,
     c0: f64,
-    t0: f64,
-    t_end: f64,
-    mode: SampleMode,
+    (t0, t_end): (f64, f64),
+    cfg: &RunConfig,
     sink: &mut dyn FnMut(&Sample),
 ) -> Result<Outcome, SimError> {
+    let mode = cfg.sample;
     let dense = stepper.dense();
     let mut clock = match mode {
         SampleMode::Rate(hz) => Some(RateClock::new(t0, hz)),
@@ -240,6 +242,13 @@ fn drive<D: Dynamics + ?Sized, S: Stepper>(
                 steps,
                 rejected_steps: stepper.rejected(),
                 samples,
+            });
+        }
+        let taken = (steps as u64).saturating_add(stepper.rejected() as u64);
+        if taken >= cfg.max_steps {
+            return Err(SimError::StepLimit {
+                t_s: t1,
+                max_steps: cfg.max_steps,
             });
         }
         t = t1;

@@ -59,6 +59,7 @@ fn rk4(dt: f64, t_max_s: f64) -> RunConfig {
         integrator: Integrator::Rk4 { dt },
         t_max_s,
         sample: SampleMode::EveryStep,
+        ..RunConfig::default()
     }
 }
 

@@ -26,6 +26,7 @@ fn sphere_reaches_analytic_terminal_velocity_with_buoyancy() {
             integrator: Integrator::adaptive(),
             t_max_s: t_max,
             sample: SampleMode::EveryStep,
+            ..RunConfig::default()
         },
     ] {
         let name = cfg.integrator.name();
@@ -115,6 +116,7 @@ fn sphere_in_uniform_wind_matches_closed_form() {
                 },
                 t_max_s: t_max,
                 sample: SampleMode::EveryStep,
+                ..RunConfig::default()
             },
             1e-9,
         ),

@@ -70,6 +70,7 @@ fn turbulent_member(
         },
         t_max_s: t_max,
         sample: SampleMode::Rate(30.0),
+        ..RunConfig::default()
     };
     fly_member(&d, Vec3::new(0.305, 0.0, 0.2795), &cfg, push)
 }

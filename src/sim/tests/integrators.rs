@@ -11,6 +11,7 @@ fn run<D: crate::sim::Dynamics>(d: &D, s0: State, integrator: Integrator, t_max_
         integrator,
         t_max_s,
         sample: SampleMode::EveryStep,
+        ..RunConfig::default()
     };
     simulate(d, s0, 0.0, &cfg, &mut |_| {}).unwrap()
 }

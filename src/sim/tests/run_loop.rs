@@ -22,6 +22,7 @@ fn cfg(integrator: Integrator, sample: SampleMode) -> RunConfig {
         integrator,
         t_max_s: 5.0,
         sample,
+        ..RunConfig::default()
     }
 }
 
@@ -144,6 +145,7 @@ fn time_limit_ends_exactly_and_includes_the_last_frame() {
             integrator: integ,
             t_max_s: 1.0,
             sample: SampleMode::Rate(30.0),
+            ..RunConfig::default()
         };
         let (samples, out) = collect(&d, orbit_start(omega), &c).unwrap();
         assert!(matches!(out.end, End::TimeLimit { t_s, .. } if t_s == 1.0));

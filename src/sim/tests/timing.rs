@@ -40,6 +40,7 @@ fn timing_loop_overhead_per_step() {
             integrator,
             t_max_s: 500.0,
             sample,
+            ..RunConfig::default()
         };
         // Best of several runs: the machine is shared.
         let mut dt = f64::INFINITY;
@@ -82,6 +83,7 @@ fn timing_sphere_to_ground() {
             integrator,
             t_max_s: 5.0,
             sample: SampleMode::Rate(30.0),
+            ..RunConfig::default()
         };
         let reps = 5_000;
         let mut last = None;
@@ -122,6 +124,7 @@ fn timing_ensemble_10k_members_40_times() {
         integrator: Integrator::adaptive(),
         t_max_s: 1.5,
         sample: SampleMode::Rate(30.0),
+        ..RunConfig::default()
     };
     let t = Instant::now();
     let s = run_ensemble(
