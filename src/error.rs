@@ -62,6 +62,28 @@ impl fmt::Display for Location {
     }
 }
 
+/// A number for messages: as written (`0.19`, `305`) when of ordinary
+/// size, in exponent form (`5e-324`, `1e308`) when very small or large, so
+/// a message never spells out hundreds of digits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShowNum(pub f64);
+
+/// Smallest magnitude [`ShowNum`] writes without an exponent.
+const SHOW_PLAIN_MIN: f64 = 1e-4;
+/// Magnitude from which [`ShowNum`] writes an exponent.
+const SHOW_PLAIN_MAX: f64 = 1e9;
+
+impl fmt::Display for ShowNum {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (SHOW_PLAIN_MIN..SHOW_PLAIN_MAX).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 /// Whether an error is the fault of the caller's input (a bad file, value
 /// or request) rather than of the system.
 pub trait InputFault {
@@ -204,6 +226,15 @@ pub fn describe_chain(e: &(dyn Error + 'static)) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_are_shown_short() {
+        assert_eq!(ShowNum(0.19).to_string(), "0.19");
+        assert_eq!(ShowNum(5e-324).to_string(), "5e-324");
+        assert_eq!(ShowNum(1e308).to_string(), "1e308");
+        assert_eq!(ShowNum(-1.0).to_string(), "-1");
+        assert_eq!(ShowNum(f64::INFINITY).to_string(), "inf");
+    }
 
     #[test]
     fn location_leaves_out_unknown_parts() {

@@ -2,7 +2,8 @@
 //! how a cylinder's attitude evolves, and where the flight begins.
 //!
 //! [`ObjectSpec::new`] and [`StartSpec::new`] are the only ways to make
-//! these values, and they check them: sizes and masses finite and positive,
+//! these values, and they check them: sizes within [`MIN_SIZE_M`] to
+//! [`MAX_SIZE_M`], masses within [`MIN_MASS_KG`] to [`MAX_MASS_KG`],
 //! a length exactly for cylinders, free rotation only for cylinders, a
 //! finite start with `r0 >= 0` and the object clear of the floor. The start
 //! is at rest, given in the vortex frame's cylindrical coordinates (docs/design.md §2);
@@ -13,11 +14,23 @@
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 
+use crate::error::ShowNum;
 use serde::Deserialize;
 use thiserror::Error;
 
-/// Rule text of a size or mass that must be positive.
-const RULE_POSITIVE: &str = "must be a finite number greater than zero";
+/// Smallest object diameter or length accepted, m (1 mm: smaller debris is
+/// not resolved by the cameras or the drag models).
+pub const MIN_SIZE_M: f64 = 1e-3;
+/// Largest object diameter or length accepted, m (1 m: larger than any
+/// model that fits a laboratory simulator).
+pub const MAX_SIZE_M: f64 = 1.0;
+/// Smallest object mass accepted, kg (1 mg).
+pub const MIN_MASS_KG: f64 = 1e-6;
+/// Largest object mass accepted, kg (10 kg).
+pub const MAX_MASS_KG: f64 = 10.0;
+/// Largest start radius or height accepted, m (100 m: a laboratory
+/// simulator is a few metres across).
+pub const MAX_START_M: f64 = 100.0;
 /// Rule text of a start radius.
 const RULE_RADIUS: &str = "must be a finite radius >= 0";
 /// Rule text of a start azimuth.
@@ -86,23 +99,50 @@ pub enum ObjectError {
         /// The rule.
         why: &'static str,
     },
+    /// A value outside its physical range.
+    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    OutOfRange {
+        /// Which value.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+        /// Unit of all three.
+        unit: &'static str,
+    },
     /// A length given for a sphere or missing for a cylinder, or free
     /// rotation asked of a sphere.
     #[error("{0}")]
     Shape(&'static str),
 }
 
-/// `value` if it is finite and positive, else an [`ObjectError::Invalid`] naming `what`.
-fn check_positive(what: &'static str, value: f64) -> Result<f64, ObjectError> {
-    if value.is_finite() && value > 0.0 {
+/// `value` if it is in `[min, max]` (so finite), else an
+/// [`ObjectError::OutOfRange`] naming `what` and the range.
+pub fn check_range(
+    what: &'static str,
+    value: f64,
+    (min, max): (f64, f64),
+    unit: &'static str,
+) -> Result<f64, ObjectError> {
+    if (min..=max).contains(&value) {
         Ok(value)
     } else {
-        Err(ObjectError::Invalid {
+        Err(ObjectError::OutOfRange {
             what,
             value,
-            why: RULE_POSITIVE,
+            min,
+            max,
+            unit,
         })
     }
+}
+
+/// A diameter or length checked against [`MIN_SIZE_M`], [`MAX_SIZE_M`].
+fn check_size(what: &'static str, value: f64) -> Result<f64, ObjectError> {
+    check_range(what, value, (MIN_SIZE_M, MAX_SIZE_M), "m")
 }
 
 impl ObjectSpec {
@@ -123,7 +163,7 @@ impl ObjectSpec {
             (ObjectKind::Cylinder, None) => {
                 return Err(ObjectError::Shape("a cylinder needs a length"))
             }
-            (_, l) => l.map(|l| check_positive("length", l)).transpose()?,
+            (_, l) => l.map(|l| check_size("length", l)).transpose()?,
         };
         if kind == ObjectKind::Sphere && rotation == RotationMode::Free {
             return Err(ObjectError::Shape(
@@ -132,9 +172,9 @@ impl ObjectSpec {
         }
         Ok(ObjectSpec {
             kind,
-            diameter_m: check_positive("diameter", diameter_m)?,
+            diameter_m: check_size("diameter", diameter_m)?,
             length_m,
-            mass_kg: check_positive("mass", mass_kg)?,
+            mass_kg: check_range("mass", mass_kg, (MIN_MASS_KG, MAX_MASS_KG), "kg")?,
             rotation,
         })
     }
@@ -181,6 +221,7 @@ impl StartSpec {
                 why: RULE_RADIUS,
             });
         }
+        check_range("r0", r0_m, (0.0, MAX_START_M), "m")?;
         if !theta0_rad.is_finite() {
             return Err(ObjectError::Invalid {
                 what: "theta0",
@@ -195,6 +236,7 @@ impl StartSpec {
                 why: RULE_ABOVE_FLOOR,
             });
         }
+        check_range("h0", h0_m, (0.0, MAX_START_M), "m")?;
         Ok(StartSpec {
             r0_m,
             h0_m,
@@ -239,8 +281,17 @@ mod tests {
         );
         assert_eq!(
             msg(cyl(Some(-1.0), RotationMode::Fixed)),
-            "length = -1 must be a finite number greater than zero"
+            "length = -1 m is out of range: must be in [0.001, 1] m"
         );
+        assert!(msg(cyl(Some(1e6), RotationMode::Fixed)).contains("length = 1000000 m"));
+        let light = ObjectSpec::new(
+            ObjectKind::Sphere,
+            0.0254,
+            None,
+            5e-324,
+            RotationMode::Fixed,
+        );
+        assert!(msg(light).contains("mass = 5e-324 kg is out of range: must be in [1e-6, 10] kg"));
         assert_eq!(
             msg(ObjectSpec::new(
                 ObjectKind::Sphere,
@@ -267,7 +318,7 @@ mod tests {
                 f64::NAN,
                 RotationMode::Fixed
             )),
-            "mass = NaN must be a finite number greater than zero"
+            "mass = NaN kg is out of range: must be in [1e-6, 10] kg"
         );
         assert_eq!(sphere().describe(), "sphere D 25.4 mm, m 0.190 g");
     }

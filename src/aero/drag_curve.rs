@@ -71,6 +71,12 @@ pub const DRAG_TABLE_HEADER: [&str; 2] = ["reynolds", "cd"];
 
 /// Fewest rows a drag table may have.
 pub const DRAG_TABLE_MIN_ROWS: usize = 2;
+/// Largest Reynolds number of a drag table row (1e8: beyond any flow a
+/// laboratory simulator can make; a sphere's drag crisis is near 3e5).
+pub const MAX_TABLE_REYNOLDS: f64 = 1e8;
+/// Largest drag coefficient of a drag table row (1e4: Stokes drag 24/Re
+/// reaches it only at Re = 0.0024, far slower than any debris flight).
+pub const MAX_TABLE_CD: f64 = 1e4;
 
 /// A user's drag curve: points `(Re, C_D)` interpolated linearly in
 /// `log10(Re)` (linear in `C_D`). Below the first point and above the last
@@ -169,6 +175,19 @@ pub fn parse_drag_table(path_for_errors: &Path, text: &str) -> Result<TableDragC
                     &f.text,
                     TableFault::NotPositive { column_name: name },
                 ));
+            }
+        }
+        for (f, name, max) in [
+            (re, DRAG_TABLE_HEADER[0], MAX_TABLE_REYNOLDS),
+            (c, DRAG_TABLE_HEADER[1], MAX_TABLE_CD),
+        ] {
+            if f.value > max {
+                let fault = TableFault::OutOfRange {
+                    column_name: name,
+                    min: 0.0,
+                    max,
+                };
+                return Err(error::fault(path, row.line, f.column, &f.text, fault));
             }
         }
         if let Some((pl, pv)) = prev {

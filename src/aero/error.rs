@@ -103,6 +103,16 @@ pub enum TableFault {
         /// Column name.
         column_name: &'static str,
     },
+    /// A value outside its physical range.
+    #[error("`{column_name}` must lie in [{min}, {max}]")]
+    OutOfRange {
+        /// Column name.
+        column_name: &'static str,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+    },
     /// A key column that must increase strictly from row to row.
     #[error(
         "`{column_name}` must increase strictly down the file \

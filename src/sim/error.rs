@@ -6,7 +6,7 @@
 pub enum SimError {
     /// A configuration value is out of range (non-finite, not positive,
     /// absurdly large, or inconsistent with another value).
-    #[error("invalid configuration: {what} = {value}")]
+    #[error("invalid configuration: {what} = {}", crate::error::ShowNum(*value))]
     Config {
         /// Which setting, and the rule it breaks.
         what: &'static str,

@@ -41,6 +41,13 @@ pub const MAX_TURBULENCE_TICKS: usize = 10_000_000;
 pub const CORE_BLEND_WIDTH: f64 = 0.2;
 /// Largest intensity accepted by [`TurbulenceSpec::validate`] (fraction).
 pub const MAX_INTENSITY: f64 = 10.0;
+/// Shortest integral time scale accepted by [`TurbulenceSpec::validate`], s
+/// (0.1 ms: a hundred times shorter than the study's core rc / Vmax of
+/// 0.04 s, and still only 1e7 ticks over a 100 s flight).
+pub const MIN_TIME_SCALE_S: f64 = 1e-4;
+/// Longest integral time scale accepted by [`TurbulenceSpec::validate`], s
+/// (100 s: far longer than any laboratory flight, i.e. frozen turbulence).
+pub const MAX_TIME_SCALE_S: f64 = 100.0;
 /// Seed streams of the two paths of a [`TurbulentWind`].
 const INSIDE_STREAM: usize = 0;
 const OUTSIDE_STREAM: usize = 1;
@@ -64,11 +71,11 @@ impl TurbulenceSpec {
     pub fn validate(&self) -> Result<(), SimError> {
         for (what, v) in [
             (
-                "turbulence intensity_inside (0..=10)",
+                "turbulence intensity_inside (0 <= I <= 10, MAX_INTENSITY)",
                 self.intensity_inside,
             ),
             (
-                "turbulence intensity_outside (0..=10)",
+                "turbulence intensity_outside (0 <= I <= 10, MAX_INTENSITY)",
                 self.intensity_outside,
             ),
         ] {
@@ -78,15 +85,15 @@ impl TurbulenceSpec {
         }
         for (what, v) in [
             (
-                "turbulence time_scale_inside_s (> 0)",
+                "turbulence time_scale_inside_s (1e-4 <= T <= 100 s, MIN_TIME_SCALE_S..MAX_TIME_SCALE_S)",
                 self.time_scale_inside_s,
             ),
             (
-                "turbulence time_scale_outside_s (> 0)",
+                "turbulence time_scale_outside_s (1e-4 <= T <= 100 s, MIN_TIME_SCALE_S..MAX_TIME_SCALE_S)",
                 self.time_scale_outside_s,
             ),
         ] {
-            if !(v.is_finite() && v > 0.0) {
+            if !(MIN_TIME_SCALE_S..=MAX_TIME_SCALE_S).contains(&v) {
                 return Err(SimError::Config { what, value: v });
             }
         }

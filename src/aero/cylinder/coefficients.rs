@@ -48,6 +48,9 @@ pub const TABLE_ANGLE_MAX_DEG: f64 = 90.0;
 
 /// Fewest rows: a 2 x 2 grid.
 pub const CYLINDER_TABLE_MIN_ROWS: usize = 4;
+/// Largest magnitude of a force or moment coefficient in a table (100: a
+/// bluff body's coefficients are of order 1).
+pub const MAX_TABLE_COEFFICIENT: f64 = 100.0;
 
 /// Wind components smaller than this (unit wind, body axes) count as lying
 /// on a symmetry plane: the table's own value is used there, unflipped.
@@ -304,6 +307,17 @@ pub fn parse_cylinder_table(
                     column_name: name,
                     min_deg: TABLE_ANGLE_MIN_DEG,
                     max_deg: TABLE_ANGLE_MAX_DEG,
+                };
+                return Err(error::fault(path, row.line, f.column, &f.text, fault));
+            }
+        }
+        for (k, name) in CYLINDER_TABLE_HEADER.iter().enumerate().skip(2) {
+            let f = &row.fields[k];
+            if f.value.abs() > MAX_TABLE_COEFFICIENT {
+                let fault = TableFault::OutOfRange {
+                    column_name: name,
+                    min: -MAX_TABLE_COEFFICIENT,
+                    max: MAX_TABLE_COEFFICIENT,
                 };
                 return Err(error::fault(path, row.line, f.column, &f.text, fault));
             }

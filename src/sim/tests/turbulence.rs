@@ -176,6 +176,12 @@ fn bad_turbulence_settings_are_rejected() {
         ..good
     };
     let e = TurbulentWind::new(&tiny, 0.0, 10.0, 1).unwrap_err();
+    assert!(e.to_string().contains("time_scale_inside_s (1e-4"), "{e}");
+    let short = TurbulenceSpec {
+        time_scale_inside_s: crate::sim::turbulence::MIN_TIME_SCALE_S,
+        ..good
+    };
+    let e = TurbulentWind::new(&short, 0.0, 1e4, 1).unwrap_err();
     assert!(e.to_string().contains("ticks"), "{e}");
     assert!(TurbulenceProcess::new(-1.0, 1.0, 0).is_err());
     assert!(TurbulenceProcess::new(1.0, 0.0, 0).is_err());
