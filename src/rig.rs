@@ -8,6 +8,7 @@
 //! `camera2_rig_m`). This module validates the values and converts between the
 //! rig and vortex frames; reading the TOML file is [`crate::io::read_rig`].
 
+use crate::error::ShowNum;
 use crate::Vec3;
 use serde::Deserialize;
 use thiserror::Error;
@@ -15,6 +16,13 @@ use thiserror::Error;
 /// Smallest distance, m, between a camera and the grid plane, or between the
 /// two cameras, that the rig accepts.
 pub const MIN_RIG_DISTANCE_M: f64 = 1e-3;
+/// Largest distance or coordinate, m, the rig accepts (100 m: a laboratory
+/// rig is a few metres across).
+pub const MAX_RIG_DISTANCE_M: f64 = 100.0;
+/// Lowest camera frame rate accepted, Hz.
+pub const MIN_FRAME_RATE_HZ: f64 = 1.0;
+/// Highest camera frame rate accepted, Hz (1 MHz, beyond high-speed cameras).
+pub const MAX_FRAME_RATE_HZ: f64 = 1e6;
 
 /// A validated stereo rig.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,6 +73,20 @@ pub enum RigError {
         /// Offending value.
         value: f64,
     },
+    /// A value outside its physical range.
+    #[error("key `{key}` = {} {unit} is out of range: must be in [{}, {}] {unit}", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    OutOfRange {
+        /// TOML key.
+        key: &'static str,
+        /// Offending value.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+        /// Unit.
+        unit: &'static str,
+    },
     /// A non-finite coordinate.
     #[error("key `{key}` has a non-finite component {value}")]
     NotFinite {
@@ -99,10 +121,41 @@ fn check_positive(key: &'static str, value: f64) -> Result<f64, RigError> {
     }
 }
 
+/// `value` within `[min, max]` `unit`, else [`RigError::OutOfRange`].
+fn check_range(
+    key: &'static str,
+    value: f64,
+    (min, max): (f64, f64),
+    unit: &'static str,
+) -> Result<f64, RigError> {
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(RigError::OutOfRange {
+            key,
+            value,
+            min,
+            max,
+            unit,
+        })
+    }
+}
+
+/// A distance, checked positive and at most [`MAX_RIG_DISTANCE_M`].
+fn check_distance(key: &'static str, value: f64) -> Result<f64, RigError> {
+    check_positive(key, value)?;
+    check_range(key, value, (MIN_RIG_DISTANCE_M, MAX_RIG_DISTANCE_M), "m")
+}
+
 fn check_finite(key: &'static str, v: [f64; 3]) -> Result<Vec3, RigError> {
     match v.iter().find(|x| !x.is_finite()) {
         Some(&value) => Err(RigError::NotFinite { key, value }),
-        None => Ok(v.into()),
+        None => {
+            for &c in &v {
+                check_range(key, c, (-MAX_RIG_DISTANCE_M, MAX_RIG_DISTANCE_M), "m")?;
+            }
+            Ok(v.into())
+        }
     }
 }
 
@@ -122,10 +175,12 @@ impl Rig {
 
     /// Validate a parsed TOML rig.
     pub fn from_toml(t: &RigToml) -> Result<Rig, RigError> {
-        let baseline_m = check_positive("baseline_m", t.baseline_m)?;
-        let grid_distance_m = check_positive("grid_distance_m", t.grid_distance_m)?;
+        let baseline_m = check_distance("baseline_m", t.baseline_m)?;
+        let grid_distance_m = check_distance("grid_distance_m", t.grid_distance_m)?;
+        check_positive("frame_rate_hz", t.frame_rate_hz)?;
+        let rate = (MIN_FRAME_RATE_HZ, MAX_FRAME_RATE_HZ);
         let rig = Rig {
-            frame_rate_hz: check_positive("frame_rate_hz", t.frame_rate_hz)?,
+            frame_rate_hz: check_range("frame_rate_hz", t.frame_rate_hz, rate, "Hz")?,
             baseline_m,
             grid_distance_m,
             camera1_in_vortex_m: check_finite("camera1_in_vortex_m", t.camera1_in_vortex_m)?,
