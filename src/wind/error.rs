@@ -71,6 +71,21 @@ pub enum WindError {
         /// What is wrong.
         reason: String,
     },
+    /// A built field whose wind is not finite or implausibly fast at a probe
+    /// point (parameters that are each in range but together are not).
+    #[error("{}: the vortex gives a wind speed of {} m/s at r = {r_m:.3} m, z = {z_m:.3} m from its centre, more than the limit MAX_FIELD_SPEED_MPS = {max_mps} m/s (or a non-finite pressure); check its parameters", path.display(), crate::error::ShowNum(*speed_mps))]
+    Implausible {
+        /// File (or `<built-in ...>`).
+        path: PathBuf,
+        /// Probe radius, m.
+        r_m: f64,
+        /// Probe height, m.
+        z_m: f64,
+        /// Wind speed there, m/s.
+        speed_mps: f64,
+        /// [`crate::wind::limits::MAX_FIELD_SPEED_MPS`].
+        max_mps: f64,
+    },
     /// A fault in a vertical-velocity CSV table (`r_m,z_m,vz_mps`).
     #[error("{}: {message}", location(path, *line, *column))]
     Table {

@@ -142,6 +142,7 @@ pub(crate) mod checks;
 pub mod config;
 pub mod cubic;
 pub mod error;
+pub mod limits;
 pub mod params;
 pub mod rankine;
 pub mod special;

@@ -34,6 +34,15 @@ impl Translation {
                 "must be finite",
             ));
         }
+        use crate::wind::limits::{check_within, MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS};
+        for (i, &x) in start_m.iter().enumerate() {
+            let at = (-MAX_VORTEX_EXTENT_M, MAX_VORTEX_EXTENT_M);
+            check_within(&format!("translation.start_m[{i}]"), x, at, "m")?;
+        }
+        for (i, &v) in velocity_mps.iter().enumerate() {
+            let speed = (-MAX_WIND_SPEED_MPS, MAX_WIND_SPEED_MPS);
+            check_within(&format!("translation.velocity_mps[{i}]"), v, speed, "m/s")?;
+        }
         Ok(Translation {
             start_m,
             velocity_mps,

@@ -22,8 +22,10 @@
 
 use super::error::WindError;
 use super::{height_above_floor, WindField};
+use crate::error::ShowNum;
 use crate::interp::{find_bracket, interpolate_bilinear};
 use crate::io::csv::{CsvError, CsvReader, Finite};
+use crate::wind::limits::{MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS};
 use crate::Vec3;
 use serde::Deserialize;
 use std::io::Read;
@@ -85,6 +87,25 @@ impl VzTable {
             let [r, z, vz] = [r_m.0, z_m.0, vz_mps.0];
             if r < 0.0 {
                 return Err(err(line_no, 1, format!("r_m = {r} is negative")));
+            }
+            let (extent, speed) = (MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS);
+            for (column, name, v, lo, hi, unit) in [
+                (1, "r_m", r, 0.0, extent, "m"),
+                (2, "z_m", z, -extent, extent, "m"),
+                (3, "vz_mps", vz, -speed, speed, "m/s"),
+            ] {
+                if !(lo..=hi).contains(&v) {
+                    return Err(err(
+                        line_no,
+                        column,
+                        format!(
+                            "{name} = {} is out of range: must be in [{}, {}] {unit}",
+                            ShowNum(v),
+                            ShowNum(lo),
+                            ShowNum(hi)
+                        ),
+                    ));
+                }
             }
             last_line = line_no;
             match radii.last().copied() {

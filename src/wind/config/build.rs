@@ -10,6 +10,7 @@ use crate::wind::baker_sterling::BakerSterlingVortex;
 use crate::wind::burgers_rott::BurgersRottVortex;
 use crate::wind::cubic::WithCubicPressure;
 use crate::wind::error::{ParamError, WindError};
+use crate::wind::limits::{check_field_speeds, MAX_FIELD_SPEED_MPS};
 use crate::wind::params::UpdraftMode;
 use crate::wind::rankine::RankineVortex;
 use crate::wind::thesis::ThesisVortex;
@@ -80,6 +81,15 @@ impl VortexConfig {
                 field,
                 Translation::new(t.start_m, t.velocity_mps).map_err(inv)?,
             ));
+        }
+        if let Some((r_m, z_m, speed_mps)) = check_field_speeds(field.as_ref(), rc) {
+            return Err(WindError::Implausible {
+                path: self.path_for_errors(),
+                r_m,
+                z_m,
+                speed_mps,
+                max_mps: MAX_FIELD_SPEED_MPS,
+            });
         }
         let mut header = vec![match &self.origin.path {
             Some(p) => format!("vortex file: {}", p.display()),

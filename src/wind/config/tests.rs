@@ -27,7 +27,7 @@ fn located(e: WindError) -> (usize, String) {
         WindError::Parse { line, .. }
         | WindError::Invalid { line, .. }
         | WindError::Table { line, .. } => line,
-        WindError::Read { .. } => 0,
+        WindError::Read { .. } | WindError::Implausible { .. } => 0,
     };
     (line, s)
 }

@@ -282,16 +282,26 @@ pub(crate) fn nonnegative(key: &str, value: f64) -> Result<(), ParamError> {
 }
 
 /// The scales every vortex model takes, checked in this order: core radius
-/// (m), peak tangential speed (m/s) and air density (kg/m^3), each finite
-/// and > 0.
+/// (m), peak tangential speed (m/s) and air density (kg/m^3), each finite,
+/// > 0 and within its range of [`crate::wind::limits`].
 pub(crate) fn validate_scales(
     core_radius_m: f64,
     v_theta_max_mps: f64,
     air_density_kgpm3: f64,
 ) -> Result<(), ParamError> {
+    use crate::wind::limits::{
+        check_within, MAX_AIR_DENSITY_KGPM3, MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS,
+        MIN_AIR_DENSITY_KGPM3, MIN_CORE_RADIUS_M,
+    };
     positive("core_radius_m", core_radius_m)?;
     positive("v_theta_max_mps", v_theta_max_mps)?;
-    positive("air_density_kgpm3", air_density_kgpm3)
+    positive("air_density_kgpm3", air_density_kgpm3)?;
+    let rc = (MIN_CORE_RADIUS_M, MAX_VORTEX_EXTENT_M);
+    check_within("core_radius_m", core_radius_m, rc, "m")?;
+    let v = (0.0, MAX_WIND_SPEED_MPS);
+    check_within("v_theta_max_mps", v_theta_max_mps, v, "m/s")?;
+    let rho = (MIN_AIR_DENSITY_KGPM3, MAX_AIR_DENSITY_KGPM3);
+    check_within("air_density_kgpm3", air_density_kgpm3, rho, "kg/m^3")
 }
 
 impl WindField for ThesisVortex {
