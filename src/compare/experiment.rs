@@ -11,6 +11,12 @@ use std::path::{Path, PathBuf};
 
 /// Fewest experimental points a comparison accepts.
 pub const MIN_POINTS: usize = 2;
+/// Smallest experimental radial location, m (0.5 mm: the centre of the
+/// smallest object, [`crate::object::MIN_SIZE_M`], resting on the floor; a
+/// percent difference needs a value above 0).
+pub const MIN_RADIAL_LOCATION_M: f64 = 0.5 * crate::object::MIN_SIZE_M;
+/// Largest experimental radial location, m (100 m, as the largest start).
+pub const MAX_RADIAL_LOCATION_M: f64 = crate::object::MAX_START_M;
 
 /// A measured trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,13 +107,24 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         }
         last = Some((t, row_line));
         e.times_s.push(t);
-        if let Some(p) = e.positions_m.as_mut() {
+        let (radial, what) = if let Some(p) = e.positions_m.as_mut() {
             let q = Vec3::new(row.f64(idx[1])?, row.f64(idx[2])?, row.f64(idx[3])?);
-            e.radial_m.push(q.norm());
             p.push(q);
+            (q.norm(), "radial location |(x_m, y_m, z_m)|")
         } else {
-            e.radial_m.push(row.f64(idx[1])?);
+            (row.f64(idx[1])?, required[1])
+        };
+        if !(MIN_RADIAL_LOCATION_M..=MAX_RADIAL_LOCATION_M).contains(&radial) {
+            return Err(CompareError::Range {
+                path: path.to_path_buf(),
+                line: row_line,
+                what,
+                value: radial,
+                min: MIN_RADIAL_LOCATION_M,
+                max: MAX_RADIAL_LOCATION_M,
+            });
         }
+        e.radial_m.push(radial);
         if let (Some(v), Some(i)) = (e.thesis_m.as_mut(), ti) {
             v.push(row.opt_f64(i)?.unwrap_or(f64::NAN));
         }

@@ -18,6 +18,7 @@ pub mod format;
 pub mod run;
 pub mod table;
 
+use crate::error::ShowNum;
 use crate::io::CsvError;
 use crate::sim::SimError;
 use std::path::PathBuf;
@@ -65,6 +66,31 @@ pub enum CompareError {
         path: PathBuf,
         /// Points read.
         points: usize,
+    },
+    /// A value outside its physical range.
+    #[error("{path}:{line}: {what} = {} m is out of range: must be in [{}, {}] m", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    Range {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// Which value.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+    },
+    /// A figure of the comparison that is not finite (checked before
+    /// anything is written).
+    #[error("the comparison's {what} is {value}, not a finite number")]
+    NotFinite {
+        /// Which figure (with the experimental value it is relative to).
+        what: String,
+        /// Its value.
+        value: f64,
     },
     /// The object never leaves the floor.
     #[error("the simulated object never leaves the floor: it lands at once (t = {t_s} s); check the start height and the object")]

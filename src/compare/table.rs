@@ -196,7 +196,7 @@ pub fn compare(
     let after = rows.iter().filter(|r| r.simulated_landed).count();
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
     let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
-    Ok(Comparison {
+    let c = Comparison {
         rows,
         rows_after_landing: after,
         rows_beyond_simulation: beyond,
@@ -209,7 +209,51 @@ pub fn compare(
         rms_m,
         thesis_mean_abs_percent,
         band_coverage,
-    })
+    };
+    check_finite(&c)?;
+    Ok(c)
+}
+
+/// Every figure of `c` finite, else [`CompareError::NotFinite`] naming the
+/// first that is not.
+fn check_finite(c: &Comparison) -> Result<(), CompareError> {
+    let bad = |what: String, value: f64| Err(CompareError::NotFinite { what, value });
+    for r in &c.rows {
+        for v in [r.numerical_m, r.percent] {
+            if !v.is_finite() {
+                let what = format!(
+                    "percent difference at t = {} s (experimental {} m)",
+                    r.time_s, r.experimental_m
+                );
+                return bad(what, v);
+            }
+        }
+    }
+    let finals = [
+        ("final time", Some(&c.final_time)),
+        ("final velocity", c.final_velocity.as_ref()),
+    ];
+    for (what, f) in finals {
+        if let Some(f) = f {
+            if !(f.numerical.is_finite() && f.percent.is_finite()) {
+                let what = format!(
+                    "{what} percent difference (experimental {})",
+                    f.experimental
+                );
+                return bad(what, f.percent);
+            }
+        }
+    }
+    for (what, v) in [
+        ("mean |% difference|", c.mean_abs_percent),
+        ("max |% difference|", c.max_abs_percent),
+        ("rms difference", c.rms_m),
+    ] {
+        if !v.is_finite() {
+            return bad(what.to_string(), v);
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
