@@ -11,12 +11,18 @@
 //! `pi D^2 / 4` for a sphere. Which speed to quote `K` at is the caller's
 //! choice.
 
+use crate::error::ShowNum;
 use thiserror::Error;
 
 /// Standard gravity, m/s^2.
 pub const GRAVITY_MPS2: f64 = 9.81;
 /// Air density, kg/m^3.
 pub const AIR_DENSITY_KGPM3: f64 = 1.2;
+/// Smallest volume inflow rate of [`swirl_ratio`], m^3/s (1 cm^3/s).
+pub const MIN_FLOW_RATE_M3PS: f64 = 1e-6;
+/// Largest volume inflow rate of [`swirl_ratio`], m^3/s (1e4: a thousand
+/// times the study's simulator, 7.6-11.5 m^3/s).
+pub const MAX_FLOW_RATE_M3PS: f64 = 1e4;
 
 /// A model or prototype object.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,12 +46,46 @@ pub enum ScalingError {
         /// The value.
         value: f64,
     },
+    /// A value outside its physical range.
+    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    OutOfRange {
+        /// Which value.
+        what: &'static str,
+        /// The value.
+        value: f64,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+        /// Unit.
+        unit: &'static str,
+    },
     /// A ratio like `1/6` that cannot be read.
     #[error("cannot read scale {text:?}: give a ratio like 1/6 or a number like 0.1667")]
     Ratio {
         /// The text.
         text: String,
     },
+}
+
+/// `value` within `[min, max]` `unit`, else [`ScalingError::OutOfRange`].
+fn within(
+    what: &'static str,
+    value: f64,
+    (min, max): (f64, f64),
+    unit: &'static str,
+) -> Result<f64, ScalingError> {
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(ScalingError::OutOfRange {
+            what,
+            value,
+            min,
+            max,
+            unit,
+        })
+    }
 }
 
 fn positive(what: &'static str, value: f64) -> Result<f64, ScalingError> {
@@ -145,16 +185,29 @@ pub fn prototype_of(
     )
 }
 
-/// Swirl ratio at the core radius, `S = pi rc^2 Vmax / Q` (Eq. 2.11).
+/// Swirl ratio at the core radius, `S = pi rc^2 Vmax / Q` (Eq. 2.11), with
+/// rc and Vmax within [`crate::wind::limits`] and Q within
+/// [`MIN_FLOW_RATE_M3PS`] to [`MAX_FLOW_RATE_M3PS`].
 pub fn swirl_ratio(
     core_radius_m: f64,
     v_theta_max_mps: f64,
     flow_rate_m3ps: f64,
 ) -> Result<f64, ScalingError> {
+    use crate::wind::limits::{MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS, MIN_CORE_RADIUS_M};
     let rc = positive("core radius", core_radius_m)?;
     let v = positive("Vmax", v_theta_max_mps)?;
     let q = positive("flow rate", flow_rate_m3ps)?;
-    Ok(std::f64::consts::PI * rc * rc * v / q)
+    within(
+        "core radius",
+        rc,
+        (MIN_CORE_RADIUS_M, MAX_VORTEX_EXTENT_M),
+        "m",
+    )?;
+    within("Vmax", v, (0.0, MAX_WIND_SPEED_MPS), "m/s")?;
+    let flow = (MIN_FLOW_RATE_M3PS, MAX_FLOW_RATE_M3PS);
+    within("flow rate", q, flow, "m^3/s")?;
+    // Finite and positive within these ranges; checked all the same.
+    positive("swirl ratio", std::f64::consts::PI * rc * rc * v / q)
 }
 
 #[cfg(test)]
