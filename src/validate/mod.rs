@@ -8,6 +8,7 @@
 //! the measurement. The fitted centre's offset from the vortex axis is
 //! reported too: it shows a misplaced rig. Reading the track is the caller's.
 
+use crate::error::ShowNum;
 use crate::io::TrackPoint;
 use crate::solve_least_squares;
 use nalgebra::DMatrix;
@@ -20,6 +21,11 @@ const REFINE_ITERATIONS: usize = 20;
 /// Smallest singular value of a fit's design matrix, relative to its
 /// largest; at or below it the points are collinear or coincide.
 pub const CIRCLE_RANK_REL: f64 = 1e-7;
+/// Smallest measured height or radius accepted, m (1 mm).
+pub const MIN_MEASURED_M: f64 = 1e-3;
+/// Largest measured height or radius accepted, m (100 m: a laboratory
+/// simulator is a few metres across).
+pub const MAX_MEASURED_M: f64 = 100.0;
 /// Gauss-Newton stops once every step component is below this.
 const REFINE_STEP_TOL: f64 = 1e-13;
 
@@ -45,12 +51,22 @@ pub enum ValidateError {
     /// All points on a line or one spot.
     #[error("the track points are collinear or coincide; no circle fits them")]
     Degenerate,
-    /// A measured value that is not a positive length.
-    #[error("measured {what} = {value} m must be a positive length")]
+    /// A measured value outside [`MIN_MEASURED_M`] to [`MAX_MEASURED_M`].
+    #[error("measured {what} = {} m is out of range: must be in [{MIN_MEASURED_M}, {MAX_MEASURED_M}] m", ShowNum(*value))]
     Measured {
         /// Height or radius.
         what: &'static str,
         /// The value.
+        value: f64,
+    },
+    /// A result that is not finite (track coordinates far too large).
+    #[error(
+        "the stereo {what} is {value}, not a finite number; are the track's coordinates in metres?"
+    )]
+    NotFinite {
+        /// Which result.
+        what: &'static str,
+        /// Its value.
         value: f64,
     },
 }
@@ -165,7 +181,7 @@ pub fn check_hanging(
     measured_radius_m: f64,
 ) -> Result<StereoCheck, ValidateError> {
     for (what, value) in [("height", measured_height_m), ("radius", measured_radius_m)] {
-        if !(value.is_finite() && value > 0.0) {
+        if !(MIN_MEASURED_M..=MAX_MEASURED_M).contains(&value) {
             return Err(ValidateError::Measured { what, value });
         }
     }
@@ -181,6 +197,17 @@ pub fn check_hanging(
         .map(|p| (p.position_m[2] - mean_h).powi(2))
         .sum::<f64>()
         / n;
+    for (what, value) in [
+        ("mean height", mean_h),
+        ("height spread", var_h),
+        ("circle centre x", circle.cx_m),
+        ("circle centre y", circle.cy_m),
+        ("circle fit RMS", circle.rms_m),
+    ] {
+        if !value.is_finite() {
+            return Err(ValidateError::NotFinite { what, value });
+        }
+    }
     Ok(StereoCheck {
         rows: [
             row("height_off_ground_h", measured_height_m, mean_h),
