@@ -7,6 +7,8 @@ use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::aero::drag_fast::FastDragCurve;
 use debristrack::aero::DragCurve;
+use debristrack::equilibrium::rows::check_hang_geometry;
+use debristrack::equilibrium::table::HangRow;
 use debristrack::fit::data::{check_points, free_params, load_flights, load_hang, parse_bound};
 use debristrack::fit::problem::Weights;
 use debristrack::fit::vortex_out::{fitted_vortex_text, Provenance};
@@ -237,6 +239,14 @@ pub fn run(a: Args) -> Result<()> {
     problem.coefficients = a.forces.cylinder_table()?;
     problem.pressure_force = !a.forces.no_pressure_force;
     problem.suspension_height_m = a.vortices.suspension_height;
+    for item in &problem.items {
+        if let debristrack::fit::problem::Item::Hang(h) = item {
+            // The item's name gives the file and line.
+            let row = HangRow { line: 0, ..h.row };
+            check_hang_geometry(&row, problem.suspension_height_m)
+                .with_context(|| h.name.clone())?;
+        }
+    }
     let options = FitOptions {
         starts: a.starts,
         seed: a.seed,

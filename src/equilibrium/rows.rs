@@ -15,6 +15,7 @@ use crate::aero::cylinder::CylinderCoefficients;
 use crate::aero::drag_fast::FastDragCurve;
 use crate::aero::DragCurve;
 use crate::equilibrium::table::HangRow;
+use crate::error::ShowNum;
 use crate::flight::Air;
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode};
 use crate::wind::{VortexConfig, WindError};
@@ -24,6 +25,11 @@ use thiserror::Error;
 /// Largest difference between a row's swirl ratio and a vortex file's for
 /// the file to be chosen.
 pub const SWIRL_MATCH_TOL: f64 = 0.01;
+/// Lowest suspension point accepted, m (1 cm above the floor).
+pub const MIN_SUSPENSION_HEIGHT_M: f64 = 0.01;
+/// Highest suspension point accepted, m (100 m: a laboratory simulator is a
+/// few metres tall).
+pub const MAX_SUSPENSION_HEIGHT_M: f64 = 100.0;
 
 /// Everything a run of hanging-object rows needs, checked by the caller.
 pub struct HangRowsConfig {
@@ -90,6 +96,25 @@ pub enum HangRowsError {
     /// A row's object is impossible.
     #[error(transparent)]
     Object(ObjectError),
+    /// A suspension point outside its range.
+    #[error("suspension height = {} m is out of range: must be in [{MIN_SUSPENSION_HEIGHT_M}, {MAX_SUSPENSION_HEIGHT_M}] m (--suspension-height)", ShowNum(*height_m))]
+    SuspensionHeight {
+        /// The height, m.
+        height_m: f64,
+    },
+    /// A string too long for the suspension height: hanging straight down,
+    /// the object would be (partly) below the floor.
+    #[error("{}a string of {string_m} m with the object's lowest point {half_m} m below its centre reaches {} m below the floor from a suspension point {suspension_m} m up; the string plus half the object must be at most the suspension height (--suspension-height)", line_prefix(*line), ShowNum(((string_m + half_m - suspension_m) * 1e4).round() / 1e4))]
+    StringTooLong {
+        /// The row's line (0: a single case).
+        line: usize,
+        /// String length, m.
+        string_m: f64,
+        /// Half the object's extent along the string, m.
+        half_m: f64,
+        /// Suspension height, m.
+        suspension_m: f64,
+    },
     /// A row has no equilibrium.
     #[error("line {line}")]
     Solve {
@@ -203,8 +228,42 @@ pub fn object_of(row: &HangRow) -> Result<ObjectSpec, ObjectError> {
     )
 }
 
+/// `line N: ` for a table row, nothing for a single case (line 0).
+fn line_prefix(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!("line {line}: ")
+    }
+}
+
+/// The suspension height within [`MIN_SUSPENSION_HEIGHT_M`] to
+/// [`MAX_SUSPENSION_HEIGHT_M`], and `row`'s object clear of the floor
+/// everywhere on its arc: the string plus half the object's extent along it
+/// (a sphere's radius, half a cylinder's length: its axis is along the
+/// string) at most the suspension height.
+pub fn check_hang_geometry(row: &HangRow, suspension_height_m: f64) -> Result<(), HangRowsError> {
+    let h = suspension_height_m;
+    if !(MIN_SUSPENSION_HEIGHT_M..=MAX_SUSPENSION_HEIGHT_M).contains(&h) {
+        return Err(HangRowsError::SuspensionHeight { height_m: h });
+    }
+    let half_m = row.length_m.unwrap_or(row.diameter_m) / 2.0;
+    if row.string_length_m + half_m > h {
+        return Err(HangRowsError::StringTooLong {
+            line: row.line,
+            string_m: row.string_length_m,
+            half_m,
+            suspension_m: h,
+        });
+    }
+    Ok(())
+}
+
 /// Solve every row of `cfg`.
 pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
+    for row in &cfg.rows {
+        check_hang_geometry(row, cfg.suspension_height_m)?;
+    }
     let setup = HangSetup {
         suspension_height_m: cfg.suspension_height_m,
         air: Air::default(),
