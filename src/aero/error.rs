@@ -103,6 +103,16 @@ pub enum TableFault {
         /// Column name.
         column_name: &'static str,
     },
+    /// A value outside its physical range.
+    #[error("`{column_name}` must lie in [{min}, {max}]")]
+    OutOfRange {
+        /// Column name.
+        column_name: &'static str,
+        /// Smallest accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+    },
     /// A key column that must increase strictly from row to row.
     #[error(
         "`{column_name}` must increase strictly down the file \
@@ -301,7 +311,7 @@ pub(crate) fn parse_table(
 
 /// Reads a whole file to a string, mapping failures to [`AeroError::Io`].
 pub(crate) fn read_to_string(path: &Path) -> Result<String, AeroError> {
-    std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+    crate::io::bounded::read_text(path).map_err(|source| AeroError::Io {
         path: path.to_path_buf(),
         source,
     })

@@ -31,7 +31,7 @@ pub struct Args {
 fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
     let p = dir.join("scene.toml");
     let text =
-        std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
+        debristrack::io::bounded::read_text(&p).with_context(|| format!("cannot read {}", p.display()))?;
     let t: toml::Table =
         toml::from_str(&text).map_err(|e| usage(format!("{}: {}", p.display(), e.message())))?;
     let get = |k: &str| {
@@ -76,7 +76,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     use debristrack::io::{write_grid_dots, write_pixel_log, PixelObs};
     let dir = samples.join("rendered");
     let setup_path = dir.join("setup.toml");
-    let text = std::fs::read_to_string(&setup_path)
+    let text = debristrack::io::bounded::read_text(&setup_path)
         .with_context(|| format!("cannot read {}", setup_path.display()))?;
     let setup: toml::Table = toml::from_str(&text)
         .map_err(|e| usage(format!("{}: {}", setup_path.display(), e.message())))?;

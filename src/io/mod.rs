@@ -17,6 +17,7 @@
 //! numbers are checked against (lattices, geometry) is left to the stages.
 
 pub mod batch;
+pub mod bounded;
 pub mod case_toml;
 pub mod cleanup;
 pub mod csv;
