@@ -31,6 +31,38 @@ pub const DEFAULT_TURBULENCE: [f64; 2] = [0.20, 0.10];
 /// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
 pub const DEFAULT_TURBULENCE_TIME_S: [f64; 2] = [0.03, 0.06];
 
+/// A pair of values inside and outside rc, given as one flag value `IN,OUT`
+/// (`--turbulence 0.2,0.1`, `--turbulence-time 0.03,0.06`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InsideOutside {
+    /// The value inside rc.
+    pub inside: f64,
+    /// The value outside rc.
+    pub outside: f64,
+}
+
+impl From<[f64; 2]> for InsideOutside {
+    fn from([inside, outside]: [f64; 2]) -> Self {
+        InsideOutside { inside, outside }
+    }
+}
+
+/// What an `IN,OUT` flag value must look like, for its error message.
+const INSIDE_OUTSIDE_FORM: &str =
+    "expected IN,OUT: two finite numbers joined by a comma, as one value (e.g. 0.2,0.1)";
+
+/// Parse `IN,OUT` (two finite numbers and one comma) into an [`InsideOutside`].
+pub fn parse_inside_outside(text: &str) -> Result<InsideOutside, String> {
+    let number = |t: &str| t.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    match text.split(',').collect::<Vec<_>>()[..] {
+        [a, b] => match (number(a), number(b)) {
+            (Some(inside), Some(outside)) => Ok(InsideOutside { inside, outside }),
+            _ => Err(INSIDE_OUTSIDE_FORM.to_string()),
+        },
+        _ => Err(INSIDE_OUTSIDE_FORM.to_string()),
+    }
+}
+
 /// Object shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ObjectArg {
@@ -219,12 +251,14 @@ pub struct EnsembleArgs {
     /// Seed of the turbulence.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Turbulence intensity inside,outside rc (fraction of the local wind speed).
-    #[arg(long, value_name = "IN,OUT", value_delimiter = ',', num_args = 2)]
-    pub turbulence: Option<Vec<f64>>,
-    /// Turbulence time scale inside,outside rc, s.
-    #[arg(long, value_name = "IN,OUT", value_delimiter = ',', num_args = 2)]
-    pub turbulence_time: Option<Vec<f64>>,
+    /// Turbulence intensity inside,outside rc (fraction of the local wind
+    /// speed), one value as IN,OUT (e.g. 0.2,0.1).
+    #[arg(long, value_name = "IN,OUT", value_parser = parse_inside_outside, allow_hyphen_values = true)]
+    pub turbulence: Option<InsideOutside>,
+    /// Turbulence time scale inside,outside rc, s, one value as IN,OUT (e.g.
+    /// 0.03,0.06).
+    #[arg(long, value_name = "IN,OUT", value_parser = parse_inside_outside, allow_hyphen_values = true)]
+    pub turbulence_time: Option<InsideOutside>,
 }
 
 /// Every flag of a simulated flight: object, start, models and ensemble
@@ -358,16 +392,15 @@ pub fn turbulence_from_args(e: &EnsembleArgs) -> Result<Option<TurbulenceSpec>> 
     if e.ensemble == Some(0) {
         return Err(usage("--ensemble needs at least 1 member"));
     }
-    let i = e.turbulence.clone().unwrap_or(DEFAULT_TURBULENCE.to_vec());
+    let i = e.turbulence.unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE));
     let t = e
         .turbulence_time
-        .clone()
-        .unwrap_or(DEFAULT_TURBULENCE_TIME_S.to_vec());
+        .unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE_TIME_S));
     let spec = TurbulenceSpec {
-        intensity_inside: i[0],
-        intensity_outside: i[1],
-        time_scale_inside_s: t[0],
-        time_scale_outside_s: t[1],
+        intensity_inside: i.inside,
+        intensity_outside: i.outside,
+        time_scale_inside_s: t.inside,
+        time_scale_outside_s: t.outside,
     };
     spec.validate()
         .map_err(|e| usage(format!("turbulence: {e}")))?;
