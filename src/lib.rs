@@ -34,6 +34,7 @@
 //! | the median | [`stats`] |
 //! | seeded random streams | [`rng`] |
 //! | lengths and masses with unit suffixes | [`units`] |
+//! | user values quoted in messages, bounded | [`value_text`] |
 //!
 //! # Conventions
 //!
@@ -96,6 +97,7 @@ pub mod track;
 pub mod triangulate;
 pub mod units;
 pub mod validate;
+pub mod value_text;
 pub mod wind;
 
 /// A 3-vector of `f64` (nalgebra's column vector), used for every position,

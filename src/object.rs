@@ -13,6 +13,7 @@
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 
+use crate::value_text::show_value;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -77,7 +78,7 @@ pub struct StartSpec {
 #[derive(Debug, Error)]
 pub enum ObjectError {
     /// A value out of range.
-    #[error("{what} = {value} {why}")]
+    #[error("{what} = {} {why}", show_value(*value))]
     Invalid {
         /// Which value.
         what: &'static str,

@@ -8,6 +8,7 @@
 //! `camera2_rig_m`). This module validates the values and converts between the
 //! rig and vortex frames; reading the TOML file is [`crate::io::read_rig`].
 
+use crate::value_text::show_value;
 use crate::Vec3;
 use serde::Deserialize;
 use thiserror::Error;
@@ -58,7 +59,7 @@ pub struct RigToml {
 #[derive(Debug, Error, PartialEq)]
 pub enum RigError {
     /// A value that must be finite and positive is not.
-    #[error("key `{key}` = {value} must be a finite number greater than zero")]
+    #[error("key `{key}` = {} must be a finite number greater than zero", show_value(*value))]
     NotPositive {
         /// TOML key.
         key: &'static str,
@@ -66,7 +67,7 @@ pub enum RigError {
         value: f64,
     },
     /// A non-finite coordinate.
-    #[error("key `{key}` has a non-finite component {value}")]
+    #[error("key `{key}` has a non-finite component {}", show_value(*value))]
     NotFinite {
         /// TOML key.
         key: &'static str,
@@ -74,7 +75,7 @@ pub enum RigError {
         value: f64,
     },
     /// A camera on or behind the grid plane.
-    #[error("camera {camera} is at y = {y_m} m, not in front of the grid plane y = {grid_m} m")]
+    #[error("camera {camera} is at y = {} m, not in front of the grid plane y = {} m", show_value(*y_m), show_value(*grid_m))]
     CameraBehindGrid {
         /// 1 or 2.
         camera: u8,
@@ -84,7 +85,7 @@ pub enum RigError {
         grid_m: f64,
     },
     /// Two cameras at one place.
-    #[error("the two cameras are {distance_m} m apart; a stereo rig needs them apart")]
+    #[error("the two cameras are {} m apart; a stereo rig needs them apart", show_value(*distance_m))]
     CamerasCoincide {
         /// Their distance.
         distance_m: f64,

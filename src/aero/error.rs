@@ -6,6 +6,7 @@
 //! No thesis equation; what the values must satisfy (positive, increasing,
 //! a full grid) is checked by the tables' own parsers.
 
+use crate::value_text::show_value;
 use crate::io::csv::{line_past_end, CsvError, CsvReader, Finite};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -36,7 +37,7 @@ pub enum AeroError {
         fault: TableFault,
     },
     /// A size, density or similar value that must be positive and finite.
-    #[error("{name} must be positive and finite, got {value}")]
+    #[error("{name} must be positive and finite, got {}", show_value(*value))]
     NonPositive {
         /// Name of the quantity, with its unit.
         name: &'static str,

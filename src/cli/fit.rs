@@ -141,7 +141,10 @@ pub fn run(a: Args) -> Result<()> {
         ("--sigma-hang-radius", a.sigma_hang_radius),
     ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(usage(format!("{name} must be a positive number, not {v}")));
+            return Err(usage(format!(
+                "{name} must be a positive number, not {}",
+                debristrack::value_text::show_value(v)
+            )));
         }
     }
     if a.starts == 0 {

@@ -13,6 +13,7 @@
 //! of experimental points inside it. Reading files is [`experiment`];
 //! flying is [`crate::flight`]; rendering is the caller's.
 
+use crate::value_text::show_value;
 pub mod experiment;
 pub mod format;
 pub mod run;
@@ -42,7 +43,7 @@ pub enum CompareError {
         why: String,
     },
     /// Times that do not increase.
-    #[error("{path}:{line}: time {time_s} s does not come after {previous_s} s (line {previous_line}); times must increase")]
+    #[error("{path}:{line}: time {} s does not come after {} s (line {previous_line}); times must increase", show_value(*time_s), show_value(*previous_s))]
     Times {
         /// File.
         path: PathBuf,

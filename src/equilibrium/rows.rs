@@ -10,6 +10,7 @@
 //! the model lines that describe the run. Reading flags and files, checking
 //! the output path and formatting the tables are left to callers.
 
+use crate::value_text::show_value;
 use super::{solve_hang, HangSetup, SolveError, DEFAULT_SUSPENSION_HEIGHT_M};
 use crate::aero::cylinder::CylinderCoefficients;
 use crate::aero::drag_fast::FastDragCurve;
@@ -75,7 +76,7 @@ pub enum HangRowsError {
         source: std::io::Error,
     },
     /// No vortex file matches a row's swirl ratio.
-    #[error("no vortex file in {} has swirl ratio {swirl} (within {SWIRL_MATCH_TOL}); found: {}", dir.display(), if seen.is_empty() { "none".to_string() } else { seen.join(", ") })]
+    #[error("no vortex file in {} has swirl ratio {} (within {SWIRL_MATCH_TOL}); found: {}", dir.display(), show_value(*swirl), if seen.is_empty() { "none".to_string() } else { seen.join(", ") })]
     NoVortexForSwirl {
         /// The folder.
         dir: PathBuf,

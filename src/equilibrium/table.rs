@@ -7,6 +7,7 @@
 //! when absent, is `sqrt(l^2 - h^2)` (docs/design.md §9).
 
 use crate::io::csv::{CsvError, CsvReader, Finite};
+use crate::value_text::show_value;
 use serde::Deserialize;
 use std::io::Read;
 use std::path::Path;
@@ -85,7 +86,7 @@ fn positive(path: &Path, line: usize, column: usize, name: &str, v: f64) -> Resu
             line,
             column,
             name: name.to_string(),
-            text: v.to_string(),
+            text: show_value(v).to_string(),
             kind: "a positive number",
         })
     }
@@ -109,7 +110,11 @@ fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
                 line,
                 column: idx[4],
                 name: "h_mm".into(),
-                text: format!("{} (string {} mm)", drop_m * 1e3, string_length_m * 1e3),
+                text: format!(
+                    "{} (string {} mm)",
+                    show_value(drop_m * 1e3),
+                    show_value(string_length_m * 1e3)
+                ),
                 kind: "a drop shorter than the string",
             });
         }

@@ -18,6 +18,7 @@
 //! Left to callers: which parameters to free (a recommendation is in
 //! [`recommended_free`]) and where to write.
 
+use crate::value_text::show_value;
 pub mod cross;
 pub mod data;
 pub mod problem;
@@ -123,7 +124,7 @@ pub enum FitError {
         line: usize,
     },
     /// A requested swirl ratio with no row.
-    #[error("{path}: no row has swirl ratio {swirl} (rows have {have})")]
+    #[error("{path}: no row has swirl ratio {} (rows have {have})", show_value(*swirl))]
     NoRowsForSwirl {
         /// Table.
         path: PathBuf,
@@ -133,7 +134,7 @@ pub enum FitError {
         have: String,
     },
     /// A predicted row whose swirl ratio no fitted group has.
-    #[error("{path}:{line}: swirl ratio {swirl} has no fitted group (fitted: {fitted}); fit a table with rows at this swirl ratio or drop --per-swirl")]
+    #[error("{path}:{line}: swirl ratio {} has no fitted group (fitted: {fitted}); fit a table with rows at this swirl ratio or drop --per-swirl", show_value(*swirl))]
     NoGroupForSwirl {
         /// Table.
         path: PathBuf,

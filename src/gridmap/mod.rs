@@ -38,6 +38,7 @@
 //! Callers own reading the grid file ([`crate::io`]), choosing the mode, and
 //! deciding what to do with extrapolated points.
 
+use crate::value_text::show_value;
 mod cells;
 mod correction;
 pub mod homography;
@@ -122,7 +123,7 @@ pub enum GridError {
         spacing_m: f64,
     },
     /// Two dots share one lattice point.
-    #[error("two grid dots share the lattice point of d = {d_m} m, h = {h_m} m")]
+    #[error("two grid dots share the lattice point of d = {} m, h = {} m", show_value(*d_m), show_value(*h_m))]
     DuplicateDot {
         /// The second dot's `d`, m.
         d_m: f64,
@@ -164,7 +165,7 @@ pub enum GridError {
     },
     /// A pixel maps to infinity (on the homography's horizon) or to a
     /// non-finite point, e.g. a NaN pixel.
-    #[error("pixel ({u_px}, {v_px}) maps to infinity or to a non-finite grid point")]
+    #[error("pixel ({}, {}) maps to infinity or to a non-finite grid point", show_value(*u_px), show_value(*v_px))]
     AtInfinity {
         /// Pixel column.
         u_px: f64,

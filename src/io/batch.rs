@@ -16,6 +16,7 @@
 //! study's "finals" (Table 4 finals): `fit` uses them as residuals;
 //! `report` lists them. Left to callers: reading the experiments and cases.
 
+use crate::value_text::show_value;
 use crate::io::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -69,7 +70,7 @@ pub enum BatchError {
         path: PathBuf,
     },
     /// A final figure that is not a positive finite number.
-    #[error("{path}: experiment {index} ({file}): {key} = {value} must be finite and > 0")]
+    #[error("{path}: experiment {index} ({file}): {key} = {} must be finite and > 0", show_value(*value))]
     Final {
         /// File.
         path: PathBuf,

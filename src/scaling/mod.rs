@@ -11,6 +11,7 @@
 //! `pi D^2 / 4` for a sphere. Which speed to quote `K` at is the caller's
 //! choice.
 
+use crate::value_text::show_value;
 use thiserror::Error;
 
 /// Standard gravity, m/s^2.
@@ -33,7 +34,7 @@ pub struct DebrisSize {
 #[derive(Debug, Error, PartialEq)]
 pub enum ScalingError {
     /// Not a finite positive number.
-    #[error("{what} = {value} must be a finite number greater than zero")]
+    #[error("{what} = {} must be a finite number greater than zero", show_value(*value))]
     NotPositive {
         /// Which value.
         what: &'static str,

@@ -1,12 +1,13 @@
 //! Errors of the simulation machinery. Every variant carries the values at
 //! fault so that a message alone tells what to change.
 
+use crate::value_text::show_value;
 /// What can go wrong in a run, an ensemble or a turbulence set-up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// A configuration value is out of range (non-finite, not positive,
     /// absurdly large, or inconsistent with another value).
-    #[error("invalid configuration: {what} = {value}")]
+    #[error("invalid configuration: {what} = {}", show_value(*value))]
     Config {
         /// Which setting, and the rule it breaks.
         what: &'static str,
@@ -14,7 +15,7 @@ pub enum SimError {
         value: f64,
     },
     /// The object starts (partly) below the floor.
-    #[error("start is below the floor: ground clearance {clearance_m} m < 0")]
+    #[error("start is below the floor: ground clearance {} m < 0", show_value(*clearance_m))]
     StartBelowFloor {
         /// Ground clearance at the start, m (negative).
         clearance_m: f64,

@@ -13,6 +13,7 @@
 //! project is measured on scenes made here. Writing the files is
 //! [`write::write_scene`].
 
+use crate::value_text::show_value;
 pub mod camera;
 pub mod path;
 pub mod render;
@@ -128,7 +129,7 @@ pub enum SynthError {
     #[error("camera {0} cannot look at the aim point")]
     Aim(u8),
     /// A value out of range.
-    #[error("{what} = {value} is out of range: {why}")]
+    #[error("{what} = {} is out of range: {why}", show_value(*value))]
     Range {
         /// Which setting.
         what: &'static str,

@@ -8,6 +8,7 @@
 //! the measurement. The fitted centre's offset from the vortex axis is
 //! reported too: it shows a misplaced rig. Reading the track is the caller's.
 
+use crate::value_text::show_value;
 use crate::io::TrackPoint;
 use crate::solve_least_squares;
 use nalgebra::DMatrix;
@@ -46,7 +47,7 @@ pub enum ValidateError {
     #[error("the track points are collinear or coincide; no circle fits them")]
     Degenerate,
     /// A measured value that is not a positive length.
-    #[error("measured {what} = {value} m must be a positive length")]
+    #[error("measured {what} = {} m must be a positive length", show_value(*value))]
     Measured {
         /// Height or radius.
         what: &'static str,

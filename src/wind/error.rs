@@ -26,7 +26,7 @@ impl ParamError {
     ) -> Self {
         ParamError {
             key: key.into(),
-            value: value.to_string(),
+            value: crate::value_text::show_number_text(value.to_string()),
             reason: reason.into(),
         }
     }

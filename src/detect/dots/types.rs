@@ -1,5 +1,6 @@
 //! Public types of the grid-dot detector: options, results, errors.
 
+use crate::value_text::show_fixed;
 use std::fmt;
 
 pub use super::mask::MAX_INTEGRAL_PIXELS;
@@ -233,7 +234,7 @@ pub enum DetectGridError {
         why: String,
     },
     /// No placed dot lies within a lattice spacing of the anchor pixel.
-    #[error("anchor ({u:.1}, {v:.1}) px is {distance_px:.1} px from the nearest placed dot (max {max_px:.1} px)")]
+    #[error("anchor ({}, {}) px is {} px from the nearest placed dot (max {max_px:.1} px)", show_fixed(*u, 1), show_fixed(*v, 1), show_fixed(*distance_px, 1))]
     AnchorOutside {
         /// Anchor `u`, px.
         u: f64,

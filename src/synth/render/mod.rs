@@ -41,6 +41,7 @@
 //! with the object and the sync light) and [`grid`] (the calibration
 //! picture); [`raster`] is the pixel-level machinery under them.
 
+use crate::value_text::show_value;
 pub mod dots;
 pub mod frame;
 pub mod grid;
@@ -67,7 +68,7 @@ pub use write::{write_rendered, FrameFormat, RenderSummary};
 #[derive(Debug, Error)]
 pub enum RenderError {
     /// A setting out of range.
-    #[error("{what} = {value} is out of range: {why}")]
+    #[error("{what} = {} is out of range: {why}", show_value(*value))]
     Range {
         /// Which setting.
         what: &'static str,
