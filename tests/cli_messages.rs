@@ -91,10 +91,16 @@ impl Scratch {
 
 /// `simulate` of Test 1 for a few steps, with `extra` flags.
 fn simulate_args<'a>(s: &'a Scratch, extra: &[&'a str]) -> Vec<String> {
-    let mut a: Vec<String> = ["simulate", "--case", &s.path("test1.toml"), "--t-max", "0.02"]
-        .iter()
-        .map(|x| x.to_string())
-        .collect();
+    let mut a: Vec<String> = [
+        "simulate",
+        "--case",
+        &s.path("test1.toml"),
+        "--t-max",
+        "0.02",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
     a.extend(extra.iter().map(|x| x.to_string()));
     a
 }

@@ -6,8 +6,8 @@
 //! No thesis equation; what the values must satisfy (positive, increasing,
 //! a full grid) is checked by the tables' own parsers.
 
-use crate::value_text::show_value;
 use crate::io::csv::{line_past_end, CsvError, CsvReader, Finite};
+use crate::value_text::show_value;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 

@@ -392,7 +392,9 @@ pub fn turbulence_from_args(e: &EnsembleArgs) -> Result<Option<TurbulenceSpec>> 
     if e.ensemble == Some(0) {
         return Err(usage("--ensemble needs at least 1 member"));
     }
-    let i = e.turbulence.unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE));
+    let i = e
+        .turbulence
+        .unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE));
     let t = e
         .turbulence_time
         .unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE_TIME_S));

@@ -10,7 +10,6 @@
 //! the model lines that describe the run. Reading flags and files, checking
 //! the output path and formatting the tables are left to callers.
 
-use crate::value_text::show_value;
 use super::{solve_hang, HangSetup, SolveError, DEFAULT_SUSPENSION_HEIGHT_M};
 use crate::aero::cylinder::CylinderCoefficients;
 use crate::aero::drag_fast::FastDragCurve;
@@ -18,6 +17,7 @@ use crate::aero::DragCurve;
 use crate::equilibrium::table::HangRow;
 use crate::flight::Air;
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode};
+use crate::value_text::show_value;
 use crate::wind::{VortexConfig, WindError};
 use std::path::{Path, PathBuf};
 use thiserror::Error;

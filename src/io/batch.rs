@@ -16,8 +16,8 @@
 //! study's "finals" (Table 4 finals): `fit` uses them as residuals;
 //! `report` lists them. Left to callers: reading the experiments and cases.
 
-use crate::value_text::show_value;
 use crate::io::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
+use crate::value_text::show_value;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -16,16 +16,19 @@
 //!
 //! Unknown keys are errors. The values are checked by [`ObjectSpec::new`]
 //! and [`StartSpec::new`] (sizes and masses positive, the object clear of
-//! the floor), whose errors [`CaseError`] passes on unchanged. What the
+//! the floor), whose errors [`CaseError::Value`] wraps with the file, line,
+//! column and key of the value at fault. What the
 //! object and start are lives in [`crate::object`]; flying them is left to
 //! the callers.
 
-use crate::io::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
+use crate::error::Location;
+use crate::io::toml_error::{line_col, parse_toml_file, read_toml_text, TomlFileError};
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
 use serde::Deserialize;
 use std::path::Path;
 use thiserror::Error;
+use toml::Spanned;
 
 /// A whole case.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,44 +48,91 @@ pub enum CaseError {
     #[error(transparent)]
     File(#[from] TomlFileError),
     /// A quantity that cannot be read.
-    #[error("{context}")]
+    #[error("{at}: [{table}] {key} = {text:?}")]
     Unit {
-        /// Where.
-        context: String,
+        /// Where the value sits: file, line and column.
+        at: Location,
+        /// Its table, `object` or `start`.
+        table: &'static str,
+        /// Its key.
+        key: &'static str,
+        /// The text as written.
+        text: String,
         /// Cause.
         source: UnitError,
     },
-    /// An object or start whose values break a rule.
+    /// A value of the file that breaks a rule of the object or start (the
+    /// rule, its cause, names the key and the value in SI units).
+    #[error("{at}: [{table}]")]
+    Value {
+        /// Where the value sits: file, line and column.
+        at: Location,
+        /// Its table, `object` or `start`.
+        table: &'static str,
+        /// Its key.
+        key: &'static str,
+        /// The rule it breaks.
+        source: ObjectError,
+    },
+    /// An object or start whose values break a rule (from the flags).
     #[error(transparent)]
     Object(#[from] ObjectError),
 }
 
 /// A number in SI units or a text with a unit suffix.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 enum Quantity {
     Number(f64),
     Text(String),
 }
 
+/// What a quantity of a case file must be, for the parser's message.
+const QUANTITY_FORM: &str =
+    "a number in SI units (m, kg) or a text with a unit, such as \"25.4mm\" or \"0.19g\"";
+
+impl<'de> Deserialize<'de> for Quantity {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct QuantityVisitor;
+        impl serde::de::Visitor<'_> for QuantityVisitor {
+            type Value = Quantity;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(QUANTITY_FORM)
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Quantity, E> {
+                Ok(Quantity::Text(v.to_string()))
+            }
+        }
+        d.deserialize_any(QuantityVisitor)
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectToml {
-    kind: ObjectKind,
-    diameter: Quantity,
-    mass: Quantity,
-    length: Option<Quantity>,
+    kind: Spanned<ObjectKind>,
+    diameter: Spanned<Quantity>,
+    mass: Spanned<Quantity>,
+    length: Option<Spanned<Quantity>>,
     #[serde(default)]
-    rotation: RotationMode,
+    rotation: Option<Spanned<RotationMode>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct StartToml {
-    r0: Quantity,
-    h0: Quantity,
+    r0: Spanned<Quantity>,
+    h0: Spanned<Quantity>,
     #[serde(default)]
-    theta0_rad: f64,
+    theta0_rad: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -93,23 +143,37 @@ struct CaseToml {
     start: StartToml,
 }
 
-fn length(q: &Quantity, context: &str) -> Result<f64, CaseError> {
-    match q {
-        Quantity::Number(v) => Ok(*v),
-        Quantity::Text(t) => parse_length_m(t).map_err(|source| CaseError::Unit {
-            context: context.to_string(),
-            source,
-        }),
-    }
+/// Places of a case file's values, to name the one at fault.
+struct Places<'a> {
+    path: &'a Path,
+    text: &'a str,
 }
 
-fn mass(q: &Quantity, context: &str) -> Result<f64, CaseError> {
-    match q {
-        Quantity::Number(v) => Ok(*v),
-        Quantity::Text(t) => parse_mass_kg(t).map_err(|source| CaseError::Unit {
-            context: context.to_string(),
-            source,
-        }),
+impl Places<'_> {
+    /// The place of a value whose span is `span`.
+    fn at(&self, span: std::ops::Range<usize>) -> Location {
+        let (line, column) = line_col(self.text, span.start);
+        Location::new(self.path, line, column)
+    }
+
+    /// The quantity at `q` in SI units, read with `parse`.
+    fn quantity(
+        &self,
+        q: &Spanned<Quantity>,
+        table: &'static str,
+        key: &'static str,
+        parse: fn(&str) -> Result<f64, UnitError>,
+    ) -> Result<f64, CaseError> {
+        match q.get_ref() {
+            Quantity::Number(v) => Ok(*v),
+            Quantity::Text(t) => parse(t).map_err(|source| CaseError::Unit {
+                at: self.at(q.span()),
+                table,
+                key,
+                text: t.clone(),
+                source,
+            }),
+        }
     }
 }
 
@@ -119,28 +183,77 @@ pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
     parse_case(path, &text)
 }
 
-/// Parse case TOML text (named `path` in errors).
+/// Parse case TOML text (named `path` in errors). A value that breaks a
+/// rule is named by its file, line, column, table and key.
 pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
     let t: CaseToml = parse_toml_file(path, text)?;
-    let ctx = |k: &str| format!("{}: [object] {k}", path.display());
+    let places = Places { path, text };
+    let o = &t.object;
+    let object_fault = |source: ObjectError| {
+        let (key, span) = match (&source, &o.length, &o.rotation) {
+            (
+                ObjectError::Invalid {
+                    what: "diameter", ..
+                },
+                ..,
+            ) => ("diameter", o.diameter.span()),
+            (ObjectError::Invalid { what: "mass", .. }, ..) => ("mass", o.mass.span()),
+            // A bad length, or a length given for a sphere.
+            (_, Some(l), _)
+                if *o.kind.get_ref() == ObjectKind::Sphere
+                    || matches!(source, ObjectError::Invalid { .. }) =>
+            {
+                ("length", l.span())
+            }
+            // Free rotation asked of a sphere.
+            (_, _, Some(r)) if *o.kind.get_ref() == ObjectKind::Sphere => ("rotation", r.span()),
+            // A cylinder without a length.
+            _ => ("kind", o.kind.span()),
+        };
+        CaseError::Value {
+            at: places.at(span),
+            table: "object",
+            key,
+            source,
+        }
+    };
     let object = ObjectSpec::new(
-        t.object.kind,
-        length(&t.object.diameter, &ctx("diameter"))?,
-        t.object
-            .length
+        *o.kind.get_ref(),
+        places.quantity(&o.diameter, "object", "diameter", parse_length_m)?,
+        o.length
             .as_ref()
-            .map(|l| length(l, &ctx("length")))
+            .map(|l| places.quantity(l, "object", "length", parse_length_m))
             .transpose()?,
-        mass(&t.object.mass, &ctx("mass"))?,
-        t.object.rotation,
-    )?;
-    let sctx = |k: &str| format!("{}: [start] {k}", path.display());
+        places.quantity(&o.mass, "object", "mass", parse_mass_kg)?,
+        o.rotation
+            .as_ref()
+            .map(|r| *r.get_ref())
+            .unwrap_or_default(),
+    )
+    .map_err(object_fault)?;
+    let st = &t.start;
     let start = StartSpec::new(
         &object,
-        length(&t.start.r0, &sctx("r0"))?,
-        length(&t.start.h0, &sctx("h0"))?,
-        t.start.theta0_rad,
-    )?;
+        places.quantity(&st.r0, "start", "r0", parse_length_m)?,
+        places.quantity(&st.h0, "start", "h0", parse_length_m)?,
+        st.theta0_rad.as_ref().map_or(0.0, |v| *v.get_ref()),
+    )
+    .map_err(|source| {
+        let (key, span) = match &source {
+            ObjectError::Invalid { what: "r0", .. } => ("r0", st.r0.span()),
+            ObjectError::Invalid { what: "theta0", .. } => (
+                "theta0_rad",
+                st.theta0_rad.as_ref().map_or(st.r0.span(), |v| v.span()),
+            ),
+            _ => ("h0", st.h0.span()),
+        };
+        CaseError::Value {
+            at: places.at(span),
+            table: "start",
+            key,
+            source,
+        }
+    })?;
     Ok(CaseSpec {
         name: t.name,
         object,
@@ -171,5 +284,17 @@ mod tests {
         }
         let e = parse_case(p, &format!("{good}colour = 3\n")).unwrap_err();
         assert!(e.to_string().contains("case.toml:9:"), "{e}");
+        let chain = |t: &str| crate::error::describe_chain(&parse_case(p, t).unwrap_err());
+        let e = chain(&good.replace("0.19g", "-0.19g"));
+        assert!(e.contains("case.toml:5:8: [object]: mass = -1.9e-4"), "{e}");
+        let e = chain(&good.replace("0.2795", "0.005"));
+        assert!(e.contains("case.toml:8:6: [start]: h0 = 0.005"), "{e}");
+        let e = chain(&good.replace("\"25.4mm\"", "true"));
+        assert!(
+            e.contains(
+                "case.toml:4:12: invalid type: boolean `true`, expected a number in SI units"
+            ),
+            "{e}"
+        );
     }
 }
