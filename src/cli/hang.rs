@@ -137,7 +137,8 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
         a.forces.drag_curve()?.as_ref(),
         a.forces.cylinder_table()?,
         !a.forces.no_pressure_force,
-    ))
+    )
+    .with_table(a.table.clone()))
 }
 
 /// Parse the flags and solve every row they name.

@@ -15,6 +15,7 @@ use crate::aero::cylinder::CylinderCoefficients;
 use crate::aero::drag_fast::FastDragCurve;
 use crate::aero::DragCurve;
 use crate::equilibrium::table::HangRow;
+use crate::error::Location;
 use crate::flight::Air;
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode};
 use crate::value_text::show_value;
@@ -40,6 +41,8 @@ pub struct HangRowsConfig {
     pub coefficients: CylinderCoefficients,
     /// Include the pressure force.
     pub pressure_force: bool,
+    /// The table the rows are from, to name in errors (None: a single case).
+    pub table: Option<PathBuf>,
 }
 
 impl HangRowsConfig {
@@ -59,7 +62,14 @@ impl HangRowsConfig {
             drag: FastDragCurve::new(drag),
             coefficients,
             pressure_force,
+            table: None,
         }
+    }
+
+    /// The same config, its rows from the table `path` (named in errors).
+    pub fn with_table(mut self, path: Option<PathBuf>) -> Self {
+        self.table = path;
+        self
     }
 }
 
@@ -89,16 +99,33 @@ pub enum HangRowsError {
     #[error(transparent)]
     Wind(WindError),
     /// A row's object is impossible.
-    #[error(transparent)]
-    Object(ObjectError),
+    #[error("{}", row_place(table, *line))]
+    Object {
+        /// The table the row is from (None: a single case).
+        table: Option<PathBuf>,
+        /// The row's 1-based line in its table.
+        line: usize,
+        /// Why.
+        source: ObjectError,
+    },
     /// A row has no equilibrium.
-    #[error("line {line}")]
+    #[error("{}", row_place(table, *line))]
     Solve {
-        /// The row's line in its table (0: a single case).
+        /// The table the row is from (None: a single case).
+        table: Option<PathBuf>,
+        /// The row's 1-based line in its table.
         line: usize,
         /// Why.
         source: SolveError,
     },
+}
+
+/// Where a row is: `file:line` of its table, or "the single case".
+fn row_place(table: &Option<PathBuf>, line: usize) -> String {
+    match table {
+        Some(p) => Location::new(p, line, 0).to_string(),
+        None => "the single case".to_string(),
+    }
 }
 
 impl HangRowsError {
@@ -156,8 +183,10 @@ pub struct HangRun {
     pub models: Vec<String>,
 }
 
-/// The vortex file in `dir` whose swirl ratio is within [`SWIRL_MATCH_TOL`] of `swirl`.
-pub fn vortex_for_swirl(dir: &Path, swirl: f64) -> Result<VortexConfig, HangRowsError> {
+/// Every vortex file of `dir` (`vortex-*.toml`, sorted by name), read and
+/// checked: a broken one is an error naming it, never skipped, since the
+/// caller asked for this folder.
+pub fn read_vortex_dir(dir: &Path) -> Result<Vec<VortexConfig>, HangRowsError> {
     let entries = std::fs::read_dir(dir).map_err(|source| HangRowsError::ListVortexDir {
         dir: dir.to_path_buf(),
         source,
@@ -171,21 +200,48 @@ pub fn vortex_for_swirl(dir: &Path, swirl: f64) -> Result<VortexConfig, HangRows
         })
         .collect();
     names.sort();
-    let mut seen = Vec::new();
-    for p in names {
-        let v = VortexConfig::read(&p).map_err(HangRowsError::Wind)?;
-        if let Some(s) = v.swirl_ratio {
-            if (s - swirl).abs() <= SWIRL_MATCH_TOL {
-                return Ok(v);
-            }
-            seen.push(format!("{} ({s})", p.display()));
-        }
+    names
+        .iter()
+        .map(|p| VortexConfig::read(p).map_err(HangRowsError::Wind))
+        .collect()
+}
+
+/// The first of `vortices` (read from `dir`) whose swirl ratio is within
+/// [`SWIRL_MATCH_TOL`] of `swirl`.
+pub fn pick_vortex(
+    vortices: &[VortexConfig],
+    dir: &Path,
+    swirl: f64,
+) -> Result<VortexConfig, HangRowsError> {
+    let name = |v: &VortexConfig| {
+        v.source_path()
+            .map_or(String::new(), |p| p.display().to_string())
+    };
+    if let Some(v) = vortices.iter().find(|v| {
+        v.swirl_ratio
+            .is_some_and(|s| (s - swirl).abs() <= SWIRL_MATCH_TOL)
+    }) {
+        return Ok(v.clone());
     }
+    let seen = vortices
+        .iter()
+        .map(|v| match v.swirl_ratio {
+            Some(s) => format!("{} ({})", name(v), show_value(s)),
+            None => format!("{} (no swirl_ratio)", name(v)),
+        })
+        .collect();
     Err(HangRowsError::NoVortexForSwirl {
         dir: dir.to_path_buf(),
         swirl,
         seen,
     })
+}
+
+/// The vortex file in `dir` whose swirl ratio is within [`SWIRL_MATCH_TOL`]
+/// of `swirl` (every vortex file of the folder is read and checked:
+/// [`read_vortex_dir`]).
+pub fn vortex_for_swirl(dir: &Path, swirl: f64) -> Result<VortexConfig, HangRowsError> {
+    pick_vortex(&read_vortex_dir(dir)?, dir, swirl)
 }
 
 /// The object of a row: a cylinder when it has a length.
@@ -223,8 +279,9 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
     ];
     let mut solved = Vec::with_capacity(cfg.rows.len());
     let mut described: Vec<PathBuf> = Vec::new();
+    let vortices = read_vortex_dir(&cfg.vortex_dir)?;
     for row in &cfg.rows {
-        let mut vortex = vortex_for_swirl(&cfg.vortex_dir, row.swirl_ratio)?;
+        let mut vortex = pick_vortex(&vortices, &cfg.vortex_dir, row.swirl_ratio)?;
         let path = vortex
             .source_path()
             .map(Path::to_path_buf)
@@ -236,7 +293,11 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
             models.extend(wind.describe().into_iter().map(|l| format!("  {l}")));
             described.push(path.clone());
         }
-        let object = object_of(row).map_err(HangRowsError::Object)?;
+        let object = object_of(row).map_err(|source| HangRowsError::Object {
+            table: cfg.table.clone(),
+            line: row.line,
+            source,
+        })?;
         let k = vortex.cd_scale();
         let (drag, coefficients);
         let scaled = if k == 1.0 {
@@ -257,6 +318,7 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
             scaled.as_ref().unwrap_or(&setup),
         )
         .map_err(|source| HangRowsError::Solve {
+            table: cfg.table.clone(),
             line: row.line,
             source,
         })?;

@@ -65,7 +65,12 @@ pub fn load_hang(
         }
         let mut vortex = vortex_for_swirl(vortex_dir, row.swirl_ratio)?;
         vortex.set_v_theta_max(row.v_theta_max_mps);
-        let object = object_of(row).map_err(crate::equilibrium::rows::HangRowsError::Object)?;
+        let object =
+            object_of(row).map_err(|source| crate::equilibrium::rows::HangRowsError::Object {
+                table: Some(path.to_path_buf()),
+                line: row.line,
+                source,
+            })?;
         out.push(Item::Hang(HangItem {
             name: format!("{}:{}", path.display(), row.line),
             row: *row,
