@@ -361,6 +361,29 @@ impl<R: Read> CsvReader<R> {
         }
     }
 
+    /// `value`, read from column `name` of the current record, if its
+    /// magnitude is at most `limit` (in `unit`); else [`CsvError::OutOfRange`].
+    pub fn check_magnitude(
+        &self,
+        name: &str,
+        value: f64,
+        limit: f64,
+        unit: &'static str,
+    ) -> Result<f64, CsvError> {
+        if value.abs() <= limit {
+            return Ok(value);
+        }
+        Err(CsvError::OutOfRange {
+            path: self.path.clone(),
+            line: self.line,
+            column: self.column(name).map_or(0, |i| i + 1),
+            name: name.to_string(),
+            value,
+            limit,
+            unit,
+        })
+    }
+
     /// Field `i` as a finite `f64`, or `None` when the field is empty.
     pub fn opt_f64(&self, i: usize) -> Result<Option<f64>, CsvError> {
         if self.field(i).is_empty() {

@@ -4,6 +4,7 @@
 //! No thesis equation; callers with their own error types (aerodynamic
 //! tables, Vz tables) map these into theirs.
 
+use crate::value_text::show_value;
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -91,6 +92,24 @@ pub enum CsvError {
         name: String,
         /// Field text.
         text: String,
+    },
+    /// A finite number too large in magnitude for its column.
+    #[error("{path}:{line}:{column}: column `{name}`: {} {unit} is out of range (at most {} {unit} in magnitude)", show_value(*value), show_value(*limit))]
+    OutOfRange {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Column name.
+        name: String,
+        /// The value.
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+        /// The column's unit.
+        unit: &'static str,
     },
     /// The same frame twice.
     #[error("{path}:{line}: frame {frame} appears again (first at line {first_line})")]

@@ -1,4 +1,6 @@
 //! Grid-dot CSV, one file per camera: `d_m,h_m,u_px,v_px` (docs/design.md §3).
+//! Coordinates beyond [`MAX_PIXEL_COORD_PX`] and [`MAX_GRID_COORD_M`] are
+//! refused with their file, line and column.
 
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};
@@ -10,6 +12,16 @@ use std::path::Path;
 
 /// The grid-dot header.
 pub const GRID_COLUMNS: [&str; 4] = ["d_m", "h_m", "u_px", "v_px"];
+
+/// Largest magnitude of a pixel coordinate in a grid-dot file or pixel log,
+/// px: far beyond any camera sensor (the largest are some 2e4 px across), so
+/// only a typo or a corrupt file reaches it, and it keeps the grid maps'
+/// arithmetic finite.
+pub const MAX_PIXEL_COORD_PX: f64 = 1e6;
+
+/// Largest magnitude of a grid coordinate (`d_m`, `h_m`), m: a kilometre,
+/// far beyond any laboratory grid.
+pub const MAX_GRID_COORD_M: f64 = 1e3;
 
 /// One grid-dot row as read.
 #[derive(Deserialize)]
@@ -44,10 +56,10 @@ fn collect_grid_dots<R: Read>(mut r: CsvReader<R>) -> Result<Vec<GridDot>, CsvEr
     let mut dots = Vec::new();
     while let Some(d) = r.next_row::<DotIn>()? {
         dots.push(GridDot {
-            d_m: d.d_m.0,
-            h_m: d.h_m.0,
-            u_px: d.u_px.0,
-            v_px: d.v_px.0,
+            d_m: r.check_magnitude("d_m", d.d_m.0, MAX_GRID_COORD_M, "m")?,
+            h_m: r.check_magnitude("h_m", d.h_m.0, MAX_GRID_COORD_M, "m")?,
+            u_px: r.check_magnitude("u_px", d.u_px.0, MAX_PIXEL_COORD_PX, "px")?,
+            v_px: r.check_magnitude("v_px", d.v_px.0, MAX_PIXEL_COORD_PX, "px")?,
         });
     }
     if dots.is_empty() {

@@ -1,10 +1,12 @@
 //! Pixel log, one file per camera: `frame,u_px,v_px` (docs/design.md §3). Frames with
 //! no detection are absent. Frames must increase strictly down the file: the
 //! reader streams, so a log of any length is read in constant memory, and a
-//! repeated frame is reported with the line it first appeared on.
+//! repeated frame is reported with the line it first appeared on. Pixel
+//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused.
 
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};
+use super::grid_csv::MAX_PIXEL_COORD_PX;
 use super::output::Output;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
@@ -88,8 +90,12 @@ impl<R: Read> PixelLogReader<R> {
             None => return Ok(None),
             Some(row) => PixelObs {
                 frame: row.frame,
-                u_px: row.u_px.0,
-                v_px: row.v_px.0,
+                u_px: self
+                    .csv
+                    .check_magnitude("u_px", row.u_px.0, MAX_PIXEL_COORD_PX, "px")?,
+                v_px: self
+                    .csv
+                    .check_magnitude("v_px", row.v_px.0, MAX_PIXEL_COORD_PX, "px")?,
                 line: self.csv.line(),
             },
         };
