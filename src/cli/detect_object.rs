@@ -5,8 +5,8 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    brightness_trace, detect_objects, find_switch_off, list_frames, load_background,
-    median_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    brightness_trace, build_median_background, detect_objects, find_switch_off, list_frames,
+    load_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{ensure_not_input, write_pixel_log, Output, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -16,12 +16,18 @@ use std::path::PathBuf;
 /// Frames in a sequence above which the progress bar is shown (on a terminal).
 const PROGRESS_MIN_FRAMES: usize = 30;
 
+/// Fewest frames of a median background below which the object, present in
+/// each of them, is not removed from it (a warning is printed).
+const MIN_MEDIAN_FRAMES: usize = 3;
+
 /// Find the debris object in a camera's frames and write its pixel log.
 ///
 /// Frames are PNG or JPEG files whose names carry the frame number
-/// (frame_00123.png, 00123.jpg; the last run of digits counts), in any
-/// order. The background is --background (e.g. an empty frame) or the
-/// per-pixel median of 15 frames spread over the sequence. The object is
+/// (frame_00123.png, 00123.jpg; the last run of digits counts, at most
+/// i64::MAX), in any order. The background is --background (e.g. an empty
+/// frame) or the per-pixel median of up to 15 frames spread over the
+/// sequence (all of them when there are fewer; the summary on stderr states
+/// the count). The object is
 /// the one blob that differs from the background; its centre is the
 /// intensity-weighted centroid of the difference. Frames with no object or
 /// with two candidates leave no row and are listed on stderr with the
@@ -131,9 +137,23 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     if let (Some(o), Some(b)) = (&a.output, &a.background) {
         ensure_not_input(o, &[b.as_path()])?;
     }
-    let background = match &a.background {
-        Some(p) => load_background(p)?,
-        None => median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?,
+    let (background, background_text) = match &a.background {
+        Some(p) => (load_background(p)?, p.display().to_string()),
+        None => {
+            let m = build_median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?;
+            if m.frames_used < MIN_MEDIAN_FRAMES {
+                errln!(
+                    "detect-object: warning: the background is the median of only {} frame(s) (fewer than {MIN_MEDIAN_FRAMES}), so it holds the object itself; give --background (e.g. an empty frame)",
+                    m.frames_used
+                );
+            }
+            let text = format!(
+                "median of {} frame{}",
+                m.frames_used,
+                if m.frames_used == 1 { "" } else { "s" }
+            );
+            (m.image, text)
+        }
     };
     let mut opts = ObjectOptions {
         roi: a.roi,
@@ -167,10 +187,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         run.hits.len(),
         run.skipped.len(),
         run.bad_files.len(),
-        a.background.as_ref().map_or(
-            format!("median of {DEFAULT_BACKGROUND_SAMPLES} frames"),
-            |p| p.display().to_string()
-        )
+        background_text
     );
     for (frame, why) in &run.skipped {
         errln!("  frame {frame}: {why}");

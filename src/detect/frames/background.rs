@@ -40,6 +40,28 @@ pub fn median_background(
     frames: &[FrameFile],
     max_samples: usize,
 ) -> Result<GrayImage, FramesError> {
+    build_median_background(frames, max_samples).map(|m| m.image)
+}
+
+/// A median background and how many frames it is the median of.
+#[derive(Debug, Clone)]
+pub struct MedianBackground {
+    /// The per-pixel median.
+    pub image: GrayImage,
+    /// The frames it is the median of: at most the sample count and the
+    /// frame count, fewer when sampled frames could not be read.
+    pub frames_used: usize,
+}
+
+/// [`median_background`], with the number of frames actually used (for a
+/// message that states the real count).
+///
+/// # Errors
+/// As [`median_background`].
+pub fn build_median_background(
+    frames: &[FrameFile],
+    max_samples: usize,
+) -> Result<MedianBackground, FramesError> {
     if frames.is_empty() {
         return Err(FramesError::NoFrames);
     }
@@ -88,7 +110,10 @@ pub fn median_background(
             });
         }
     }
-    median_of_images(&images)
+    Ok(MedianBackground {
+        image: median_of_images(&images)?,
+        frames_used: images.len(),
+    })
 }
 
 /// Per-pixel median of equally sized images (for an even count the lower of

@@ -26,18 +26,41 @@ pub(crate) fn is_image_file(path: &Path) -> bool {
         .unwrap_or(false)
 }
 
+/// What a file name says about its frame number.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum FrameName {
+    /// The number.
+    Number(i64),
+    /// No digits in the stem.
+    Missing,
+    /// Digits whose value does not fit an `i64`.
+    TooLarge(String),
+}
+
 /// Frame number of a file: the LAST run of ASCII digits in the file stem
-/// (`frame_00123.png` → 123, `cam1-000045.png` → 45). `None` if the stem has
-/// no digits or the number does not fit an `i64`.
-pub(crate) fn frame_number(path: &Path) -> Option<i64> {
-    let stem = path.file_stem()?.to_str()?;
+/// (`frame_00123.png` → 123, `cam1-000045.png` → 45; leading zeros are
+/// fine however many).
+pub(crate) fn frame_number(path: &Path) -> FrameName {
+    let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else {
+        return FrameName::Missing;
+    };
     let bytes = stem.as_bytes();
-    let end = bytes.iter().rposition(|b| b.is_ascii_digit())? + 1;
+    let Some(end) = bytes
+        .iter()
+        .rposition(|b| b.is_ascii_digit())
+        .map(|i| i + 1)
+    else {
+        return FrameName::Missing;
+    };
     let start = bytes[..end]
         .iter()
         .rposition(|b| !b.is_ascii_digit())
         .map_or(0, |i| i + 1);
-    stem[start..end].parse().ok()
+    let digits = &stem[start..end];
+    match digits.parse() {
+        Ok(n) => FrameName::Number(n),
+        Err(_) => FrameName::TooLarge(digits.to_string()),
+    }
 }
 
 /// Lists the frames of a folder, sorted by frame number.
@@ -54,6 +77,8 @@ pub(crate) fn frame_number(path: &Path) -> Option<i64> {
 /// * [`FramesError::NoImages`] — no image files in the folder;
 /// * [`FramesError::NoFrameNumber`] — an image file name without a number
 ///   (names the file);
+/// * [`FramesError::FrameNumberTooLarge`] — a frame number beyond `i64`
+///   (names the file and the number);
 /// * [`FramesError::DuplicateFrame`] — two files with the same frame number
 ///   (names both).
 pub fn list_frames(dir: &Path) -> Result<Vec<FrameFile>, FramesError> {
@@ -73,8 +98,11 @@ pub fn list_frames(dir: &Path) -> Result<Vec<FrameFile>, FramesError> {
             continue;
         }
         match frame_number(&path) {
-            Some(frame) => frames.push(FrameFile { frame, path }),
-            None => return Err(FramesError::NoFrameNumber { path }),
+            FrameName::Number(frame) => frames.push(FrameFile { frame, path }),
+            FrameName::Missing => return Err(FramesError::NoFrameNumber { path }),
+            FrameName::TooLarge(digits) => {
+                return Err(FramesError::FrameNumberTooLarge { path, digits })
+            }
         }
     }
     if frames.is_empty() {

@@ -45,7 +45,8 @@ mod tests_io;
 mod tests_timing;
 
 pub use background::{
-    load_background, median_background, median_of_images, DEFAULT_BACKGROUND_SAMPLES,
+    build_median_background, load_background, median_background, median_of_images,
+    MedianBackground, DEFAULT_BACKGROUND_SAMPLES,
 };
 pub use bench::{bench_detect, BenchResult};
 pub use image::GrayImage;
@@ -135,6 +136,14 @@ pub enum FramesError {
         /// The file.
         path: PathBuf,
     },
+    /// An image file name's frame number does not fit a 64-bit integer.
+    #[error("image file {}: frame number {} is too large (at most {} = i64::MAX)", path.display(), shown_digits(digits), i64::MAX)]
+    FrameNumberTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The digits of the number.
+        digits: String,
+    },
     /// Two image files carry the same frame number.
     #[error("frame {frame} appears twice: {} and {}", first.display(), second.display())]
     DuplicateFrame {
@@ -191,6 +200,23 @@ pub enum FramesError {
         /// Why.
         reason: String,
     },
+}
+
+/// Most digits of a frame number a message quotes in full.
+const MAX_SHOWN_DIGITS: usize = 24;
+
+/// `digits` as a message quotes them: in full up to [`MAX_SHOWN_DIGITS`],
+/// else the first ones and the count.
+fn shown_digits(digits: &str) -> String {
+    if digits.len() <= MAX_SHOWN_DIGITS {
+        digits.to_string()
+    } else {
+        format!(
+            "{}... ({} digits)",
+            &digits[..MAX_SHOWN_DIGITS],
+            digits.len()
+        )
+    }
 }
 
 fn path_suffix(path: &Option<PathBuf>) -> String {

@@ -42,6 +42,20 @@ fn listing() {
     assert!(e.to_string().contains("grid.png"), "{e}");
     std::fs::remove_file(d.join("grid.png")).unwrap();
 
+    // A number beyond i64; leading zeros are not.
+    touch(d, "frame_99999999999999999999999.png");
+    let e = list_frames(d).unwrap_err();
+    assert!(matches!(e, FramesError::FrameNumberTooLarge { .. }));
+    assert!(
+        e.to_string()
+            .contains("99999999999999999999999 is too large"),
+        "{e}"
+    );
+    std::fs::remove_file(d.join("frame_99999999999999999999999.png")).unwrap();
+    touch(d, "frame_0000000000000000000000000011.png");
+    assert!(list_frames(d).unwrap().iter().any(|f| f.frame == 11));
+    std::fs::remove_file(d.join("frame_0000000000000000000000000011.png")).unwrap();
+
     // Duplicate.
     touch(d, "other_0045.jpg");
     let e = list_frames(d).unwrap_err();
@@ -253,7 +267,7 @@ fn jpeg_frames_decode_and_detect() {
 }
 
 mod prop {
-    use super::super::listing::frame_number;
+    use super::super::listing::{frame_number, FrameName};
     use super::super::*;
     use proptest::prelude::*;
     use std::path::Path;
@@ -267,7 +281,7 @@ mod prop {
             ext in prop::sample::select(vec!["png", "PNG", "jpg", "Jpeg"]),
         ) {
             let name = format!("{prefix}{n:0width$}.{ext}");
-            prop_assert_eq!(frame_number(Path::new(&name)), Some(n));
+            prop_assert_eq!(frame_number(Path::new(&name)), FrameName::Number(n));
         }
 
         #[test]
