@@ -9,6 +9,7 @@ use debristrack::io::{
     PixelLogReader,
 };
 use debristrack::rig::Rig;
+use debristrack::track::miss_check::check_ray_miss;
 use debristrack::track::{build_track, TrackConfig, TrackSummary};
 use debristrack::triangulate::Method;
 use std::path::{Path, PathBuf};
@@ -39,7 +40,16 @@ pub enum MappingArg {
 /// f - sync1 + sync2; time zero is the first frame both cameras see. The CSV
 /// has the columns time_s, frame, x_m, y_m, z_m, radius_m, theta_rad,
 /// radial_location_m, vx_mps, vy_mps, vz_mps, speed_mps, miss_mm,
-/// z_spread_mm, extrapolated, gap_before. A summary goes to stderr.
+/// z_spread_mm, extrapolated, gap_before. A summary goes to stderr, with a
+/// check of the mean ray miss against the grids' residuals: a miss more
+/// than 20 times the larger local leave-one-out RMS (and above 5 mm) is
+/// warned about (swapped grids or logs, wrong sync frames, a wrong rig).
+///
+/// With -o the file appears only once the whole track is written; after
+/// an error there is none. Without -o the rows stream to standard output
+/// as they are built (constant memory for any log length), so after an
+/// error (exit code not 0) the rows already printed are an incomplete
+/// track: discard them, or use -o.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  debristrack track --rig calibration/rig.toml \\\n    --grid1 samples/hanging/grid1.csv --grid2 samples/hanging/grid2.csv \\\n    --log1 samples/hanging/log1.csv --log2 samples/hanging/log2.csv \\\n    --sync1 17 --sync2 42 --stride 5 -o hanging-track.csv"
@@ -178,13 +188,28 @@ impl TrackRun {
     }
 }
 
+/// What an error after streamed rows adds: the rows on standard output are
+/// not a whole track.
+const INCOMPLETE_STDOUT: &str =
+    "the rows already printed on standard output are an incomplete track; discard them (or use -o, which writes nothing on error)";
+
 /// Run `track`.
 pub fn run(a: Args) -> Result<()> {
     let run = TrackRun::from_args(&a)?;
-    let summary = run.execute()?;
+    let summary = match run.execute() {
+        Ok(s) => s,
+        Err(e) if run.output.is_none() => return Err(e.context(INCOMPLETE_STDOUT)),
+        Err(e) => return Err(e),
+    };
+    let residuals = run.grids.each_ref().map(|g| g.report().loo_rms_mm);
+    let check = check_ray_miss(&summary, residuals);
     if !a.quiet {
         errln!("{}", run.describe());
         errln!("{}", summary.describe(run.config.stride));
+        errln!("{}", check.describe());
+    }
+    if let Some(w) = check.warning() {
+        errln!("track: {w}");
     }
     Ok(())
 }

@@ -10,8 +10,11 @@
 //! central differences ([`velocity`]).
 //!
 //! Both logs are streamed: memory does not grow with the number of frames.
+//! [`miss_check`] sets a finished track's ray miss against its grids'
+//! residuals.
 //! Rows go to a caller's sink; writing files is left to callers.
 
+pub mod miss_check;
 pub mod pairing;
 pub mod velocity;
 
