@@ -28,7 +28,7 @@ pub struct Args {
     /// The grid picture (PNG or JPEG).
     #[arg(long, value_name = "IMG")]
     pub image: PathBuf,
-    /// Dot spacing, m.
+    /// Dot spacing (e.g. 127mm; a bare number is metres).
     #[arg(long, default_value = "0.127", value_parser = parse_length_m)]
     pub spacing: f64,
     /// Anchor: the dot nearest pixel U,V has grid coordinates D,H m.

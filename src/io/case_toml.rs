@@ -51,7 +51,7 @@ pub enum CaseError {
     #[error("{at}: [{table}] {key} = {text:?}")]
     Unit {
         /// Where the value sits: file, line and column.
-        at: Location,
+        at: Box<Location>,
         /// Its table, `object` or `start`.
         table: &'static str,
         /// Its key.
@@ -66,7 +66,7 @@ pub enum CaseError {
     #[error("{at}: [{table}]")]
     Value {
         /// Where the value sits: file, line and column.
-        at: Location,
+        at: Box<Location>,
         /// Its table, `object` or `start`.
         table: &'static str,
         /// Its key.
@@ -151,9 +151,9 @@ struct Places<'a> {
 
 impl Places<'_> {
     /// The place of a value whose span is `span`.
-    fn at(&self, span: std::ops::Range<usize>) -> Location {
+    fn at(&self, span: std::ops::Range<usize>) -> Box<Location> {
         let (line, column) = line_col(self.text, span.start);
-        Location::new(self.path, line, column)
+        Box::new(Location::new(self.path, line, column))
     }
 
     /// The quantity at `q` in SI units, read with `parse`.
