@@ -430,9 +430,7 @@ fn a_frame_number_beyond_i64_is_too_large_not_missing() {
         &s,
         &[("frame_000000000000000000000000016.png", "frame_00016.png")],
     );
-    let o = s.run(&["detect-sync", "--frames", &dir, "--roi", "8,8,12,12"]);
-    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(text(&o.stderr).contains("5 frames"), "{}", text(&o.stderr));
+    s.expect(&["detect-object", "--frames", &dir], 0, &["5 frames"]);
 }
 
 #[test]
@@ -445,7 +443,7 @@ fn detect_object_states_the_real_background_frame_count() {
     let e = s.expect(
         &["detect-object", "--frames", &s.path("one")],
         0,
-        &["median of 1 frame;", "warning", "--background"],
+        &["background median of 1 frame\n", "warning", "--background"],
     );
     assert!(!e.contains("median of 15"), "{e}");
     let dir = frames_with(&s, &[]);
