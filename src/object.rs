@@ -14,7 +14,7 @@
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 
-use crate::error::ShowNum;
+use crate::value_text::show_value;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -90,7 +90,7 @@ pub struct StartSpec {
 #[derive(Debug, Error)]
 pub enum ObjectError {
     /// A value out of range.
-    #[error("{what} = {value} {why}")]
+    #[error("{what} = {} {why}", show_value(*value))]
     Invalid {
         /// Which value.
         what: &'static str,
@@ -100,7 +100,7 @@ pub enum ObjectError {
         why: &'static str,
     },
     /// A value outside its physical range.
-    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
     OutOfRange {
         /// Which value.
         what: &'static str,

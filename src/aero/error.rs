@@ -7,6 +7,7 @@
 //! a full grid) is checked by the tables' own parsers.
 
 use crate::io::csv::{line_past_end, CsvError, CsvReader, Finite};
+use crate::value_text::show_value;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -36,7 +37,7 @@ pub enum AeroError {
         fault: TableFault,
     },
     /// A size, density or similar value that must be positive and finite.
-    #[error("{name} must be positive and finite, got {value}")]
+    #[error("{name} must be positive and finite, got {}", show_value(*value))]
     NonPositive {
         /// Name of the quantity, with its unit.
         name: &'static str,

@@ -30,8 +30,8 @@ pub struct Args {
 /// The sync frames recorded in a scene's `scene.toml`.
 fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
     let p = dir.join("scene.toml");
-    let text =
-        debristrack::io::bounded::read_text(&p).with_context(|| format!("cannot read {}", p.display()))?;
+    let text = debristrack::io::bounded::read_text(&p)
+        .with_context(|| format!("cannot read {}", p.display()))?;
     let t: toml::Table =
         toml::from_str(&text).map_err(|e| usage(format!("{}: {}", p.display(), e.message())))?;
     let get = |k: &str| {

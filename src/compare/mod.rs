@@ -13,12 +13,12 @@
 //! of experimental points inside it. Reading files is [`experiment`];
 //! flying is [`crate::flight`]; rendering is the caller's.
 
+use crate::value_text::show_value;
 pub mod experiment;
 pub mod format;
 pub mod run;
 pub mod table;
 
-use crate::error::ShowNum;
 use crate::io::CsvError;
 use crate::sim::SimError;
 use std::path::PathBuf;
@@ -43,7 +43,7 @@ pub enum CompareError {
         why: String,
     },
     /// Times that do not increase.
-    #[error("{path}:{line}: time {time_s} s does not come after {previous_s} s (line {previous_line}); times must increase")]
+    #[error("{path}:{line}: time {} s does not come after {} s (line {previous_line}); times must increase", show_value(*time_s), show_value(*previous_s))]
     Times {
         /// File.
         path: PathBuf,
@@ -68,7 +68,7 @@ pub enum CompareError {
         points: usize,
     },
     /// A value outside its physical range.
-    #[error("{path}:{line}: {what} = {} m is out of range: must be in [{}, {}] m", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    #[error("{path}:{line}: {what} = {} m is out of range: must be in [{}, {}] m", show_value(*value), show_value(*min), show_value(*max))]
     Range {
         /// File.
         path: PathBuf,

@@ -11,7 +11,7 @@
 //! `pi D^2 / 4` for a sphere. Which speed to quote `K` at is the caller's
 //! choice.
 
-use crate::error::ShowNum;
+use crate::value_text::show_value;
 use thiserror::Error;
 
 /// Standard gravity, m/s^2.
@@ -39,7 +39,7 @@ pub struct DebrisSize {
 #[derive(Debug, Error, PartialEq)]
 pub enum ScalingError {
     /// Not a finite positive number.
-    #[error("{what} = {value} must be a finite number greater than zero")]
+    #[error("{what} = {} must be a finite number greater than zero", show_value(*value))]
     NotPositive {
         /// Which value.
         what: &'static str,
@@ -47,7 +47,7 @@ pub enum ScalingError {
         value: f64,
     },
     /// A value outside its physical range.
-    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", ShowNum(*value), ShowNum(*min), ShowNum(*max))]
+    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
     OutOfRange {
         /// Which value.
         what: &'static str,

@@ -8,9 +8,9 @@
 //! the measurement. The fitted centre's offset from the vortex axis is
 //! reported too: it shows a misplaced rig. Reading the track is the caller's.
 
-use crate::error::ShowNum;
 use crate::io::TrackPoint;
 use crate::solve_least_squares;
+use crate::value_text::show_value;
 use nalgebra::DMatrix;
 use thiserror::Error;
 
@@ -52,7 +52,7 @@ pub enum ValidateError {
     #[error("the track points are collinear or coincide; no circle fits them")]
     Degenerate,
     /// A measured value outside [`MIN_MEASURED_M`] to [`MAX_MEASURED_M`].
-    #[error("measured {what} = {} m is out of range: must be in [{MIN_MEASURED_M}, {MAX_MEASURED_M}] m", ShowNum(*value))]
+    #[error("measured {what} = {} m is out of range: must be in [{MIN_MEASURED_M}, {MAX_MEASURED_M}] m", show_value(*value))]
     Measured {
         /// Height or radius.
         what: &'static str,

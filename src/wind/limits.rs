@@ -6,7 +6,7 @@
 //!
 //! No thesis equation lives here.
 
-use crate::error::ShowNum;
+use crate::value_text::show_value;
 use crate::wind::error::ParamError;
 use crate::wind::WindField;
 use crate::Vec3;
@@ -44,11 +44,11 @@ pub fn check_within(
     } else {
         Err(ParamError::new(
             key,
-            ShowNum(value),
+            show_value(value),
             format!(
                 "out of range: must be in [{}, {}] {unit}",
-                ShowNum(lo),
-                ShowNum(hi)
+                show_value(lo),
+                show_value(hi)
             ),
         ))
     }

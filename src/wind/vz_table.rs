@@ -22,9 +22,9 @@
 
 use super::error::WindError;
 use super::{height_above_floor, WindField};
-use crate::error::ShowNum;
 use crate::interp::{find_bracket, interpolate_bilinear};
 use crate::io::csv::{CsvError, CsvReader, Finite};
+use crate::value_text::show_value;
 use crate::wind::limits::{MAX_VORTEX_EXTENT_M, MAX_WIND_SPEED_MPS};
 use crate::Vec3;
 use serde::Deserialize;
@@ -100,9 +100,9 @@ impl VzTable {
                         column,
                         format!(
                             "{name} = {} is out of range: must be in [{}, {}] {unit}",
-                            ShowNum(v),
-                            ShowNum(lo),
-                            ShowNum(hi)
+                            show_value(v),
+                            show_value(lo),
+                            show_value(hi)
                         ),
                     ));
                 }
