@@ -283,7 +283,7 @@ mod tests {
             msg(cyl(Some(-1.0), RotationMode::Fixed)),
             "length = -1 m is out of range: must be in [0.001, 1] m"
         );
-        assert!(msg(cyl(Some(1e6), RotationMode::Fixed)).contains("length = 1000000 m"));
+        assert!(msg(cyl(Some(1e6), RotationMode::Fixed)).contains("length = 1e6 m"));
         let light = ObjectSpec::new(
             ObjectKind::Sphere,
             0.0254,

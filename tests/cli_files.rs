@@ -120,6 +120,17 @@ fn d1_special_files_links_and_modes_are_respected() {
             .file_type()
             .is_char_device());
     }
+    // A device node made by the user (root only): stays a device node.
+    let node = d.path().join("null");
+    let made = Command::new("mknod")
+        .arg(&node)
+        .args(["c", "1", "3"])
+        .status();
+    if made.is_ok_and(|st| st.success()) {
+        let o = run_track(&node);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        assert!(fs::metadata(&node).unwrap().file_type().is_char_device());
+    }
     // A FIFO: its reader gets the whole track and it stays a FIFO.
     let fifo = d.path().join("fifo");
     let made = Command::new("mkfifo").arg(&fifo).status();

@@ -183,6 +183,14 @@ pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
     parse_case(path, &text)
 }
 
+/// The value an object or start fault is about, if it is about one.
+fn value_name(e: &ObjectError) -> Option<&'static str> {
+    match e {
+        ObjectError::Invalid { what, .. } | ObjectError::OutOfRange { what, .. } => Some(what),
+        ObjectError::Shape(_) => None,
+    }
+}
+
 /// Parse case TOML text (named `path` in errors). A value that breaks a
 /// rule is named by its file, line, column, table and key.
 pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
@@ -190,19 +198,11 @@ pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
     let places = Places { path, text };
     let o = &t.object;
     let object_fault = |source: ObjectError| {
-        let (key, span) = match (&source, &o.length, &o.rotation) {
-            (
-                ObjectError::Invalid {
-                    what: "diameter", ..
-                },
-                ..,
-            ) => ("diameter", o.diameter.span()),
-            (ObjectError::Invalid { what: "mass", .. }, ..) => ("mass", o.mass.span()),
+        let (key, span) = match (value_name(&source), &o.length, &o.rotation) {
+            (Some("diameter"), ..) => ("diameter", o.diameter.span()),
+            (Some("mass"), ..) => ("mass", o.mass.span()),
             // A bad length, or a length given for a sphere.
-            (_, Some(l), _)
-                if *o.kind.get_ref() == ObjectKind::Sphere
-                    || matches!(source, ObjectError::Invalid { .. }) =>
-            {
+            (what, Some(l), _) if *o.kind.get_ref() == ObjectKind::Sphere || what.is_some() => {
                 ("length", l.span())
             }
             // Free rotation asked of a sphere.
@@ -239,9 +239,9 @@ pub fn parse_case(path: &Path, text: &str) -> Result<CaseSpec, CaseError> {
         st.theta0_rad.as_ref().map_or(0.0, |v| *v.get_ref()),
     )
     .map_err(|source| {
-        let (key, span) = match &source {
-            ObjectError::Invalid { what: "r0", .. } => ("r0", st.r0.span()),
-            ObjectError::Invalid { what: "theta0", .. } => (
+        let (key, span) = match value_name(&source) {
+            Some("r0") => ("r0", st.r0.span()),
+            Some("theta0") => (
                 "theta0_rad",
                 st.theta0_rad.as_ref().map_or(st.r0.span(), |v| v.span()),
             ),
