@@ -251,7 +251,7 @@ fn rig_frame_rate_must_be_physical() {
         );
         s.refuse(
             &track_args(&rig, HANG[3], &out),
-            &["frame_rate_hz", rate, "[1, 1000000] Hz"],
+            &["frame_rate_hz", rate, "[1, 1e6] Hz"],
             &HANG,
         );
     }
@@ -323,7 +323,7 @@ fn compare_radial_locations_must_be_physical() {
             &[
                 &format!("{name}:3"),
                 &format!("radial_location_m = {value} m"),
-                "[0.0005, 100] m",
+                "[5e-4, 100] m",
             ],
             &[TEST1_CASE],
         );
@@ -443,7 +443,7 @@ fn configurations_that_would_diverge_are_input_faults() {
     ];
     s.refuse(
         &[&cyl[..], &flags].concat(),
-        &["length = 1000000 m", "[0.001, 1] m"],
+        &["length = 1e6 m", "[0.001, 1] m"],
         &[],
     );
     let drag = s.write("drag.csv", "reynolds,cd\n1,1e308\n1000,0.5\n");

@@ -8,6 +8,7 @@
 
 use crate::io::csv::{CsvError, CsvReader, Finite};
 use crate::value_text::show_value;
+use crate::wind::limits::MAX_WIND_SPEED_MPS;
 use serde::Deserialize;
 use std::io::Read;
 use std::path::Path;
@@ -92,6 +93,22 @@ fn positive(path: &Path, line: usize, column: usize, name: &str, v: f64) -> Resu
     }
 }
 
+/// A row's Vmax, refused above [`MAX_WIND_SPEED_MPS`] (the vortex's own
+/// bound) here, where the row's file and line are known.
+fn at_most_wind_speed(path: &Path, line: usize, column: usize, v: f64) -> Result<f64, CsvError> {
+    if v <= MAX_WIND_SPEED_MPS {
+        return Ok(v);
+    }
+    Err(CsvError::Number {
+        path: path.to_path_buf(),
+        line,
+        column,
+        name: "v_theta_max_mps".into(),
+        text: show_value(v).to_string(),
+        kind: "a speed of at most 300 m/s (MAX_WIND_SPEED_MPS)",
+    })
+}
+
 fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
     r.check_columns(&REQUIRED, &OPTIONAL, true)?;
     let col = |name: &str| r.column(name).unwrap_or(0) + 1;
@@ -132,7 +149,7 @@ fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
                 .map(|v| v * 1e-3),
             mass_kg: get(1, h.mass_g)? * 1e-3,
             swirl_ratio: get(2, h.swirl_ratio)?,
-            v_theta_max_mps: get(3, h.v_theta_max_mps)?,
+            v_theta_max_mps: at_most_wind_speed(&path, line, idx[3], get(3, h.v_theta_max_mps)?)?,
             drop_m,
             string_length_m,
             measured_r_m,
