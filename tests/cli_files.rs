@@ -5,10 +5,9 @@
 
 mod common;
 
-use common::{root, text};
-use std::collections::BTreeMap;
+use common::{root, snapshot, text};
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn bin() -> Command {
@@ -23,26 +22,6 @@ fn run(args: &[&str]) -> Output {
 
 fn s(p: &Path) -> String {
     p.display().to_string()
-}
-
-/// Every file under `dir` with its bytes (a snapshot to compare later).
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            let m = fs::symlink_metadata(&p).unwrap();
-            if m.is_dir() {
-                stack.push(p);
-            } else if m.is_file() {
-                out.insert(p.clone(), fs::read(&p).unwrap());
-            } else {
-                out.insert(p.clone(), b"<special>".to_vec());
-            }
-        }
-    }
-    out
 }
 
 /// Names under `dir` that start with `.debristrack` and end in `.part`.

@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{root, text};
+use common::{root, snapshot as list, text};
 use debristrack::rng::Rng;
 use std::collections::BTreeMap;
 use std::fs;
@@ -185,27 +185,6 @@ fn workspace() -> Workspace {
     let files = list(w).into_keys().collect();
     let dirs = vec![w.join("F"), w.join("calibration"), w.to_path_buf()];
     Workspace { dir, files, dirs }
-}
-
-/// Every file under `dir` with its bytes (links as their target's name).
-fn list(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            let m = fs::symlink_metadata(&p).unwrap();
-            if m.file_type().is_symlink() {
-                let t = fs::read_link(&p).unwrap();
-                out.insert(p, t.to_string_lossy().as_bytes().to_vec());
-            } else if m.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.clone(), fs::read(&p).unwrap_or_default());
-            }
-        }
-    }
-    out
 }
 
 fn pick<'a, T>(rng: &mut Rng, xs: &'a [T]) -> &'a T {

@@ -191,7 +191,7 @@ impl TrackRun {
 /// What an error after streamed rows adds: the rows on standard output are
 /// not a whole track.
 const INCOMPLETE_STDOUT: &str =
-    "the rows already printed on standard output are an incomplete track; discard them (or use -o, which writes nothing on error)";
+    "any rows already printed on standard output are an incomplete track; discard them (or use -o, which writes nothing on error)";
 
 /// Run `track`.
 pub fn run(a: Args) -> Result<()> {

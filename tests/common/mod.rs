@@ -3,7 +3,9 @@
 
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The repository root.
@@ -37,4 +39,30 @@ pub fn expect_2(args: &[&str], needle: &str) {
     assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
     assert!(e.contains(needle), "{needle:?} not in: {e}");
     assert!(!e.contains("panicked"), "{e}");
+}
+
+/// Every file under `dir` (recursively) with its bytes; a symbolic link as
+/// `-> target` and a special file as `<special>`, neither followed. Two
+/// snapshots are equal when no file changed, appeared or went.
+pub fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d).expect("read_dir") {
+            let p = e.expect("entry").path();
+            let m = fs::symlink_metadata(&p).expect("metadata");
+            if m.file_type().is_symlink() {
+                let t = fs::read_link(&p).expect("read_link");
+                out.insert(p, format!("-> {}", t.display()).into_bytes());
+            } else if m.is_dir() {
+                stack.push(p);
+            } else if m.is_file() {
+                let bytes = fs::read(&p).expect("read");
+                out.insert(p, bytes);
+            } else {
+                out.insert(p, b"<special>".to_vec());
+            }
+        }
+    }
+    out
 }

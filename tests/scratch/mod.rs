@@ -1,28 +1,14 @@
-//! A scratch folder for the bounds tests (tests/cli_bounds.rs): inputs
-//! written or copied into it, and a check that a refused run leaves it and
-//! the repository's input files exactly as they were.
+//! A scratch folder for the CLI tests of bad input (tests/cli_bounds.rs,
+//! tests/cli_messages.rs): inputs written or copied into it, and checks
+//! that a run leaves it (and the repository's input files) exactly as they
+//! were. Each test file uses only some of these helpers.
 
-use super::common::{root, run, text};
-use std::collections::BTreeMap;
+#![allow(dead_code)]
+
+use super::common::{root, run, snapshot, text};
 use std::fs;
-use std::path::{Path, PathBuf};
-
-/// Every file under `dir` (recursively) with its bytes.
-pub fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.clone(), fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
-}
+use std::path::Path;
+use std::process::{Command, Output};
 
 /// A scratch folder for one test's inputs and (refused) outputs.
 pub struct Scratch {
@@ -41,10 +27,53 @@ impl Scratch {
         self.dir.path().join(name).to_string_lossy().into_owned()
     }
 
-    /// Write `text` to `name` and return its path.
-    pub fn write(&self, name: &str, text: &str) -> String {
-        fs::write(self.dir.path().join(name), text).unwrap();
+    /// A folder with `files` (repository paths) copied in under their file
+    /// names.
+    pub fn with(files: &[&str]) -> Self {
+        let s = Scratch::new();
+        for f in files {
+            let name = Path::new(f).file_name().unwrap();
+            fs::copy(root().join(f), s.dir.path().join(name)).unwrap();
+        }
+        s
+    }
+
+    /// Write `bytes` to `name` (making its folder) and return its path.
+    pub fn write(&self, name: &str, bytes: impl AsRef<[u8]>) -> String {
+        let p = self.dir.path().join(name);
+        if let Some(parent) = p.parent() {
+            fs::create_dir_all(parent).unwrap();
+        }
+        fs::write(&p, bytes).unwrap();
         self.path(name)
+    }
+
+    /// Run the binary from the repository root, and check that no file of
+    /// the folder changed and none appeared.
+    pub fn run(&self, args: &[&str]) -> Output {
+        let before = snapshot(self.dir.path());
+        let o = Command::new(env!("CARGO_BIN_EXE_debristrack"))
+            .current_dir(root())
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            before == snapshot(self.dir.path()),
+            "{args:?} changed or added files"
+        );
+        o
+    }
+
+    /// Run and expect exit code `code` with every needle in stderr.
+    pub fn expect(&self, args: &[&str], code: i32, needles: &[&str]) -> String {
+        let o = self.run(args);
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {e}");
+        for n in needles {
+            assert!(e.contains(n), "{n:?} not in: {e}");
+        }
+        assert!(!e.contains("panicked"), "{e}");
+        e
     }
 
     /// A copy of the repository file `rel` with `from` replaced by `to`.
