@@ -62,6 +62,44 @@ impl fmt::Display for Location {
     }
 }
 
+/// A value outside its physical range, named by what it is (a key, a
+/// flag, a quantity) with its unit. The one range fault of the object, rig
+/// and scaling checks.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", crate::value_text::show_value(*value), crate::value_text::show_value(*min), crate::value_text::show_value(*max))]
+pub struct OutOfRange {
+    /// What the value is.
+    pub what: &'static str,
+    /// The value.
+    pub value: f64,
+    /// Smallest accepted.
+    pub min: f64,
+    /// Largest accepted.
+    pub max: f64,
+    /// Unit of all three.
+    pub unit: &'static str,
+}
+
+/// `value` if it is in `[min, max]` (so finite), else [`OutOfRange`].
+pub fn check_range(
+    what: &'static str,
+    value: f64,
+    (min, max): (f64, f64),
+    unit: &'static str,
+) -> Result<f64, OutOfRange> {
+    if (min..=max).contains(&value) {
+        Ok(value)
+    } else {
+        Err(OutOfRange {
+            what,
+            value,
+            min,
+            max,
+            unit,
+        })
+    }
+}
+
 /// Whether an error is the fault of the caller's input (a bad file, value
 /// or request) rather than of the system.
 pub trait InputFault {

@@ -14,6 +14,7 @@
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 
+use crate::error::OutOfRange;
 use crate::value_text::show_value;
 use serde::Deserialize;
 use thiserror::Error;
@@ -100,19 +101,8 @@ pub enum ObjectError {
         why: &'static str,
     },
     /// A value outside its physical range.
-    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
-    OutOfRange {
-        /// Which value.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// Smallest accepted.
-        min: f64,
-        /// Largest accepted.
-        max: f64,
-        /// Unit of all three.
-        unit: &'static str,
-    },
+    #[error(transparent)]
+    OutOfRange(#[from] OutOfRange),
     /// A length given for a sphere or missing for a cylinder, or free
     /// rotation asked of a sphere.
     #[error("{0}")]
@@ -124,20 +114,10 @@ pub enum ObjectError {
 pub fn check_range(
     what: &'static str,
     value: f64,
-    (min, max): (f64, f64),
+    range: (f64, f64),
     unit: &'static str,
 ) -> Result<f64, ObjectError> {
-    if (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(ObjectError::OutOfRange {
-            what,
-            value,
-            min,
-            max,
-            unit,
-        })
-    }
+    Ok(crate::error::check_range(what, value, range, unit)?)
 }
 
 /// A diameter or length checked against [`MIN_SIZE_M`], [`MAX_SIZE_M`].

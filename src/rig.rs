@@ -74,19 +74,8 @@ pub enum RigError {
         value: f64,
     },
     /// A value outside its physical range.
-    #[error("key `{key}` = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
-    OutOfRange {
-        /// TOML key.
-        key: &'static str,
-        /// Offending value.
-        value: f64,
-        /// Smallest accepted.
-        min: f64,
-        /// Largest accepted.
-        max: f64,
-        /// Unit.
-        unit: &'static str,
-    },
+    #[error(transparent)]
+    OutOfRange(#[from] crate::error::OutOfRange),
     /// A non-finite coordinate.
     #[error("key `{key}` has a non-finite component {}", show_value(*value))]
     NotFinite {
@@ -125,20 +114,10 @@ fn check_positive(key: &'static str, value: f64) -> Result<f64, RigError> {
 fn check_range(
     key: &'static str,
     value: f64,
-    (min, max): (f64, f64),
+    range: (f64, f64),
     unit: &'static str,
 ) -> Result<f64, RigError> {
-    if (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(RigError::OutOfRange {
-            key,
-            value,
-            min,
-            max,
-            unit,
-        })
-    }
+    Ok(crate::error::check_range(key, value, range, unit)?)
 }
 
 /// A distance, checked positive and at most [`MAX_RIG_DISTANCE_M`].

@@ -186,7 +186,8 @@ pub fn read_case(path: &Path) -> Result<CaseSpec, CaseError> {
 /// The value an object or start fault is about, if it is about one.
 fn value_name(e: &ObjectError) -> Option<&'static str> {
     match e {
-        ObjectError::Invalid { what, .. } | ObjectError::OutOfRange { what, .. } => Some(what),
+        ObjectError::Invalid { what, .. } => Some(what),
+        ObjectError::OutOfRange(r) => Some(r.what),
         ObjectError::Shape(_) => None,
     }
 }

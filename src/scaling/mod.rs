@@ -47,19 +47,8 @@ pub enum ScalingError {
         value: f64,
     },
     /// A value outside its physical range.
-    #[error("{what} = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
-    OutOfRange {
-        /// Which value.
-        what: &'static str,
-        /// The value.
-        value: f64,
-        /// Smallest accepted.
-        min: f64,
-        /// Largest accepted.
-        max: f64,
-        /// Unit.
-        unit: &'static str,
-    },
+    #[error(transparent)]
+    OutOfRange(#[from] crate::error::OutOfRange),
     /// A ratio like `1/6` that cannot be read.
     #[error("cannot read scale {text:?}: give a ratio like 1/6 or a number like 0.1667")]
     Ratio {
@@ -72,20 +61,10 @@ pub enum ScalingError {
 fn within(
     what: &'static str,
     value: f64,
-    (min, max): (f64, f64),
+    range: (f64, f64),
     unit: &'static str,
 ) -> Result<f64, ScalingError> {
-    if (min..=max).contains(&value) {
-        Ok(value)
-    } else {
-        Err(ScalingError::OutOfRange {
-            what,
-            value,
-            min,
-            max,
-            unit,
-        })
-    }
+    Ok(crate::error::check_range(what, value, range, unit)?)
 }
 
 fn positive(what: &'static str, value: f64) -> Result<f64, ScalingError> {
