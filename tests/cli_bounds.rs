@@ -230,7 +230,7 @@ fn endless_input_stops_at_the_line_limit() {
         &words,
         &[TEST1_CASE],
     );
-    let long = s.write("long.toml", &"a".repeat(2 << 20));
+    let long = s.write("long.toml", "a".repeat(2 << 20));
     s.refuse(
         &track_args(&long, HANG[3], &out),
         &["long.toml", "MAX_LINE_BYTES"],
@@ -284,7 +284,7 @@ fn vortex_values_must_be_physical() {
     let t = fs::read_to_string(root().join(base)).unwrap();
     let moving = s.write(
         "moving.toml",
-        &format!("{t}\n[translation]\nstart_m = [0, 0]\nvelocity_mps = [1e300, 0]\n"),
+        format!("{t}\n[translation]\nstart_m = [0, 0]\nvelocity_mps = [1e300, 0]\n"),
     );
     refuse(
         sim(&moving),
@@ -308,7 +308,7 @@ fn compare_radial_locations_must_be_physical() {
     for (name, value) in [("zero.csv", "0"), ("negative.csv", "-0.1")] {
         let e = s.write(
             name,
-            &format!("time_s,radial_location_m\n0,0.4\n0.1,{value}\n0.2,0.5\n"),
+            format!("time_s,radial_location_m\n0,0.4\n0.1,{value}\n0.2,0.5\n"),
         );
         s.refuse(
             &[

@@ -40,6 +40,12 @@ fn part_files(dir: &Path) -> Vec<String> {
         .collect()
 }
 
+/// No `.part` file or folder is left under `dir`.
+fn assert_no_part_files(dir: &Path) {
+    let left = part_files(dir);
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
 /// Exit 2 with every word of `needles` in stderr, no panic.
 fn expect_2(o: &Output, needles: &[&str]) {
     let e = text(&o.stderr);
@@ -148,11 +154,7 @@ fn d1_special_files_links_and_modes_are_respected() {
         fs::metadata(&private).unwrap().permissions().mode() & 0o777,
         0o600
     );
-    assert!(
-        part_files(d.path()).is_empty(),
-        "{:?}",
-        part_files(d.path())
-    );
+    assert_no_part_files(d.path());
 }
 
 #[test]
@@ -343,7 +345,7 @@ fn d3_report_force_replaces_only_a_manifested_report() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert_eq!(fs::read_to_string(rep.join("notes.txt")).unwrap(), "mine");
     assert!(rep.join("index.html").is_file() && rep.join(".debristrack-manifest").is_file());
-    assert!(part_files(d.path()).is_empty());
+    assert_no_part_files(d.path());
 }
 
 #[test]
@@ -386,11 +388,7 @@ fn d7_detect_object_failures_leave_no_outputs() {
         !ov.join("overlay_00012.png").exists(),
         "overlays written before the failure are removed"
     );
-    assert!(
-        part_files(d.path()).is_empty(),
-        "{:?}",
-        part_files(d.path())
-    );
+    assert_no_part_files(d.path());
 }
 
 #[test]
@@ -448,7 +446,7 @@ fn d16_a_failing_demo_leaves_nothing() {
     let o = run(&["demo", "--samples", &s(&samples), "--out", &s(&out)]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
     assert!(!out.exists(), "a failed demo leaves no output folder");
-    assert!(part_files(d.path()).is_empty());
+    assert_no_part_files(d.path());
 }
 
 #[cfg(unix)]
@@ -489,10 +487,6 @@ fn d6_a_signal_removes_the_part_file() {
     assert!(seen, "the run made no .part file");
     assert!(kill.is_ok_and(|k| k.success()));
     assert_eq!(status.code(), Some(130), "{status:?}");
-    assert!(
-        part_files(d.path()).is_empty(),
-        "{:?}",
-        part_files(d.path())
-    );
+    assert_no_part_files(d.path());
     assert!(!out.exists());
 }

@@ -80,7 +80,7 @@ impl Scratch {
     pub fn edit(&self, name: &str, rel: &str, from: &str, to: &str) -> String {
         let t = fs::read_to_string(root().join(rel)).unwrap();
         assert!(t.contains(from), "{rel} has no {from:?}");
-        self.write(name, &t.replacen(from, to, 1))
+        self.write(name, t.replacen(from, to, 1))
     }
 
     /// Run `args` from the repository root; expect exit code 2 with every
