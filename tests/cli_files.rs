@@ -24,20 +24,23 @@ fn s(p: &Path) -> String {
     p.display().to_string()
 }
 
-/// Names under `dir` that start with `.debristrack` and end in `.part`.
+/// Names of the `.part` files and folders anywhere under `dir`.
 fn part_files(dir: &Path) -> Vec<String> {
-    snapshot(dir)
-        .keys()
-        .chain(
-            fs::read_dir(dir)
-                .unwrap()
-                .map(|e| e.unwrap().path())
-                .collect::<Vec<_>>()
-                .iter(),
-        )
-        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .filter(|n| n.ends_with(".part"))
-        .collect()
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            }
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.ends_with(".part") {
+                out.push(name);
+            }
+        }
+    }
+    out
 }
 
 /// No `.part` file or folder is left under `dir`.

@@ -13,12 +13,13 @@
 //! [`remove_registered`] from it.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 /// Temporaries alive now, by token.
 static REGISTRY: Mutex<Vec<(u64, PathBuf)>> = Mutex::new(Vec::new());
-/// The next token.
-static NEXT: Mutex<u64> = Mutex::new(0);
+/// The last token handed out.
+static NEXT: AtomicU64 = AtomicU64::new(0);
 
 /// Exit status after cleanup on a signal (128 + SIGINT).
 pub const SIGNAL_EXIT_CODE: i32 = 130;
@@ -29,13 +30,7 @@ pub struct Registered(u64);
 
 /// Register `path` (a file or folder) for removal on a signal.
 pub fn register(path: &Path) -> Registered {
-    let token = {
-        let mut n = NEXT
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        *n += 1;
-        *n
-    };
+    let token = NEXT.fetch_add(1, Ordering::Relaxed) + 1;
     REGISTRY
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)

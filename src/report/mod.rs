@@ -93,6 +93,9 @@ pub enum ReportError {
     /// Nothing to report.
     #[error("a report needs at least one experiment")]
     NoItems,
+    /// The manifest could not be written.
+    #[error(transparent)]
+    Output(#[from] crate::io::OutputError),
     /// Reading or writing failed.
     #[error("{path}")]
     Io {
@@ -120,7 +123,7 @@ impl ReportError {
                 | ReportError::Exists { .. }
                 | ReportError::NotAReport { .. }
                 | ReportError::NoItems
-        )
+        ) || matches!(self, ReportError::Output(e) if e.is_usage())
     }
 }
 
@@ -284,10 +287,7 @@ pub fn write_report(
         std::fs::write(&path, text).map_err(io_err(&path))?;
         written.push(rel.clone());
     }
-    write_manifest(tmp.path(), &written).map_err(|e| ReportError::Io {
-        path: tmp.path().join(MANIFEST_FILE),
-        source: std::io::Error::other(e.to_string()),
-    })?;
+    write_manifest(tmp.path(), &written)?;
     // Move an earlier report aside, put the new one in place, then drop the
     // old one: at every moment `dir` is either the old report or the new.
     let old = if dir.exists() {
