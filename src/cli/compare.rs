@@ -8,7 +8,9 @@ use super::simulate::model_from_args;
 use anyhow::Result;
 use clap::ValueEnum;
 use debristrack::compare::format::{csv, json, markdown};
-use debristrack::compare::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
+use debristrack::compare::{
+    run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, StartChoice,
+};
 use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
 use debristrack::sim::SampleMode;
@@ -37,7 +39,8 @@ pub enum Format {
 /// interpolated at the experimental times. Every experimental row is
 /// compared: after a simulated landing the simulation is held at its impact
 /// point and the row is marked "(landed)"; final time and final velocity
-/// follow. With
+/// follow (measured ones with --final-time / --final-velocity, else read
+/// off the frames). With
 /// --ensemble N the 5-95 % band and the share of experimental points inside
 /// it are added.
 #[derive(Debug, clap::Args)]
@@ -56,6 +59,24 @@ pub struct Args {
     /// Output file (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
+    /// Measured landing time on the experiment's clock, s, when it was
+    /// recorded apart from the frames (the study's finals table; default:
+    /// the last frame's time).
+    #[arg(long, value_name = "S", value_parser = parse_final)]
+    pub final_time: Option<f64>,
+    /// Measured landing speed, m/s (default: the speed between the last two
+    /// points).
+    #[arg(long, value_name = "M/S", value_parser = parse_final)]
+    pub final_velocity: Option<f64>,
+}
+
+/// A measured final figure: finite and positive.
+fn parse_final(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a positive number, got {v}")),
+        Err(_) => Err(format!("not a number: {s:?}")),
+    }
 }
 
 /// Fly and compare one experiment with the shared flags.
@@ -66,6 +87,7 @@ pub fn build_run(
     start: &StartArgs,
     model: &ModelArgs,
     ens: &EnsembleArgs,
+    finals: MeasuredFinals,
 ) -> Result<CompareRun> {
     let case = case_from_args(object, start, false)?;
     let given = (start.r0.is_some() && start.h0.is_some()) || object.case.is_some();
@@ -96,7 +118,7 @@ pub fn build_run(
     };
     let name = case.name.clone().unwrap_or_else(|| name.to_string());
     Ok(run_comparison(
-        &name, exp_path, &flight, choice, ensemble, progress,
+        &name, exp_path, &flight, choice, finals, ensemble, progress,
     )?)
 }
 
@@ -124,6 +146,10 @@ pub fn run(a: Args) -> Result<()> {
         &a.flight.start,
         &a.flight.model,
         &a.flight.ensemble,
+        MeasuredFinals {
+            time_s: a.final_time,
+            velocity_mps: a.final_velocity,
+        },
     )?;
     let format = a.format.unwrap_or(if std::io::stdout().is_terminal() {
         Format::Md

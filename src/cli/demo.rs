@@ -182,6 +182,7 @@ fn compare_experiments(
 ) -> Result<(Vec<String>, Vec<debristrack::compare::CompareRun>)> {
     use clap::Parser;
     use debristrack::compare::format::markdown;
+    use debristrack::compare::MeasuredFinals;
     let mut lines = Vec::new();
     let mut runs = Vec::new();
     let thesis = samples.join("thesis");
@@ -225,6 +226,19 @@ fn compare_experiments(
             printed,
         ),
     ];
+    // The study's finals (measured landing time and speed) from its batch.
+    let batch = debristrack::io::batch::read_batch(&thesis.join("tests.toml"))
+        .map_err(|e| usage(e.to_string()))?;
+    let finals_of = |exp: &Path| {
+        batch
+            .experiments
+            .iter()
+            .find(|e| e.file == exp)
+            .map_or(MeasuredFinals::default(), |e| MeasuredFinals {
+                time_s: e.final_time_s,
+                velocity_mps: e.final_velocity_mps,
+            })
+    };
     for (name, exp, case, band, vortex) in cases {
         let mut words: Vec<String> = vec![
             "compare".into(),
@@ -250,6 +264,7 @@ fn compare_experiments(
             &f.flight.start,
             &f.flight.model,
             &f.flight.ensemble,
+            finals_of(&exp),
         )?;
         let mut run = run;
         if vortex.is_some() {
@@ -259,12 +274,18 @@ fn compare_experiments(
         write_text(&path, &markdown(&run))?;
         let c = &run.comparison;
         lines.push(format!(
-            "{name}: mean |% diff| {:.1} % (study {}), final time {:.3} s vs {:.3} s{} -> {}",
+            "{name}: mean |% diff| {:.1} % (study {}), final time {:.3} s vs {:.3} s {} ({:+.1} %){} -> {}",
             c.mean_abs_percent,
             c.thesis_mean_abs_percent
                 .map_or("-".into(), |t| format!("{t:.1} %")),
             c.final_time.numerical,
             c.final_time.experimental,
+            if c.final_time.measured {
+                "measured"
+            } else {
+                "last frame"
+            },
+            c.final_time.percent,
             c.band_coverage.map_or(String::new(), |v| format!(
                 ", {:.0} % of points in the 5-95 % band",
                 v * 100.0

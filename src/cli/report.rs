@@ -5,6 +5,7 @@ use super::compare::build_run;
 use super::exit::usage;
 use super::model_args::{FlightArgs, ObjectArgs};
 use anyhow::{Context, Result};
+use debristrack::compare::MeasuredFinals;
 use debristrack::io::batch::read_batch;
 use debristrack::io::PathPlan;
 use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
@@ -30,7 +31,7 @@ use std::path::{Path, PathBuf};
 /// stand side by side (each item's name ends in its vortex file's name).
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
+    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n  final_time_s = 0.400                # optional: measured landing time, s (default: the last frame)\n  final_velocity_mps = 4.8            # optional: measured landing speed, m/s (default: the last two points)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
 )]
 pub struct Args {
     /// A measured trajectory (track CSV or radial-location series); repeat for several.
@@ -67,6 +68,7 @@ struct Job {
     name: Option<String>,
     file: PathBuf,
     object: ObjectArgs,
+    finals: MeasuredFinals,
 }
 
 fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Job>)> {
@@ -83,6 +85,10 @@ fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Jo
                 name: e.name,
                 file: e.file,
                 object: o,
+                finals: MeasuredFinals {
+                    time_s: e.final_time_s,
+                    velocity_mps: e.final_velocity_mps,
+                },
             }
         })
         .collect();
@@ -115,6 +121,7 @@ pub fn run(a: Args) -> Result<()> {
                     name: None,
                     file: f.clone(),
                     object: a.flight.object.clone(),
+                    finals: MeasuredFinals::default(),
                 })
                 .collect();
             (None, jobs)
@@ -154,6 +161,7 @@ pub fn run(a: Args) -> Result<()> {
                 &a.flight.start,
                 model,
                 &a.flight.ensemble,
+                job.finals,
             )
             .with_context(|| format!("experiment {}", job.file.display()))?;
             if let Some(n) = &job.name {

@@ -53,14 +53,20 @@ pub fn markdown(run: &CompareRun) -> String {
     let f = &c.final_time;
     let _ = writeln!(
         s,
-        "\n| final | experimental | debristrack | % diff |\n|---|---|---|---|\n| time (s) | {:.3} | {:.3} | {:+.1} |",
-        f.experimental, f.numerical, f.percent
+        "\n| final | experimental | debristrack | % diff |\n|---|---|---|---|\n| {} | {:.3} | {:.3} | {:+.1} |",
+        final_label("time (s)", f),
+        f.experimental,
+        f.numerical,
+        f.percent
     );
     if let Some(v) = &c.final_velocity {
         let _ = writeln!(
             s,
-            "| velocity (m/s) | {:.3} | {:.3} | {:+.1} |",
-            v.experimental, v.numerical, v.percent
+            "| {} | {:.3} | {:.3} | {:+.1} |",
+            final_label("velocity (m/s)", v),
+            v.experimental,
+            v.numerical,
+            v.percent
         );
     }
     let _ = writeln!(
@@ -186,7 +192,7 @@ pub fn json(run: &CompareRun) -> String {
             })
         })
         .collect();
-    let fig = |f: &super::FinalFigure| serde_json::json!({"experimental": f.experimental, "numerical": f.numerical, "percent_difference": f.percent});
+    let fig = |f: &super::FinalFigure| serde_json::json!({"experimental": f.experimental, "numerical": f.numerical, "percent_difference": f.percent, "experimental_measured": f.measured});
     let v = serde_json::json!({
         "name": run.name,
         "rows": rows,
@@ -203,4 +209,14 @@ pub fn json(run: &CompareRun) -> String {
         "models": run.models,
     });
     serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")) + "\n"
+}
+
+/// A final figure's row label, saying whether the experimental value was
+/// measured or read off the frames.
+pub fn final_label(what: &str, f: &super::FinalFigure) -> String {
+    if f.measured {
+        format!("{what}, measured")
+    } else {
+        format!("{what}, from the frames")
+    }
 }

@@ -26,7 +26,7 @@ use thiserror::Error;
 
 pub use experiment::{read_experiment, Experiment};
 pub use run::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
-pub use table::{compare, Comparison, ComparisonRow, FinalFigure, SimulatedPath};
+pub use table::{compare, Comparison, ComparisonRow, FinalFigure, MeasuredFinals, SimulatedPath};
 
 /// Why a comparison cannot be made.
 #[derive(Debug, Error)]

@@ -2,7 +2,9 @@
 //! chosen, the simulation (and optional ensemble) run on the experimental
 //! times, and the comparison made.
 
-use super::{compare, read_experiment, CompareError, Comparison, Experiment, SimulatedPath};
+use super::{
+    compare, read_experiment, CompareError, Comparison, Experiment, MeasuredFinals, SimulatedPath,
+};
 use crate::flight::Flight;
 use crate::object::{ObjectSpec, StartSpec};
 use crate::sim::EnsembleSummary;
@@ -81,6 +83,7 @@ pub fn run_comparison(
     path: &Path,
     flight: &Flight,
     choice: StartChoice,
+    finals: MeasuredFinals,
     ensemble: Option<EnsembleRequest>,
     progress: bool,
 ) -> Result<CompareRun, CompareError> {
@@ -104,7 +107,7 @@ pub fn run_comparison(
             )
         }
     };
-    let comparison = compare(&experiment, &simulated, band.as_ref())?;
+    let comparison = compare(&experiment, &simulated, band.as_ref(), finals)?;
     let mut inputs = vec![
         format!("experiment: {}", path.display()),
         format!(
@@ -118,6 +121,7 @@ pub fn run_comparison(
             }
         ),
     ];
+    inputs.push(describe_finals(finals));
     let mut models = flight.describe();
     if let Some(req) = ensemble {
         inputs.push(format!(
@@ -144,4 +148,20 @@ pub fn run_comparison(
         inputs,
         models,
     })
+}
+
+/// Where the experiment's final figures come from, for the run header.
+fn describe_finals(finals: MeasuredFinals) -> String {
+    let frames = "read off the frames";
+    let time = finals
+        .time_s
+        .map_or(format!("final time {frames} (last frame)"), |t| {
+            format!("final time measured, {t} s")
+        });
+    let speed = finals
+        .velocity_mps
+        .map_or(format!("final velocity {frames} (last two points)"), |v| {
+            format!("final velocity measured, {v} m/s")
+        });
+    format!("{time}; {speed}")
 }

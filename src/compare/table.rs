@@ -83,6 +83,19 @@ pub struct ComparisonRow {
     pub simulated_landed: bool,
 }
 
+/// The experiment's measured landing, where it was recorded apart from the
+/// frames (the study's finals table; a batch entry's `final_time_s` and
+/// `final_velocity_mps`). Without it the final figures are read off the
+/// frames: the last observed frame's time, and the speed between the last
+/// two points.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeasuredFinals {
+    /// Measured landing time on the experiment's clock, s.
+    pub time_s: Option<f64>,
+    /// Measured landing speed, m/s.
+    pub velocity_mps: Option<f64>,
+}
+
 /// An experimental figure beside the simulated one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FinalFigure {
@@ -92,11 +105,15 @@ pub struct FinalFigure {
     pub numerical: f64,
     /// `100 (numerical - experimental) / experimental`.
     pub percent: f64,
+    /// The experimental value is a measured final ([`MeasuredFinals`]),
+    /// not read off the frames.
+    pub measured: bool,
 }
 
 impl FinalFigure {
-    fn new(experimental: f64, numerical: f64) -> Self {
+    fn new(experimental: f64, numerical: f64, measured: bool) -> Self {
         FinalFigure {
+            measured,
             experimental,
             numerical,
             percent: pct(numerical, experimental),
@@ -114,7 +131,8 @@ pub struct Comparison {
     /// Experimental points after a simulation cut by its time limit (not
     /// compared).
     pub rows_beyond_simulation: usize,
-    /// Final time, s (experiment: last observed frame or impact).
+    /// Final time, s (experiment: the measured landing, else the last
+    /// observed frame).
     pub final_time: FinalFigure,
     /// Final speed, m/s.
     pub final_velocity: Option<FinalFigure>,
@@ -135,11 +153,13 @@ fn pct(numerical: f64, experimental: f64) -> f64 {
 }
 
 /// Compare `exp` with `sim`; `band` is an ensemble run on the experimental
-/// times (its quantity 0 is the radial location).
+/// times (its quantity 0 is the radial location); `finals` are the measured
+/// landing figures when the experiment has them.
 pub fn compare(
     exp: &Experiment,
     sim: &SimulatedPath,
     band: Option<&EnsembleSummary>,
+    finals: MeasuredFinals,
 ) -> Result<Comparison, CompareError> {
     if sim.landed && sim.end_s() <= exp.times_s[0] {
         return Err(CompareError::NeverFlies { t_s: sim.end_s() });
@@ -196,14 +216,22 @@ pub fn compare(
     let after = rows.iter().filter(|r| r.simulated_landed).count();
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
     let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
+    let final_time = match finals.time_s {
+        Some(t) => FinalFigure::new(t, sim.end_s(), true),
+        None => FinalFigure::new(exp_end, sim.end_s(), false),
+    };
+    let final_velocity = match finals.velocity_mps {
+        Some(v) => Some(FinalFigure::new(v, sim_speed, true)),
+        None => exp
+            .final_velocity_mps()
+            .map(|v| FinalFigure::new(v, sim_speed, false)),
+    };
     let c = Comparison {
         rows,
         rows_after_landing: after,
         rows_beyond_simulation: beyond,
-        final_time: FinalFigure::new(exp_end, sim.end_s()),
-        final_velocity: exp
-            .final_velocity_mps()
-            .map(|v| FinalFigure::new(v, sim_speed)),
+        final_time,
+        final_velocity,
         mean_abs_percent,
         max_abs_percent,
         rms_m,
@@ -283,7 +311,7 @@ mod tests {
             positions_m: None,
             thesis_m: Some(vec![1.1, 1.05, f64::NAN, 1.2]),
         };
-        let c = compare(&exp, &sim, None).unwrap();
+        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
         assert_eq!(c.rows.len(), 4);
         assert_eq!(c.rows_after_landing, 1);
         assert_eq!(c.rows_beyond_simulation, 0);
@@ -302,13 +330,26 @@ mod tests {
         );
         // A simulation cut by its time limit compares nothing after its end.
         sim.landed = false;
-        let c = compare(&exp, &sim, None).unwrap();
+        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
         assert_eq!(
             (c.rows.len(), c.rows_after_landing, c.rows_beyond_simulation),
             (3, 0, 1)
         );
         assert_relative_eq!(c.final_time.numerical, 1.0);
         assert_relative_eq!(c.final_time.experimental, 1.2);
+        assert!(!c.final_time.measured);
+        // Measured finals replace the figures read off the frames.
+        let finals = MeasuredFinals {
+            time_s: Some(1.25),
+            velocity_mps: Some(2.0),
+        };
+        let m = compare(&exp, &sim, None, finals).unwrap();
+        assert_relative_eq!(m.final_time.experimental, 1.25);
+        assert_relative_eq!(m.final_time.percent, 100.0 * (1.0 - 1.25) / 1.25);
+        let v = m.final_velocity.unwrap();
+        assert!(m.final_time.measured && v.measured);
+        assert_relative_eq!(v.experimental, 2.0);
+        assert_eq!(m.rows, c.rows);
         let r1 = &c.rows[1];
         assert_relative_eq!(
             r1.percent,

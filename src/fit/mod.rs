@@ -36,13 +36,24 @@ pub use solve::{fit, FitOptions, FitResult};
 use std::path::PathBuf;
 use thiserror::Error;
 
-/// The free set `fit` uses for flights when `--free` is not given, chosen
-/// by leave-one-test-out error on the study's Tests 1 and 2 among the sets
-/// tried (docs/design.md §14): the radial flow at the core radius (its sign
-/// turns the core's continuity downdraft into an updraft), an annular
-/// updraft (speed and radius) and the drag multiplier.
-pub const RECOMMENDED_FLIGHT_FREE: [&str; 4] =
-    ["vr_scale_1", "updraft_mps", "updraft_radius_m", "cd_scale"];
+/// The free set `fit` uses for flights when `--free` is not given
+/// (docs/design.md §14): the radial flow at the core radius (its sign turns
+/// the core's continuity downdraft into an updraft), an annular updraft
+/// (speed and radius), the drag multiplier, and the depth of a near-floor
+/// layer of Vtheta. Chosen on the study's Tests 1 and 2 among the sets
+/// tried: the one whose in-sample fit keeps both spheres aloft within 15 %
+/// of their measured final times, with the lowest leave-one-test-out error
+/// among those that do. The same four without the floor layer have a lower
+/// leave-one-out error (14.4 % against 15.9 % mean) but land Test 1 15.3 %
+/// late in-sample. Both choices were made on the only two flights there
+/// are, so their leave-one-out figures are not free of that selection.
+pub const RECOMMENDED_FLIGHT_FREE: [&str; 5] = [
+    "vr_scale_1",
+    "updraft_mps",
+    "updraft_radius_m",
+    "cd_scale",
+    "floor_layer_m",
+];
 /// The free set for hanging tables: the core radius (not printed for the
 /// low-swirl vortices) and an annular updraft's speed and radius (the light
 /// objects need an upward or outward force the printed profiles lack).

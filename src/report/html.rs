@@ -144,7 +144,7 @@ fn list(title: &str, lines: &[String]) -> String {
 fn final_row(label: &str, f: &FinalFigure) -> String {
     format!(
         "<tr class=\"final\"><td>{}</td>{}{}{}</tr>\n",
-        escape(label),
+        escape(&crate::compare::format::final_label(label, f)),
         num(f.experimental, 3),
         num(f.numerical, 3),
         pct(Some(f.percent))

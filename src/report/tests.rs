@@ -2,7 +2,9 @@
 
 use super::plots::{emptiest_corner, render_all};
 use super::*;
-use crate::compare::{compare, run_comparison, Experiment, SimulatedPath, StartChoice};
+use crate::compare::{
+    compare, run_comparison, Experiment, MeasuredFinals, SimulatedPath, StartChoice,
+};
 use crate::flight::{Flight, FlightModel};
 use crate::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::sim::EnsembleSummary;
@@ -71,7 +73,13 @@ pub(super) fn item(name: &str, with_band: bool) -> ReportItem {
     };
     let simulated = sim_path();
     let band = with_band.then(|| band(&times));
-    let comparison = compare(&experiment, &simulated, band.as_ref()).expect("compare");
+    let comparison = compare(
+        &experiment,
+        &simulated,
+        band.as_ref(),
+        MeasuredFinals::default(),
+    )
+    .expect("compare");
     ReportItem {
         name: name.into(),
         experiment,
@@ -125,6 +133,7 @@ fn flown() -> ReportItem {
         &path,
         &flight,
         StartChoice::FirstPoint,
+        MeasuredFinals::default(),
         None,
         false,
     )
