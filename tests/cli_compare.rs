@@ -27,8 +27,8 @@ fn thesis_tests_print_three_columns_and_final_rows() {
             "experimental (m)",
             "thesis numerical (m)",
             "debristrack (m)",
-            "| time (s) |",
-            "| velocity (m/s) |",
+            "| time (s), from the frames |",
+            "| velocity (m/s), from the frames |",
             "Mean |% diff|",
             "Models:",
             "integrator:",
@@ -229,5 +229,37 @@ fn report_refuses_a_file_or_an_existing_report_without_force() {
     // Self-contained: nothing is loaded from anywhere (SVG namespaces aside).
     for needle in [" src=", "<link", "@import", "url(http"] {
         assert!(!html.contains(needle), "the page loads something: {needle}");
+    }
+}
+
+#[test]
+fn measured_finals_replace_the_last_frame() {
+    let args = |extra: &[&str]| {
+        let mut v = vec![
+            "compare",
+            "--experiment",
+            "samples/thesis/test2.csv",
+            "--case",
+            "samples/thesis/test2.toml",
+            "--format",
+            "md",
+        ];
+        v.extend_from_slice(extra);
+        run(&v)
+    };
+    let o = args(&["--final-time", "0.433", "--final-velocity", "4.839"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let s = text(&o.stdout);
+    assert!(s.contains("| time (s), measured | 0.433 |"), "{s}");
+    assert!(s.contains("| velocity (m/s), measured | 4.839 |"), "{s}");
+    assert!(s.contains("final time measured, 0.433 s"), "{s}");
+    // Without them the figures are read off the frames (last frame 0.399 s).
+    let s = text(&args(&[]).stdout);
+    assert!(s.contains("| time (s), from the frames | 0.399 |"), "{s}");
+    for bad in ["0", "-1", "nan", "x"] {
+        let flag = format!("--final-time={bad}");
+        let o = args(&[&flag]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", text(&o.stderr));
+        assert!(text(&o.stderr).contains("--final-time"), "{bad}");
     }
 }

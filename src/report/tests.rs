@@ -168,7 +168,7 @@ fn markdown_has_summary_rows_finals_and_links() {
         md.contains("| 0.100 | 0.440 | 0.430 |"),
         "study's column beside ours: {md}"
     );
-    assert!(md.contains("| time (s) | 0.350 | 0.300 |"));
+    assert!(md.contains("| time (s), from the frames | 0.350 | 0.300 |"));
     assert!(md.contains("[test-a/band.csv](test-a/band.csv)"));
     assert!(!md.contains("test-b/band.csv"));
     let table = summary_table(&items);
