@@ -97,9 +97,10 @@ fn case_files_and_integrators() {
         "152.5mm",
         "--rotation",
         "free",
-        // The printed vortex: in the fitted default this light cylinder's
-        // free rotation makes the adaptive step collapse at t = 0.18 s (rk4
-        // flies it to 0.37 s); a known defect, see the closing note of issue 9.
+        // The printed vortex, so the case does not move when the default is
+        // refitted. (An earlier fitted default made this light cylinder's
+        // adaptive step collapse at t = 0.18 s; the current one flies it to
+        // 0.35 s. The cylinder table's sign at yaw 0 is still suspect.)
         "--vortex",
         "calibration/vortex-vane5.toml",
         "-q",
