@@ -241,8 +241,8 @@ fn value(rng: &mut Rng, kind: &str, ws: &Workspace) -> Option<String> {
 }
 
 /// One random command line, and the workspace files it reads: those given
-/// to input flags, the files of input folders, and the defaults the
-/// command reads when a flag is left out.
+/// to input flags and the files of input folders (the defaults are built
+/// in: no file).
 fn argv(rng: &mut Rng, ws: &Workspace) -> (Vec<String>, Vec<PathBuf>) {
     let w = ws.dir.path();
     let (cmd, spec) = pick(rng, COMMANDS);
@@ -289,17 +289,7 @@ fn argv(rng: &mut Rng, ws: &Workspace) -> (Vec<String>, Vec<PathBuf>) {
             }
         }
     }
-    let cal = w.join("calibration");
-    let flight = ["simulate", "compare", "report", "synth"].contains(cmd);
-    if flight && !given.contains(&"--vortex") {
-        reads.push(cal.join("vortex-vane5-fitted.toml"));
-    }
-    if ["hang", "fit"].contains(cmd) && !given.contains(&"--vortex-dir") {
-        reads.extend(files_in(&cal));
-    }
-    if *cmd == "fit" {
-        reads.push(cal.join("vortex-vane5.toml"));
-    }
+    // The default vortices and vortex folders are built in: no file read.
     // A batch names its experiments and cases.
     if args.iter().any(|a| a.ends_with("tests.toml")) {
         for f in ["test1.csv", "test1.toml", "test2.csv", "test2.toml"] {

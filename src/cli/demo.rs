@@ -157,11 +157,9 @@ struct CompareFlags {
 /// The as-printed vortex, compared beside the default (fitted) one.
 const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
 
-/// The shipped calibration files the demo reads.
-const CALIBRATION_DIR: &str = "calibration";
-
-/// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio.
-const FITTED_LOW_SWIRL_DIR: &str = "calibration/fitted";
+/// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio
+/// (shipped in the binary).
+const FITTED_LOW_SWIRL_DIR: &str = "built-in:calibration/fitted";
 
 /// Members of the demo's turbulent ensembles.
 const DEMO_ENSEMBLE: &str = "300";
@@ -288,7 +286,11 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
     // As printed (the default folder), then the low-swirl vortices fitted
     // to both tables (in-sample: see the README for the cross-validated figures).
     for (dir, suffix, note) in [
-        ("calibration", "", "as-printed low-swirl vortices"),
+        (
+            super::model_args::DEFAULT_VORTEX_DIR,
+            "",
+            "as-printed low-swirl vortices",
+        ),
         (
             FITTED_LOW_SWIRL_DIR,
             "-fitted",
@@ -330,9 +332,6 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut plan = PathPlan::new();
     plan.read_tree(&a.samples).write_dir(&a.out);
-    if Path::new(CALIBRATION_DIR).is_dir() {
-        plan.read_tree(CALIBRATION_DIR);
-    }
     plan.check()?;
     // Outputs stay only if the whole demo succeeds.
     let guard = OutputDir::open(&a.out)?;

@@ -17,6 +17,7 @@ use debristrack::fit::{
     recommended_free, run_fit, FitGroup, FitOptions, FitReport, FitRequest, Item, Problem,
 };
 use debristrack::io::batch::read_batch;
+use debristrack::io::CalibrationSource;
 use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
 use debristrack::wind::VortexConfig;
@@ -103,8 +104,10 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub cross_validate: Option<CrossValidate>,
     /// Vortex of the flights.
-    #[arg(long, value_name = "V.toml", default_value = PRINTED_VORTEX)]
-    pub vortex: PathBuf,
+    /// A TOML file or `built-in:NAME` (default: the shipped as-printed
+    /// Vane-5 vortex).
+    #[arg(long, value_name = "V.toml", default_value = PRINTED_VORTEX, value_parser = debristrack::io::parse_source)]
+    pub vortex: debristrack::io::CalibrationSource,
     #[command(flatten)]
     pub vortices: HangVortexArgs,
     #[command(flatten)]
@@ -164,10 +167,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut items: Vec<Item> = Vec::new();
     let mut data = Vec::new();
     let flight_vortex = if a.batch.is_some() {
-        Some(
-            VortexConfig::read(&a.vortex)
-                .with_context(|| format!("reading {}", a.vortex.display()))?,
-        )
+        Some(VortexConfig::read_source(&a.vortex)?)
     } else {
         None
     };
@@ -277,7 +277,7 @@ fn header_lines(a: &Args, report: &FitReport, data: &[String]) -> Vec<String> {
     let p = &report.problem;
     let mut h: Vec<String> = data.iter().map(|d| format!("data: {d}")).collect();
     if a.batch.is_some() {
-        h.push(format!("flights' vortex: {}", a.vortex.display()));
+        h.push(format!("flights' vortex: {}", a.vortex));
     }
     if !a.hang.is_empty() {
         h.push(format!(
@@ -382,13 +382,24 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String], plan: &PathP
             continue;
         };
         let base = report.problem.items[first].vortex();
-        let Some(src) = base.source_path() else {
-            return Err(usage(
-                "the starting vortex came from no file; nothing to rewrite",
-            ));
+        let source = base.source();
+        let stem = source
+            .as_ref()
+            .map_or("vortex".into(), CalibrationSource::stem);
+        let (src, text) = match source {
+            Some(CalibrationSource::File(p)) => {
+                let text = debristrack::io::bounded::read_text(&p)
+                    .with_context(|| format!("reading {}", p.display()))?;
+                (p, text)
+            }
+            Some(s @ CalibrationSource::Builtin(f)) => (s.path_for_errors(), f.text.to_string()),
+            None => {
+                return Err(usage(
+                    "the starting vortex came from no file; nothing to rewrite",
+                ))
+            }
         };
-        let text = debristrack::io::bounded::read_text(src)
-            .with_context(|| format!("reading {}", src.display()))?;
+        let src = src.as_path();
         let mine = fitted_rows(&rows, g);
         let prov = Provenance {
             data: data.to_vec(),
@@ -417,9 +428,6 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String], plan: &PathP
             &prov,
         )?;
         let path = if several || dest.is_dir() {
-            let stem = src
-                .file_stem()
-                .map_or("vortex".into(), |s| s.to_string_lossy().into_owned());
             dest.join(format!("{stem}-fitted.toml"))
         } else {
             dest.to_path_buf()
@@ -450,7 +458,7 @@ fn write_vortices(dest: &Path, report: &FitReport, data: &[String], plan: &PathP
 /// tables, the vortex folder, the force tables) and its main output.
 fn plan_paths(a: &Args) -> Result<PathPlan> {
     let mut plan = PathPlan::new();
-    plan.read(&a.vortex).write(a.output.as_ref());
+    plan.read_source(&a.vortex).write(a.output.as_ref());
     if let Some(b) = &a.batch {
         plan.read(b);
         if let Ok(batch) = read_batch(b) {

@@ -33,6 +33,7 @@ pub mod bench;
 pub mod bench_fit;
 pub mod bench_sim;
 pub mod calibrate;
+pub mod calibration;
 pub mod compare;
 pub mod demo;
 pub mod detect_args;
@@ -71,6 +72,7 @@ struct Cli {
 enum Command {
     Demo(demo::Args),
     Calibrate(calibrate::Args),
+    Calibration(calibration::Args),
     Track(track::Args),
     DetectGrid(detect_grid::Args),
     DetectObject(detect_object::ObjectArgs),
@@ -110,6 +112,7 @@ pub fn main() -> ExitCode {
         Command::Demo(a) => demo::run(a),
         Command::Fit(a) => fit::run(a),
         Command::Calibrate(a) => calibrate::run(a),
+        Command::Calibration(a) => calibration::run(a),
         Command::Track(a) => track::run(a),
         Command::DetectGrid(a) => detect_grid::run(a),
         Command::DetectObject(a) => detect_object::run_object(a),

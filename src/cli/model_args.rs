@@ -6,13 +6,14 @@
 //! usage error naming its flag.
 
 use super::exit::usage;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::ValueEnum;
 use debristrack::aero::{
     read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,
 };
+use debristrack::io::builtin::builtin_vortex_set;
 use debristrack::io::case_toml::{read_case, CaseSpec};
-use debristrack::io::PathPlan;
+use debristrack::io::{parse_source, CalibrationSource, PathPlan};
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
 use debristrack::sim::{Integrator, TurbulenceSpec, DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};
@@ -24,9 +25,12 @@ use std::path::PathBuf;
 /// its unmeasured parts fitted to Tests 1 and 2 (`debristrack fit`), which
 /// predicts each test better than the as-printed one when fitted on the
 /// other alone (README, "Accuracy and speed").
-pub const DEFAULT_VORTEX: &str = "calibration/vortex-vane5-fitted.toml";
+pub const DEFAULT_VORTEX: &str = "built-in:vortex-vane5-fitted";
 /// The study's Vane-5 vortex as printed (Eq. 3.1-3.4, continuity Vz, Eq. 3.18).
-pub const PRINTED_VORTEX: &str = "calibration/vortex-vane5.toml";
+pub const PRINTED_VORTEX: &str = "built-in:vortex-vane5";
+/// The default folder of `hang --vortex-dir` / `fit --vortex-dir`: the
+/// shipped as-printed vortices (Vane 1, 3 and 5).
+pub const DEFAULT_VORTEX_DIR: &str = "built-in:calibration";
 /// Default turbulence intensities (inside, outside rc), fraction of the local wind speed.
 pub const DEFAULT_TURBULENCE: [f64; 2] = [0.20, 0.10];
 /// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
@@ -205,8 +209,11 @@ impl ForceArgs {
 /// and `fit --hang`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct HangVortexArgs {
-    /// Folder of vortex files (vortex-*.toml with a swirl_ratio).
-    #[arg(long, value_name = "DIR", default_value = "calibration")]
+    /// Folder of vortex files (vortex-*.toml with a swirl_ratio), chosen
+    /// per row by swirl ratio. Default: the shipped as-printed vortices;
+    /// `built-in:calibration/fitted` is the shipped fitted low-swirl set
+    /// (e.g. --vortex-dir my-vortices).
+    #[arg(long, value_name = "DIR", default_value = DEFAULT_VORTEX_DIR)]
     pub vortex_dir: PathBuf,
     /// Height of the suspension point above the floor (the study does not give it).
     #[arg(long, default_value = "1.7m", value_parser = parse_length_m)]
@@ -216,7 +223,9 @@ pub struct HangVortexArgs {
 impl HangVortexArgs {
     /// The files these flags read: every file of the vortex folder.
     pub fn add_inputs(&self, plan: &mut PathPlan) {
-        plan.read_folder(&self.vortex_dir);
+        if builtin_vortex_set(&self.vortex_dir).is_none() {
+            plan.read_folder(&self.vortex_dir);
+        }
     }
 }
 
@@ -224,8 +233,9 @@ impl ModelArgs {
     /// The files these flags read: the vortex file, the Vz table it names
     /// or `--vz-table`, and the force tables.
     pub fn add_inputs(&self, plan: &mut PathPlan) {
-        plan.read(&self.vortex).read_opt(self.vz_table.as_ref());
-        if let Ok(v) = VortexConfig::read(&self.vortex) {
+        plan.read_source(&self.vortex)
+            .read_opt(self.vz_table.as_ref());
+        if let Ok(v) = VortexConfig::read_source(&self.vortex) {
             plan.read_opt(v.vertical.table.as_ref());
         }
         self.forces.add_inputs(plan);
@@ -243,10 +253,12 @@ impl FlightArgs {
 /// Vortex and force-model choices.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {
-    /// Vortex description (TOML). The default is fitted to the study's
-    /// Tests 1 and 2; the as-printed vortex is calibration/vortex-vane5.toml.
-    #[arg(long, value_name = "V.toml", default_value = DEFAULT_VORTEX)]
-    pub vortex: PathBuf,
+    /// Vortex description: a TOML file, or `built-in:NAME` for a shipped
+    /// one (`debristrack calibration list`). The default is the shipped
+    /// vortex fitted to the study's Tests 1 and 2; the as-printed one is
+    /// built-in:vortex-vane5 (e.g. --vortex my-vortex.toml).
+    #[arg(long, value_name = "V.toml", default_value = DEFAULT_VORTEX, value_parser = parse_source)]
+    pub vortex: CalibrationSource,
     /// Vertical wind: as the vortex file says, or override.
     #[arg(long, value_enum, default_value_t = VzArg::File)]
     pub vz: VzArg,
@@ -364,13 +376,7 @@ pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result
 
 /// The vortex configuration with the flags' overrides applied.
 pub fn vortex_from_args(m: &ModelArgs) -> Result<VortexConfig> {
-    let mut v = VortexConfig::read(&m.vortex).with_context(|| {
-        if m.vortex.as_path() == std::path::Path::new(DEFAULT_VORTEX) {
-            "the default vortex file is read relative to the current folder; run from the repository root or pass --vortex".to_string()
-        } else {
-            format!("reading {}", m.vortex.display())
-        }
-    })?;
+    let mut v = VortexConfig::read_source(&m.vortex)?;
     match m.vz {
         VzArg::File => {}
         VzArg::Continuity => v.set_vertical_continuity(),

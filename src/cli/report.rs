@@ -55,8 +55,9 @@ pub struct Args {
     pub title: Option<String>,
     /// Also fly every experiment in this vortex and show it beside the
     /// --vortex model (e.g. the as-printed vortex beside a fitted one).
-    #[arg(long, value_name = "V.toml")]
-    pub baseline_vortex: Option<PathBuf>,
+    /// A TOML file or `built-in:NAME` (e.g. built-in:vortex-vane5).
+    #[arg(long, value_name = "V.toml", value_parser = debristrack::io::parse_source)]
+    pub baseline_vortex: Option<debristrack::io::CalibrationSource>,
     #[command(flatten)]
     pub flight: FlightArgs,
 }
@@ -122,7 +123,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let mut plan = PathPlan::new();
     plan.read_opt(a.batch.as_ref())
-        .read_opt(a.baseline_vortex.as_ref())
+        .read_opt(a.baseline_vortex.as_ref().and_then(|b| b.path()))
         .write_dir(&a.out);
     a.flight.add_inputs(&mut plan);
     for job in &jobs {
@@ -135,8 +136,8 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(b) = &a.baseline_vortex {
         let mut m = a.flight.model.clone();
         m.vortex = b.clone();
-        models[0].1 = Some(stem(&a.flight.model.vortex));
-        models.push((m, Some(stem(b))));
+        models[0].1 = Some(a.flight.model.vortex.stem());
+        models.push((m, Some(b.stem())));
     }
     let mut item_jobs: Vec<&Job> = Vec::new();
     for job in &jobs {
@@ -166,7 +167,7 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(c) = &job.object.case {
                 extra.push(format!("case file: {}", c.display()));
             }
-            extra.push(format!("vortex file: {}", model.vortex.display()));
+            extra.push(format!("vortex file: {}", model.vortex));
             if let Some(b) = &a.batch {
                 extra.push(format!("batch file: {}", b.display()));
             }

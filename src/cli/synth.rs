@@ -92,9 +92,10 @@ pub struct Args {
     /// With --path simulated: the object and start (TOML case file).
     #[arg(long, value_name = "FILE")]
     pub case: Option<PathBuf>,
-    /// With --path simulated: the vortex.
-    #[arg(long, value_name = "V.toml", default_value = super::model_args::PRINTED_VORTEX)]
-    pub vortex: PathBuf,
+    /// With --path simulated: the vortex, a TOML file or `built-in:NAME`
+    /// (default: the shipped as-printed Vane-5 vortex).
+    #[arg(long, value_name = "V.toml", default_value = super::model_args::PRINTED_VORTEX, value_parser = debristrack::io::parse_source)]
+    pub vortex: debristrack::io::CalibrationSource,
     /// Also render what the cameras see: grid1.png, grid2.png (the dot grid),
     /// frames1/frame_NNNNN.png, frames2/... (grid removed: the object, a
     /// sphere, and the sync light, on before each camera's sync frame),
@@ -162,12 +163,15 @@ const MIN_SCENE_SIDE_PX: u32 = 16;
 pub const SIMULATED_PATH_RATE_HZ: f64 = 1000.0;
 
 /// The simulator's flight of a case, sampled finely, as a known path.
-fn simulated_path(case_path: &std::path::Path, vortex: &std::path::Path) -> Result<PathSpec> {
+fn simulated_path(
+    case_path: &std::path::Path,
+    vortex: &debristrack::io::CalibrationSource,
+) -> Result<PathSpec> {
     use debristrack::flight::{Flight, FlightModel};
     use debristrack::io::case_toml::read_case;
     use debristrack::sim::{RunConfig, SampleMode};
     let case = read_case(case_path)?;
-    let wind = debristrack::wind::VortexConfig::read(vortex)?.build()?;
+    let wind = debristrack::wind::VortexConfig::read_source(vortex)?.build()?;
     let model = FlightModel {
         run: RunConfig {
             sample: SampleMode::Rate(SIMULATED_PATH_RATE_HZ),
@@ -232,7 +236,7 @@ pub fn run(a: Args) -> Result<()> {
         .read_opt(a.case.as_ref())
         .write_dir(&a.out);
     if a.case.is_some() {
-        plan.read(&a.vortex);
+        plan.read_source(&a.vortex);
     }
     plan.check()?;
     let spec = spec_from_args(&a)?;

@@ -17,6 +17,7 @@ use crate::aero::DragCurve;
 use crate::equilibrium::table::HangRow;
 use crate::error::Location;
 use crate::flight::Air;
+use crate::io::builtin::builtin_vortex_set;
 use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode};
 use crate::value_text::show_value;
 use crate::wind::{VortexConfig, WindError};
@@ -209,8 +210,15 @@ pub struct HangRun {
 
 /// Every vortex file of `dir` (`vortex-*.toml`, sorted by name), read and
 /// checked: a broken one is an error naming it, never skipped, since the
-/// caller asked for this folder.
+/// caller asked for this folder. A `dir` of `built-in:FOLDER` is the
+/// binary's shipped set ([`builtin_vortex_set`]).
 pub fn read_vortex_dir(dir: &Path) -> Result<Vec<VortexConfig>, HangRowsError> {
+    if let Some(files) = builtin_vortex_set(dir) {
+        return files
+            .into_iter()
+            .map(|f| VortexConfig::parse_builtin(f).map_err(HangRowsError::Wind))
+            .collect();
+    }
     let entries = std::fs::read_dir(dir).map_err(|source| HangRowsError::ListVortexDir {
         dir: dir.to_path_buf(),
         source,
@@ -237,10 +245,7 @@ pub fn pick_vortex(
     dir: &Path,
     swirl: f64,
 ) -> Result<VortexConfig, HangRowsError> {
-    let name = |v: &VortexConfig| {
-        v.source_path()
-            .map_or(String::new(), |p| p.display().to_string())
-    };
+    let name = |v: &VortexConfig| v.source().map_or(String::new(), |s| s.to_string());
     if let Some(v) = vortices.iter().find(|v| {
         v.swirl_ratio
             .is_some_and(|s| (s - swirl).abs() <= SWIRL_MATCH_TOL)
@@ -336,18 +341,15 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
         "buoyancy of the object's own volume, rho = 1.2 kg/m^3, g = 9.81 m/s^2".into(),
     ];
     let mut solved = Vec::with_capacity(cfg.rows.len());
-    let mut described: Vec<PathBuf> = Vec::new();
+    let mut described: Vec<String> = Vec::new();
     let vortices = read_vortex_dir(&cfg.vortex_dir)?;
     for row in &cfg.rows {
         let mut vortex = pick_vortex(&vortices, &cfg.vortex_dir, row.swirl_ratio)?;
-        let path = vortex
-            .source_path()
-            .map(Path::to_path_buf)
-            .unwrap_or_default();
+        let path = vortex.source().map_or(String::new(), |s| s.to_string());
         vortex.set_v_theta_max(row.v_theta_max_mps);
         let wind = vortex.build().map_err(HangRowsError::Wind)?;
         if !described.contains(&path) {
-            models.push(format!("swirl {}: {}", row.swirl_ratio, path.display()));
+            models.push(format!("swirl {}: {path}", row.swirl_ratio));
             models.extend(wind.describe().into_iter().map(|l| format!("  {l}")));
             described.push(path.clone());
         }
@@ -383,7 +385,7 @@ pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
         solved.push(Solved {
             row: *row,
             calculated_r_m: eq.r_m,
-            vortex: path.display().to_string(),
+            vortex: path.clone(),
         });
     }
     Ok(HangRun { solved, models })

@@ -18,6 +18,7 @@
 
 pub mod batch;
 pub mod bounded;
+pub mod builtin;
 pub mod case_toml;
 pub mod cleanup;
 pub mod csv;
@@ -34,6 +35,7 @@ pub mod rig_file;
 pub mod toml_error;
 pub mod track_csv;
 
+pub use builtin::{parse_source, CalibrationSource};
 pub use csv::{CsvError, CsvReader};
 pub use grid_csv::{read_grid_dots, write_grid_dots};
 pub use output::{Output, OutputError};

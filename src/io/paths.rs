@@ -48,6 +48,12 @@ impl PathPlan {
         self
     }
 
+    /// A calibration file the run reads: a file on disk is protected, a
+    /// built-in one has no path to protect.
+    pub fn read_source(&mut self, source: &super::CalibrationSource) -> &mut Self {
+        self.read_opt(source.path())
+    }
+
     /// A folder the run reads, with the files it reads from it.
     pub fn read_dir<I, P>(&mut self, dir: impl AsRef<Path>, files: I) -> &mut Self
     where

@@ -61,7 +61,7 @@ pub const BUILTIN_TABLE_TEXT: &str =
     include_str!("../../../calibration/cylinder-3to1-coefficients.csv");
 
 /// The shipped file's name, used in messages.
-pub const BUILTIN_TABLE_NAME: &str = "calibration/cylinder-3to1-coefficients.csv";
+pub const BUILTIN_TABLE_NAME: &str = "built-in: cylinder-3to1-coefficients";
 
 /// A coefficient table on a rectangular pitch x yaw grid over
 /// `[0, 90] x [0, 90]` degrees, interpolated bilinearly in (pitch, yaw) and

@@ -91,9 +91,10 @@ impl VortexConfig {
                 max_mps: MAX_FIELD_SPEED_MPS,
             });
         }
-        let mut header = vec![match &self.origin.path {
-            Some(p) => format!("vortex file: {}", p.display()),
-            None => format!(
+        let mut header = vec![match (&self.origin.path, self.origin.builtin_file) {
+            (_, Some(f)) => format!("vortex file: {}", f.label()),
+            (Some(p), None) => format!("vortex file: {}", p.display()),
+            (None, None) => format!(
                 "vortex: {}",
                 self.origin.built_in.unwrap_or("built in code")
             ),

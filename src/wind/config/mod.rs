@@ -69,6 +69,7 @@ pub use schema::{
 };
 
 use super::error::WindError;
+use crate::io::builtin::{BuiltinFile, CalibrationSource};
 use crate::io::toml_error::parse_toml;
 use schema::Origin;
 use std::path::{Path, PathBuf};
@@ -87,6 +88,49 @@ impl VortexConfig {
         VortexConfig::parse(path, &text)
     }
 
+    /// Read a vortex from a file or from the binary's shipped files. A
+    /// built-in vortex that names a relative `vertical.table` is an error:
+    /// it has no folder to resolve it against (export it with
+    /// `calibration export` and give the table beside it).
+    pub fn read_source(source: &CalibrationSource) -> Result<VortexConfig, WindError> {
+        match source {
+            CalibrationSource::File(p) => VortexConfig::read(p),
+            CalibrationSource::Builtin(f) => VortexConfig::parse_builtin(f),
+        }
+    }
+
+    /// Parse a shipped vortex file (see [`VortexConfig::read_source`]).
+    pub fn parse_builtin(file: &'static BuiltinFile) -> Result<VortexConfig, WindError> {
+        let path = CalibrationSource::Builtin(file).path_for_errors();
+        let mut c: VortexConfig = parse_toml(file.text).map_err(|f| WindError::Parse {
+            path: path.clone(),
+            line: f.line,
+            column: f.column,
+            message: f.message,
+        })?;
+        let locations = validate::locate_keys(file.text);
+        if let Some(t) = c.vertical.table.as_ref().filter(|t| t.is_relative()) {
+            let (line, column) = locations.get("vertical.table").copied().unwrap_or((0, 0));
+            return Err(WindError::Invalid {
+                path,
+                line,
+                column,
+                key: "vertical.table".into(),
+                value: t.display().to_string(),
+                reason: "a built-in vortex has no folder to find a relative table in; write it out with `debristrack calibration export DIR` and pass --vortex DIR/...".into(),
+            });
+        }
+        c.origin = Origin {
+            path: Some(path),
+            locations,
+            overridden: Vec::new(),
+            built_in: None,
+            builtin_file: Some(file),
+        };
+        c.validate()?;
+        Ok(c)
+    }
+
     /// Parse and validate vortex TOML `text`; `path_for_errors` names it in
     /// errors and its folder anchors a relative `vertical.table`.
     pub fn parse(path_for_errors: &Path, text: &str) -> Result<VortexConfig, WindError> {
@@ -101,6 +145,7 @@ impl VortexConfig {
             locations: validate::locate_keys(text),
             overridden: Vec::new(),
             built_in: None,
+            builtin_file: None,
         };
         if let Some(t) = c.vertical.table.take() {
             let base = path_for_errors.parent().unwrap_or(Path::new(""));
@@ -110,9 +155,22 @@ impl VortexConfig {
         Ok(c)
     }
 
-    /// The file this configuration was read from, if any.
+    /// The file this configuration was read from, if any (none for a
+    /// built-in one: see [`VortexConfig::source`]).
     pub fn source_path(&self) -> Option<&Path> {
-        self.origin.path.as_deref()
+        match self.origin.builtin_file {
+            Some(_) => None,
+            None => self.origin.path.as_deref(),
+        }
+    }
+
+    /// The file or shipped file this configuration was read from, if any.
+    pub fn source(&self) -> Option<CalibrationSource> {
+        match (self.origin.builtin_file, &self.origin.path) {
+            (Some(f), _) => Some(CalibrationSource::Builtin(f)),
+            (None, Some(p)) => Some(CalibrationSource::File(p.clone())),
+            (None, None) => None,
+        }
     }
 
     /// Set the peak tangential speed (used by `hang` per table row).

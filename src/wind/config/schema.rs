@@ -189,6 +189,8 @@ pub(super) struct Origin {
     pub(super) overridden: Vec<&'static str>,
     /// What a configuration built in code is (None: from a file).
     pub(super) built_in: Option<&'static str>,
+    /// The shipped file it was parsed from (None: a file on disk or code).
+    pub(super) builtin_file: Option<&'static crate::io::builtin::BuiltinFile>,
 }
 
 /// A vortex description (module docs for the file format).

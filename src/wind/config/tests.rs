@@ -325,3 +325,36 @@ fn time_built_fields() {
 }
 
 mod fuzz;
+
+#[test]
+fn every_builtin_vortex_parses_and_matches_its_file() {
+    use crate::io::builtin::BUILTIN_FILES;
+    for f in BUILTIN_FILES
+        .iter()
+        .filter(|f| f.name.starts_with("vortex-"))
+    {
+        let built = VortexConfig::parse_builtin(f).unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(f.shipped_path);
+        let mut from_file = VortexConfig::read(&path).unwrap();
+        from_file.origin = built.origin.clone();
+        assert_eq!(built, from_file, "{}", f.name);
+        assert_eq!(built.source_path(), None);
+        assert_eq!(
+            built.source().unwrap().to_string(),
+            format!("built-in: {}", f.name)
+        );
+    }
+}
+
+#[test]
+fn a_builtin_vortex_cannot_name_a_relative_table() {
+    static F: crate::io::builtin::BuiltinFile = crate::io::builtin::BuiltinFile {
+        name: "vortex-test",
+        shipped_path: "calibration/vortex-test.toml",
+        what: "test",
+        text: "model = \"thesis\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n[vertical]\nsource = \"table\"\ntable = \"vz.csv\"\n",
+    };
+    let e = VortexConfig::parse_builtin(&F).unwrap_err().to_string();
+    assert!(e.contains("built-in:vortex-test:6:1"), "{e}");
+    assert!(e.contains("calibration export"), "{e}");
+}

@@ -1,0 +1,109 @@
+//! `debristrack calibration list|export`: the calibration files shipped
+//! inside the binary ([`debristrack::io::builtin`]), named and written out
+//! for editing. No thesis equation.
+
+use super::exit::usage;
+use anyhow::Result;
+use clap::Subcommand;
+use debristrack::io::builtin::{BuiltinFile, BUILTIN_FILES};
+use debristrack::io::{Output, OutputDir, OutputError, PathPlan};
+use std::path::PathBuf;
+
+/// The calibration files built into the binary: the rig, the vortices and
+/// the cylinder coefficients. Commands use them when no file is given; a
+/// flag names one as `built-in:NAME` (e.g. --vortex built-in:vortex-vane5).
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  debristrack calibration list\n  debristrack calibration export my-calibration\n  debristrack simulate --case test1.toml --vortex my-calibration/vortex-vane5-fitted.toml"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    pub action: Action,
+}
+
+/// What to do with the built-in files.
+#[derive(Debug, Subcommand)]
+pub enum Action {
+    /// Name every built-in file: its name, what it is, and its path in the
+    /// repository.
+    List,
+    /// Write every built-in file into DIR, byte for byte, at its path below
+    /// the repository's `calibration/` folder (e.g. DIR/fitted/...).
+    Export(ExportArgs),
+}
+
+/// `calibration export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// Folder to write into: new, empty, or written earlier by debristrack.
+    pub dir: PathBuf,
+    /// Replace files of the same names left by an earlier export (default:
+    /// refuse).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Run `calibration`.
+pub fn run(a: Args) -> Result<()> {
+    match a.action {
+        Action::List => list_builtins(),
+        Action::Export(e) => export_builtins(&e),
+    }
+}
+
+/// Print one line per built-in file.
+fn list_builtins() -> Result<()> {
+    let width = BUILTIN_FILES
+        .iter()
+        .map(|f| f.name.len())
+        .max()
+        .unwrap_or(0);
+    for f in BUILTIN_FILES {
+        outln!(
+            "built-in:{:<width$}  {}  ({})",
+            f.name,
+            f.what,
+            f.shipped_path
+        )?;
+    }
+    Ok(())
+}
+
+/// Write every built-in file into the folder.
+fn export_builtins(a: &ExportArgs) -> Result<()> {
+    let target = |f: &BuiltinFile| a.dir.join(f.export_path());
+    let mut plan = PathPlan::new();
+    plan.write_dir(&a.dir);
+    for f in BUILTIN_FILES {
+        plan.write(Some(target(f)));
+    }
+    plan.check()?;
+    if !a.force {
+        if let Some(f) = BUILTIN_FILES.iter().find(|f| target(f).exists()) {
+            return Err(usage(format!(
+                "{}: exists; pass --force to replace it",
+                target(f).display()
+            )));
+        }
+    }
+    let guard = OutputDir::open(&a.dir)?;
+    for f in BUILTIN_FILES {
+        let path = target(f);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|source| OutputError::Create {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        }
+        let mut o = Output::create(Some(&path))?;
+        o.writer().write_all(f.text.as_bytes())?;
+        o.finish()?;
+    }
+    guard.commit()?;
+    outln!(
+        "wrote {} built-in calibration files into {}",
+        BUILTIN_FILES.len(),
+        a.dir.display()
+    )?;
+    Ok(())
+}
