@@ -473,4 +473,26 @@ fn demo_runs_on_the_bundled_samples() {
     assert!(s.contains("hanging check"), "{s}");
     assert!(d.path().join("demo/hanging-track.csv").exists());
     assert!(d.path().join("demo/hanging-stereo-check.md").exists());
+    // Each experiment is titled for what it is, each in its own folder.
+    let report = fs::read_to_string(d.path().join("demo/report/report.md")).unwrap();
+    let headings: Vec<&str> = report.lines().filter(|l| l.starts_with("## ")).collect();
+    assert!(
+        headings
+            .iter()
+            .any(|h| h.starts_with("## Synthetic free flight:")),
+        "{headings:?}"
+    );
+    assert_eq!(
+        headings
+            .iter()
+            .filter(|h| h.starts_with("## Test 2:"))
+            .count(),
+        2,
+        "{headings:?}"
+    );
+    assert!(d
+        .path()
+        .join("demo/report/synthetic-free-flight-as-printed-vortex")
+        .is_dir());
+    assert!(!d.path().join("demo/report/test-2-2").exists());
 }

@@ -161,6 +161,12 @@ const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
 /// (shipped in the binary).
 const FITTED_LOW_SWIRL_DIR: &str = "built-in:calibration/fitted";
 
+/// The title of the demo's synthetic free flight: made by the simulator
+/// from the Test 2 case, rendered, tracked, and flown again (its own
+/// title, not the case's, which names the study's Test 2).
+const SIMFLIGHT_TITLE: &str =
+    "Synthetic free flight: the Test 2 sphere simulated, rendered and tracked";
+
 /// Members of the demo's turbulent ensembles.
 const DEMO_ENSEMBLE: &str = "300";
 
@@ -192,6 +198,7 @@ fn compare_experiments(
             thesis.join("test1.toml"),
             true,
             None,
+            None,
         ),
         (
             "test1-printed",
@@ -199,12 +206,14 @@ fn compare_experiments(
             thesis.join("test1.toml"),
             false,
             printed,
+            None,
         ),
         (
             "test2",
             thesis.join("test2.csv"),
             thesis.join("test2.toml"),
             true,
+            None,
             None,
         ),
         (
@@ -213,6 +222,7 @@ fn compare_experiments(
             thesis.join("test2.toml"),
             false,
             printed,
+            None,
         ),
         // Made by the simulator in the as-printed vortex: flown in it again.
         (
@@ -221,9 +231,10 @@ fn compare_experiments(
             thesis.join("test2.toml"),
             false,
             printed,
+            Some(SIMFLIGHT_TITLE),
         ),
     ];
-    for (name, exp, case, band, vortex) in cases {
+    for (name, exp, case, band, vortex, title) in cases {
         let mut words: Vec<String> = vec![
             "compare".into(),
             "--case".into(),
@@ -250,6 +261,9 @@ fn compare_experiments(
             &f.flight.ensemble,
         )?;
         let mut run = run;
+        if let Some(t) = title {
+            run.name = t.to_string();
+        }
         if vortex.is_some() {
             run.name = format!("{} [as-printed vortex]", run.name);
         }

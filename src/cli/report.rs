@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 /// stand side by side (each item's name ends in its vortex file's name).
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
+    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  title = \"Test 1: 25.4 mm sphere\"     # optional: report heading (default: the name)\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
 )]
 pub struct Args {
     /// A measured trajectory (track CSV or radial-location series); repeat for several.
@@ -66,6 +66,7 @@ pub struct Args {
 /// file, and the object flags (with the case file resolved).
 struct Job {
     name: Option<String>,
+    title: Option<String>,
     file: PathBuf,
     object: ObjectArgs,
 }
@@ -82,6 +83,7 @@ fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Jo
             }
             Job {
                 name: e.name,
+                title: e.title,
                 file: e.file,
                 object: o,
             }
@@ -114,6 +116,7 @@ pub fn run(a: Args) -> Result<()> {
                 .iter()
                 .map(|f| Job {
                     name: None,
+                    title: None,
                     file: f.clone(),
                     object: a.flight.object.clone(),
                 })
@@ -157,7 +160,7 @@ pub fn run(a: Args) -> Result<()> {
                 &a.flight.ensemble,
             )
             .with_context(|| format!("experiment {}", job.file.display()))?;
-            if let Some(n) = &job.name {
+            if let Some(n) = job.title.as_ref().or(job.name.as_ref()) {
                 item.name = n.clone();
             }
             if let Some(l) = label {

@@ -5,6 +5,7 @@
 //! title = "Crawford 2012 Tests 1 and 2"   # optional
 //! [[experiment]]
 //! name = "Test 1"                 # optional: default the case's name
+//! title = "Test 1: 25.4 mm sphere" # optional: report heading, default the name
 //! file = "test1.csv"              # track CSV or radial-location series
 //! case = "test1.toml"             # optional: object and start
 //! final_time_s = 0.400            # optional: measured landing time
@@ -39,6 +40,9 @@ pub struct Batch {
 pub struct BatchEntry {
     /// Display name.
     pub name: Option<String>,
+    /// Report heading (default: the name, else the case's name); the
+    /// report folder is made from its part before the first colon.
+    pub title: Option<String>,
     /// Track CSV or radial-location series.
     pub file: PathBuf,
     /// Case file (object and start).
@@ -155,5 +159,16 @@ mod tests {
         std::fs::write(&p, "[[experiment]]\nfile = \"a.csv\"\nbogus = 1\n").unwrap();
         let e = read_batch(&p).unwrap_err().to_string();
         assert!(e.contains("b.toml:3:1"), "{e}");
+    }
+
+    #[test]
+    fn an_entry_sets_its_own_title() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("b.toml");
+        let text = "[[experiment]]\nfile = \"a.csv\"\ntitle = \"Free flight: a\"\n[[experiment]]\nfile = \"b.csv\"\n";
+        std::fs::write(&p, text).unwrap();
+        let b = read_batch(&p).unwrap();
+        assert_eq!(b.experiments[0].title.as_deref(), Some("Free flight: a"));
+        assert_eq!(b.experiments[1].title, None);
     }
 }

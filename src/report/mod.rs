@@ -186,11 +186,22 @@ fn keep_unlisted_files(old: &Path, dir: &Path) {
 }
 
 /// A file-safe, lower-case name: letters and digits, other runs become `-`.
+/// "Test 1: 25.4 mm sphere, ..." names its experiment before the colon; a
+/// trailing `[label]` (the model it was flown in) is kept, so the same
+/// experiment in two vortices gets two telling folders.
 pub fn slug(name: &str) -> String {
-    // "Test 1: 25.4 mm sphere, ..." names its experiment before the colon.
-    let name = match name.split_once(':') {
+    let label = name
+        .trim_end()
+        .strip_suffix(']')
+        .and_then(|n| n.rsplit_once('['))
+        .map(|(_, l)| l);
+    let head = match name.split_once(':') {
         Some((head, _)) if head.chars().any(|c| c.is_ascii_alphanumeric()) => head,
         _ => name,
+    };
+    let name = match label {
+        Some(l) if !head.contains('[') => format!("{head} {l}"),
+        _ => head.to_string(),
     };
     let mut s = String::new();
     for c in name.chars() {

@@ -135,6 +135,11 @@ fn flown() -> ReportItem {
 fn slugs_are_short_safe_and_distinct() {
     assert_eq!(slug("Test 1: 25.4 mm sphere, 0.19 g"), "test-1");
     assert_eq!(slug("  Weird / name <x> "), "weird-name-x");
+    assert_eq!(
+        slug("Test 2: 38.1 mm sphere [as-printed vortex]"),
+        "test-2-as-printed-vortex"
+    );
+    assert_eq!(slug("Run 3 [vortex-vane5]"), "run-3-vortex-vane5");
     assert_eq!(slug("***"), "experiment");
     assert!(slug(&"a".repeat(200)).len() <= SLUG_MAX_LEN);
     let items = vec![item("Test 1", false), item("Test 1", false)];
