@@ -145,6 +145,12 @@ input_fault_always!(
     crate::detect::frames::FramesError,
 );
 
+impl InputFault for crate::interchange::InterchangeError {
+    fn is_input_fault(&self) -> bool {
+        crate::interchange::InterchangeError::is_input_fault(self)
+    }
+}
+
 impl InputFault for crate::io::OutputError {
     fn is_input_fault(&self) -> bool {
         self.is_usage()
@@ -219,6 +225,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         crate::track::TrackError,
         crate::equilibrium::rows::HangRowsError,
         crate::fit::FitError,
+        crate::interchange::InterchangeError,
     );
     None
 }

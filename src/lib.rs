@@ -83,6 +83,7 @@ pub mod error;
 pub mod fit;
 pub mod flight;
 pub mod gridmap;
+pub mod interchange;
 pub mod interp;
 pub mod io;
 pub mod object;

@@ -40,10 +40,13 @@ pub mod detect_args;
 pub mod detect_grid;
 pub mod detect_object;
 pub mod exit;
+pub mod export;
 pub mod fit;
 pub mod format;
 pub mod hang;
+pub mod import;
 pub mod model_args;
+pub mod pixel_args;
 pub mod report;
 pub mod scale;
 pub mod simulate;
@@ -84,6 +87,8 @@ enum Command {
     Hang(hang::Args),
     Fit(fit::Args),
     Report(report::Args),
+    Import(import::Args),
+    Export(export::Args),
     Scale(scale::ScaleArgs),
     Swirl(scale::SwirlArgs),
     Bench(bench::Args),
@@ -123,6 +128,8 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => compare::run(a),
         Command::Hang(a) => hang::run(a),
         Command::Report(a) => report::run(a),
+        Command::Import(a) => import::run(a),
+        Command::Export(a) => export::run(a),
         Command::Scale(a) => scale::run_scale(a),
         Command::Swirl(a) => scale::run_swirl(a),
         Command::Bench(a) => bench::run(a),

@@ -30,6 +30,7 @@ pub mod grid_csv;
 pub mod output;
 pub mod output_dir;
 pub mod paths;
+pub mod pixel_convention;
 pub mod pixel_log;
 pub mod rig_file;
 pub mod toml_error;

@@ -1,0 +1,120 @@
+//! `debristrack import dltdv8|argus`: another tool's 2D points as the two
+//! pixel logs `track` reads ([`debristrack::interchange`]).
+
+use super::pixel_args::{convention_comment, PixelConventionArgs};
+use anyhow::Result;
+use clap::Subcommand;
+use debristrack::interchange::{argus, dltdv8, FramePoint, WideTrack};
+use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
+use std::path::{Path, PathBuf};
+
+/// Read another digitising tool's 2D points into DIR/log1.csv and
+/// DIR/log2.csv (pixel logs `frame,u_px,v_px`, frames as the tool numbers
+/// them: the first data row is frame 1; undigitised frames left out).
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  debristrack import dltdv8 trial1xypts.csv --out trial1\n  debristrack import dltdv8 trial1xypts.csv --track ball --pixel-convention opencv --out trial1\n  debristrack import argus trial1-xypts.csv --image-height 720 --out trial1"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    pub format: Format,
+}
+
+/// The tool whose export is read.
+#[derive(Debug, Subcommand)]
+pub enum Format {
+    /// A DLTdv8 `xypts.csv` (`pt1_cam1_X,pt1_cam1_Y,...` or
+    /// `<name>_cam1_U,<name>_cam1_V,...`; MATLAB pixels: 1-based, y down).
+    Dltdv8(ImportArgs),
+    /// An Argus 2D points file (`<track>_cam_<n>_x,_y`; origin at the
+    /// lower-left corner, y up: needs --image-height).
+    Argus(ArgusArgs),
+}
+
+/// The flags both formats share.
+#[derive(Debug, clap::Args)]
+pub struct ImportArgs {
+    /// The exported 2D points file.
+    pub file: PathBuf,
+    /// Track (point) to read (default: the file's first).
+    #[arg(long, value_name = "NAME")]
+    pub track: Option<String>,
+    #[command(flatten)]
+    pub pixels: PixelConventionArgs,
+    /// Folder to write log1.csv and log2.csv into: new, empty, or written
+    /// earlier by debristrack.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `import argus`.
+#[derive(Debug, clap::Args)]
+pub struct ArgusArgs {
+    #[command(flatten)]
+    pub common: ImportArgs,
+    /// Height of the cameras' images, px (Argus counts y up from the
+    /// bottom edge; e.g. 720).
+    #[arg(long, value_name = "PX")]
+    pub image_height: u32,
+}
+
+/// Run `import`.
+pub fn run(a: Args) -> Result<()> {
+    let (common, read): (&ImportArgs, Box<dyn Fn() -> Result<WideTrack>>) = match &a.format {
+        Format::Dltdv8(c) => (
+            c,
+            Box::new(move || {
+                Ok(dltdv8::read_xypts(
+                    &c.file,
+                    c.track.as_deref(),
+                    c.pixels.pixel_convention,
+                )?)
+            }),
+        ),
+        Format::Argus(g) => (
+            &g.common,
+            Box::new(move || {
+                Ok(argus::read_points(
+                    &g.common.file,
+                    g.common.track.as_deref(),
+                    f64::from(g.image_height),
+                    g.common.pixels.pixel_convention,
+                )?)
+            }),
+        ),
+    };
+    let logs = [common.out.join("log1.csv"), common.out.join("log2.csv")];
+    let mut plan = PathPlan::new();
+    plan.read(&common.file).write_dir(&common.out);
+    for l in &logs {
+        plan.write(Some(l));
+    }
+    plan.check()?;
+    let track = read()?;
+    let guard = OutputDir::open(&common.out)?;
+    let c = common.pixels.pixel_convention;
+    for (path, points) in logs.iter().zip([&track.camera1, &track.camera2]) {
+        write_log(path, points, &convention_comment(c))?;
+    }
+    guard.commit()?;
+    outln!(
+        "track {}: camera 1 {} frames, camera 2 {} frames ({} pixels) -> {}, {}",
+        track.track,
+        track.camera1.len(),
+        track.camera2.len(),
+        c,
+        logs[0].display(),
+        logs[1].display()
+    )?;
+    Ok(())
+}
+
+/// Write one camera's points as a pixel log, after `comment`.
+fn write_log(path: &Path, points: &[FramePoint], comment: &str) -> Result<()> {
+    let obs: Vec<PixelObs> = points.iter().map(|&p| PixelObs::from(p)).collect();
+    let mut o = Output::create(Some(path))?;
+    o.writer().write_all(comment.as_bytes())?;
+    write_pixel_log(&mut o, &obs)?;
+    o.finish()?;
+    Ok(())
+}

@@ -1,0 +1,245 @@
+//! DLTdv8 (Hedrick 2008) files: its 2D `xypts.csv` read into pixel logs
+//! and written from them, and a 3D track written as `xyzpts.csv` with its
+//! residual file.
+//!
+//! - `xypts.csv`: `pt1_cam1_X,pt1_cam1_Y,pt1_cam2_X,...` (or, in newer
+//!   exports, `<name>_cam1_U,<name>_cam1_V,...`); the first data row is
+//!   frame 1, rows already aligned by DLTdv8's camera offsets; `NaN` where
+//!   not digitised. Pixels are MATLAB's: 1-based, origin at the top-left,
+//!   y down ([`PixelConvention::Matlab`]).
+//! - `xyzpts.csv`: `<name>_X,<name>_Y,<name>_Z`, a row per frame from 1.
+//! - `xyzres.csv`: `<name>_dltres`. DLTdv8's residual is a reprojection
+//!   error in pixels; debristrack has the rays' miss distance instead, so
+//!   this column holds the miss distance in the track's length unit (m).
+//!
+//! No thesis equation. Left to callers: choosing files and conventions.
+
+use super::{read_wide, CameraColumn, InterchangeError, WideTrack};
+use crate::io::csv_write::{write_rows, Fixed};
+use crate::io::pixel_convention::PixelConvention;
+use crate::io::{CsvReader, PixelObs};
+use std::io::Write;
+use std::path::Path;
+
+/// The column form, for messages.
+const COLUMN_FORM: &str = "`<track>_cam<N>_X|Y` or `<track>_cam<N>_U|V` (DLTdv8 xypts)";
+
+/// Decimals of the pixel and position values written (DLTdv8 writes more
+/// than any digitising resolves; 6 keeps a round trip within 1e-6).
+const DECIMALS: usize = 6;
+
+/// The two header styles of `xypts.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HeaderStyle {
+    /// `pt1_cam1_X,pt1_cam1_Y` (classic DLTdv).
+    #[default]
+    Xy,
+    /// `<name>_cam1_U,<name>_cam1_V` (newer DLTdv8 exports).
+    Uv,
+}
+
+impl HeaderStyle {
+    /// The axis letters.
+    fn axes(self) -> [&'static str; 2] {
+        match self {
+            HeaderStyle::Xy => ["X", "Y"],
+            HeaderStyle::Uv => ["U", "V"],
+        }
+    }
+}
+
+/// A column name `<track>_cam<N>_<X|Y|U|V>` and its partner's name.
+fn parse_column(name: &str) -> Option<(CameraColumn, String)> {
+    let (rest, axis_text) = name.rsplit_once('_')?;
+    let (axis, partner) = match axis_text {
+        "X" => (0, "Y"),
+        "Y" => (1, "X"),
+        "U" => (0, "V"),
+        "V" => (1, "U"),
+        _ => return None,
+    };
+    let (track, cam) = rest.rsplit_once('_')?;
+    let camera: u32 = cam.strip_prefix("cam")?.parse().ok()?;
+    if track.is_empty() {
+        return None;
+    }
+    let col = CameraColumn {
+        track: track.to_string(),
+        camera,
+        axis,
+    };
+    Some((col, format!("{rest}_{partner}")))
+}
+
+/// Read track `track` (default: the first) of cameras 1 and 2 from an
+/// `xypts.csv`, its pixels converted from DLTdv8's to `to`.
+pub fn read_xypts(
+    path: &Path,
+    track: Option<&str>,
+    to: PixelConvention,
+) -> Result<WideTrack, InterchangeError> {
+    let mut t = read_wide(path, track, COLUMN_FORM, parse_column)?;
+    for (_, p) in t.camera1.iter_mut().chain(t.camera2.iter_mut()) {
+        *p = PixelConvention::Matlab.convert(*p, to);
+    }
+    Ok(t)
+}
+
+/// A pixel log's rows as DLTdv8 rows: frame `f` (from 1) at index `f - 1`.
+fn rows_by_frame(
+    log: &[PixelObs],
+    log_path: &Path,
+    last: usize,
+    from: PixelConvention,
+) -> Result<Vec<[f64; 2]>, InterchangeError> {
+    let mut rows = vec![[f64::NAN; 2]; last];
+    for o in log {
+        let i = usize::try_from(o.frame - 1).map_err(|_| InterchangeError::Unwritable {
+            path: log_path.into(),
+            line: o.line,
+            why: format!(
+                "frame {}: DLTdv8's frames start at 1 (renumber the log)",
+                o.frame
+            ),
+        })?;
+        if let Some(r) = rows.get_mut(i) {
+            *r = from.convert([o.u_px, o.v_px], PixelConvention::Matlab);
+        }
+    }
+    Ok(rows)
+}
+
+/// The last frame of a log, if it has rows.
+fn last_frame(log: &[PixelObs]) -> usize {
+    log.iter()
+        .map(|o| usize::try_from(o.frame).unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Write an `xypts.csv` of track `name` from the two cameras' pixel logs
+/// (in convention `from`): a row per frame from 1 to the last frame of
+/// either log, `NaN` where a camera has no point.
+pub fn write_xypts(
+    w: &mut dyn Write,
+    name: &str,
+    style: HeaderStyle,
+    logs: [(&Path, &[PixelObs]); 2],
+    from: PixelConvention,
+) -> Result<(), InterchangeError> {
+    let last = last_frame(logs[0].1).max(last_frame(logs[1].1));
+    let a = rows_by_frame(logs[0].1, logs[0].0, last, from)?;
+    let b = rows_by_frame(logs[1].1, logs[1].0, last, from)?;
+    let [x, y] = style.axes();
+    let columns: Vec<String> = (1..=2)
+        .flat_map(|c| [format!("{name}_cam{c}_{x}"), format!("{name}_cam{c}_{y}")])
+        .collect();
+    let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let rows = a
+        .iter()
+        .zip(&b)
+        .map(|(p, q)| [p[0], p[1], q[0], q[1]].map(Fixed::<DECIMALS>));
+    write_rows(w, &cols, rows).map_err(InterchangeError::Write)
+}
+
+/// One track row for DLTdv8: frame, position (m) and ray miss (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct XyzRow {
+    /// Frame (from 1).
+    pub frame: usize,
+    /// Position, m.
+    pub xyz_m: [f64; 3],
+    /// Rays' miss distance, m (`NaN`: not a stereo track).
+    pub miss_m: f64,
+}
+
+/// The rows of a track CSV (`frame`, `x_m`, `y_m`, `z_m`, and `miss_mm`
+/// when present) as DLTdv8 rows: every row needs a frame of at least 1.
+pub fn read_track_rows(path: &Path) -> Result<Vec<XyzRow>, InterchangeError> {
+    let mut csv = CsvReader::open(path, &["frame", "x_m", "y_m", "z_m"], true)?;
+    let idx = |n: &str| csv.column(n).unwrap_or(0);
+    let (f, x, y, z) = (idx("frame"), idx("x_m"), idx("y_m"), idx("z_m"));
+    let miss = csv.column("miss_mm");
+    let mut out = Vec::new();
+    while csv.next_record()? {
+        csv.check_field_count()?;
+        let frame = csv
+            .field(f)
+            .parse::<usize>()
+            .ok()
+            .filter(|&k| k >= 1)
+            .ok_or_else(|| InterchangeError::Unwritable {
+                path: path.into(),
+                line: csv.line(),
+                why: format!(
+                    "column {} `frame` = {:?}: DLTdv8 rows are frames from 1",
+                    f + 1,
+                    csv.field(f)
+                ),
+            })?;
+        let miss_m = match miss {
+            Some(i) => csv.opt_f64(i)?.map_or(f64::NAN, |mm| mm / 1000.0),
+            None => f64::NAN,
+        };
+        out.push(XyzRow {
+            frame,
+            xyz_m: [csv.f64(x)?, csv.f64(y)?, csv.f64(z)?],
+            miss_m,
+        });
+    }
+    Ok(out)
+}
+
+/// Write `xyzpts.csv` and `xyzres.csv` of track `name`: a row per frame
+/// from 1 to the last, `NaN` where the track has none.
+pub fn write_xyzpts(
+    xyz: &mut dyn Write,
+    res: &mut dyn Write,
+    name: &str,
+    rows: &[XyzRow],
+) -> Result<(), InterchangeError> {
+    let last = rows.iter().map(|r| r.frame).max().unwrap_or(0);
+    let mut pts = vec![[f64::NAN; 3]; last];
+    let mut miss = vec![f64::NAN; last];
+    for r in rows {
+        pts[r.frame - 1] = r.xyz_m;
+        miss[r.frame - 1] = r.miss_m;
+    }
+    let cols = [
+        format!("{name}_X"),
+        format!("{name}_Y"),
+        format!("{name}_Z"),
+    ];
+    let cols: Vec<&str> = cols.iter().map(String::as_str).collect();
+    write_rows(
+        &mut *xyz,
+        &cols,
+        pts.iter().map(|p| p.map(Fixed::<DECIMALS>)),
+    )
+    .map_err(InterchangeError::Write)?;
+    let res_col = format!("{name}_dltres");
+    write_rows(
+        &mut *res,
+        &[res_col.as_str()],
+        miss.iter().map(|&m| [Fixed::<DECIMALS>(m)]),
+    )
+    .map_err(InterchangeError::Write)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn both_header_styles_parse() {
+        let (c, p) = parse_column("pt1_cam2_Y").unwrap();
+        assert_eq!((c.track.as_str(), c.camera, c.axis), ("pt1", 2, 1));
+        assert_eq!(p, "pt1_cam2_X");
+        let (c, p) = parse_column("my_ball_cam1_U").unwrap();
+        assert_eq!((c.track.as_str(), c.camera, c.axis), ("my_ball", 1, 0));
+        assert_eq!(p, "my_ball_cam1_V");
+        for bad in ["pt1_cam1_Z", "pt1_X", "_cam1_X", "pt1_camA_X", "frame"] {
+            assert!(parse_column(bad).is_none(), "{bad}");
+        }
+    }
+}

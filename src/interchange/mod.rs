@@ -1,0 +1,276 @@
+//! Interchange with the field's digitising tools: DLTdv8 ([`dltdv8`]) and
+//! Argus ([`argus`]) 2D exports read into two pixel logs, and tracks and
+//! pixel logs written in DLTdv8's layout.
+//!
+//! Both tools write one wide CSV: a row per frame (the first data row is
+//! frame 1), two columns per camera and track (`<track>_cam<N>_<axis>`),
+//! `NaN` (or an empty field) where a point was not digitised. This module
+//! holds what both share: the errors and [`read_wide`], which reads one
+//! track's two cameras. What the column names look like and the pixel
+//! origin are each format's. No thesis equation. Left to callers: writing
+//! the logs (`io::pixel_log`).
+
+pub mod argus;
+pub mod dltdv8;
+
+use crate::io::{CsvError, CsvReader};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why an interchange file cannot be used.
+#[derive(Debug, Error)]
+pub enum InterchangeError {
+    /// Unreadable, or a CSV fault.
+    #[error(transparent)]
+    Csv(#[from] CsvError),
+    /// A header column that is not `<track>_cam<N>_<axis>`.
+    #[error("{path}:{line}:{column}: column `{name}` is not {expected}")]
+    BadColumn {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column name.
+        name: String,
+        /// The form expected.
+        expected: &'static str,
+    },
+    /// A camera column without its other axis: an odd number of camera columns.
+    #[error("{path}:{line}:{column}: column `{name}` has no partner `{partner}`: each camera needs two columns (an odd number of camera columns)")]
+    Unpaired {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column name.
+        name: String,
+        /// The missing column.
+        partner: String,
+    },
+    /// The chosen track lacks camera 1 or 2, or the file has no track.
+    #[error("{path}:{line}: {why}")]
+    Tracks {
+        /// File.
+        path: PathBuf,
+        /// 1-based line of the header.
+        line: usize,
+        /// What is wrong.
+        why: String,
+    },
+    /// A row that ends before a camera's columns: the cameras' frame counts differ.
+    #[error("{path}:{line}:{column}: the row ends before column `{name}` (camera {camera}): the cameras have different numbers of frames")]
+    FrameCount {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column of the first missing field.
+        column: usize,
+        /// Its column name.
+        name: String,
+        /// Its camera.
+        camera: u32,
+    },
+    /// One axis digitised and the other not.
+    #[error("{path}:{line}:{column}: column `{name}` = {text:?}, but its partner `{partner}` is not a number")]
+    HalfPoint {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column of the value that is not a number.
+        column: usize,
+        /// The name of the column that is a number.
+        name: String,
+        /// Its text.
+        text: String,
+        /// The column that is not.
+        partner: String,
+    },
+    /// Writing an output failed (not the input's fault).
+    #[error("cannot write")]
+    Write(#[source] std::io::Error),
+    /// A value that cannot be written in the target layout.
+    #[error("{path}:{line}: {why}")]
+    Unwritable {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+impl InterchangeError {
+    /// Whether the fault is the input's (everything but a failed write).
+    pub fn is_input_fault(&self) -> bool {
+        !matches!(self, InterchangeError::Write(_))
+    }
+}
+
+/// One header column of a wide file: its track, camera and axis (0: x/u, 1: y/v).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CameraColumn {
+    /// Track (point) name.
+    pub track: String,
+    /// Camera number, 1-based.
+    pub camera: u32,
+    /// 0 for the horizontal axis, 1 for the vertical.
+    pub axis: usize,
+}
+
+/// A point digitised in one frame, in the file's own coordinates.
+pub type FramePoint = (i64, [f64; 2]);
+
+/// One track's two cameras as read: `(frame, [x, y])` per digitised frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WideTrack {
+    /// The track's name.
+    pub track: String,
+    /// Camera 1's points, frames increasing.
+    pub camera1: Vec<FramePoint>,
+    /// Camera 2's points.
+    pub camera2: Vec<FramePoint>,
+}
+
+/// Read track `track` (default: the first in the header) of cameras 1 and
+/// 2 from a wide file whose columns `parse_name` understands (it gives the
+/// column and the name of its partner column, or `None`). Other tracks and
+/// cameras are ignored; every column must still parse and pair.
+pub fn read_wide(
+    path: &Path,
+    track: Option<&str>,
+    expected: &'static str,
+    parse_name: fn(&str) -> Option<(CameraColumn, String)>,
+) -> Result<WideTrack, InterchangeError> {
+    let mut csv = CsvReader::open_unchecked(path)?;
+    let line = csv.header_line();
+    let names = csv.names().to_vec();
+    let mut cols = Vec::with_capacity(names.len());
+    for (i, name) in names.iter().enumerate() {
+        let Some((col, partner)) = parse_name(name) else {
+            return Err(InterchangeError::BadColumn {
+                path: path.into(),
+                line,
+                column: i + 1,
+                name: name.clone(),
+                expected,
+            });
+        };
+        if !names.contains(&partner) {
+            return Err(InterchangeError::Unpaired {
+                path: path.into(),
+                line,
+                column: i + 1,
+                name: name.clone(),
+                partner,
+            });
+        }
+        cols.push(col);
+    }
+    let chosen = match track {
+        Some(t) => t.to_string(),
+        None => match cols.first() {
+            Some(c) => c.track.clone(),
+            None => {
+                return Err(InterchangeError::Tracks {
+                    path: path.into(),
+                    line,
+                    why: "no columns".into(),
+                })
+            }
+        },
+    };
+    let find = |camera: u32, axis: usize| {
+        cols.iter()
+            .position(|c| c.track == chosen && c.camera == camera && c.axis == axis)
+    };
+    let (Some(u1), Some(v1), Some(u2), Some(v2)) = (find(1, 0), find(1, 1), find(2, 0), find(2, 1))
+    else {
+        let mut tracks: Vec<&str> = cols.iter().map(|c| c.track.as_str()).collect();
+        tracks.dedup();
+        return Err(InterchangeError::Tracks {
+            path: path.into(),
+            line,
+            why: format!(
+                "track `{chosen}` needs cameras 1 and 2 (tracks in the file: {})",
+                tracks.join(", ")
+            ),
+        });
+    };
+    let mut out = WideTrack {
+        track: chosen,
+        camera1: Vec::new(),
+        camera2: Vec::new(),
+    };
+    let mut frame = 0i64;
+    while csv.next_record()? {
+        frame += 1;
+        if csv.len() > names.len() {
+            csv.check_field_count()?;
+        }
+        for (camera, (iu, iv)) in [(1u32, (u1, v1)), (2, (u2, v2))] {
+            if csv.len() <= iu.max(iv) {
+                let missing = csv.len();
+                return Err(InterchangeError::FrameCount {
+                    path: path.into(),
+                    line: csv.line(),
+                    column: missing + 1,
+                    name: names[missing].clone(),
+                    camera,
+                });
+            }
+            if let Some(p) = read_pair(&csv, path, &names, iu, iv)? {
+                let list = if camera == 1 {
+                    &mut out.camera1
+                } else {
+                    &mut out.camera2
+                };
+                list.push((frame, p));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Columns `iu`, `iv` of the current row: a point, `None` when neither is
+/// a number (`NaN` or empty), an error when only one is.
+fn read_pair(
+    csv: &CsvReader<impl std::io::Read>,
+    path: &Path,
+    names: &[String],
+    iu: usize,
+    iv: usize,
+) -> Result<Option<[f64; 2]>, InterchangeError> {
+    let value = |i: usize| -> Result<Option<f64>, InterchangeError> {
+        let t = csv.field(i);
+        if t.is_empty() || t.eq_ignore_ascii_case("nan") {
+            return Ok(None);
+        }
+        csv.f64(i).map(Some).map_err(InterchangeError::from)
+    };
+    match (value(iu)?, value(iv)?) {
+        (Some(u), Some(v)) => Ok(Some([u, v])),
+        (None, None) => Ok(None),
+        (Some(_), None) | (None, Some(_)) => {
+            let (num, nan) = if csv.field(iu).parse::<f64>().is_ok_and(f64::is_finite) {
+                (iu, iv)
+            } else {
+                (iv, iu)
+            };
+            Err(InterchangeError::HalfPoint {
+                path: path.into(),
+                line: csv.line(),
+                column: nan + 1,
+                name: names[num].clone(),
+                text: csv.field(num).to_string(),
+                partner: names[nan].clone(),
+            })
+        }
+    }
+}

@@ -1,0 +1,213 @@
+//! `import dltdv8|argus` and `export dltdv8` through the real binary: a
+//! round trip export -> import is lossless (1e-6 px) for both header
+//! styles and every pixel convention, a known pixel lands where each
+//! convention puts it, a track exports with its frames and miss distance,
+//! and malformed files exit 2 naming file:line:column.
+
+mod common;
+
+use common::{root, run_in, text};
+use std::fs;
+use std::path::Path;
+
+/// A fixture's path, as text.
+fn fixture(name: &str) -> String {
+    root()
+        .join("tests/data/interchange")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// Run in `dir`, expect success.
+fn ok(dir: &Path, args: &[&str]) {
+    let o = run_in(dir, args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", text(&o.stderr));
+}
+
+/// A wide CSV's header and values (`NaN` kept), skipping `#` lines.
+fn table(path: &Path) -> (String, Vec<Vec<f64>>) {
+    let t = fs::read_to_string(path).unwrap();
+    let mut lines = t.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| l.split(',').map(|f| f.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Equal shapes, NaN where the other has NaN, values within 1e-6.
+fn assert_same(a: &[Vec<f64>], b: &[Vec<f64>]) {
+    assert_eq!(a.len(), b.len());
+    for (ra, rb) in a.iter().zip(b) {
+        assert_eq!(ra.len(), rb.len());
+        for (x, y) in ra.iter().zip(rb) {
+            assert!(
+                (x.is_nan() && y.is_nan()) || (x - y).abs() <= 1e-6,
+                "{ra:?} vs {rb:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn dltdv8_round_trips_in_each_header_style_and_convention() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    for (file, name, style) in [
+        ("xypts-pt.csv", "pt1", "xy"),
+        ("xypts-uv.csv", "ball", "uv"),
+    ] {
+        let (want_header, want) = table(Path::new(&fixture(file)));
+        for conv in ["corner", "opencv", "matlab"] {
+            let logs = format!("{name}-{conv}-logs");
+            let dlt = format!("{name}-{conv}-dlt");
+            ok(
+                p,
+                &[
+                    "import",
+                    "dltdv8",
+                    &fixture(file),
+                    "--pixel-convention",
+                    conv,
+                    "--out",
+                    &logs,
+                ],
+            );
+            ok(
+                p,
+                &[
+                    "export",
+                    "dltdv8",
+                    "--log1",
+                    &format!("{logs}/log1.csv"),
+                    "--log2",
+                    &format!("{logs}/log2.csv"),
+                    "--name",
+                    name,
+                    "--header-style",
+                    style,
+                    "--pixel-convention",
+                    conv,
+                    "--out",
+                    &dlt,
+                ],
+            );
+            let (header, got) = table(&p.join(&dlt).join("xypts.csv"));
+            assert_eq!(header, want_header);
+            assert_same(&got, &want);
+        }
+    }
+}
+
+#[test]
+fn each_convention_places_a_known_pixel() {
+    // xypts-pt.csv: frame 2, camera 1 at MATLAB (101.25, 200.5).
+    let d = tempfile::tempdir().unwrap();
+    for (conv, u, v) in [
+        ("corner", 100.75, 200.0),
+        ("opencv", 100.25, 199.5),
+        ("matlab", 101.25, 200.5),
+    ] {
+        ok(
+            d.path(),
+            &[
+                "import",
+                "dltdv8",
+                &fixture("xypts-pt.csv"),
+                "--pixel-convention",
+                conv,
+                "--out",
+                conv,
+            ],
+        );
+        let (header, rows) = table(&d.path().join(conv).join("log1.csv"));
+        assert_eq!(header, "frame,u_px,v_px");
+        assert_eq!(rows[0], vec![2.0, u, v], "{conv}");
+        let log = fs::read_to_string(d.path().join(conv).join("log1.csv")).unwrap();
+        assert!(
+            log.starts_with(&format!("# pixel convention: {conv}")),
+            "{log}"
+        );
+    }
+    // Argus: lower-left origin, y up, in images 480 px tall.
+    ok(
+        d.path(),
+        &[
+            "import",
+            "argus",
+            &fixture("argus-points.csv"),
+            "--image-height",
+            "480",
+            "--out",
+            "argus",
+        ],
+    );
+    let (_, rows) = table(&d.path().join("argus/log2.csv"));
+    assert_eq!(rows, vec![vec![2.0, 20.25, 479.5]]);
+}
+
+#[test]
+fn a_track_exports_as_xyzpts_with_its_miss_distance() {
+    let d = tempfile::tempdir().unwrap();
+    let track = "time_s,frame,x_m,y_m,z_m,radius_m,theta_rad,radial_location_m,vx_mps,vy_mps,vz_mps,speed_mps,miss_mm,z_spread_mm,extrapolated,gap_before\n\
+        0.0,2,0.1,0.2,0.3,0,0,0,0,0,0,0,1.5,,false,false\n\
+        0.1,4,0.4,0.5,0.6,0,0,0,0,0,0,0,2.0,,false,true\n";
+    fs::write(d.path().join("t.csv"), track).unwrap();
+    ok(
+        d.path(),
+        &[
+            "export", "dltdv8", "t.csv", "--name", "ball", "--out", "dlt",
+        ],
+    );
+    let (h, xyz) = table(&d.path().join("dlt/xyzpts.csv"));
+    assert_eq!(h, "ball_X,ball_Y,ball_Z");
+    let nan = vec![f64::NAN; 3];
+    assert_same(
+        &xyz,
+        &[nan.clone(), vec![0.1, 0.2, 0.3], nan, vec![0.4, 0.5, 0.6]],
+    );
+    let (h, res) = table(&d.path().join("dlt/xyzres.csv"));
+    assert_eq!(h, "ball_dltres");
+    assert_same(
+        &res,
+        &[vec![f64::NAN], vec![0.0015], vec![f64::NAN], vec![0.002]],
+    );
+}
+
+#[test]
+fn malformed_dltdv8_files_exit_2_at_their_place() {
+    let d = tempfile::tempdir().unwrap();
+    for (file, place, words) in [
+        (
+            "odd-columns.csv",
+            "odd-columns.csv:1:3",
+            "odd number of camera columns",
+        ),
+        (
+            "frame-mismatch.csv",
+            "frame-mismatch.csv:3:3",
+            "different numbers of frames",
+        ),
+    ] {
+        let o = run_in(
+            d.path(),
+            &["import", "dltdv8", &fixture(file), "--out", "x"],
+        );
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{e}");
+        assert!(e.contains(place) && e.contains(words), "{e}");
+        assert!(!d.path().join("x").exists());
+    }
+    let o = run_in(
+        d.path(),
+        &[
+            "import",
+            "argus",
+            &fixture("argus-points.csv"),
+            "--out",
+            "y",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "argus needs --image-height");
+}
