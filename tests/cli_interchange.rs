@@ -124,11 +124,10 @@ fn each_convention_places_a_known_pixel() {
         let (header, rows) = table(&d.path().join(conv).join("log1.csv"));
         assert_eq!(header, "frame,u_px,v_px");
         assert_eq!(rows[0], vec![2.0, u, v], "{conv}");
+        // A log not in debristrack's own convention says which it is.
         let log = fs::read_to_string(d.path().join(conv).join("log1.csv")).unwrap();
-        assert!(
-            log.starts_with(&format!("# pixel convention: {conv}")),
-            "{log}"
-        );
+        let says = log.starts_with(&format!("# pixel convention: {conv}"));
+        assert_eq!(says, conv != "corner", "{log}");
     }
     // Argus: lower-left origin, y up, in images 480 px tall.
     ok(
@@ -210,4 +209,115 @@ fn malformed_dltdv8_files_exit_2_at_their_place() {
         ],
     );
     assert_eq!(o.status.code(), Some(2), "argus needs --image-height");
+}
+
+/// Pixel logs shifted from `corner` into `opencv` (0.5 px less on each axis).
+fn shift_to_opencv(from: &Path, to: &Path) {
+    let t = fs::read_to_string(from).unwrap();
+    let mut out = String::from("# pixel convention: opencv\n");
+    for line in t.lines() {
+        let f: Vec<&str> = line.split(',').collect();
+        match f[..] {
+            [frame, u, v] if frame.parse::<i64>().is_ok() => {
+                let (u, v): (f64, f64) = (u.parse().unwrap(), v.parse().unwrap());
+                out.push_str(&format!("{frame},{:.4},{:.4}\n", u - 0.5, v - 0.5));
+            }
+            _ => out.push_str(&format!("{line}\n")),
+        }
+    }
+    fs::write(to, out).unwrap();
+}
+
+#[test]
+fn track_reads_logs_in_the_convention_it_is_told() {
+    let d = tempfile::tempdir().unwrap();
+    let s = |n: &str| root().join("samples/hanging").join(n).display().to_string();
+    for n in ["log1.csv", "log2.csv"] {
+        shift_to_opencv(&root().join("samples/hanging").join(n), &d.path().join(n));
+    }
+    let mut base = vec![
+        "track".to_string(),
+        "--rig".into(),
+        s("rig.toml"),
+        "--grid1".into(),
+        s("grid1.csv"),
+        "--grid2".into(),
+        s("grid2.csv"),
+        "--sync1".into(),
+        "17".into(),
+        "--sync2".into(),
+        "42".into(),
+        "--stride".into(),
+        "5".into(),
+        "--quiet".into(),
+    ];
+    let mut corner = base.clone();
+    corner.extend([
+        "--log1".into(),
+        s("log1.csv"),
+        "--log2".into(),
+        s("log2.csv"),
+    ]);
+    corner.extend(["-o".into(), "corner.csv".into()]);
+    ok(d.path(), &args(&corner));
+    base.extend([
+        "--log1".into(),
+        "log1.csv".into(),
+        "--log2".into(),
+        "log2.csv".into(),
+    ]);
+    let mut wrong = base.clone();
+    wrong.extend(["-o".into(), "wrong.csv".into()]);
+    ok(d.path(), &args(&wrong));
+    base.extend([
+        "--pixel-convention".into(),
+        "opencv".into(),
+        "-o".into(),
+        "opencv.csv".into(),
+    ]);
+    ok(d.path(), &args(&base));
+    let read = |n: &str| fs::read_to_string(d.path().join(n)).unwrap();
+    assert_eq!(read("opencv.csv"), read("corner.csv"));
+    assert_ne!(read("wrong.csv"), read("corner.csv"));
+    assert!(read("corner.csv").lines().count() > 10);
+}
+
+/// Borrowed words.
+fn args(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn detect_object_writes_its_log_in_the_convention_it_is_told() {
+    let d = tempfile::tempdir().unwrap();
+    let frames = root()
+        .join("samples/rendered/frames1")
+        .display()
+        .to_string();
+    ok(
+        d.path(),
+        &["detect-object", "--frames", &frames, "-o", "corner.csv"],
+    );
+    ok(
+        d.path(),
+        &[
+            "detect-object",
+            "--frames",
+            &frames,
+            "--pixel-convention",
+            "matlab",
+            "-o",
+            "matlab.csv",
+        ],
+    );
+    let (_, corner) = table(&d.path().join("corner.csv"));
+    let (_, matlab) = table(&d.path().join("matlab.csv"));
+    let shifted: Vec<Vec<f64>> = corner
+        .iter()
+        .map(|r| vec![r[0], r[1] + 0.5, r[2] + 0.5])
+        .collect();
+    assert!(!corner.is_empty());
+    assert_same(&matlab, &shifted);
+    let text = fs::read_to_string(d.path().join("matlab.csv")).unwrap();
+    assert!(text.starts_with("# pixel convention: matlab"), "{text}");
 }

@@ -57,6 +57,7 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
         mapping: MappingArg::Local,
         output: Some(out.to_path_buf()),
         quiet: true,
+        pixels: Default::default(),
     };
     let summary = TrackRun::from_args(&args)?.execute()?;
     let truth = read_truth(&dir.join("truth.csv"))?;
@@ -135,6 +136,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         mapping: MappingArg::Local,
         output: Some(track_path.clone()),
         quiet: true,
+        pixels: Default::default(),
     };
     let summary = TrackRun::from_args(&args)?.execute()?;
     let e = score(

@@ -66,6 +66,9 @@ pub struct ObjectArgs {
     /// Output pixel log (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "LOG.csv")]
     pub output: Option<PathBuf>,
+    /// The output log's convention.
+    #[command(flatten)]
+    pub pixels: super::pixel_args::PixelConventionArgs,
 }
 
 /// Find the frame where the sync light in a region switches off.
@@ -177,7 +180,12 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         bar.set_position(n as u64)
     })?;
     bar.finish_and_clear();
-    let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
+    let c = a.pixels.pixel_convention;
+    let obs: Vec<PixelObs> = run
+        .hits
+        .iter()
+        .map(|&(frame, uv)| PixelObs::from((frame, c.from_corner(uv))))
+        .collect();
     // Overlays first, the log last, and the overlay folder kept only when
     // both are written: a failure leaves neither.
     let overlays = match &a.overlays {
@@ -189,6 +197,8 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         None => None,
     };
     let mut out = Output::create(a.output.as_deref())?;
+    out.writer()
+        .write_all(super::pixel_args::convention_comment(c).as_bytes())?;
     write_pixel_log(&mut out, &obs)?;
     out.finish()?;
     if let Some(o) = overlays {

@@ -94,7 +94,7 @@ pub fn run(a: Args) -> Result<()> {
     let guard = OutputDir::open(&common.out)?;
     let c = common.pixels.pixel_convention;
     for (path, points) in logs.iter().zip([&track.camera1, &track.camera2]) {
-        write_log(path, points, &convention_comment(c))?;
+        write_log(path, points, convention_comment(c))?;
     }
     guard.commit()?;
     outln!(

@@ -4,7 +4,7 @@
 use debristrack::io::pixel_convention::PixelConvention;
 
 /// The pixel convention of the pixel logs a command reads or writes.
-#[derive(Debug, Clone, Copy, clap::Args)]
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
 pub struct PixelConventionArgs {
     /// Pixel convention of the pixel logs: `corner` (origin at the top-left
     /// pixel's outer corner, centres at half-integers: debristrack's own),
@@ -21,7 +21,12 @@ fn parse_convention(text: &str) -> Result<PixelConvention, String> {
 }
 
 /// The comment line a pixel log written in convention `c` starts with
-/// (the reader skips `#` lines; it records what the file holds).
-pub fn convention_comment(c: PixelConvention) -> String {
-    format!("# pixel convention: {c} (debristrack --pixel-convention)\n")
+/// (the reader skips `#` lines; it records what the file holds): none for
+/// `corner`, so default outputs stay as they always were.
+pub fn convention_comment(c: PixelConvention) -> &'static str {
+    match c {
+        PixelConvention::Corner => "",
+        PixelConvention::Opencv => "# pixel convention: opencv (debristrack --pixel-convention)\n",
+        PixelConvention::Matlab => "# pixel convention: matlab (debristrack --pixel-convention)\n",
+    }
 }

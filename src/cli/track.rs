@@ -90,6 +90,9 @@ pub struct Args {
     /// Print no summary on stderr.
     #[arg(short, long)]
     pub quiet: bool,
+    /// The pixel logs' convention (the grid files are always `corner`).
+    #[command(flatten)]
+    pub pixels: super::pixel_args::PixelConventionArgs,
 }
 
 /// The checked configuration of a `track` run.
@@ -101,6 +104,8 @@ pub struct TrackRun {
     pub grids: [GridMapper; 2],
     /// Pixel logs.
     pub logs: [PathBuf; 2],
+    /// The pixel logs' convention.
+    pub log_convention: debristrack::io::pixel_convention::PixelConvention,
     /// Track settings.
     pub config: TrackConfig,
     /// Output file, or stdout.
@@ -139,6 +144,7 @@ impl TrackRun {
             rig,
             grids: [load_grid(&a.grid1)?, load_grid(&a.grid2)?],
             logs: [a.log1.clone(), a.log2.clone()],
+            log_convention: a.pixels.pixel_convention,
             config: TrackConfig {
                 sync1: a.sync1,
                 sync2: a.sync2,
@@ -155,8 +161,8 @@ impl TrackRun {
 
     /// Build the track and write it; returns the summary.
     pub fn execute(&self) -> Result<TrackSummary> {
-        let log1 = PixelLogReader::open(&self.logs[0])?;
-        let log2 = PixelLogReader::open(&self.logs[1])?;
+        let log1 = PixelLogReader::open(&self.logs[0])?.with_convention(self.log_convention);
+        let log2 = PixelLogReader::open(&self.logs[1])?.with_convention(self.log_convention);
         let mut out = Output::create(self.output.as_deref())?;
         write_track_header(out.writer(), true)?;
         let summary = build_track(

@@ -2,13 +2,16 @@
 //! no detection are absent. Frames must increase strictly down the file: the
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on. Pixel
-//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused.
+//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused. A reader given
+//! another [`PixelConvention`] converts every row to `corner`, the
+//! convention the rest of the pipeline uses.
 
 use super::bounded::BoundedRead;
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};
 use super::grid_csv::MAX_PIXEL_COORD_PX;
 use super::output::Output;
+use super::pixel_convention::PixelConvention;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -51,6 +54,7 @@ pub struct PixelLogReader<R> {
     csv: CsvReader<R>,
     previous: Option<(i64, usize)>,
     rows: usize,
+    convention: PixelConvention,
 }
 
 impl PixelLogReader<BufReader<BoundedRead<File>>> {
@@ -76,7 +80,15 @@ impl<R: Read> PixelLogReader<R> {
             csv,
             previous: None,
             rows: 0,
+            convention: PixelConvention::Corner,
         }
+    }
+
+    /// Read the log's pixels as being in `convention` (default `corner`),
+    /// handing them out in `corner`.
+    pub fn with_convention(mut self, convention: PixelConvention) -> Self {
+        self.convention = convention;
+        self
     }
 
     /// The next observation; `Ok(None)` at the end. An empty log (header
@@ -120,7 +132,8 @@ impl<R: Read> PixelLogReader<R> {
         }
         self.previous = Some((obs.frame, obs.line));
         self.rows += 1;
-        Ok(Some(obs))
+        let [u_px, v_px] = self.convention.to_corner([obs.u_px, obs.v_px]);
+        Ok(Some(PixelObs { u_px, v_px, ..obs }))
     }
 
     /// The file name used in errors.
