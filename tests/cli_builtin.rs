@@ -150,3 +150,41 @@ fn an_unknown_builtin_name_is_a_usage_error_listing_them() {
         "{e}"
     );
 }
+
+#[test]
+fn track_uses_the_builtin_rig_when_none_is_given() {
+    let d = away_with(&[
+        "samples/hanging/grid1.csv",
+        "samples/hanging/grid2.csv",
+        "samples/hanging/log1.csv",
+        "samples/hanging/log2.csv",
+        "samples/hanging/rig.toml",
+    ]);
+    let common = [
+        "track",
+        "--grid1",
+        "grid1.csv",
+        "--grid2",
+        "grid2.csv",
+        "--log1",
+        "log1.csv",
+        "--log2",
+        "log2.csv",
+        "--sync1",
+        "17",
+        "--sync2",
+        "42",
+        "--stride",
+        "5",
+        "--quiet",
+    ];
+    let mut builtin = common.to_vec();
+    builtin.extend(["-o", "builtin.csv"]);
+    ok_in(d.path(), &builtin);
+    let mut file = common.to_vec();
+    file.extend(["--rig", "rig.toml", "-o", "file.csv"]);
+    ok_in(d.path(), &file);
+    let read = |n: &str| fs::read_to_string(d.path().join(n)).unwrap();
+    assert_eq!(read("builtin.csv"), read("file.csv"));
+    assert!(read("file.csv").lines().count() > 10);
+}

@@ -4,7 +4,7 @@ use super::format::TableFormat as Format;
 use super::track::load_grid;
 use anyhow::Result;
 use debristrack::gridmap::CalibrationReport;
-use debristrack::io::read_rig;
+use debristrack::io::read_rig_source;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -18,15 +18,16 @@ use std::path::PathBuf;
 /// the local map removes.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  debristrack calibrate --grid samples/hanging/grid1.csv --grid samples/hanging/grid2.csv --rig calibration/rig.toml"
+    after_help = "Example:\n  debristrack calibrate --grid samples/hanging/grid1.csv --grid samples/hanging/grid2.csv --rig built-in:rig"
 )]
 pub struct Args {
     /// A camera's grid-dot file (d_m,h_m,u_px,v_px); repeat per camera.
     #[arg(long, value_name = "G.csv", required = true)]
     pub grid: Vec<PathBuf>,
-    /// The rig file, checked and summarised too.
-    #[arg(long, value_name = "R.toml")]
-    pub rig: Option<PathBuf>,
+    /// The rig file, checked and summarised too (`built-in:rig` for the
+    /// shipped one; default: none).
+    #[arg(long, value_name = "R.toml", value_parser = debristrack::io::parse_source)]
+    pub rig: Option<debristrack::io::CalibrationSource>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Md)]
     pub format: Format,
@@ -63,7 +64,7 @@ pub fn run(a: Args) -> Result<()> {
         let r = load_grid(path)?.report();
         rows.push((i + 1, path.clone(), r));
     }
-    let rig = a.rig.as_deref().map(read_rig).transpose()?;
+    let rig = a.rig.as_ref().map(read_rig_source).transpose()?;
     match a.format {
         Format::Csv => {
             outln!("{CSV_HEADER}")?;

@@ -45,7 +45,7 @@ fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
 fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, TruthScore)> {
     let (sync1, sync2) = scene_syncs(dir)?;
     let args = TrackArgs {
-        rig: dir.join("rig.toml"),
+        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
         grid1: dir.join("grid1.csv"),
         grid2: dir.join("grid2.csv"),
         log1: dir.join("log1.csv"),
@@ -124,7 +124,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     }
     let track_path = out.join("rendered-track.csv");
     let args = TrackArgs {
-        rig: dir.join("rig.toml"),
+        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
         grid1: work.join("grid1.csv"),
         grid2: work.join("grid2.csv"),
         log1: work.join("log1.csv"),

@@ -5,7 +5,8 @@ use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::{
-    read_grid_dots, read_rig, write_track_header, write_track_row, Output, PathPlan, PixelLogReader,
+    read_grid_dots, read_rig_source, write_track_header, write_track_row, Output, PathPlan,
+    PixelLogReader,
 };
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
@@ -51,12 +52,13 @@ pub enum MappingArg {
 /// track: discard them, or use -o.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  debristrack track --rig calibration/rig.toml \\\n    --grid1 samples/hanging/grid1.csv --grid2 samples/hanging/grid2.csv \\\n    --log1 samples/hanging/log1.csv --log2 samples/hanging/log2.csv \\\n    --sync1 17 --sync2 42 --stride 5 -o hanging-track.csv"
+    after_help = "Example:\n  debristrack track \\\n    --grid1 samples/hanging/grid1.csv --grid2 samples/hanging/grid2.csv \\\n    --log1 samples/hanging/log1.csv --log2 samples/hanging/log2.csv \\\n    --sync1 17 --sync2 42 --stride 5 -o hanging-track.csv"
 )]
 pub struct Args {
-    /// Rig file (frame rate, baseline d, grid distance l, camera positions).
-    #[arg(long, value_name = "R.toml")]
-    pub rig: PathBuf,
+    /// Rig file (frame rate, baseline d, grid distance l, camera
+    /// positions), or `built-in:rig` (the default: the study's rig).
+    #[arg(long, value_name = "R.toml", default_value = "built-in:rig", value_parser = debristrack::io::parse_source)]
+    pub rig: debristrack::io::CalibrationSource,
     /// Camera 1's grid-dot file (d_m,h_m,u_px,v_px).
     #[arg(long, value_name = "G1.csv")]
     pub grid1: PathBuf,
@@ -128,15 +130,16 @@ impl TrackRun {
             MethodArg::Midpoint => Method::Midpoint,
             MethodArg::Thesis => Method::Thesis,
         };
-        let rig = read_rig(&a.rig)?;
+        let rig = read_rig_source(&a.rig)?;
         if method == Method::Thesis && !rig.is_canonical() {
             return Err(usage(format!(
                 "{}: --method thesis needs the canonical rig (camera 1 at the origin, camera 2 at (d, 0, 0)); use --method midpoint",
-                a.rig.display()
+                a.rig
             )));
         }
         let mut plan = PathPlan::new();
-        for input in [&a.rig, &a.grid1, &a.grid2, &a.log1, &a.log2] {
+        plan.read_source(&a.rig);
+        for input in [&a.grid1, &a.grid2, &a.log1, &a.log2] {
             plan.read(input);
         }
         plan.write(a.output.as_ref()).check()?;

@@ -43,7 +43,7 @@ pub use output::{Output, OutputError};
 pub use output_dir::OutputDir;
 pub use paths::PathPlan;
 pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
-pub use rig_file::{read_rig, RigFileError};
+pub use rig_file::{read_rig, read_rig_source, RigFileError};
 pub use track_csv::{
     read_track_points, write_track_header, write_track_row, StereoCols, TrackPoint, TrackRow,
 };

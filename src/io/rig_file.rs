@@ -29,6 +29,14 @@ pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
     parse_rig(path, &text)
 }
 
+/// Read and validate a rig file or the shipped rig (`built-in:rig`).
+pub fn read_rig_source(source: &super::CalibrationSource) -> Result<Rig, RigFileError> {
+    match source {
+        super::CalibrationSource::File(p) => read_rig(p),
+        super::CalibrationSource::Builtin(f) => parse_rig(&source.path_for_errors(), f.text),
+    }
+}
+
 /// Parse and validate rig TOML text (named `path` in errors).
 pub fn parse_rig(path: &Path, text: &str) -> Result<Rig, RigFileError> {
     let t: RigToml = parse_toml_file(path, text)?;
