@@ -211,75 +211,65 @@ fn malformed_dltdv8_files_exit_2_at_their_place() {
     assert_eq!(o.status.code(), Some(2), "argus needs --image-height");
 }
 
-/// Pixel logs shifted from `corner` into `opencv` (0.5 px less on each axis).
+/// A pixel log or grid-dot file shifted from `corner` into `opencv` (0.5
+/// px less on its last two columns, `u_px` and `v_px`).
 fn shift_to_opencv(from: &Path, to: &Path) {
     let t = fs::read_to_string(from).unwrap();
     let mut out = String::from("# pixel convention: opencv\n");
     for line in t.lines() {
-        let f: Vec<&str> = line.split(',').collect();
-        match f[..] {
-            [frame, u, v] if frame.parse::<i64>().is_ok() => {
-                let (u, v): (f64, f64) = (u.parse().unwrap(), v.parse().unwrap());
-                out.push_str(&format!("{frame},{:.4},{:.4}\n", u - 0.5, v - 0.5));
+        let mut f: Vec<String> = line.split(',').map(String::from).collect();
+        let n = f.len();
+        if n >= 3 && f[0].parse::<f64>().is_ok() {
+            for x in &mut f[n - 2..] {
+                *x = format!("{}", x.parse::<f64>().unwrap() - 0.5);
             }
-            _ => out.push_str(&format!("{line}\n")),
         }
+        out.push_str(&f.join(","));
+        out.push('\n');
     }
     fs::write(to, out).unwrap();
 }
 
 #[test]
 fn track_reads_logs_in_the_convention_it_is_told() {
+    // The logs in opencv, the grids (always corner) as shipped: a pure
+    // shift of both would give the same track whatever the flag.
     let d = tempfile::tempdir().unwrap();
-    let s = |n: &str| root().join("samples/hanging").join(n).display().to_string();
-    for n in ["log1.csv", "log2.csv"] {
-        shift_to_opencv(&root().join("samples/hanging").join(n), &d.path().join(n));
+    let sample = |n: &str| root().join("samples/hanging").join(n).display().to_string();
+    let files = ["grid1.csv", "grid2.csv", "log1.csv", "log2.csv"];
+    for n in &files[2..] {
+        shift_to_opencv(Path::new(&sample(n)), &d.path().join(n));
     }
-    let mut base = vec![
-        "track".to_string(),
-        "--rig".into(),
-        s("rig.toml"),
-        "--grid1".into(),
-        s("grid1.csv"),
-        "--grid2".into(),
-        s("grid2.csv"),
-        "--sync1".into(),
-        "17".into(),
-        "--sync2".into(),
-        "42".into(),
-        "--stride".into(),
-        "5".into(),
-        "--quiet".into(),
+    let run = |paths: [String; 4], extra: &[&str], out: &str| {
+        let mut v: Vec<String> = [
+            "track", "--sync1", "17", "--sync2", "42", "--stride", "5", "--quiet",
+        ]
+        .map(String::from)
+        .to_vec();
+        for (flag, p) in ["--grid1", "--grid2", "--log1", "--log2"].iter().zip(paths) {
+            v.extend([flag.to_string(), p]);
+        }
+        v.extend(extra.iter().map(|e| e.to_string()));
+        v.extend(["-o".to_string(), out.to_string()]);
+        ok(d.path(), &args(&v));
+        fs::read_to_string(d.path().join(out)).unwrap()
+    };
+    let corner = run(files.map(sample), &[], "corner.csv");
+    let shifted = [
+        sample(files[0]),
+        sample(files[1]),
+        files[2].into(),
+        files[3].into(),
     ];
-    let mut corner = base.clone();
-    corner.extend([
-        "--log1".into(),
-        s("log1.csv"),
-        "--log2".into(),
-        s("log2.csv"),
-    ]);
-    corner.extend(["-o".into(), "corner.csv".into()]);
-    ok(d.path(), &args(&corner));
-    base.extend([
-        "--log1".into(),
-        "log1.csv".into(),
-        "--log2".into(),
-        "log2.csv".into(),
-    ]);
-    let mut wrong = base.clone();
-    wrong.extend(["-o".into(), "wrong.csv".into()]);
-    ok(d.path(), &args(&wrong));
-    base.extend([
-        "--pixel-convention".into(),
-        "opencv".into(),
-        "-o".into(),
-        "opencv.csv".into(),
-    ]);
-    ok(d.path(), &args(&base));
-    let read = |n: &str| fs::read_to_string(d.path().join(n)).unwrap();
-    assert_eq!(read("opencv.csv"), read("corner.csv"));
-    assert_ne!(read("wrong.csv"), read("corner.csv"));
-    assert!(read("corner.csv").lines().count() > 10);
+    let told = run(
+        shifted.clone(),
+        &["--pixel-convention", "opencv"],
+        "opencv.csv",
+    );
+    let untold = run(shifted, &[], "wrong.csv");
+    assert!(corner.lines().count() > 10);
+    assert_eq!(told, corner);
+    assert_ne!(untold, corner);
 }
 
 /// Borrowed words.
