@@ -9,9 +9,11 @@ use debristrack::io::builtin::{BuiltinFile, BUILTIN_FILES};
 use debristrack::io::{Output, OutputDir, OutputError, PathPlan};
 use std::path::PathBuf;
 
-/// The calibration files built into the binary: the rig, the vortices and
-/// the cylinder coefficients. Commands use them when no file is given; a
-/// flag names one as `built-in:NAME` (e.g. --vortex built-in:vortex-vane5).
+/// List or write out the calibration files built into the binary.
+///
+/// The rig, the vortices and the cylinder coefficients ship inside the
+/// binary; commands use them when no file is given, and a flag names one as
+/// `built-in:NAME` (e.g. --vortex built-in:vortex-vane5).
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  debristrack calibration list\n  debristrack calibration export my-calibration\n  debristrack simulate --case test1.toml --vortex my-calibration/vortex-vane5-fitted.toml"
@@ -29,6 +31,7 @@ pub enum Action {
     List,
     /// Write every built-in file into DIR, byte for byte, at its path below
     /// the repository's `calibration/` folder (e.g. DIR/fitted/...).
+    #[command(after_help = "Example:\n  debristrack calibration export my-calibration")]
     Export(ExportArgs),
 }
 

@@ -27,6 +27,9 @@ pub enum Format {
     /// DIR/xyzres.csv (`<name>_dltres`: the rays' miss distance, m), and/or
     /// --log1/--log2 as DIR/xypts.csv (MATLAB pixels); a row per frame
     /// from 1, NaN where there is none.
+    #[command(
+        after_help = "Examples:\n  debristrack export dltdv8 hanging-track.csv --out dlt\n  debristrack export dltdv8 --log1 log1.csv --log2 log2.csv --name ball --header-style uv --out dlt"
+    )]
     Dltdv8(Dltdv8Args),
 }
 

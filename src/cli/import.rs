@@ -25,9 +25,15 @@ pub struct Args {
 pub enum Format {
     /// A DLTdv8 `xypts.csv` (`pt1_cam1_X,pt1_cam1_Y,...` or
     /// `<name>_cam1_U,<name>_cam1_V,...`; MATLAB pixels: 1-based, y down).
+    #[command(
+        after_help = "Examples:\n  debristrack import dltdv8 trial1xypts.csv --out trial1\n  debristrack import dltdv8 trial1xypts.csv --track ball --pixel-convention opencv --out trial1"
+    )]
     Dltdv8(ImportArgs),
     /// An Argus 2D points file (`<track>_cam_<n>_x,_y`; origin at the
     /// lower-left corner, y up: needs --image-height).
+    #[command(
+        after_help = "Example:\n  debristrack import argus trial1-xypts.csv --image-height 720 --out trial1"
+    )]
     Argus(ArgusArgs),
 }
 

@@ -64,6 +64,9 @@ use std::process::ExitCode;
 /// pixel logs into a 3D track in the vortex frame, `validate-stereo` a
 /// hanging-object track against hand measurements. `synth` makes scenes with
 /// known truth; `demo` runs the whole chain on the bundled samples.
+/// `import dltdv8|argus` reads other digitising tools' 2D points into pixel
+/// logs, `export dltdv8` writes tracks and logs in DLTdv8's layout;
+/// `calibration list|export` shows the calibration files built in.
 #[derive(Debug, Parser)]
 #[command(name = "debristrack", version, about, long_about, max_term_width = 100)]
 struct Cli {
