@@ -45,7 +45,7 @@ fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
 fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, TruthScore)> {
     let (sync1, sync2) = scene_syncs(dir)?;
     let args = TrackArgs {
-        rig: dir.join("rig.toml"),
+        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
         grid1: dir.join("grid1.csv"),
         grid2: dir.join("grid2.csv"),
         log1: dir.join("log1.csv"),
@@ -57,6 +57,7 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
         mapping: MappingArg::Local,
         output: Some(out.to_path_buf()),
         quiet: true,
+        pixels: Default::default(),
     };
     let summary = TrackRun::from_args(&args)?.execute()?;
     let truth = read_truth(&dir.join("truth.csv"))?;
@@ -123,7 +124,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     }
     let track_path = out.join("rendered-track.csv");
     let args = TrackArgs {
-        rig: dir.join("rig.toml"),
+        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
         grid1: work.join("grid1.csv"),
         grid2: work.join("grid2.csv"),
         log1: work.join("log1.csv"),
@@ -135,6 +136,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         mapping: MappingArg::Local,
         output: Some(track_path.clone()),
         quiet: true,
+        pixels: Default::default(),
     };
     let summary = TrackRun::from_args(&args)?.execute()?;
     let e = score(
@@ -157,11 +159,15 @@ struct CompareFlags {
 /// The as-printed vortex, compared beside the default (fitted) one.
 const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
 
-/// The shipped calibration files the demo reads.
-const CALIBRATION_DIR: &str = "calibration";
+/// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio
+/// (shipped in the binary).
+const FITTED_LOW_SWIRL_DIR: &str = "built-in:calibration/fitted";
 
-/// The low-swirl vortices fitted to Tables 3.2 and 3.3 per swirl ratio.
-const FITTED_LOW_SWIRL_DIR: &str = "calibration/fitted";
+/// The title of the demo's synthetic free flight: made by the simulator
+/// from the Test 2 case, rendered, tracked, and flown again (its own
+/// title, not the case's, which names the study's Test 2).
+const SIMFLIGHT_TITLE: &str =
+    "Synthetic free flight: the Test 2 sphere simulated, rendered and tracked";
 
 /// Members of the demo's turbulent ensembles.
 const DEMO_ENSEMBLE: &str = "300";
@@ -195,6 +201,7 @@ fn compare_experiments(
             thesis.join("test1.toml"),
             true,
             None,
+            None,
         ),
         (
             "test1-printed",
@@ -202,12 +209,14 @@ fn compare_experiments(
             thesis.join("test1.toml"),
             false,
             printed,
+            None,
         ),
         (
             "test2",
             thesis.join("test2.csv"),
             thesis.join("test2.toml"),
             true,
+            None,
             None,
         ),
         (
@@ -216,6 +225,7 @@ fn compare_experiments(
             thesis.join("test2.toml"),
             false,
             printed,
+            None,
         ),
         // Made by the simulator in the as-printed vortex: flown in it again.
         (
@@ -224,6 +234,7 @@ fn compare_experiments(
             thesis.join("test2.toml"),
             false,
             printed,
+            Some(SIMFLIGHT_TITLE),
         ),
     ];
     // The study's finals (measured landing time and speed) from its batch.
@@ -239,7 +250,7 @@ fn compare_experiments(
                 velocity_mps: e.final_velocity_mps,
             })
     };
-    for (name, exp, case, band, vortex) in cases {
+    for (name, exp, case, band, vortex, title) in cases {
         let mut words: Vec<String> = vec![
             "compare".into(),
             "--case".into(),
@@ -267,6 +278,9 @@ fn compare_experiments(
             finals_of(&exp),
         )?;
         let mut run = run;
+        if let Some(t) = title {
+            run.name = t.to_string();
+        }
         if vortex.is_some() {
             run.name = format!("{} [as-printed vortex]", run.name);
         }
@@ -309,7 +323,11 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
     // As printed (the default folder), then the low-swirl vortices fitted
     // to both tables (in-sample: see the README for the cross-validated figures).
     for (dir, suffix, note) in [
-        ("calibration", "", "as-printed low-swirl vortices"),
+        (
+            super::model_args::DEFAULT_VORTEX_DIR,
+            "",
+            "as-printed low-swirl vortices",
+        ),
         (
             FITTED_LOW_SWIRL_DIR,
             "-fitted",
@@ -351,9 +369,6 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut plan = PathPlan::new();
     plan.read_tree(&a.samples).write_dir(&a.out);
-    if Path::new(CALIBRATION_DIR).is_dir() {
-        plan.read_tree(CALIBRATION_DIR);
-    }
     plan.check()?;
     // Outputs stay only if the whole demo succeeds.
     let guard = OutputDir::open(&a.out)?;

@@ -33,16 +33,20 @@ pub mod bench;
 pub mod bench_fit;
 pub mod bench_sim;
 pub mod calibrate;
+pub mod calibration;
 pub mod compare;
 pub mod demo;
 pub mod detect_args;
 pub mod detect_grid;
 pub mod detect_object;
 pub mod exit;
+pub mod export;
 pub mod fit;
 pub mod format;
 pub mod hang;
+pub mod import;
 pub mod model_args;
+pub mod pixel_args;
 pub mod report;
 pub mod scale;
 pub mod simulate;
@@ -60,6 +64,9 @@ use std::process::ExitCode;
 /// pixel logs into a 3D track in the vortex frame, `validate-stereo` a
 /// hanging-object track against hand measurements. `synth` makes scenes with
 /// known truth; `demo` runs the whole chain on the bundled samples.
+/// `import dltdv8|argus` reads other digitising tools' 2D points into pixel
+/// logs, `export dltdv8` writes tracks and logs in DLTdv8's layout;
+/// `calibration list|export` shows the calibration files built in.
 #[derive(Debug, Parser)]
 #[command(name = "debristrack", version, about, long_about, max_term_width = 100)]
 struct Cli {
@@ -71,6 +78,7 @@ struct Cli {
 enum Command {
     Demo(demo::Args),
     Calibrate(calibrate::Args),
+    Calibration(calibration::Args),
     Track(track::Args),
     DetectGrid(detect_grid::Args),
     DetectObject(detect_object::ObjectArgs),
@@ -82,6 +90,8 @@ enum Command {
     Hang(hang::Args),
     Fit(fit::Args),
     Report(report::Args),
+    Import(import::Args),
+    Export(export::Args),
     Scale(scale::ScaleArgs),
     Swirl(scale::SwirlArgs),
     Bench(bench::Args),
@@ -110,6 +120,7 @@ pub fn main() -> ExitCode {
         Command::Demo(a) => demo::run(a),
         Command::Fit(a) => fit::run(a),
         Command::Calibrate(a) => calibrate::run(a),
+        Command::Calibration(a) => calibration::run(a),
         Command::Track(a) => track::run(a),
         Command::DetectGrid(a) => detect_grid::run(a),
         Command::DetectObject(a) => detect_object::run_object(a),
@@ -120,6 +131,8 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => compare::run(a),
         Command::Hang(a) => hang::run(a),
         Command::Report(a) => report::run(a),
+        Command::Import(a) => import::run(a),
+        Command::Export(a) => export::run(a),
         Command::Scale(a) => scale::run_scale(a),
         Command::Swirl(a) => scale::run_swirl(a),
         Command::Bench(a) => bench::run(a),

@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 /// stand side by side (each item's name ends in its vortex file's name).
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n  final_time_s = 0.400                # optional: measured landing time, s (default: the last frame)\n  final_velocity_mps = 4.8            # optional: measured landing speed, m/s (default: the last two points)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --vortex calibration/vortex-vane5-fitted.toml --baseline-vortex calibration/vortex-vane5.toml --out report-fitted"
+    after_help = "Batch file (unknown keys are errors; paths are relative to the batch file's folder):\n  title = \"Crawford 2012 Tests 1 and 2\"\n  [[experiment]]\n  name = \"Test 1\"                     # optional: default the case's name\n  title = \"Test 1: 25.4 mm sphere\"     # optional: report heading (default: the name)\n  file = \"samples/thesis/test1.csv\"   # track CSV or radial-location series\n  case = \"test1.toml\"                 # optional: object and start (default: the flags)\n  final_time_s = 0.400                # optional: measured landing time, s (default: the last frame)\n  final_velocity_mps = 4.8            # optional: measured landing speed, m/s (default: the last two points)\n\nExamples:\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --out report-test1\n  debristrack report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --ensemble 200 --seed 1 --out report-test1 --force\n  debristrack report --batch tests.toml --ensemble 500 --out report-tests\n  debristrack report --batch samples/thesis/tests.toml --baseline-vortex built-in:vortex-vane5 --out report-fitted"
 )]
 pub struct Args {
     /// A measured trajectory (track CSV or radial-location series); repeat for several.
@@ -56,8 +56,9 @@ pub struct Args {
     pub title: Option<String>,
     /// Also fly every experiment in this vortex and show it beside the
     /// --vortex model (e.g. the as-printed vortex beside a fitted one).
-    #[arg(long, value_name = "V.toml")]
-    pub baseline_vortex: Option<PathBuf>,
+    /// A TOML file or `built-in:NAME` (e.g. built-in:vortex-vane5).
+    #[arg(long, value_name = "V.toml", value_parser = debristrack::io::parse_source)]
+    pub baseline_vortex: Option<debristrack::io::CalibrationSource>,
     #[command(flatten)]
     pub flight: FlightArgs,
 }
@@ -66,6 +67,7 @@ pub struct Args {
 /// file, and the object flags (with the case file resolved).
 struct Job {
     name: Option<String>,
+    title: Option<String>,
     file: PathBuf,
     object: ObjectArgs,
     finals: MeasuredFinals,
@@ -83,6 +85,7 @@ fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Jo
             }
             Job {
                 name: e.name,
+                title: e.title,
                 file: e.file,
                 object: o,
                 finals: MeasuredFinals {
@@ -119,6 +122,7 @@ pub fn run(a: Args) -> Result<()> {
                 .iter()
                 .map(|f| Job {
                     name: None,
+                    title: None,
                     file: f.clone(),
                     object: a.flight.object.clone(),
                     finals: MeasuredFinals::default(),
@@ -129,7 +133,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let mut plan = PathPlan::new();
     plan.read_opt(a.batch.as_ref())
-        .read_opt(a.baseline_vortex.as_ref())
+        .read_opt(a.baseline_vortex.as_ref().and_then(|b| b.path()))
         .write_dir(&a.out);
     a.flight.add_inputs(&mut plan);
     for job in &jobs {
@@ -142,8 +146,8 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(b) = &a.baseline_vortex {
         let mut m = a.flight.model.clone();
         m.vortex = b.clone();
-        models[0].1 = Some(stem(&a.flight.model.vortex));
-        models.push((m, Some(stem(b))));
+        models[0].1 = Some(a.flight.model.vortex.stem());
+        models.push((m, Some(b.stem())));
     }
     let mut item_jobs: Vec<&Job> = Vec::new();
     for job in &jobs {
@@ -164,7 +168,7 @@ pub fn run(a: Args) -> Result<()> {
                 job.finals,
             )
             .with_context(|| format!("experiment {}", job.file.display()))?;
-            if let Some(n) = &job.name {
+            if let Some(n) = job.title.as_ref().or(job.name.as_ref()) {
                 item.name = n.clone();
             }
             if let Some(l) = label {
@@ -174,7 +178,7 @@ pub fn run(a: Args) -> Result<()> {
             if let Some(c) = &job.object.case {
                 extra.push(format!("case file: {}", c.display()));
             }
-            extra.push(format!("vortex file: {}", model.vortex.display()));
+            extra.push(format!("vortex file: {}", model.vortex));
             if let Some(b) = &a.batch {
                 extra.push(format!("batch file: {}", b.display()));
             }

@@ -5,7 +5,8 @@ use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::{
-    read_grid_dots, read_rig, write_track_header, write_track_row, Output, PathPlan, PixelLogReader,
+    read_grid_dots, read_rig_source, write_track_header, write_track_row, Output, PathPlan,
+    PixelLogReader,
 };
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
@@ -51,12 +52,13 @@ pub enum MappingArg {
 /// track: discard them, or use -o.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  debristrack track --rig calibration/rig.toml \\\n    --grid1 samples/hanging/grid1.csv --grid2 samples/hanging/grid2.csv \\\n    --log1 samples/hanging/log1.csv --log2 samples/hanging/log2.csv \\\n    --sync1 17 --sync2 42 --stride 5 -o hanging-track.csv"
+    after_help = "Example:\n  debristrack track \\\n    --grid1 samples/hanging/grid1.csv --grid2 samples/hanging/grid2.csv \\\n    --log1 samples/hanging/log1.csv --log2 samples/hanging/log2.csv \\\n    --sync1 17 --sync2 42 --stride 5 -o hanging-track.csv"
 )]
 pub struct Args {
-    /// Rig file (frame rate, baseline d, grid distance l, camera positions).
-    #[arg(long, value_name = "R.toml")]
-    pub rig: PathBuf,
+    /// Rig file (frame rate, baseline d, grid distance l, camera
+    /// positions), or `built-in:rig` (the default: the study's rig).
+    #[arg(long, value_name = "R.toml", default_value = "built-in:rig", value_parser = debristrack::io::parse_source)]
+    pub rig: debristrack::io::CalibrationSource,
     /// Camera 1's grid-dot file (d_m,h_m,u_px,v_px).
     #[arg(long, value_name = "G1.csv")]
     pub grid1: PathBuf,
@@ -90,6 +92,9 @@ pub struct Args {
     /// Print no summary on stderr.
     #[arg(short, long)]
     pub quiet: bool,
+    /// The pixel logs' convention (the grid files are always `corner`).
+    #[command(flatten)]
+    pub pixels: super::pixel_args::PixelConventionArgs,
 }
 
 /// The checked configuration of a `track` run.
@@ -101,6 +106,8 @@ pub struct TrackRun {
     pub grids: [GridMapper; 2],
     /// Pixel logs.
     pub logs: [PathBuf; 2],
+    /// The pixel logs' convention.
+    pub log_convention: debristrack::io::pixel_convention::PixelConvention,
     /// Track settings.
     pub config: TrackConfig,
     /// Output file, or stdout.
@@ -123,15 +130,16 @@ impl TrackRun {
             MethodArg::Midpoint => Method::Midpoint,
             MethodArg::Thesis => Method::Thesis,
         };
-        let rig = read_rig(&a.rig)?;
+        let rig = read_rig_source(&a.rig)?;
         if method == Method::Thesis && !rig.is_canonical() {
             return Err(usage(format!(
                 "{}: --method thesis needs the canonical rig (camera 1 at the origin, camera 2 at (d, 0, 0)); use --method midpoint",
-                a.rig.display()
+                a.rig
             )));
         }
         let mut plan = PathPlan::new();
-        for input in [&a.rig, &a.grid1, &a.grid2, &a.log1, &a.log2] {
+        plan.read_source(&a.rig);
+        for input in [&a.grid1, &a.grid2, &a.log1, &a.log2] {
             plan.read(input);
         }
         plan.write(a.output.as_ref()).check()?;
@@ -139,6 +147,7 @@ impl TrackRun {
             rig,
             grids: [load_grid(&a.grid1)?, load_grid(&a.grid2)?],
             logs: [a.log1.clone(), a.log2.clone()],
+            log_convention: a.pixels.pixel_convention,
             config: TrackConfig {
                 sync1: a.sync1,
                 sync2: a.sync2,
@@ -155,8 +164,8 @@ impl TrackRun {
 
     /// Build the track and write it; returns the summary.
     pub fn execute(&self) -> Result<TrackSummary> {
-        let log1 = PixelLogReader::open(&self.logs[0])?;
-        let log2 = PixelLogReader::open(&self.logs[1])?;
+        let log1 = PixelLogReader::open(&self.logs[0])?.with_convention(self.log_convention);
+        let log2 = PixelLogReader::open(&self.logs[1])?.with_convention(self.log_convention);
         let mut out = Output::create(self.output.as_deref())?;
         write_track_header(out.writer(), true)?;
         let summary = build_track(

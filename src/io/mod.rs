@@ -18,6 +18,7 @@
 
 pub mod batch;
 pub mod bounded;
+pub mod builtin;
 pub mod case_toml;
 pub mod cleanup;
 pub mod csv;
@@ -29,18 +30,20 @@ pub mod grid_csv;
 pub mod output;
 pub mod output_dir;
 pub mod paths;
+pub mod pixel_convention;
 pub mod pixel_log;
 pub mod rig_file;
 pub mod toml_error;
 pub mod track_csv;
 
+pub use builtin::{parse_source, CalibrationSource};
 pub use csv::{CsvError, CsvReader};
 pub use grid_csv::{read_grid_dots, write_grid_dots};
 pub use output::{Output, OutputError};
 pub use output_dir::OutputDir;
 pub use paths::PathPlan;
 pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
-pub use rig_file::{read_rig, RigFileError};
+pub use rig_file::{read_rig, read_rig_source, RigFileError};
 pub use track_csv::{
     read_track_points, write_track_header, write_track_row, StereoCols, TrackPoint, TrackRow,
 };
