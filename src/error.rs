@@ -142,8 +142,19 @@ input_fault_always!(
     crate::wind::WindError,
     crate::aero::AeroError,
     crate::detect::dots::DetectGridError,
-    crate::detect::frames::FramesError,
 );
+
+impl InputFault for crate::detect::frames::FramesError {
+    /// Every frame fault is the input's, except ffmpeg missing or failing to
+    /// start (the machine's).
+    fn is_input_fault(&self) -> bool {
+        use crate::detect::frames::{FramesError, VideoError};
+        !matches!(
+            self,
+            FramesError::Video(VideoError::FfmpegMissing { .. } | VideoError::Spawn { .. })
+        )
+    }
+}
 
 impl InputFault for crate::io::OutputError {
     fn is_input_fault(&self) -> bool {
@@ -213,6 +224,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         return Some(v);
     }
     try_types!(
+        crate::detect::frames::FramesError,
         crate::io::OutputError,
         crate::sim::SimError,
         crate::compare::CompareError,

@@ -5,8 +5,7 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    brightness_trace, build_median_background, detect_objects, find_switch_off, list_frames,
-    load_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    find_switch_off, load_background, FrameSource, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -22,9 +21,11 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 
 /// Find the debris object in a camera's frames and write its pixel log.
 ///
-/// Frames are PNG or JPEG files whose names carry the frame number
-/// (frame_00123.png, 00123.jpg; the last run of digits counts, at most
-/// i64::MAX), in any order. The background is --background (e.g. an empty
+/// Frames are a folder of PNG or JPEG files whose names carry the frame
+/// number (frame_00123.png, 00123.jpg; the last run of digits counts, at
+/// most i64::MAX), in any order, or a video file (.mp4, .avi, .mov, .mkv,
+/// .m4v, .webm) decoded by ffmpeg (Debian package ffmpeg), whose frames are
+/// numbered from --first-frame. The background is --background (e.g. an empty
 /// frame) or the per-pixel median of up to 15 frames spread over the
 /// sequence (all of them when there are fewer; the summary on stderr states
 /// the count). The object is
@@ -36,12 +37,14 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 /// Output: the pixel log frame,u_px,v_px.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  debristrack detect-object --frames samples/rendered/frames1 -o log1.csv"
+    after_help = "Examples:\n  debristrack detect-object --frames samples/rendered/frames1 -o log1.csv\n  debristrack detect-object --frames camera1.mp4 --first-frame 12 --exclude 0,0,30,30 -o log1.csv"
 )]
 pub struct ObjectArgs {
-    /// Folder of frames.
-    #[arg(long, value_name = "DIR")]
+    /// Folder of frames, or a video file.
+    #[arg(long, value_name = "DIR|VIDEO")]
     pub frames: PathBuf,
+    #[command(flatten)]
+    pub first: FirstFrameArg,
     /// Background image (default: per-pixel median of the frames).
     #[arg(long, value_name = "IMG")]
     pub background: Option<PathBuf>,
@@ -77,18 +80,53 @@ pub struct ObjectArgs {
 /// per frame as CSV frame,brightness.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Example:\n  debristrack detect-sync --frames samples/rendered/frames1 --roi 8,8,24,24"
+    after_help = "Examples:\n  debristrack detect-sync --frames samples/rendered/frames1 --roi 8,8,24,24\n  debristrack detect-sync --frames camera1.avi --first-frame 12 --roi 8,8,12,12"
 )]
 pub struct SyncArgs {
-    /// Folder of frames.
-    #[arg(long, value_name = "DIR")]
+    /// Folder of frames, or a video file.
+    #[arg(long, value_name = "DIR|VIDEO")]
     pub frames: PathBuf,
+    #[command(flatten)]
+    pub first: FirstFrameArg,
     /// The light's region X,Y,W,H (pixels).
     #[arg(long, value_name = "X,Y,W,H", value_parser = parse_region)]
     pub roi: Roi,
     /// Also write the brightness trace (CSV frame,brightness).
     #[arg(long, value_name = "OUT.csv")]
     pub trace: Option<PathBuf>,
+}
+
+/// The frame number of a video's first frame.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct FirstFrameArg {
+    /// Frame number of a video's first decoded frame; the i-th frame
+    /// (0-based) is N + i. Only for a video (a folder's frames are numbered
+    /// by their file names). Default 0.
+    #[arg(long, value_name = "N")]
+    pub first_frame: Option<i64>,
+}
+
+impl FirstFrameArg {
+    /// Open `path` as frames, refusing --first-frame for a folder.
+    pub fn open(&self, path: &std::path::Path) -> Result<FrameSource> {
+        let source = FrameSource::open(path, self.first_frame.unwrap_or(0))?;
+        if self.first_frame.is_some() && !source.is_video() {
+            return Err(usage(format!(
+                "--first-frame is for a video; the frames of folder {} are numbered by their file names",
+                path.display()
+            )));
+        }
+        Ok(source)
+    }
+}
+
+/// Declare a frame source's inputs in `plan`.
+pub fn plan_frames<'a>(plan: &'a mut PathPlan, source: &FrameSource) -> &'a mut PathPlan {
+    if source.is_video() {
+        plan.read(source.path())
+    } else {
+        plan.read_dir(source.path(), source.files().iter().map(|f| &f.path))
+    }
 }
 
 fn progress_bar(len: usize) -> ProgressBar {
@@ -108,15 +146,16 @@ fn progress_bar(len: usize) -> ProgressBar {
 /// Write `DIR/overlay_NNNNN.png` for every hit: the frame with a red cross.
 fn write_overlays(
     dir: &std::path::Path,
-    frames: &[debristrack::detect::frames::FrameFile],
+    frames: &FrameSource,
     hits: &[(i64, [f64; 2])],
 ) -> Result<()> {
-    for (frame, [u, v]) in hits {
-        let Some(f) = frames.iter().find(|f| f.frame == *frame) else {
-            continue;
+    let wanted: Vec<i64> = hits.iter().map(|h| h.0).collect();
+    frames.for_frames(&wanted, |frame, gray| -> Result<()> {
+        let Ok(i) = hits.binary_search_by_key(&frame, |h| h.0) else {
+            return Ok(());
         };
-        let gray = super::detect_args::read_gray(&f.path)?;
-        let rgb = debristrack::detect::frames::draw_hit_overlay(&gray, [*u, *v]);
+        let [u, v] = hits[i].1;
+        let rgb = debristrack::detect::frames::draw_hit_overlay(gray, [u, v]);
         let mut bytes = Vec::new();
         rgb.write_to(
             &mut std::io::Cursor::new(&mut bytes),
@@ -125,15 +164,15 @@ fn write_overlays(
         let mut out = Output::create(Some(&dir.join(format!("overlay_{frame:05}.png"))))?;
         out.writer().write_all(&bytes)?;
         out.finish()?;
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Run `detect-object`.
 pub fn run_object(a: ObjectArgs) -> Result<()> {
-    let frames = list_frames(&a.frames)?;
+    let frames = a.first.open(&a.frames)?;
     let mut plan = PathPlan::new();
-    plan.read_dir(&a.frames, frames.iter().map(|f| &f.path))
+    plan_frames(&mut plan, &frames)
         .read_opt(a.background.as_ref())
         .write(a.output.as_ref());
     if let Some(d) = &a.overlays {
@@ -143,7 +182,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     let (background, background_text) = match &a.background {
         Some(p) => (load_background(p)?, p.display().to_string()),
         None => {
-            let m = build_median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?;
+            let m = frames.median_background(DEFAULT_BACKGROUND_SAMPLES)?;
             if m.frames_used < MIN_MEDIAN_FRAMES {
                 errln!(
                     "detect-object: warning: the background is the median of only {} frame(s) (fewer than {MIN_MEDIAN_FRAMES}), so it holds the object itself; give --background (e.g. an empty frame)",
@@ -173,7 +212,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         return Err(usage("--min-area is larger than --max-area"));
     }
     let bar = progress_bar(frames.len());
-    let run = detect_objects(&frames, &background, &opts, a.strict, &|n| {
+    let run = frames.detect_objects(&background, &opts, a.strict, &|n| {
         bar.set_position(n as u64)
     })?;
     bar.finish_and_clear();
@@ -213,12 +252,11 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
 
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
-    let frames = list_frames(&a.frames)?;
-    PathPlan::new()
-        .read_dir(&a.frames, frames.iter().map(|f| &f.path))
+    let frames = a.first.open(&a.frames)?;
+    plan_frames(&mut PathPlan::new(), &frames)
         .write(a.trace.as_ref())
         .check()?;
-    let trace = brightness_trace(&frames, a.roi)?;
+    let trace = frames.brightness_trace(a.roi)?;
     let sync = find_switch_off(&trace)?;
     if let Some(t) = &a.trace {
         let mut out = Output::create(Some(t))?;

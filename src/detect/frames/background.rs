@@ -14,6 +14,22 @@ pub const DEFAULT_BACKGROUND_SAMPLES: usize = 15;
 /// Largest number of frames used for a median background.
 const MAX_BACKGROUND_SAMPLES: usize = 63;
 
+/// Indices of the frames a median background of up to `max_samples`
+/// frames samples from a sequence of `len` frames: evenly spread, first
+/// and last included (the middle one for a single sample); `max_samples`
+/// is clamped to `1..=63`. Empty for `len == 0`.
+pub(crate) fn sample_indices(len: usize, max_samples: usize) -> Vec<usize> {
+    if len == 0 {
+        return Vec::new();
+    }
+    let n = max_samples.clamp(1, MAX_BACKGROUND_SAMPLES).min(len);
+    if n == 1 {
+        vec![len / 2]
+    } else {
+        (0..n).map(|i| i * (len - 1) / (n - 1)).collect()
+    }
+}
+
 /// Loads a background image from a file (e.g. the grid picture or an empty
 /// frame), converted to 8-bit gray.
 ///
@@ -65,16 +81,10 @@ pub fn build_median_background(
     if frames.is_empty() {
         return Err(FramesError::NoFrames);
     }
-    let n = max_samples
-        .clamp(1, MAX_BACKGROUND_SAMPLES)
-        .min(frames.len());
-    let picks: Vec<&FrameFile> = if n == 1 {
-        vec![&frames[frames.len() / 2]]
-    } else {
-        (0..n)
-            .map(|i| &frames[i * (frames.len() - 1) / (n - 1)])
-            .collect()
-    };
+    let picks: Vec<&FrameFile> = sample_indices(frames.len(), max_samples)
+        .into_iter()
+        .map(|i| &frames[i])
+        .collect();
     // An unreadable sampled frame is left out of the median (the folder run
     // reports it, or fails on it with `strict`); only when none decodes is
     // that an error.

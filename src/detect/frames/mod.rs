@@ -1,5 +1,5 @@
 //! Frame-sequence processing for the stereo cameras: listing numbered image
-//! files, building a background model, detecting the (single) moving debris
+//! files or decoding a video ([`FrameSource`]), building a background model, detecting the (single) moving debris
 //! object in each frame with a sub-pixel centroid, and locating the frame in
 //! which the synchronisation light switches off.
 //!
@@ -35,7 +35,9 @@ mod object;
 mod overlay;
 mod run;
 mod runs;
+mod source;
 mod sync;
+mod video;
 
 #[cfg(test)]
 mod tests;
@@ -54,9 +56,13 @@ pub use listing::{decode_frame, list_frames, FrameFile};
 pub use object::{detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold};
 pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
 pub use run::{detect_objects, detect_objects_sequential, ObjectRun};
+pub use source::{FrameSource, VIDEO_FRAMES_PER_THREAD};
 pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,
     DEFAULT_SWITCH_HOLD,
+};
+pub use video::{
+    is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE, VIDEO_EXTENSIONS,
 };
 
 /// A rectangular region of interest in pixels: columns `x..x + w`, rows
@@ -190,6 +196,15 @@ pub enum FramesError {
         height: u32,
         /// The image file, when known.
         path: Option<PathBuf>,
+    },
+    /// A video cannot be read (ffmpeg missing, file unreadable, frames lost).
+    #[error(transparent)]
+    Video(#[from] VideoError),
+    /// A file given as frames is neither a folder nor a video.
+    #[error("{} is neither a folder of frames nor a video ({})", path.display(), VIDEO_EXTENSIONS.map(|e| format!(".{e}")).join(", "))]
+    NotFrames {
+        /// The file.
+        path: PathBuf,
     },
     /// No frames were given.
     #[error("no frames given")]

@@ -1,6 +1,6 @@
 //! Object detection over a whole frame sequence, in parallel.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use image::GrayImage;
@@ -35,7 +35,8 @@ pub struct ObjectRun {
     pub bad_files: Vec<(PathBuf, String)>,
 }
 
-enum Outcome {
+/// What one frame gave.
+pub(crate) enum Outcome {
     Hit(i64, [f64; 2]),
     Skip(i64, String),
     Bad(PathBuf, String),
@@ -54,10 +55,22 @@ fn one(
         }
         Err(e) => return Err(e),
     };
-    match detect_object(&img, background, opts) {
-        Ok(hit) => Ok(Outcome::Hit(f.frame, to_log_convention(hit.centroid))),
+    judge_frame(f.frame, &img, background, opts, &f.path)
+}
+
+/// Runs [`detect_object`] on decoded frame `frame` (read from `path`, named
+/// in errors) and sorts the result into hit, skip or fault.
+pub(crate) fn judge_frame(
+    frame: i64,
+    img: &GrayImage,
+    background: &GrayImage,
+    opts: &ObjectOptions,
+    path: &Path,
+) -> Result<Outcome, FramesError> {
+    match detect_object(img, background, opts) {
+        Ok(hit) => Ok(Outcome::Hit(frame, to_log_convention(hit.centroid))),
         Err(NoObject::SizeMismatch { width, height, .. }) => Err(FramesError::SizeMismatch {
-            path: f.path.clone(),
+            path: path.to_path_buf(),
             width,
             height,
             expected_width: background.width(),
@@ -67,13 +80,13 @@ fn one(
             roi,
             width,
             height,
-            path: Some(f.path.clone()),
+            path: Some(path.to_path_buf()),
         }),
-        Err(reason) => Ok(Outcome::Skip(f.frame, reason.to_string())),
+        Err(reason) => Ok(Outcome::Skip(frame, reason.to_string())),
     }
 }
 
-fn check_roi(background: &GrayImage, opts: &ObjectOptions) -> Result<(), FramesError> {
+pub(crate) fn check_roi(background: &GrayImage, opts: &ObjectOptions) -> Result<(), FramesError> {
     let (w, h) = background.dimensions();
     let roi = opts.roi.unwrap_or(Roi::full(w, h));
     if roi.fits(w, h) {
@@ -88,7 +101,7 @@ fn check_roi(background: &GrayImage, opts: &ObjectOptions) -> Result<(), FramesE
     }
 }
 
-fn collect(outcomes: Vec<Outcome>) -> ObjectRun {
+pub(crate) fn collect(outcomes: Vec<Outcome>) -> ObjectRun {
     let mut run = ObjectRun::default();
     for o in outcomes {
         match o {
