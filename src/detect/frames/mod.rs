@@ -62,7 +62,8 @@ pub use sync::{
     DEFAULT_SWITCH_HOLD,
 };
 pub use video::{
-    is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE, VIDEO_EXTENSIONS,
+    is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE,
+    VIDEO_EXTENSIONS,
 };
 
 /// A rectangular region of interest in pixels: columns `x..x + w`, rows

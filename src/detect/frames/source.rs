@@ -21,9 +21,7 @@ use super::background::{build_median_background, median_of_images, sample_indice
 use super::run::{check_roi, collect, detect_objects, judge_frame};
 use super::sync::{brightness_trace, mean_in_roi};
 use super::video::{is_video_file, probe_video, VideoFrames, VideoInfo};
-use super::{
-    list_frames, FrameFile, FramesError, MedianBackground, ObjectOptions, ObjectRun, Roi,
-};
+use super::{list_frames, FrameFile, FramesError, MedianBackground, ObjectOptions, ObjectRun, Roi};
 
 /// Decoded video frames held per worker thread while the object is found
 /// in them (memory ≈ threads × this × frame size).

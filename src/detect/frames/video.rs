@@ -188,7 +188,11 @@ pub fn probe_video(path: &Path) -> Result<VideoInfo, VideoError> {
             trimmed(text.as_bytes())
         )));
     };
-    let side = |v: u64| u32::try_from(v).ok().filter(|&s| s > 0 && s <= MAX_VIDEO_SIDE_PX);
+    let side = |v: u64| {
+        u32::try_from(v)
+            .ok()
+            .filter(|&s| s > 0 && s <= MAX_VIDEO_SIDE_PX)
+    };
     let (Some(width), Some(height)) = (side(w), side(h)) else {
         return Err(unreadable(format!(
             "frame size {w}x{h} is outside 1..={MAX_VIDEO_SIDE_PX} px"
@@ -268,7 +272,8 @@ impl VideoFrames {
 
     /// The frame number of decode index `i`.
     fn number(&self, i: u64) -> i64 {
-        self.first_frame.saturating_add(i64::try_from(i).unwrap_or(i64::MAX))
+        self.first_frame
+            .saturating_add(i64::try_from(i).unwrap_or(i64::MAX))
     }
 
     /// Waits for ffmpeg at the end of its output and checks its verdict and
