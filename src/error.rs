@@ -142,6 +142,7 @@ input_fault_always!(
     crate::wind::WindError,
     crate::aero::AeroError,
     crate::detect::dots::DetectGridError,
+    crate::process::ExperimentError,
 );
 
 impl InputFault for crate::detect::frames::FramesError {

@@ -86,6 +86,7 @@ pub mod gridmap;
 pub mod interp;
 pub mod io;
 pub mod object;
+pub mod process;
 pub mod report;
 pub mod rig;
 pub mod rng;

@@ -250,6 +250,17 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     Ok(())
 }
 
+/// Write a sync light's brightness trace to `path` as CSV frame,brightness.
+pub fn write_trace(path: &std::path::Path, trace: &[(i64, f64)]) -> Result<()> {
+    let mut out = Output::create(Some(path))?;
+    writeln!(out.writer(), "frame,brightness")?;
+    for (f, b) in trace {
+        writeln!(out.writer(), "{f},{b:.3}")?;
+    }
+    out.finish()?;
+    Ok(())
+}
+
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
     let frames = a.first.open(&a.frames)?;
@@ -259,12 +270,7 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
     let trace = frames.brightness_trace(a.roi)?;
     let sync = find_switch_off(&trace)?;
     if let Some(t) = &a.trace {
-        let mut out = Output::create(Some(t))?;
-        writeln!(out.writer(), "frame,brightness")?;
-        for (f, b) in &trace {
-            writeln!(out.writer(), "{f},{b:.3}")?;
-        }
-        out.finish()?;
+        write_trace(t, &trace)?;
     }
     outln!("{}", sync.frame)?;
     errln!(

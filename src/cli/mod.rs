@@ -43,6 +43,8 @@ pub mod fit;
 pub mod format;
 pub mod hang;
 pub mod model_args;
+pub mod process;
+pub mod process_stages;
 pub mod report;
 pub mod scale;
 pub mod simulate;
@@ -82,6 +84,7 @@ enum Command {
     Hang(hang::Args),
     Fit(fit::Args),
     Report(report::Args),
+    Process(process::Args),
     Scale(scale::ScaleArgs),
     Swirl(scale::SwirlArgs),
     Bench(bench::Args),
@@ -120,6 +123,7 @@ pub fn main() -> ExitCode {
         Command::Compare(a) => compare::run(a),
         Command::Hang(a) => hang::run(a),
         Command::Report(a) => report::run(a),
+        Command::Process(a) => process::run(a),
         Command::Scale(a) => scale::run_scale(a),
         Command::Swirl(a) => scale::run_swirl(a),
         Command::Bench(a) => bench::run(a),

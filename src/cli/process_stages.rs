@@ -1,0 +1,274 @@
+//! The stages of `debristrack process`, each a call into its stage's
+//! library (the same calls `detect-grid`, `detect-sync`, `detect-object`,
+//! `track`, `compare` and `report` make), and the runner that skips a stage
+//! whose key is unchanged (see `debristrack::process::manifest`).
+
+use super::detect_args::{parse_anchor, parse_region};
+use super::exit::usage;
+use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
+use anyhow::Result;
+use debristrack::compare::CompareRun;
+use debristrack::detect::dots::{detect_grid, GridDetectOptions};
+use debristrack::detect::frames::{
+    find_switch_off, FrameSource, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+};
+use debristrack::gridmap::GridDot;
+use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
+use debristrack::process::{sync_mask, Located, StageKey, StageManifest, StageRecord};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What one stage did in this run.
+#[derive(Debug, Clone)]
+pub struct StageLine {
+    /// Stage name.
+    pub name: String,
+    /// Wall time, s, when it ran (None: unchanged, skipped).
+    pub seconds: Option<f64>,
+    /// What it found.
+    pub summary: String,
+}
+
+/// Runs stages into an output folder, skipping unchanged ones.
+pub struct Stages {
+    out: PathBuf,
+    old: StageManifest,
+    /// The manifest of this run.
+    pub new: StageManifest,
+    /// One line per stage, in order.
+    pub lines: Vec<StageLine>,
+}
+
+/// What a stage's work returns: its small result and its summary line.
+pub type StageDone = (Option<i64>, String);
+
+impl Stages {
+    /// A runner writing into `out`, reading the last run's manifest there.
+    pub fn new(out: &Path) -> Stages {
+        Stages {
+            out: out.to_path_buf(),
+            old: StageManifest::read(out),
+            new: StageManifest::default(),
+            lines: Vec::new(),
+        }
+    }
+
+    /// Path of output `name` in the folder.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.out.join(name)
+    }
+
+    /// Runs `work` unless stage `name` with `key` and `outputs` is unchanged;
+    /// returns the stage's small result (recorded or new).
+    pub fn run(
+        &mut self,
+        name: &str,
+        key: &StageKey,
+        outputs: &[&str],
+        work: impl FnOnce(&Stages) -> Result<StageDone>,
+    ) -> Result<Option<i64>> {
+        if let Some(r) = self.old.unchanged(&self.out, name, key).cloned() {
+            self.lines.push(StageLine {
+                name: name.into(),
+                seconds: None,
+                summary: r.summary.clone(),
+            });
+            let value = r.value;
+            self.new.stages.insert(name.into(), r);
+            return Ok(value);
+        }
+        let t0 = Instant::now();
+        let (value, summary) = work(self)?;
+        self.lines.push(StageLine {
+            name: name.into(),
+            seconds: Some(t0.elapsed().as_secs_f64()),
+            summary: summary.clone(),
+        });
+        self.new.stages.insert(
+            name.into(),
+            StageRecord {
+                key: key.hex(),
+                outputs: outputs.iter().map(|s| s.to_string()).collect(),
+                value,
+                summary,
+            },
+        );
+        Ok(value)
+    }
+
+    /// How many stages ran.
+    pub fn ran(&self) -> usize {
+        self.lines.iter().filter(|l| l.seconds.is_some()).count()
+    }
+}
+
+/// A region of the experiment file, its fault located.
+pub fn region_at(r: &Located) -> Result<Roi> {
+    parse_region(&r.text).map_err(|e| usage(format!("{}: {e}", r.at)))
+}
+
+/// Grid dots found in `image` from `anchor`, written to `out`.
+pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone> {
+    let a = parse_anchor(&anchor.text).map_err(|e| usage(format!("{}: {e}", anchor.at)))?;
+    let img = super::detect_args::read_gray(image)?;
+    let det = detect_grid(
+        &img,
+        &GridDetectOptions {
+            anchor_px: a.px,
+            anchor_grid_m: a.grid_m,
+            ..GridDetectOptions::default()
+        },
+    )?;
+    let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
+    let mut o = Output::create(Some(out))?;
+    write_grid_dots(&mut o, &dots)?;
+    o.finish()?;
+    Ok((
+        None,
+        format!(
+            "{} dots placed, {} not placed",
+            det.dots.len(),
+            det.rejected.len()
+        ),
+    ))
+}
+
+/// The sync light's switch-off frame; its brightness trace written to `out`.
+pub fn run_sync(frames: &FrameSource, roi: Roi, out: &Path) -> Result<StageDone> {
+    let trace = frames.brightness_trace(roi)?;
+    let sync = find_switch_off(&trace)?;
+    super::detect_object::write_trace(out, &trace)?;
+    Ok((
+        Some(sync.frame),
+        format!(
+            "light off from frame {} (on {:.1}, off {:.1})",
+            sync.frame, sync.on_level, sync.off_level
+        ),
+    ))
+}
+
+/// The object's pixel log, written to `out`; the sync light (grown by the
+/// mask margin) is left out of the search.
+pub fn run_object(
+    frames: &FrameSource,
+    sync_roi: Roi,
+    object_roi: Option<Roi>,
+    out: &Path,
+) -> Result<StageDone> {
+    let background = frames.median_background(DEFAULT_BACKGROUND_SAMPLES)?;
+    let mut opts = ObjectOptions {
+        roi: object_roi,
+        ..ObjectOptions::default()
+    };
+    opts.exclude.push(sync_mask(sync_roi));
+    let run = frames.detect_objects(&background.image, &opts, false, &|_| {})?;
+    let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
+    let mut o = Output::create(Some(out))?;
+    write_pixel_log(&mut o, &obs)?;
+    o.finish()?;
+    let ambiguous = run
+        .skipped
+        .iter()
+        .filter(|(_, why)| why.starts_with("ambiguous"))
+        .count();
+    Ok((
+        None,
+        format!(
+            "{} of {} frames with the object, {} without, {} of them ambiguous, {} unreadable",
+            run.hits.len(),
+            frames.len(),
+            run.skipped.len(),
+            ambiguous,
+            run.bad_files.len()
+        ),
+    ))
+}
+
+/// Inputs of the track stage.
+pub struct TrackInputs<'a> {
+    /// Rig file.
+    pub rig: &'a Path,
+    /// Grid CSVs.
+    pub grids: [PathBuf; 2],
+    /// Pixel logs.
+    pub logs: [PathBuf; 2],
+    /// Sync frames.
+    pub syncs: [i64; 2],
+    /// Frame stride.
+    pub stride: u32,
+}
+
+/// The 3D track, written to `out` (midpoint triangulation, local mapping:
+/// the defaults of `track`).
+pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
+    let args = TrackArgs {
+        rig: t.rig.to_path_buf(),
+        grid1: t.grids[0].clone(),
+        grid2: t.grids[1].clone(),
+        log1: t.logs[0].clone(),
+        log2: t.logs[1].clone(),
+        sync1: t.syncs[0],
+        sync2: t.syncs[1],
+        stride: t.stride,
+        method: MethodArg::Midpoint,
+        mapping: MappingArg::Local,
+        output: Some(out.to_path_buf()),
+        quiet: true,
+    };
+    let s = TrackRun::from_args(&args)?.execute()?;
+    Ok((
+        None,
+        format!(
+            "{} rows, mean ray miss {:.2} mm (sync frames {} and {})",
+            s.rows, s.miss_mean_mm, t.syncs[0], t.syncs[1]
+        ),
+    ))
+}
+
+/// The compare flags, parsed from words so that every default is the CLI's.
+#[derive(Debug, clap::Parser)]
+struct CompareFlags {
+    #[command(flatten)]
+    flight: super::model_args::FlightArgs,
+}
+
+/// The words of the comparison's flags: the case, every model default.
+pub fn compare_words(case: &Path) -> Vec<String> {
+    vec![
+        "compare".into(),
+        "--case".into(),
+        case.display().to_string(),
+    ]
+}
+
+/// The track flown by the simulator from the case and compared.
+pub fn build_comparison(case: &Path, track: &Path) -> Result<CompareRun> {
+    use clap::Parser;
+    let f = CompareFlags::try_parse_from(compare_words(case)).map_err(|e| usage(e.to_string()))?;
+    super::compare::build_run(
+        "experiment",
+        track,
+        &f.flight.object,
+        &f.flight.start,
+        &f.flight.model,
+        &f.flight.ensemble,
+    )
+}
+
+/// The comparison written as Markdown and CSV.
+pub fn write_comparison(run: &CompareRun, md: &Path, csv: &Path) -> Result<StageDone> {
+    use debristrack::compare::format;
+    for (path, text) in [(md, format::markdown(run)), (csv, format::csv(run))] {
+        let mut o = Output::create(Some(path))?;
+        o.writer().write_all(text.as_bytes())?;
+        o.finish()?;
+    }
+    let c = &run.comparison;
+    Ok((
+        None,
+        format!(
+            "mean |% diff| {:.1} %, final time {:.3} s simulated vs {:.3} s measured",
+            c.mean_abs_percent, c.final_time.numerical, c.final_time.experimental
+        ),
+    ))
+}

@@ -1,0 +1,254 @@
+//! The experiment file of `debristrack process`: one TOML naming the rig,
+//! the simulator's case, and per camera the grid (a picture with its anchor
+//! dot, or a grid CSV), the frames (a folder or a video), the sync-light
+//! region and the object's search region. [`read_experiment`] checks its
+//! shape (unknown keys are errors, faults carry file:line:column) and
+//! resolves every path against the file's folder.
+//!
+//! The anchor and region texts are kept as written, with their places, for
+//! the caller's parsers (the command line's `U,V=D,H` and `X,Y,W,H` forms).
+//! No thesis equation.
+
+use crate::error::Location;
+use crate::io::toml_error::{line_col, parse_toml_file, read_toml_text, TomlFileError};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+use toml::Spanned;
+
+/// The output folder when the file names none (beside the file).
+pub const DEFAULT_OUTPUT_DIR: &str = "process-output";
+
+/// A bad experiment file.
+#[derive(Debug, Error)]
+pub enum ExperimentError {
+    /// The file cannot be read, or its TOML does not deserialise (a missing
+    /// camera, an unknown key, a wrong type).
+    #[error(transparent)]
+    File(#[from] TomlFileError),
+    /// A camera names both or neither of `grid_image` and `grid_csv`, or a
+    /// grid picture without its anchor.
+    #[error("{at}: [{camera}] {why}")]
+    Grid {
+        /// Where: the camera's table.
+        at: Box<Location>,
+        /// `camera1` or `camera2`.
+        camera: &'static str,
+        /// What is wrong.
+        why: &'static str,
+    },
+    /// A stride of 0.
+    #[error("{at}: [track] stride = 0: must be at least 1")]
+    Stride {
+        /// Where the value sits.
+        at: Box<Location>,
+    },
+}
+
+/// A text of the file and where it sits.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Located {
+    /// The text as written.
+    pub text: String,
+    /// File, line and column.
+    pub at: Location,
+}
+
+/// Where a camera's grid dots come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GridSource {
+    /// A grid picture and the anchor dot `U,V=D,H`.
+    Image {
+        /// The picture.
+        path: PathBuf,
+        /// The anchor as written.
+        anchor: Located,
+    },
+    /// A grid-dot CSV made earlier.
+    Csv(PathBuf),
+}
+
+/// One camera of an experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Camera {
+    /// `camera1` or `camera2`.
+    pub name: &'static str,
+    /// The grid dots' source.
+    pub grid: GridSource,
+    /// A folder of frames or a video file.
+    pub frames: PathBuf,
+    /// Frame number of a video's first frame (0 unless given).
+    pub first_frame: i64,
+    /// The sync light's region `X,Y,W,H` as written.
+    pub sync_roi: Located,
+    /// The object's search region `X,Y,W,H`, when given.
+    pub object_roi: Option<Located>,
+}
+
+/// A checked experiment file, every path resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Experiment {
+    /// The file.
+    pub path: PathBuf,
+    /// The rig file.
+    pub rig: PathBuf,
+    /// The simulator's case file.
+    pub case: PathBuf,
+    /// The output folder.
+    pub output: PathBuf,
+    /// Frame stride of the track.
+    pub stride: u32,
+    /// The two cameras.
+    pub cameras: [Camera; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExperimentToml {
+    rig: PathBuf,
+    case: PathBuf,
+    output: Option<PathBuf>,
+    camera1: Spanned<CameraToml>,
+    camera2: Spanned<CameraToml>,
+    #[serde(default)]
+    track: TrackToml,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraToml {
+    grid_image: Option<PathBuf>,
+    grid_csv: Option<PathBuf>,
+    anchor: Option<Spanned<String>>,
+    frames: PathBuf,
+    first_frame: Option<i64>,
+    sync_roi: Spanned<String>,
+    object_roi: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct TrackToml {
+    stride: Option<Spanned<u32>>,
+}
+
+/// Reads and checks the experiment file at `path`.
+///
+/// # Errors
+/// [`ExperimentError`], located in the file.
+pub fn read_experiment(path: &Path) -> Result<Experiment, ExperimentError> {
+    let text = read_toml_text(path)?;
+    parse_experiment(path, &text)
+}
+
+/// Parses experiment `text`, named `path` (whose folder anchors relative
+/// paths).
+///
+/// # Errors
+/// As [`read_experiment`].
+pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, ExperimentError> {
+    let t: ExperimentToml = parse_toml_file(path, text)?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let at = |span: std::ops::Range<usize>| {
+        let (line, column) = line_col(text, span.start);
+        Location::new(path, line, column)
+    };
+    let located = |s: &Spanned<String>| Located {
+        text: s.get_ref().clone(),
+        at: at(s.span()),
+    };
+    let camera = |name: &'static str, c: &Spanned<CameraToml>| -> Result<Camera, ExperimentError> {
+        let fault = |why| ExperimentError::Grid {
+            at: Box::new(at(c.span())),
+            camera: name,
+            why,
+        };
+        let v = c.get_ref();
+        let grid = match (&v.grid_image, &v.grid_csv, &v.anchor) {
+            (Some(img), None, Some(anchor)) => GridSource::Image {
+                path: base.join(img),
+                anchor: located(anchor),
+            },
+            (Some(_), None, None) => return Err(fault("grid_image needs anchor = \"U,V=D,H\"")),
+            (None, Some(csv), _) => GridSource::Csv(base.join(csv)),
+            (Some(_), Some(_), _) => return Err(fault("give grid_image or grid_csv, not both")),
+            (None, None, _) => {
+                return Err(fault(
+                    "give grid_image (with anchor) or grid_csv for the grid dots",
+                ))
+            }
+        };
+        Ok(Camera {
+            name,
+            grid,
+            frames: base.join(&v.frames),
+            first_frame: v.first_frame.unwrap_or(0),
+            sync_roi: located(&v.sync_roi),
+            object_roi: v.object_roi.as_ref().map(located),
+        })
+    };
+    let stride = match &t.track.stride {
+        Some(s) if *s.get_ref() == 0 => {
+            return Err(ExperimentError::Stride {
+                at: Box::new(at(s.span())),
+            })
+        }
+        Some(s) => *s.get_ref(),
+        None => 1,
+    };
+    Ok(Experiment {
+        path: path.to_path_buf(),
+        rig: base.join(&t.rig),
+        case: base.join(&t.case),
+        output: base.join(t.output.as_deref().unwrap_or(Path::new(DEFAULT_OUTPUT_DIR))),
+        stride,
+        cameras: [
+            camera("camera1", &t.camera1)?,
+            camera("camera2", &t.camera2)?,
+        ],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "rig = \"rig.toml\"\ncase = \"case.toml\"\n[camera1]\ngrid_image = \"g1.png\"\nanchor = \"1,2=0.1,0.2\"\nframes = \"f1\"\nsync_roi = \"1,1,4,4\"\n[camera2]\ngrid_csv = \"g2.csv\"\nframes = \"v2.mp4\"\nfirst_frame = 12\nsync_roi = \"1,1,4,4\"\nobject_roi = \"0,10,50,40\"\n";
+
+    #[test]
+    fn paths_resolve_against_the_file() {
+        let e = parse_experiment(Path::new("lab/exp.toml"), GOOD).unwrap();
+        assert_eq!(e.rig, Path::new("lab/rig.toml"));
+        assert_eq!(e.output, Path::new("lab/process-output"));
+        assert_eq!(e.cameras[1].grid, GridSource::Csv("lab/g2.csv".into()));
+        assert_eq!(e.cameras[1].first_frame, 12);
+        let GridSource::Image { anchor, .. } = &e.cameras[0].grid else {
+            panic!("{:?}", e.cameras[0].grid);
+        };
+        assert_eq!((anchor.at.line, anchor.at.column), (5, 10));
+        assert_eq!(e.stride, 1);
+    }
+
+    #[test]
+    fn faults_are_located() {
+        let missing = GOOD.split("[camera2]").next().unwrap();
+        let e = parse_experiment(Path::new("x.toml"), missing).unwrap_err();
+        assert!(e.to_string().contains("missing field `camera2`"), "{e}");
+        let e = parse_experiment(Path::new("x.toml"), &GOOD.replace("anchor", "anker"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("x.toml:5:1") && e.contains("unknown field `anker`"),
+            "{e}"
+        );
+        let no_anchor = GOOD.replace("anchor = \"1,2=0.1,0.2\"\n", "");
+        let e = parse_experiment(Path::new("x.toml"), &no_anchor)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("[camera1] grid_image needs anchor"), "{e}");
+        let e = parse_experiment(Path::new("x.toml"), &format!("{GOOD}[track]\nstride = 0\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.toml:16:10"), "{e}");
+    }
+}
