@@ -8,27 +8,10 @@
 
 mod common;
 
-use common::{root, text};
+use common::{have_ffmpeg, root, text};
 use debristrack::detect::frames::{probe_video, GrayImage, VideoFrames};
 use std::path::Path;
 use std::process::Command;
-
-/// True when ffmpeg runs; under CI its absence fails the test.
-fn have_ffmpeg() -> bool {
-    let ok = Command::new("ffmpeg")
-        .arg("-version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !ok {
-        let how = "install the Debian package `ffmpeg` (apt-get install -y ffmpeg)";
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "ffmpeg is not installed, and CI is set: {how}"
-        );
-        eprintln!("note: skipping a video test: ffmpeg not found; {how}");
-    }
-    ok
-}
 
 /// Encode the image files `pattern` (printf form, first number `start`)
 /// into `out` with the codec arguments `codec`.

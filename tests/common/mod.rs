@@ -66,3 +66,21 @@ pub fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     }
     out
 }
+
+/// True when ffmpeg runs; under CI (`CI` set) its absence fails the test,
+/// otherwise the caller skips with the printed note.
+pub fn have_ffmpeg() -> bool {
+    let ok = Command::new("ffmpeg")
+        .arg("-version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        let how = "install the Debian package `ffmpeg` (apt-get install -y ffmpeg)";
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "ffmpeg is not installed, and CI is set: {how}"
+        );
+        eprintln!("note: skipping a video test: ffmpeg not found; {how}");
+    }
+    ok
+}

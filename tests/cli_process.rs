@@ -1,0 +1,191 @@
+//! `debristrack process` on a copy of the bundled rendered sample: one
+//! command from images to report, a second run that does nothing, an anchor
+//! change that reruns only what is downstream of it, a video camera, and
+//! bad experiment files.
+
+mod common;
+
+use common::{have_ffmpeg, root, run, text};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// A copy of samples/rendered in a temporary folder.
+fn copy_sample() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rendered");
+    copy_tree(&root().join("samples/rendered"), &dir);
+    (tmp, dir)
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for e in fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap();
+        if name == "process-output" {
+            continue;
+        }
+        if p.is_dir() {
+            copy_tree(&p, &to.join(name));
+        } else {
+            fs::copy(&p, to.join(name)).unwrap();
+        }
+    }
+}
+
+/// Run `process` on `exp`; expect success and return standard output.
+fn process(exp: &Path) -> String {
+    let o = run(&["process", &exp.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    text(&o.stdout)
+}
+
+/// The stages a summary says ran.
+fn ran(summary: &str) -> Vec<String> {
+    summary
+        .lines()
+        .filter_map(|l| {
+            let mut w = l.split_whitespace();
+            let (name, what) = (w.next()?, w.next()?);
+            (what == "ran").then(|| name.to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn one_command_reruns_only_what_changed() {
+    let (_tmp, dir) = copy_sample();
+    let exp = dir.join("experiment.toml");
+    let first = process(&exp);
+    assert_eq!(ran(&first).len(), 9, "{first}");
+    assert!(first.contains("9 of 9 stages run"), "{first}");
+    assert!(first.contains("12 rows"), "{first}");
+    let out = dir.join("process-output");
+    for f in [
+        "grids/grid1.csv",
+        "logs/log2.csv",
+        "logs/sync1.csv",
+        "track.csv",
+        "comparison.md",
+        "report/index.html",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing: {first}");
+    }
+    // The sync light is masked automatically: no frame is ambiguous, and
+    // the logs match the bundled ones (found with a hand-drawn search region).
+    assert!(first.contains("0 of them ambiguous"), "{first}");
+    let log = fs::read_to_string(out.join("logs/log1.csv")).unwrap();
+    assert_eq!(log.lines().count(), 13, "{log}");
+
+    let second = process(&exp);
+    assert!(ran(&second).is_empty(), "{second}");
+    assert!(
+        second.contains("nothing changed: 0 of 9 stages run"),
+        "{second}"
+    );
+
+    let text = fs::read_to_string(&exp).unwrap();
+    let moved = text.replace("anchor = \"484,269=", "anchor = \"485,270=");
+    assert_ne!(moved, text);
+    fs::write(&exp, moved).unwrap();
+    let third = process(&exp);
+    assert_eq!(
+        ran(&third),
+        ["grid1", "track", "compare", "report"],
+        "{third}"
+    );
+    assert!(third.contains("4 of 9 stages run"), "{third}");
+    // A deleted output is made again.
+    fs::remove_file(out.join("logs/log2.csv")).unwrap();
+    let fourth = process(&exp);
+    assert_eq!(ran(&fourth), ["object2"], "{fourth}");
+}
+
+#[test]
+fn a_camera_may_be_a_video() {
+    if !have_ffmpeg() {
+        return;
+    }
+    let (_tmp, dir) = copy_sample();
+    let o = std::process::Command::new("ffmpeg")
+        .args([
+            "-v",
+            "error",
+            "-framerate",
+            "30",
+            "-start_number",
+            "12",
+            "-i",
+        ])
+        .arg(dir.join("frames1/frame_%05d.png"))
+        .args(["-c:v", "libx264", "-qp", "0", "-pix_fmt", "gray"])
+        .arg(dir.join("cam1.mp4"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    fs::remove_dir_all(dir.join("frames1")).unwrap();
+    let exp = dir.join("experiment.toml");
+    let t = fs::read_to_string(&exp).unwrap().replacen(
+        "frames = \"frames1\"",
+        "frames = \"cam1.mp4\"\nfirst_frame = 12",
+        1,
+    );
+    fs::write(&exp, t).unwrap();
+    let s = process(&exp);
+    assert!(
+        s.contains("light off from frame 17") && s.contains("12 rows"),
+        "{s}"
+    );
+}
+
+#[test]
+fn bad_experiment_files_are_clear() {
+    let (_tmp, dir) = copy_sample();
+    let exp = dir.join("experiment.toml");
+    let good = fs::read_to_string(&exp).unwrap();
+    let bad = dir.join("bad.toml");
+    let check = |body: &str, code: i32, needle: &str| {
+        fs::write(&bad, body).unwrap();
+        let o = run(&["process", &bad.display().to_string()]);
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(code), "{e}");
+        assert!(e.contains(needle), "{needle:?} not in {e}");
+        assert!(!e.contains("panicked"), "{e}");
+    };
+    let one_camera = good.split("[camera2]").next().unwrap();
+    check(one_camera, 2, "missing field `camera2`");
+    check(
+        &good.replace("sync_roi = \"8,8,12,12\"", "sync_roi = \"8,8,0,12\""),
+        2,
+        "bad.toml:11:12",
+    );
+    fs::write(dir.join("broken.mp4"), b"no video here").unwrap();
+    let with_video = good.replacen("frames = \"frames1\"", "frames = \"broken.mp4\"", 1);
+    if have_ffmpeg() {
+        check(&with_video, 2, "ffmpeg cannot read video");
+    }
+    fs::write(&bad, &with_video).unwrap();
+    let empty = tempfile::tempdir().unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_debristrack"))
+        .env("PATH", empty.path())
+        .args(["process", &bad.display().to_string()])
+        .output()
+        .unwrap();
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("Debian package `ffmpeg`"), "{e}");
+    // Nothing was written for the refused runs.
+    assert!(!dir.join("process-output").exists());
+}
+
+#[test]
+fn init_writes_a_template_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path().join("lab").display().to_string();
+    let o = run(&["process", "--init", &d]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let t = fs::read_to_string(tmp.path().join("lab/experiment.toml")).unwrap();
+    assert!(t.contains("[camera2]") && t.contains("sync_roi"), "{t}");
+    let o = run(&["process", "--init", &d]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+}
