@@ -94,10 +94,25 @@ fn run_separately(exp: &Experiment, dir: &Path) -> Result<()> {
     let track = dir.join("track.csv");
     let mut w = words(&["track", "--rig"]);
     w.extend([text(&exp.rig), "--grid1".into(), text(&grids[0])]);
-    w.extend(["--grid2".into(), text(&grids[1]), "--log1".into(), text(&logs[0])]);
-    w.extend(["--log2".into(), text(&logs[1]), "--sync1".into(), syncs[0].clone()]);
+    w.extend([
+        "--grid2".into(),
+        text(&grids[1]),
+        "--log1".into(),
+        text(&logs[0]),
+    ]);
+    w.extend([
+        "--log2".into(),
+        text(&logs[1]),
+        "--sync1".into(),
+        syncs[0].clone(),
+    ]);
     w.extend(["--sync2".into(), syncs[1].clone(), "--stride".into()]);
-    w.extend([exp.stride.to_string(), "--quiet".into(), "-o".into(), text(&track)]);
+    w.extend([
+        exp.stride.to_string(),
+        "--quiet".into(),
+        "-o".into(),
+        text(&track),
+    ]);
     run_self(&w)?;
     let case = text(&exp.case);
     let mut w = words(&["compare", "--format", "md", "--case", &case, "--experiment"]);
