@@ -53,7 +53,7 @@ const TEMPLATE: &str = include_str!("process_template.toml");
 /// The template's file name.
 const TEMPLATE_FILE: &str = "experiment.toml";
 
-fn init(dir: &Path) -> Result<()> {
+fn write_template(dir: &Path) -> Result<()> {
     let path = dir.join(TEMPLATE_FILE);
     if path.exists() {
         return Err(usage(format!(
@@ -212,7 +212,7 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
     Ok(st)
 }
 
-fn describe(line: &StageLine) -> String {
+fn describe_stage(line: &StageLine) -> String {
     match line.seconds {
         Some(s) => format!(
             "  {:<8} ran       {:>7.3} s  {}",
@@ -225,7 +225,7 @@ fn describe(line: &StageLine) -> String {
 /// Run `process`.
 pub fn run(a: Args) -> Result<()> {
     if let Some(dir) = &a.init {
-        return init(dir);
+        return write_template(dir);
     }
     let Some(path) = &a.experiment else {
         return Err(usage("give EXPERIMENT.toml, or --init DIR"));
@@ -238,6 +238,9 @@ pub fn run(a: Args) -> Result<()> {
         FrameSource::open(&exp.cameras[1].frames, exp.cameras[1].first_frame)?,
     ];
     plan_inputs(&exp, &sources, &out)?;
+    // The rig and the case are checked before any stage runs.
+    debristrack::io::read_rig(&exp.rig)?;
+    debristrack::io::case_toml::read_case(&exp.case)?;
     let dir = OutputDir::open(&out)?;
     for sub in OUT_FOLDERS {
         let sub = out.join(sub);
@@ -258,7 +261,7 @@ pub fn run(a: Args) -> Result<()> {
         out.display()
     )?;
     for l in &st.lines {
-        outln!("{}", describe(l))?;
+        outln!("{}", describe_stage(l))?;
     }
     let n = st.lines.len();
     if st.ran() == 0 {

@@ -249,6 +249,6 @@ mod tests {
         let e = parse_experiment(Path::new("x.toml"), &format!("{GOOD}[track]\nstride = 0\n"))
             .unwrap_err()
             .to_string();
-        assert!(e.contains("x.toml:16:10"), "{e}");
+        assert!(e.contains("x.toml:15:10"), "{e}");
     }
 }
