@@ -201,6 +201,12 @@ pub enum FramesError {
     /// A video cannot be read (ffmpeg missing, file unreadable, frames lost).
     #[error(transparent)]
     Video(#[from] VideoError),
+    /// A video file that does not exist.
+    #[error("video file {} does not exist", path.display())]
+    VideoMissing {
+        /// The file.
+        path: PathBuf,
+    },
     /// A file given as frames is neither a folder nor a video.
     #[error("{} is neither a folder of frames nor a video ({})", path.display(), VIDEO_EXTENSIONS.map(|e| format!(".{e}")).join(", "))]
     NotFrames {

@@ -53,8 +53,14 @@ impl FrameSource {
     ///
     /// # Errors
     /// As [`list_frames`], or [`FramesError::Video`] (ffmpeg missing, file
-    /// unreadable); [`FramesError::NotFrames`] for another kind of file.
+    /// unreadable), [`FramesError::VideoMissing`] for a video name that does
+    /// not exist; [`FramesError::NotFrames`] for another kind of file.
     pub fn open(path: &Path, first_frame: i64) -> Result<FrameSource, FramesError> {
+        if is_video_file(path) && !path.exists() {
+            return Err(FramesError::VideoMissing {
+                path: path.to_path_buf(),
+            });
+        }
         if path.is_file() {
             if !is_video_file(path) {
                 return Err(FramesError::NotFrames {
