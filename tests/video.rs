@@ -155,7 +155,7 @@ fn h264_and_mjpeg_logs_match_the_frames() {
     let log = dir.path().join("mjpeg.csv");
     detect(&avi, Some("12"), &log);
     let gap = largest_gap(&want, &read_log(&log));
-    assert!(gap <= 0.25, "MJPEG: {gap} px");
+    assert!(gap <= 0.1, "MJPEG: {gap} px");
 }
 
 #[test]

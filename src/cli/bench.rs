@@ -25,6 +25,8 @@ pub enum Which {
     Fit(super::bench_fit::FitBenchArgs),
     /// `process EXPERIMENT.toml` beside the separate commands it replaces.
     Process(super::bench_process::ProcessBenchArgs),
+    /// Object logs from frames encoded to H.264 and MJPEG video, against the frames'.
+    Video(super::bench_video::VideoBenchArgs),
 }
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
@@ -236,5 +238,6 @@ pub fn run(a: Args) -> Result<()> {
         Which::Detect(d) => detect(&d),
         Which::Fit(f) => super::bench_fit::run(&f),
         Which::Process(p) => super::bench_process::run(&p),
+        Which::Video(v) => super::bench_video::run(&v),
     }
 }

@@ -33,6 +33,7 @@ pub mod bench;
 pub mod bench_fit;
 pub mod bench_process;
 pub mod bench_sim;
+pub mod bench_video;
 pub mod calibrate;
 pub mod compare;
 pub mod demo;
