@@ -87,6 +87,7 @@ pub mod interchange;
 pub mod interp;
 pub mod io;
 pub mod object;
+pub mod process;
 pub mod report;
 pub mod rig;
 pub mod rng;

@@ -31,7 +31,9 @@ pub mod out;
 
 pub mod bench;
 pub mod bench_fit;
+pub mod bench_process;
 pub mod bench_sim;
+pub mod bench_video;
 pub mod calibrate;
 pub mod calibration;
 pub mod compare;
@@ -47,6 +49,8 @@ pub mod hang;
 pub mod import;
 pub mod model_args;
 pub mod pixel_args;
+pub mod process;
+pub mod process_stages;
 pub mod report;
 pub mod scale;
 pub mod simulate;
@@ -92,6 +96,7 @@ enum Command {
     Report(report::Args),
     Import(import::Args),
     Export(export::Args),
+    Process(process::Args),
     Scale(scale::ScaleArgs),
     Swirl(scale::SwirlArgs),
     Bench(bench::Args),
@@ -133,6 +138,7 @@ pub fn main() -> ExitCode {
         Command::Report(a) => report::run(a),
         Command::Import(a) => import::run(a),
         Command::Export(a) => export::run(a),
+        Command::Process(a) => process::run(a),
         Command::Scale(a) => scale::run_scale(a),
         Command::Swirl(a) => scale::run_swirl(a),
         Command::Bench(a) => bench::run(a),
