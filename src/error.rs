@@ -198,6 +198,16 @@ impl InputFault for crate::track::TrackError {
     }
 }
 
+impl InputFault for crate::track::refine_sync::RefineSyncError {
+    /// Every refusal is the input's; a failed pair is judged as in `track`.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::track::refine_sync::RefineSyncError::Track(e) => e.is_input_fault(),
+            _ => true,
+        }
+    }
+}
+
 /// The verdict of the crate's own error types on `cause`: `Some(true)` for an
 /// input fault, `Some(false)` for a system fault, `None` for an error type
 /// this crate does not define (such as [`std::io::Error`]).
@@ -217,6 +227,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         crate::sim::SimError,
         crate::compare::CompareError,
         crate::track::TrackError,
+        crate::track::refine_sync::RefineSyncError,
         crate::equilibrium::rows::HangRowsError,
         crate::fit::FitError,
     );

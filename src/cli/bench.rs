@@ -192,8 +192,8 @@ fn stereo(a: &StereoArgs) -> Result<()> {
     let px1: Vec<[f64; 2]> = pairs.iter().take(1000).map(|p| p.0).collect();
     let px2: Vec<[f64; 2]> = pairs.iter().take(1000).map(|p| p.1).collect();
     let cfg = TrackConfig {
-        sync1: 0,
-        sync2: 0,
+        sync1: 0.0,
+        sync2: 0.0,
         stride: 1,
         method,
         map_mode: MapMode::Local,

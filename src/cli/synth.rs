@@ -89,6 +89,12 @@ pub struct Args {
     /// Camera-2 frame where the sync light goes off.
     #[arg(long, default_value_t = 42)]
     pub sync2: i64,
+    /// Frames by which camera 2 exposes before camera 1 (not genlocked;
+    /// negative = after), in [-1, 1]; default 0 (genlocked). Camera 2's true
+    /// fractional sync is then sync2 + this (written to scene.toml as
+    /// sync2_true); truth stays at camera-1 frames.
+    #[arg(long, value_name = "FRAMES", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub camera2_offset_frames: f64,
     /// With --path simulated: the object and start (TOML case file).
     #[arg(long, value_name = "FILE")]
     pub case: Option<PathBuf>,
@@ -132,6 +138,11 @@ pub struct Args {
     /// focal length and principal point scale with it).
     #[arg(long, value_name = "F", default_value_t = 1.0, requires = "render")]
     pub scale: f64,
+    /// With --render: share of the frame interval each exposure lasts, in
+    /// (0, 1]; default 1 (the whole frame). The frame in which the sync light
+    /// switches off is lit for the share of its exposure before the switch.
+    #[arg(long, value_name = "FRACTION_OF_FRAME", default_value_t = 1.0, requires = "render")]
+    pub exposure: f64,
     /// With --render: file format of the frames (grid pictures are PNG).
     #[arg(long, value_enum, default_value_t = FramesFormatArg::Png, requires = "render")]
     pub frames_format: FramesFormatArg,
@@ -148,6 +159,7 @@ pub fn render_spec_from_args(a: &Args) -> Result<RenderSpec> {
         scale: a.scale,
         sync_roi: default_sync_roi(a.scale),
         seed: a.seed,
+        exposure: a.exposure,
         ..RenderSpec::default()
     };
     spec.validate().map_err(|e| usage(e.to_string()))?;
@@ -221,6 +233,7 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
         seed: a.seed,
         sync1: a.sync1,
         sync2: a.sync2,
+        camera2_offset_frames: a.camera2_offset_frames,
         ..SceneSpec::default()
     })
 }

@@ -9,8 +9,10 @@ use debristrack::io::{
 };
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
-use debristrack::track::{build_track, TrackConfig, TrackSummary};
+use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
+use debristrack::track::{build_track, check_syncs, TrackConfig, TrackSummary};
 use debristrack::triangulate::Method;
+use debristrack::value_text::show_value;
 use std::path::{Path, PathBuf};
 
 /// Triangulation method on the command line.
@@ -36,10 +38,15 @@ pub enum MappingArg {
 /// Each pixel is mapped to grid coordinates through the grid cell that holds
 /// it, the two rays camera -> grid point are triangulated, and the point is
 /// moved to the vortex frame. Camera-1 frame f pairs with camera-2 frame
-/// f - sync1 + sync2; time zero is the first frame both cameras see. The CSV
+/// f - sync1 + sync2; time zero is the first frame both cameras see. With a
+/// fractional sync (cameras not genlocked) camera 2's pixel is interpolated
+/// at camera 1's instants: cubic through the 4 camera-2 frames around the
+/// instant, quadratic through 3 next to a gap or an end of the log, never
+/// across a gap; a camera-1 frame without 3 such frames is dropped. The CSV
 /// has the columns time_s, frame, x_m, y_m, z_m, radius_m, theta_rad,
 /// radial_location_m, vx_mps, vy_mps, vz_mps, speed_mps, miss_mm,
-/// z_spread_mm, extrapolated, gap_before. A summary goes to stderr, with a
+/// z_spread_mm, extrapolated, gap_before, pairing (exact, cubic or
+/// quadratic: how the row's camera-2 pixel was found). A summary goes to stderr, with a
 /// check of the mean ray miss against the grids' residuals: a miss more
 /// than 20 times the larger local leave-one-out RMS (and above 5 mm) is
 /// warned about (swapped grids or logs, wrong sync frames, a wrong rig).
@@ -69,12 +76,22 @@ pub struct Args {
     /// Camera 2's pixel log.
     #[arg(long, value_name = "L2.csv")]
     pub log2: PathBuf,
-    /// Camera-1 frame where the sync light goes off.
+    /// Camera-1 frame where the sync light goes off, in frames; fractional
+    /// allowed (e.g. 17.4 from detect-sync).
     #[arg(long, value_name = "N1", allow_negative_numbers = true)]
-    pub sync1: i64,
-    /// Camera-2 frame where the sync light goes off.
+    pub sync1: f64,
+    /// Camera-2 frame where the sync light goes off, in frames; fractional
+    /// allowed (e.g. 42.37): camera 2 is then interpolated.
     #[arg(long, value_name = "N2", allow_negative_numbers = true)]
-    pub sync2: i64,
+    pub sync2: f64,
+    /// Estimate camera 2's fractional sync from the data: the sync2 within
+    /// ±1 frame of --sync2 that minimises the RMS ray miss, to 0.001 frame,
+    /// with its uncertainty from the curvature of the miss; printed on
+    /// stderr as `refined sync2 N ± S` with the miss before and after, then
+    /// used for the track. Refuses (exit 2) a track too short or too slow
+    /// to tell. Off by default. Holds both logs in memory.
+    #[arg(long)]
+    pub refine_sync: bool,
     /// Keep every K-th paired frame (the study used 5).
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub stride: u32,
@@ -105,6 +122,8 @@ pub struct TrackRun {
     pub config: TrackConfig,
     /// Output file, or stdout.
     pub output: Option<PathBuf>,
+    /// Refine sync2 from the ray miss before building the track.
+    pub refine_sync: bool,
 }
 
 /// Load and check a camera's grid file.
@@ -131,6 +150,17 @@ impl TrackRun {
             )));
         }
         let mut plan = PathPlan::new();
+        let config = TrackConfig {
+            sync1: a.sync1,
+            sync2: a.sync2,
+            stride: a.stride,
+            method,
+            map_mode: match a.mapping {
+                MappingArg::Local => MapMode::Local,
+                MappingArg::Global => MapMode::Global,
+            },
+        };
+        check_syncs(&config).map_err(|e| usage(format!("--{e}")))?;
         for input in [&a.rig, &a.grid1, &a.grid2, &a.log1, &a.log2] {
             plan.read(input);
         }
@@ -139,18 +169,25 @@ impl TrackRun {
             rig,
             grids: [load_grid(&a.grid1)?, load_grid(&a.grid2)?],
             logs: [a.log1.clone(), a.log2.clone()],
-            config: TrackConfig {
-                sync1: a.sync1,
-                sync2: a.sync2,
-                stride: a.stride,
-                method,
-                map_mode: match a.mapping {
-                    MappingArg::Local => MapMode::Local,
-                    MappingArg::Global => MapMode::Global,
-                },
-            },
+            config,
             output: a.output.clone(),
+            refine_sync: a.refine_sync,
         })
+    }
+
+    /// Camera 2's sync refined from both logs (read into memory).
+    pub fn refine(&self) -> Result<RefinedSync> {
+        let logs = [
+            collect_obs(PixelLogReader::open(&self.logs[0])?)?,
+            collect_obs(PixelLogReader::open(&self.logs[1])?)?,
+        ];
+        Ok(refine_sync2(
+            &self.rig,
+            [&self.grids[0], &self.grids[1]],
+            [&logs[0], &logs[1]],
+            [&self.logs[0], &self.logs[1]],
+            &self.config,
+        )?)
     }
 
     /// Build the track and write it; returns the summary.
@@ -181,8 +218,8 @@ impl TrackRun {
                 MapMode::Global => "global homography",
             },
             self.config.stride,
-            self.config.sync1,
-            self.config.sync2,
+            show_value(self.config.sync1),
+            show_value(self.config.sync2),
             self.rig.frame_rate_hz
         )
     }
@@ -195,9 +232,20 @@ const INCOMPLETE_STDOUT: &str =
 
 /// Run `track`.
 pub fn run(a: Args) -> Result<()> {
-    let run = TrackRun::from_args(&a)?;
+    let mut run = TrackRun::from_args(&a)?;
+    let refined = if run.refine_sync {
+        let r = run.refine()?;
+        errln!("{}", r.describe());
+        run.config.sync2 = r.sync2;
+        Some(r)
+    } else {
+        None
+    };
     let summary = match run.execute() {
-        Ok(s) => s,
+        Ok(s) => TrackSummary {
+            refined_sync: refined,
+            ..s
+        },
         Err(e) if run.output.is_none() => return Err(e.context(INCOMPLETE_STDOUT)),
         Err(e) => return Err(e),
     };

@@ -3,8 +3,9 @@
 //!
 //! Columns, vortex frame: `time_s,frame,x_m,y_m,z_m,radius_m,theta_rad,
 //! radial_location_m,vx_mps,vy_mps,vz_mps,speed_mps`, then for stereo tracks
-//! `miss_mm,z_spread_mm,extrapolated,gap_before`. `z_spread_mm` is empty
-//! unless the study's closed form was used.
+//! `miss_mm,z_spread_mm,extrapolated,gap_before,pairing`. `z_spread_mm` is
+//! empty unless the study's closed form was used; `pairing` says how the
+//! camera-2 pixel was found ([`PairKind`]).
 //!
 //! Reading goes through the crate's one CSV reader ([`super::csv`]). Rows are
 //! written with `write!` rather than `csv::Writer`: `track` streams a row per
@@ -35,7 +36,40 @@ pub const TRACK_COLUMNS: [&str; 12] = [
 ];
 
 /// Columns stereo tracks add.
-pub const STEREO_COLUMNS: [&str; 4] = ["miss_mm", "z_spread_mm", "extrapolated", "gap_before"];
+pub const STEREO_COLUMNS: [&str; 5] = [
+    "miss_mm",
+    "z_spread_mm",
+    "extrapolated",
+    "gap_before",
+    "pairing",
+];
+
+/// How a row's camera-2 pixel was found (the `pairing` column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairKind {
+    /// Camera 2 exposed a frame at the camera-1 instant (whole-frame offset).
+    #[default]
+    Exact,
+    /// Cubic through the four camera-2 frames around the instant.
+    Cubic,
+    /// Quadratic through three camera-2 frames around the instant (next to
+    /// the end of the log or a gap).
+    Quadratic,
+}
+
+impl PairKind {
+    /// Every kind, in column-value order.
+    pub const ALL: [PairKind; 3] = [PairKind::Exact, PairKind::Cubic, PairKind::Quadratic];
+
+    /// The `pairing` column value.
+    pub fn name(self) -> &'static str {
+        match self {
+            PairKind::Exact => "exact",
+            PairKind::Cubic => "cubic",
+            PairKind::Quadratic => "quadratic",
+        }
+    }
+}
 
 /// What stereo reconstruction adds to a track row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +82,8 @@ pub struct StereoCols {
     pub extrapolated: bool,
     /// The frame expected before this one (at the stride) is missing.
     pub gap_before: bool,
+    /// How the camera-2 pixel was found.
+    pub pairing: PairKind,
 }
 
 /// One row of a track.
@@ -107,8 +143,12 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
         let spread = s.z_spread_mm.map(|v| format!("{v:.4}")).unwrap_or_default();
         write!(
             w,
-            ",{:.4},{},{},{}",
-            s.miss_mm, spread, s.extrapolated, s.gap_before
+            ",{:.4},{},{},{},{}",
+            s.miss_mm,
+            spread,
+            s.extrapolated,
+            s.gap_before,
+            s.pairing.name()
         )?;
     }
     writeln!(w)

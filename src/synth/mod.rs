@@ -9,6 +9,14 @@
 //! from one seed. Camera 2's frame numbers are offset by the sync frames
 //! (docs/design.md §3), so `track` must pair them as a lab would.
 //!
+//! Cameras that are not genlocked: with [`SceneSpec::camera2_offset_frames`]
+//! `= o`, camera 2 exposes `o` frames *early* (negative: late). Its frame
+//! `sync2 + lead + k` shows the path at camera-1 time `(k - o) / fps`, and
+//! the sync light switches off at camera-2 fractional frame `sync2 + o`
+//! (frame `f` exposes over `[f, f + exposure)` in its camera's frame units).
+//! The true fractional sync of camera 2 is therefore `sync2 + o`; truth rows
+//! stay at camera-1 frames and times, so scoring is unchanged.
+//!
 //! This is the test bed of the stereo pipeline: every accuracy figure of the
 //! project is measured on scenes made here. Writing the files is
 //! [`write::write_scene`].
@@ -73,7 +81,13 @@ pub struct SceneSpec {
     pub sync2: i64,
     /// Frames between the sync and the start of the path.
     pub lead_frames: i64,
+    /// How many frames camera 2 exposes before camera 1 at the same frame
+    /// count since the sync (negative: after), in `[-1, 1]`; 0 = genlocked.
+    pub camera2_offset_frames: f64,
 }
+
+/// Largest |camera-2 offset| a scene accepts, frames.
+pub const MAX_CAMERA2_OFFSET_FRAMES: f64 = 1.0;
 
 impl Default for SceneSpec {
     fn default() -> Self {
@@ -94,6 +108,7 @@ impl Default for SceneSpec {
             sync1: 17,
             sync2: 42,
             lead_frames: 10,
+            camera2_offset_frames: 0.0,
         }
     }
 }
@@ -199,6 +214,17 @@ fn make_grid(spec: &SceneSpec, cam: &PinholeCamera, rng: &mut Rng) -> Vec<GridDo
     dots
 }
 
+/// The camera-1 time, s, at which camera 2's `k`-th frame since the path's
+/// start is exposed (`k / fps` when the cameras are genlocked).
+pub fn camera2_time_s(spec: &SceneSpec, k: i64) -> f64 {
+    (k as f64 - spec.camera2_offset_frames) / spec.rig.frame_rate_hz
+}
+
+/// Camera 2's true fractional sync frame: `sync2 + camera2_offset_frames`.
+pub fn true_sync2(spec: &SceneSpec) -> f64 {
+    spec.sync2 as f64 + spec.camera2_offset_frames
+}
+
 /// Generate the scene of `spec`.
 pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
     check("f_px", spec.f_px, spec.f_px > 0.0, "must be > 0")?;
@@ -226,6 +252,12 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         (0.0..1.0).contains(&spec.dropout),
         "must be in [0, 1)",
     )?;
+    check(
+        "camera2_offset_frames",
+        spec.camera2_offset_frames,
+        spec.camera2_offset_frames.abs() <= MAX_CAMERA2_OFFSET_FRAMES,
+        "must be in [-1, 1] frames",
+    )?;
     let cameras = make_cameras(spec)?;
     // Separate streams, so the object's noise does not depend on how many
     // dots the grid has (a distorted and an undistorted scene with one seed
@@ -249,11 +281,14 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
             frame: frame1,
             position_m: p,
         });
-        let p_rig = spec.rig.vortex_to_rig(p);
+        let p_rigs = [
+            spec.rig.vortex_to_rig(p),
+            spec.rig.vortex_to_rig(spec.path.position(camera2_time_s(spec, k))),
+        ];
         for (c, cam) in cameras.iter().enumerate() {
             let noise = [rng.normal(), rng.normal()];
             let dropped = rng.uniform() < spec.dropout;
-            let Some(px) = cam.project(p_rig) else {
+            let Some(px) = cam.project(p_rigs[c]) else {
                 continue;
             };
             if dropped || !cam.in_image(px, IMAGE_MARGIN_PX) {

@@ -86,6 +86,21 @@ pub fn track_command(dir: &Path, spec: &SceneSpec) -> String {
     )
 }
 
+/// The `scene.toml` lines of a camera-2 offset (none when genlocked, so
+/// genlocked scenes are written as before).
+fn offset_toml(spec: &SceneSpec) -> String {
+    if spec.camera2_offset_frames == 0.0 {
+        return String::new();
+    }
+    format!(
+        "# Camera 2 exposes camera2_offset_frames early: its true fractional sync is\n\
+         # sync2_true (add --sync2 sync2_true, or --refine-sync, to the command above).\n\
+         camera2_offset_frames = {}\nsync2_true = {}\n",
+        spec.camera2_offset_frames,
+        super::true_sync2(spec)
+    )
+}
+
 fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
     format!(
         "# Synthetic stereo scene made by debristrack {version}.\n\
@@ -100,7 +115,7 @@ fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
          aim_vortex_m = [{a0}, {a1}, {a2}]\n\
          grid_dots = [{g1}, {g2}]\n\
          detections = [{l1}, {l2}]\n\
-         frames = {n}\n",
+         frames = {n}\n{offset}",
         version = env!("CARGO_PKG_VERSION"),
         cmd = track_command(dir, spec),
         path = spec.path.name(),
@@ -124,6 +139,7 @@ fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
         l1 = scene.logs[0].len(),
         l2 = scene.logs[1].len(),
         n = scene.truth.len(),
+        offset = offset_toml(spec),
     )
 }
 

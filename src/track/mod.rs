@@ -9,20 +9,28 @@
 //! vortex frame ([`crate::rig::Rig::rig_to_vortex`]) and given a velocity by
 //! central differences ([`velocity`]).
 //!
+//! With a fractional sync (not genlocked cameras, §13) camera 2's pixel is
+//! interpolated at camera 1's instants ([`interpolate`]); [`refine_sync`]
+//! estimates camera 2's fractional sync from the ray miss.
+//!
 //! Both logs are streamed: memory does not grow with the number of frames.
 //! [`miss_check`] sets a finished track's ray miss against its grids'
 //! residuals.
 //! Rows go to a caller's sink; writing files is left to callers.
 
+pub mod interpolate;
 pub mod miss_check;
 pub mod pairing;
+pub mod refine_sync;
 pub mod velocity;
 
 use crate::gridmap::{GridError, GridMapper, MapMode};
 use crate::io::{CsvError, PixelLogReader, StereoCols, TrackRow};
 use crate::rig::Rig;
 use crate::triangulate::{triangulate, GridHit, Method, TriangulateError};
-use pairing::{Pair, Pairing};
+use crate::value_text::show_value;
+use pairing::{Pair, PairSource};
+use refine_sync::RefinedSync;
 use std::io::BufRead;
 use std::path::PathBuf;
 use thiserror::Error;
@@ -31,10 +39,10 @@ use velocity::VelocityWindow;
 /// How to build a track.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackConfig {
-    /// Camera-1 frame where the sync light goes off.
-    pub sync1: i64,
-    /// Camera-2 frame where the sync light goes off.
-    pub sync2: i64,
+    /// Camera-1 frame where the sync light goes off (fractional allowed).
+    pub sync1: f64,
+    /// Camera-2 frame where the sync light goes off (fractional allowed).
+    pub sync2: f64,
     /// Keep every `stride`-th paired frame (1 = all).
     pub stride: u32,
     /// Triangulation method.
@@ -66,7 +74,16 @@ pub struct TrackSummary {
     pub miss_max_mm: f64,
     /// Largest |z1 - z2| of the closed form, mm (thesis method only).
     pub z_spread_max_mm: Option<f64>,
+    /// Rows by how they were paired, in [`PairKind::ALL`] order.
+    pub rows_by_pairing: [usize; 3],
+    /// Camera 2's sync as refined from the ray miss (set by the caller that
+    /// refined it), with its uncertainty.
+    pub refined_sync: Option<RefinedSync>,
 }
+
+/// Largest |sync frame| accepted (frame numbers are whole `i64`s; this
+/// keeps `f - sync1 + sync2` exact in `f64`).
+pub const MAX_SYNC_FRAME: f64 = 1e12;
 
 /// Why a track could not be built.
 #[derive(Debug, Error)]
@@ -107,12 +124,12 @@ pub enum TrackError {
         source: TriangulateError,
     },
     /// The logs share no frame after syncing.
-    #[error("no frame is seen by both cameras with sync1 = {sync1}, sync2 = {sync2} ({frames1} camera-1 and {frames2} camera-2 detections): check the sync frames")]
+    #[error("no frame is seen by both cameras with sync1 = {}, sync2 = {} ({frames1} camera-1 and {frames2} camera-2 detections): check the sync frames", show_value(*sync1), show_value(*sync2))]
     NoPairs {
         /// Sync frame of camera 1.
-        sync1: i64,
+        sync1: f64,
         /// Sync frame of camera 2.
-        sync2: i64,
+        sync2: f64,
         /// Camera-1 detections.
         frames1: usize,
         /// Camera-2 detections.
@@ -121,6 +138,14 @@ pub enum TrackError {
     /// A stride of zero.
     #[error("stride must be at least 1, got {0}")]
     Stride(u32),
+    /// A sync frame that is not finite or too large.
+    #[error("{which} = {} is out of range: must be finite, |sync| <= {}", show_value(*value), show_value(MAX_SYNC_FRAME))]
+    Sync {
+        /// `sync1` or `sync2`.
+        which: &'static str,
+        /// The value.
+        value: f64,
+    },
     /// The sink failed (e.g. the output could not be written).
     #[error("writing the track")]
     Write(#[from] std::io::Error),
@@ -138,8 +163,9 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
     if cfg.stride == 0 {
         return Err(TrackError::Stride(0));
     }
+    check_syncs(cfg)?;
     let (path1, path2) = (log1.path().to_path_buf(), log2.path().to_path_buf());
-    let mut pairing = Pairing::new(log1, log2, cfg.sync1, cfg.sync2);
+    let mut pairing = PairSource::new(log1, log2, cfg.sync1, cfg.sync2);
     let mut window = VelocityWindow::default();
     let mut s = TrackSummary::default();
     let mut miss_sum_mm = 0.0;
@@ -158,6 +184,7 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
         let (point, stereo) = reconstruct(rig, grids, cfg, &pair, gap_before, [&path1, &path2])?;
         s.gaps += usize::from(gap_before);
         s.extrapolated += usize::from(stereo.extrapolated);
+        s.rows_by_pairing[pair.kind as usize] += 1;
         miss_sum_mm += stereo.miss_mm;
         s.miss_max_mm = s.miss_max_mm.max(stereo.miss_mm);
         if let Some(z) = stereo.z_spread_mm {
@@ -189,7 +216,18 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
     Ok(s)
 }
 
-fn reconstruct(
+/// Check that both syncs are finite and within [`MAX_SYNC_FRAME`].
+pub fn check_syncs(cfg: &TrackConfig) -> Result<(), TrackError> {
+    for (which, value) in [("sync1", cfg.sync1), ("sync2", cfg.sync2)] {
+        if !(value.is_finite() && value.abs() <= MAX_SYNC_FRAME) {
+            return Err(TrackError::Sync { which, value });
+        }
+    }
+    Ok(())
+}
+
+/// One pair mapped, triangulated and moved to the vortex frame.
+pub(crate) fn reconstruct(
     rig: &Rig,
     grids: [&GridMapper; 2],
     cfg: &TrackConfig,
@@ -237,6 +275,7 @@ fn reconstruct(
             z_spread_mm: t.z_spread_m.map(|z| z * 1e3),
             extrapolated: p1.extrapolated || p2.extrapolated,
             gap_before,
+            pairing: pair.kind,
         },
     ))
 }
@@ -270,6 +309,7 @@ impl TrackSummary {
         if let Some(z) = self.z_spread_max_mm {
             s.push_str(&format!("; closed-form |z1 - z2| max {z:.3} mm"));
         }
+        s.push_str(&self.describe_pairing());
         if self.rows == 1 {
             s.push_str("\n  warning: a single row has no velocity; it is written as 0");
         }

@@ -5,7 +5,8 @@
 //! sorted (the reader checks), so a merge join pairs them with one look-ahead
 //! row each.
 
-use crate::io::{CsvError, PixelLogReader, PixelObs};
+use super::interpolate::InterpPairing;
+use crate::io::{CsvError, PairKind, PixelLogReader, PixelObs};
 use std::io::BufRead;
 
 /// Two observations of one instant.
@@ -15,8 +16,10 @@ pub struct Pair {
     pub key: i64,
     /// Camera 1's observation.
     pub obs1: PixelObs,
-    /// Camera 2's observation.
+    /// Camera 2's observation (interpolated unless `kind` is exact).
     pub obs2: PixelObs,
+    /// How camera 2's observation was found.
+    pub kind: PairKind,
 }
 
 /// What the join has seen so far.
@@ -91,6 +94,7 @@ impl<R1: BufRead, R2: BufRead> Pairing<R1, R2> {
                             key: k1,
                             obs1: a,
                             obs2: b,
+                            kind: PairKind::Exact,
                         }));
                     } else if k1 < k2 {
                         self.counts.only1 += 1;
@@ -116,5 +120,42 @@ impl<R1: BufRead, R2: BufRead> Pairing<R1, R2> {
     /// Counts so far (complete once [`Pairing::next_pair`] returned `None`).
     pub fn counts(&self) -> PairCounts {
         self.counts
+    }
+}
+
+/// Whole-frame pairing (integer syncs: today's merge join) or fractional
+/// ([`InterpPairing`]).
+pub enum PairSource<R1, R2> {
+    /// Both syncs whole frames.
+    Whole(Pairing<R1, R2>),
+    /// A fractional sync.
+    Fractional(InterpPairing<R1, R2>),
+}
+
+impl<R1: BufRead, R2: BufRead> PairSource<R1, R2> {
+    /// The pairing for the syncs: the merge join when both are whole frames
+    /// (in range of `i64`, checked by the caller), else interpolation.
+    pub fn new(log1: PixelLogReader<R1>, log2: PixelLogReader<R2>, sync1: f64, sync2: f64) -> Self {
+        if sync1.fract() == 0.0 && sync2.fract() == 0.0 {
+            PairSource::Whole(Pairing::new(log1, log2, sync1 as i64, sync2 as i64))
+        } else {
+            PairSource::Fractional(InterpPairing::new(log1, log2, sync1, sync2))
+        }
+    }
+
+    /// The next pair (see [`Pairing::next_pair`], [`InterpPairing::next_pair`]).
+    pub fn next_pair(&mut self) -> Result<Option<Pair>, CsvError> {
+        match self {
+            PairSource::Whole(p) => p.next_pair(),
+            PairSource::Fractional(p) => p.next_pair(),
+        }
+    }
+
+    /// Counts so far.
+    pub fn counts(&self) -> PairCounts {
+        match self {
+            PairSource::Whole(p) => p.counts(),
+            PairSource::Fractional(p) => p.counts(),
+        }
     }
 }

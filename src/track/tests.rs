@@ -41,8 +41,8 @@ fn track_scene(spec: &SceneSpec, cfg: TrackConfig) -> Result<Run, TrackError> {
 
 fn cfg(spec: &SceneSpec, map_mode: MapMode, method: Method) -> TrackConfig {
     TrackConfig {
-        sync1: spec.sync1,
-        sync2: spec.sync2,
+        sync1: spec.sync1 as f64,
+        sync2: spec.sync2 as f64,
         stride: 1,
         method,
         map_mode,
@@ -159,14 +159,14 @@ fn velocities_follow_the_true_path() {
     }
     let mut buf = Vec::new();
     write_track_row(&mut buf, &run.rows[0]).unwrap();
-    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 16);
+    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 17);
 }
 
 #[test]
 fn wrong_sync_pairs_nothing() {
     let spec = SceneSpec::default();
     let mut c = cfg(&spec, MapMode::Local, Method::Midpoint);
-    c.sync2 += 100_000;
+    c.sync2 += 100_000.0;
     match track_scene(&spec, c) {
         Err(TrackError::NoPairs { .. }) => {}
         other => panic!("expected NoPairs, got {:?}", other.map(|r| r.summary)),

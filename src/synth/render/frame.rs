@@ -70,9 +70,11 @@ fn texture(w: usize, h: usize, spec: &RenderSpec, seed: u64) -> Plane {
     p
 }
 
-/// Paint the sync light (emissive, unshaded); returns its pixel rectangle
-/// clipped to the image.
-fn paint_sync(lit: &mut Plane, roi: [u32; 4], level: f32) -> Option<Rect> {
+/// Paint the sync light (emissive, unshaded) for the share `on_share` of the
+/// exposure it was on: each pixel becomes `on_share * level + (1 - on_share)
+/// * background` (1 = fully on, painted as `level`). Returns its pixel
+/// rectangle clipped to the image.
+fn paint_sync(lit: &mut Plane, roi: [u32; 4], level: f32, on_share: f32) -> Option<Rect> {
     let (w, h) = (lit.width, lit.height);
     let r = Rect {
         x0: (roi[0] as usize).min(w),
@@ -84,7 +86,13 @@ fn paint_sync(lit: &mut Plane, roi: [u32; 4], level: f32) -> Option<Rect> {
         return None;
     }
     for j in r.y0..r.y1 {
-        lit.data[j * w + r.x0..j * w + r.x1].fill(level);
+        let row = &mut lit.data[j * w + r.x0..j * w + r.x1];
+        if on_share >= 1.0 {
+            row.fill(level);
+        } else {
+            row.iter_mut()
+                .for_each(|p| *p = on_share * level + (1.0 - on_share) * *p);
+        }
     }
     Some(r)
 }
@@ -159,6 +167,18 @@ impl FrameRenderer {
         light_on: bool,
         frame_seed: u64,
     ) -> (GrayImage, Option<RenderedObject>) {
+        self.render_light(object_rig_m, f64::from(u8::from(light_on)), frame_seed)
+    }
+
+    /// As [`FrameRenderer::render`], with the sync light on for the share
+    /// `light_on_share` (clamped to `[0, 1]`) of the exposure: the frame in
+    /// which the light switches off is partly bright.
+    pub fn render_light(
+        &self,
+        object_rig_m: Option<Vec3>,
+        light_on_share: f64,
+        frame_seed: u64,
+    ) -> (GrayImage, Option<RenderedObject>) {
         let (w, h) = (self.lit.width, self.lit.height);
         let mut lit = self.lit.clone();
         let mut touched = Vec::new();
@@ -187,11 +207,13 @@ impl FrameRenderer {
                 }
             }
         }
-        if light_on {
+        let share = light_on_share.clamp(0.0, 1.0) as f32;
+        if share > 0.0 {
             touched.extend(paint_sync(
                 &mut lit,
                 self.spec.sync_roi,
                 f32::from(self.spec.sync_level),
+                share,
             ));
         }
         let mut out = match &self.blurred {

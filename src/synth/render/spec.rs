@@ -76,6 +76,9 @@ pub struct RenderSpec {
     pub sync_roi: [u32; 4],
     /// Seed of the texture and noise.
     pub seed: u64,
+    /// Share of the frame interval each exposure lasts, in `(0, 1]`
+    /// (1 = the whole frame); frame `f` exposes over `[f, f + exposure)`.
+    pub exposure: f64,
 }
 
 impl Default for RenderSpec {
@@ -94,6 +97,7 @@ impl Default for RenderSpec {
             scale: 1.0,
             sync_roi: FULL_RES_SYNC_ROI,
             seed: 1,
+            exposure: 1.0,
         }
     }
 }
@@ -169,6 +173,12 @@ impl RenderSpec {
             self.scale,
             self.scale > 0.0 && self.scale <= MAX_SCALE,
             "must be in (0, 4]",
+        )?;
+        check(
+            "exposure",
+            self.exposure,
+            self.exposure > 0.0 && self.exposure <= 1.0,
+            "must be in (0, 1] of a frame",
         )?;
         for (what, v) in [
             ("sync_roi width", self.sync_roi[2]),

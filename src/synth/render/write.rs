@@ -6,7 +6,7 @@
 
 use super::{render_grid, FrameRenderer, RenderError, RenderSpec, RenderedDot, RenderedObject};
 use crate::io::Output;
-use crate::synth::{Scene, SceneSpec};
+use crate::synth::{camera2_time_s, true_sync2, Scene, SceneSpec};
 use image::codecs::jpeg::JpegEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, GrayImage, ImageEncoder};
@@ -163,6 +163,22 @@ fn truth_csv(rows: &[(i64, Option<RenderedObject>)]) -> String {
     s
 }
 
+/// The `render.toml` lines of a partly lit switch-off frame (none for a
+/// genlocked, whole-frame exposure, so such renders are written as before).
+fn partial_light_toml(scene_spec: &SceneSpec, spec: &RenderSpec) -> String {
+    if scene_spec.camera2_offset_frames == 0.0 && spec.exposure == 1.0 {
+        return String::new();
+    }
+    format!(
+        "# Frame f exposes over [f, f + exposure); the light switches off at fractional\n\
+         # frame sync1 (camera 1) and sync2_true (camera 2), so the frame it switches off\n\
+         # in is partly lit.\n\
+         exposure = {}\nsync2_true = {}\n",
+        spec.exposure,
+        true_sync2(scene_spec)
+    )
+}
+
 fn render_toml(
     scene_spec: &SceneSpec,
     spec: &RenderSpec,
@@ -194,7 +210,7 @@ fn render_toml(
          noise_sigma = {ns}\nblur_sigma_px = {bl}\nuneven_light = {ul}\n\
          seed = {seed}\n\
          grid_dots = [{g1}, {g2}]\n\
-         object_frames = [{o1}, {o2}]\n",
+         object_frames = [{o1}, {o2}]\n{partial}",
         version = env!("CARGO_PKG_VERSION"),
         scale = spec.scale,
         w = sum.image_px[0],
@@ -226,7 +242,15 @@ fn render_toml(
         g2 = sum.dots[1],
         o1 = sum.object_frames[0],
         o2 = sum.object_frames[1],
+        partial = partial_light_toml(scene_spec, spec),
     )
+}
+
+/// The share of frame `f`'s exposure `[f, f + exposure)` before the light
+/// switches off at fractional frame `switch_off`: 1 before, 0 after, partial
+/// in the frame during which it switches off.
+pub fn light_on_share(switch_off: f64, f: i64, exposure: f64) -> f64 {
+    ((switch_off - f as f64) / exposure).clamp(0.0, 1.0)
 }
 
 /// Render and write the images of `scene` (made from `scene_spec`) into
@@ -274,6 +298,12 @@ pub fn write_rendered(
         } else {
             scene_spec.sync2
         };
+        // Where in the camera's frames the light switches off, fractional.
+        let switch_off = if c == 0 {
+            scene_spec.sync1 as f64
+        } else {
+            true_sync2(scene_spec)
+        };
         let start = sync + scene_spec.lead_frames;
         let first = (sync - PRE_SYNC_FRAMES).max(0);
         let last = (start + n_path - 1).max(first);
@@ -286,9 +316,14 @@ pub fn write_rendered(
                 let k = f - start;
                 let object = usize::try_from(k)
                     .ok()
-                    .and_then(|k| scene.truth.get(k))
-                    .map(|t| scene_spec.rig.vortex_to_rig(t.position_m));
-                let (img, truth) = renderer.render(object, f < sync, frame_seed(spec.seed, c, f));
+                    .and_then(|i| scene.truth.get(i))
+                    .map(|t| match c {
+                        0 => t.position_m,
+                        _ => scene_spec.path.position(camera2_time_s(scene_spec, k)),
+                    })
+                    .map(|p| scene_spec.rig.vortex_to_rig(p));
+                let light = light_on_share(switch_off, f, spec.exposure);
+                let (img, truth) = renderer.render_light(object, light, frame_seed(spec.seed, c, f));
                 write_image(&folder.join(frame_name(f, format)), &img, format)?;
                 Ok((f, truth))
             })

@@ -1,0 +1,310 @@
+//! Camera 2's fractional sync frame estimated from the data (`track
+//! --refine-sync`, docs/design.md §13).
+//!
+//! When camera 2's pixel is taken at the wrong instant, its ray misses camera
+//! 1's by the object's motion across the epipolar plane. The refined sync is
+//! the `sync2` that minimises `f(s) = mean_i miss_i(s)^2` over the track
+//! (camera 2 interpolated at camera 1's instants, [`super::interpolate`]):
+//!
+//! 1. the rows are the camera-1 frames that can be paired at every `s` in
+//!    `sync2 ± SEARCH_HALF_WIDTH_FRAMES` (so `f` is continuous in `s`);
+//! 2. `f` on a grid of [`COARSE_STEP_FRAMES`], then a golden-section search
+//!    around the best grid point down to [`REFINE_TOLERANCE_FRAMES`];
+//! 3. the uncertainty from the curvature at the minimum `s*`. Near it
+//!    `miss_i = a_i (s - s_true) + n_i`, so `f'' = 2 mean a_i^2` and
+//!    `var(s*) = sigma_n^2 / sum a_i^2`, with `sigma_n^2 = N f(s*) / (N - 1)`:
+//!
+//!    `sigma_s = sqrt(2 f(s*) / ((N - 1) f''(s*)))`,
+//!
+//!    `f''` by a central difference of step [`CURVATURE_STEP_FRAMES`].
+//!
+//! It refuses a track with fewer than [`MIN_REFINE_ROWS`] rows, one whose
+//! camera-2 pixel moves less than [`MIN_IMAGE_SPEED_PX_PER_FRAME`] (median),
+//! one whose minimum sits at the edge of the search, and one whose `sigma_s`
+//! exceeds [`MAX_SYNC_SIGMA_FRAMES`] (motion along the epipolar lines leaves
+//! the miss blind to the offset). No thesis equation: the study's cameras
+//! were paired by whole frames. The logs are held in memory (bounded by the
+//! reader's input bounds); building the track with the result is the
+//! caller's.
+
+use super::interpolate::interpolate_obs;
+use super::pairing::Pair;
+use super::{check_syncs, reconstruct, TrackConfig, TrackError, TrackSummary};
+use crate::gridmap::GridMapper;
+use crate::io::{CsvError, PairKind, PixelLogReader, PixelObs};
+use crate::rig::Rig;
+use crate::stats::median;
+use std::io::BufRead;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Half-width of the search around the given `sync2`, frames.
+pub const SEARCH_HALF_WIDTH_FRAMES: f64 = 1.0;
+/// Step of the coarse grid of the search, frames.
+pub const COARSE_STEP_FRAMES: f64 = 0.05;
+/// Width of the final golden-section bracket, frames.
+pub const REFINE_TOLERANCE_FRAMES: f64 = 0.001;
+/// Step of the central difference for the curvature, frames.
+pub const CURVATURE_STEP_FRAMES: f64 = 0.02;
+/// Fewest rows the miss is taken over.
+pub const MIN_REFINE_ROWS: usize = 6;
+/// Slowest median camera-2 image speed, px per frame, at which the offset
+/// is sought (below it a fraction of a frame moves the pixel by less than
+/// the detector's noise).
+pub const MIN_IMAGE_SPEED_PX_PER_FRAME: f64 = 1.0;
+/// Largest accepted uncertainty of the refined sync, frames.
+pub const MAX_SYNC_SIGMA_FRAMES: f64 = 0.05;
+
+/// A refined camera-2 sync.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefinedSync {
+    /// The `sync2` the search started from, frames.
+    pub start_sync2: f64,
+    /// The refined `sync2`, frames.
+    pub sync2: f64,
+    /// Its standard uncertainty, frames (curvature formula of the module).
+    pub sigma_frames: f64,
+    /// RMS ray miss at the start, mm.
+    pub miss_before_mm: f64,
+    /// RMS ray miss at the refined sync, mm.
+    pub miss_after_mm: f64,
+    /// Rows the miss was taken over.
+    pub rows: usize,
+}
+
+/// Why the sync could not be refined.
+#[derive(Debug, Error)]
+pub enum RefineSyncError {
+    /// Building a pair failed.
+    #[error(transparent)]
+    Track(#[from] TrackError),
+    /// Too few rows.
+    #[error("cannot refine sync2: only {rows} camera-1 frames can be paired over sync2 {start:.3} ± {SEARCH_HALF_WIDTH_FRAMES} (need {MIN_REFINE_ROWS}, MIN_REFINE_ROWS): the track is too short")]
+    TooShort {
+        /// Rows found.
+        rows: usize,
+        /// Start sync2.
+        start: f64,
+    },
+    /// The object barely moves in camera 2's image.
+    #[error("cannot refine sync2: camera 2's pixel moves {speed:.3} px per frame (median; need {MIN_IMAGE_SPEED_PX_PER_FRAME}, MIN_IMAGE_SPEED_PX_PER_FRAME): the track is too slow for a fraction of a frame to matter")]
+    TooSlow {
+        /// Median image speed, px per frame.
+        speed: f64,
+    },
+    /// The best offset is at the edge of the search.
+    #[error("cannot refine sync2: the smallest ray miss ({miss_mm:.3} mm RMS) is at sync2 {at:.3}, the edge of the search {start:.3} ± {SEARCH_HALF_WIDTH_FRAMES}: check the whole-frame syncs")]
+    AtEdge {
+        /// Where.
+        at: f64,
+        /// Start sync2.
+        start: f64,
+        /// RMS miss there, mm.
+        miss_mm: f64,
+    },
+    /// The miss hardly depends on the offset.
+    #[error("cannot refine sync2: the ray miss hardly changes with it (uncertainty {sigma:.4} frames at {at:.3} over {rows} rows; at most {MAX_SYNC_SIGMA_FRAMES}, MAX_SYNC_SIGMA_FRAMES): the motion runs along the epipolar lines or is too slow")]
+    Flat {
+        /// Best sync2.
+        at: f64,
+        /// Its uncertainty (infinite for a curve that does not bend up).
+        sigma: f64,
+        /// Rows.
+        rows: usize,
+    },
+}
+
+/// Read a whole pixel log into memory.
+pub fn collect_obs<R: BufRead>(mut log: PixelLogReader<R>) -> Result<Vec<PixelObs>, CsvError> {
+    let mut obs = Vec::new();
+    while let Some(o) = log.next_obs()? {
+        obs.push(o);
+    }
+    Ok(obs)
+}
+
+/// Median distance, px, between consecutive frames of a log.
+fn median_image_speed(obs: &[PixelObs]) -> Option<f64> {
+    let mut steps: Vec<f64> = obs
+        .windows(2)
+        .filter(|w| w[1].frame == w[0].frame + 1)
+        .map(|w| (w[1].u_px - w[0].u_px).hypot(w[1].v_px - w[0].v_px))
+        .collect();
+    median(&mut steps)
+}
+
+/// The miss function of the module over fixed rows.
+struct Miss<'a> {
+    rig: &'a Rig,
+    grids: [&'a GridMapper; 2],
+    cfg: &'a TrackConfig,
+    rows: Vec<PixelObs>,
+    log2: &'a [PixelObs],
+    paths: [&'a PathBuf; 2],
+}
+
+impl Miss<'_> {
+    /// Mean squared miss, mm^2, at `sync2`; `None` when a row cannot be
+    /// paired there (not for the rows chosen, inside the search).
+    fn mean_square(&self, sync2: f64) -> Result<Option<f64>, TrackError> {
+        let mut sum = 0.0;
+        for o in &self.rows {
+            let g = o.frame as f64 - self.cfg.sync1 + sync2;
+            let Some((obs2, kind)) = interpolate_obs(self.log2, g) else {
+                return Ok(None);
+            };
+            let pair = Pair {
+                key: o.frame,
+                obs1: *o,
+                obs2,
+                kind,
+            };
+            let (_, st) = reconstruct(self.rig, self.grids, self.cfg, &pair, false, self.paths)?;
+            sum += st.miss_mm * st.miss_mm;
+        }
+        Ok(Some(sum / self.rows.len() as f64))
+    }
+
+    fn at(&self, sync2: f64) -> Result<f64, TrackError> {
+        Ok(self.mean_square(sync2)?.unwrap_or(f64::INFINITY))
+    }
+}
+
+/// Refine camera 2's sync of `cfg` from in-memory logs (see the module).
+pub fn refine_sync2(
+    rig: &Rig,
+    grids: [&GridMapper; 2],
+    logs: [&[PixelObs]; 2],
+    paths: [&PathBuf; 2],
+    cfg: &TrackConfig,
+) -> Result<RefinedSync, RefineSyncError> {
+    check_syncs(cfg)?;
+    let start = cfg.sync2;
+    let steps = (2.0 * SEARCH_HALF_WIDTH_FRAMES / COARSE_STEP_FRAMES).round() as i64;
+    let grid: Vec<f64> = (0..=steps)
+        .map(|j| start - SEARCH_HALF_WIDTH_FRAMES + j as f64 * COARSE_STEP_FRAMES)
+        .collect();
+    let rows: Vec<PixelObs> = logs[0]
+        .iter()
+        .filter(|o| {
+            grid.iter()
+                .all(|s| interpolate_obs(logs[1], o.frame as f64 - cfg.sync1 + s).is_some())
+        })
+        .copied()
+        .collect();
+    if rows.len() < MIN_REFINE_ROWS {
+        return Err(RefineSyncError::TooShort {
+            rows: rows.len(),
+            start,
+        });
+    }
+    let speed = median_image_speed(logs[1]).unwrap_or(0.0);
+    if speed < MIN_IMAGE_SPEED_PX_PER_FRAME {
+        return Err(RefineSyncError::TooSlow { speed });
+    }
+    let n = rows.len();
+    let miss = Miss {
+        rig,
+        grids,
+        cfg,
+        rows,
+        log2: logs[1],
+        paths,
+    };
+    let mut best = (0usize, f64::INFINITY);
+    for (j, s) in grid.iter().enumerate() {
+        let f = miss.at(*s)?;
+        if f < best.1 {
+            best = (j, f);
+        }
+    }
+    if best.0 == 0 || best.0 == grid.len() - 1 {
+        return Err(RefineSyncError::AtEdge {
+            at: grid[best.0],
+            start,
+            miss_mm: best.1.sqrt(),
+        });
+    }
+    let s_best = golden_section(&miss, grid[best.0 - 1], grid[best.0 + 1])?;
+    let f_best = miss.at(s_best)?;
+    let h = CURVATURE_STEP_FRAMES;
+    let curvature = (miss.at(s_best + h)? - 2.0 * f_best + miss.at(s_best - h)?) / (h * h);
+    let sigma = if curvature > 0.0 {
+        (2.0 * f_best / ((n - 1) as f64 * curvature)).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    if !(sigma <= MAX_SYNC_SIGMA_FRAMES) {
+        return Err(RefineSyncError::Flat {
+            at: s_best,
+            sigma,
+            rows: n,
+        });
+    }
+    Ok(RefinedSync {
+        start_sync2: start,
+        sync2: s_best,
+        sigma_frames: sigma,
+        miss_before_mm: miss.at(start)?.sqrt(),
+        miss_after_mm: f_best.sqrt(),
+        rows: n,
+    })
+}
+
+/// Golden-section minimum of the miss in `[lo, hi]`, to
+/// [`REFINE_TOLERANCE_FRAMES`].
+fn golden_section(miss: &Miss, mut lo: f64, mut hi: f64) -> Result<f64, TrackError> {
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (hi - r * (hi - lo), lo + r * (hi - lo));
+    let (mut fa, mut fb) = (miss.at(a)?, miss.at(b)?);
+    while hi - lo > REFINE_TOLERANCE_FRAMES / 2.0 {
+        if fa < fb {
+            hi = b;
+            (b, fb) = (a, fa);
+            a = hi - r * (hi - lo);
+            fa = miss.at(a)?;
+        } else {
+            lo = a;
+            (a, fa) = (b, fb);
+            b = lo + r * (hi - lo);
+            fb = miss.at(b)?;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+impl RefinedSync {
+    /// The line `track --refine-sync` prints, then the miss before and after.
+    pub fn describe(&self) -> String {
+        format!(
+            "refined sync2 {:.3} ± {:.3}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} ({} rows, search ± {} frame)",
+            self.sync2,
+            self.sigma_frames,
+            self.miss_before_mm,
+            crate::value_text::show_value(self.start_sync2),
+            self.miss_after_mm,
+            self.sync2,
+            self.rows,
+            SEARCH_HALF_WIDTH_FRAMES
+        )
+    }
+}
+
+impl TrackSummary {
+    /// How the rows were paired, for [`TrackSummary::describe`] (empty when
+    /// every row was an exact whole-frame pair).
+    pub(super) fn describe_pairing(&self) -> String {
+        if self.rows_by_pairing[1..].iter().all(|n| *n == 0) {
+            return String::new();
+        }
+        let kinds: Vec<String> = PairKind::ALL
+            .iter()
+            .zip(self.rows_by_pairing)
+            .map(|(k, n)| format!("{n} {}", k.name()))
+            .collect();
+        format!(
+            "\n  pairing: camera 2 interpolated at camera-1 instants: {} (camera-1 frames without 3 consecutive camera-2 frames around their instant are dropped)",
+            kinds.join(", ")
+        )
+    }
+}
