@@ -200,7 +200,11 @@ fn rendered_frames_to_track_within_a_millimetre() {
         );
         sync.push(out.trim().to_string());
     }
-    assert_eq!(sync, ["17", "42"], "the scene's sync frames");
+    // The fractional switch-off (the light goes off at a frame start here).
+    for (got, want) in sync.iter().zip([17.0, 42.0]) {
+        let v: f64 = got.parse().unwrap();
+        assert!((v - want).abs() <= 0.05, "sync {got}, want {want}");
+    }
     ok(
         s,
         &[

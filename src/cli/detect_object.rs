@@ -5,7 +5,7 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    brightness_trace, build_median_background, detect_objects, find_switch_off, list_frames,
+    brightness_trace, build_median_background, detect_objects, find_switch_off, fractional_switch_off, list_frames,
     load_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
@@ -73,8 +73,14 @@ pub struct ObjectArgs {
 /// The light's brightness is the mean gray level inside the region in every
 /// frame; the on and off levels are the medians of the bright and dark
 /// clusters, and the switch-off is the first frame below their midpoint that
-/// stays below it. Prints the frame number; --trace writes the brightness
-/// per frame as CSV frame,brightness.
+/// stays below it. The instant is then read to a fraction of a frame from the
+/// partial brightness of the frame the light switched off in, assuming frame
+/// f exposes over [f, f + exposure) (exposure the share of the frame
+/// interval, --exposure, default the whole frame) and the light switches off
+/// instantly: s = F + exposure x (B - off) / (on - off). Prints that
+/// fractional frame (e.g. 17.40) on stdout, the whole-frame switch-off and
+/// the levels on stderr; --trace writes the brightness per frame as CSV
+/// frame,brightness.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  debristrack detect-sync --frames samples/rendered/frames1 --roi 8,8,24,24"
@@ -89,6 +95,10 @@ pub struct SyncArgs {
     /// Also write the brightness trace (CSV frame,brightness).
     #[arg(long, value_name = "OUT.csv")]
     pub trace: Option<PathBuf>,
+    /// Exposure as a share of the frame interval, in (0, 1]; default 1 (the
+    /// shutter open the whole frame). Both cameras must share it.
+    #[arg(long, value_name = "FRACTION_OF_FRAME", default_value_t = 1.0)]
+    pub exposure: f64,
 }
 
 fn progress_bar(len: usize) -> ProgressBar {
@@ -213,6 +223,12 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
 
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
+    if !(a.exposure > 0.0 && a.exposure <= 1.0) {
+        return Err(usage(format!(
+            "--exposure {} is out of range: it is the exposure's share of a frame, in (0, 1]",
+            a.exposure
+        )));
+    }
     let frames = list_frames(&a.frames)?;
     PathPlan::new()
         .read_dir(&a.frames, frames.iter().map(|f| &f.path))
@@ -220,6 +236,7 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         .check()?;
     let trace = brightness_trace(&frames, a.roi)?;
     let sync = find_switch_off(&trace)?;
+    let fraction = fractional_switch_off(&trace, &sync, a.exposure)?;
     if let Some(t) = &a.trace {
         let mut out = Output::create(Some(t))?;
         writeln!(out.writer(), "frame,brightness")?;
@@ -228,9 +245,13 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         }
         out.finish()?;
     }
-    outln!("{}", sync.frame)?;
+    outln!("{:.2}", fraction.frame)?;
     errln!(
-        "detect-sync: light off from frame {} (on level {:.1}, off level {:.1}, threshold {:.1}; {} frames)",
+        "detect-sync: light off at frame {:.2}: frame {} lit for {:.3} of its exposure (exposure {} of a frame assumed, --exposure); first frame off {} (on level {:.1}, off level {:.1}, threshold {:.1}; {} frames)",
+        fraction.frame,
+        fraction.partial_frame,
+        fraction.lit_share,
+        fraction.exposure,
         sync.frame,
         sync.on_level,
         sync.off_level,

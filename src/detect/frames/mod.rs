@@ -36,6 +36,7 @@ mod overlay;
 mod run;
 mod runs;
 mod sync;
+mod sync_fraction;
 
 #[cfg(test)]
 mod tests;
@@ -58,6 +59,7 @@ pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,
     DEFAULT_SWITCH_HOLD,
 };
+pub use sync_fraction::{fractional_switch_off, FractionalSync};
 
 /// A rectangular region of interest in pixels: columns `x..x + w`, rows
 /// `y..y + h`.

@@ -1,0 +1,124 @@
+//! The sync light's switch-off to a fraction of a frame, from the partial
+//! brightness of the frame during which it switched off (docs/design.md §13).
+//!
+//! Exposure assumption: frame `f` integrates light over `[f, f + e)` in
+//! frame units, `e` the exposure as a share of the frame interval (1 = the
+//! whole frame), and the light goes from its on level to its off level
+//! instantly. The frame the light switches off in then has the lit share
+//! `b = (B - off) / (on - off)` (its ROI brightness `B` between the levels of
+//! [`super::find_switch_off`], clamped to `[0, 1]`), and the switch-off is at
+//!
+//! `s = F + e b`,
+//!
+//! with `F` that frame. `F` is the whole-frame switch-off frame `F0` (first
+//! frame below the midpoint) when it is more lit (`b(F0)`) than `F0 - 1` is
+//! dimmed (`1 - b(F0 - 1)`), else `F0 - 1`. With `e < 1` a switch-off
+//! between exposures (`F + e` to `F + 1`) leaves no partial frame and reads
+//! as `F + e`. Both cameras must share `e` for their syncs to pair (a
+//! different `e` shifts each camera's mid-exposure by `e / 2`). No thesis
+//! equation; the study read whole frames. Using the result is the caller's.
+
+use super::{FramesError, SyncResult};
+
+/// A switch-off to a fraction of a frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FractionalSync {
+    /// Switch-off instant, fractional frame (`F + e b`).
+    pub frame: f64,
+    /// The frame `F` the light switched off in.
+    pub partial_frame: i64,
+    /// Its lit share `b`, in `[0, 1]`.
+    pub lit_share: f64,
+    /// The exposure `e` assumed, share of a frame.
+    pub exposure: f64,
+}
+
+/// The lit share of brightness `b` between the levels of `sync`.
+fn lit_share(b: f64, sync: &SyncResult) -> f64 {
+    ((b - sync.off_level) / (sync.on_level - sync.off_level)).clamp(0.0, 1.0)
+}
+
+/// The switch-off of `sync` (found in `trace`) to a fraction of a frame,
+/// for exposure `exposure` (share of a frame, in `(0, 1]`).
+///
+/// # Errors
+/// [`FramesError::NoSwitchOff`] when the exposure is out of range or the
+/// frame before the switch-off frame is not in the trace.
+pub fn fractional_switch_off(
+    trace: &[(i64, f64)],
+    sync: &SyncResult,
+    exposure: f64,
+) -> Result<FractionalSync, FramesError> {
+    if !(exposure > 0.0 && exposure <= 1.0) {
+        return Err(FramesError::NoSwitchOff {
+            reason: format!("exposure {exposure} is not in (0, 1] of a frame"),
+        });
+    }
+    let level = |frame: i64| trace.iter().find(|(f, _)| *f == frame).map(|t| t.1);
+    let f0 = sync.frame;
+    let (Some(prev), Some(cur)) = (level(f0 - 1), level(f0)) else {
+        return Err(FramesError::NoSwitchOff {
+            reason: format!(
+                "frame {} (before the switch-off frame {f0}) is not among the frames: no partial frame to read",
+                f0 - 1
+            ),
+        });
+    };
+    let (b_prev, b_cur) = (lit_share(prev, sync), lit_share(cur, sync));
+    let (partial_frame, b) = if b_cur > 1.0 - b_prev {
+        (f0, b_cur)
+    } else {
+        (f0 - 1, b_prev)
+    };
+    Ok(FractionalSync {
+        frame: partial_frame as f64 + exposure * b,
+        partial_frame,
+        lit_share: b,
+        exposure,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::find_switch_off;
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// A trace with the light (on 250, off 200) switching off at `s`.
+    fn trace(s: f64, e: f64) -> Vec<(i64, f64)> {
+        (0..30)
+            .map(|f| {
+                let share = ((s - f as f64) / e).clamp(0.0, 1.0);
+                (f, 200.0 + 50.0 * share)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn reads_the_switch_off_instant_from_the_partial_frame() {
+        for e in [1.0f64, 0.5, 0.25] {
+            for s in [12.0f64, 12.1, 12.37, 12.49, 12.51, 12.8] {
+                // Between exposures, or at a frame start with e < 1: no
+                // partial frame (checked below).
+                if s - s.floor() > e || (e < 1.0 && s.fract() == 0.0) {
+                    continue;
+                }
+                let t = trace(s, e);
+                let sync = find_switch_off(&t).unwrap();
+                let fs = fractional_switch_off(&t, &sync, e).unwrap();
+                assert_relative_eq!(fs.frame, s, epsilon = 1e-9);
+                // At a frame start the fully lit frame before reads as well.
+                let want = if s.fract() == 0.0 { 11 } else { 12 };
+                assert_eq!(fs.partial_frame, want, "s {s} e {e}");
+            }
+        }
+        // Between exposures: the earliest instant consistent with the frames.
+        let t = trace(12.7, 0.5);
+        let fs = fractional_switch_off(&t, &find_switch_off(&t).unwrap(), 0.5).unwrap();
+        assert_relative_eq!(fs.frame, 12.5, epsilon = 1e-9);
+        let sync = find_switch_off(&t).unwrap();
+        assert!(fractional_switch_off(&t, &sync, 0.0).is_err());
+        assert!(fractional_switch_off(&t, &sync, f64::NAN).is_err());
+        assert!(fractional_switch_off(&t[13..], &sync, 1.0).is_err());
+    }
+}
