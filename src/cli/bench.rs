@@ -23,6 +23,9 @@ pub enum Which {
     Detect(DetectArgs),
     /// A 4-parameter vortex fit to two flights with leave-one-out.
     Fit(super::bench_fit::FitBenchArgs),
+    /// Sub-frame sync: 3D error with whole-frame, true fractional and
+    /// refined syncs, and detect-sync's fractional frame.
+    Sync(super::bench_sync::SyncBenchArgs),
 }
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
@@ -233,5 +236,6 @@ pub fn run(a: Args) -> Result<()> {
         Which::Sim(s) => super::bench_sim::run(&s),
         Which::Detect(d) => detect(&d),
         Which::Fit(f) => super::bench_fit::run(&f),
+        Which::Sync(s) => super::bench_sync::run(&s),
     }
 }

@@ -1,0 +1,217 @@
+//! `debristrack bench sync`: sub-frame camera synchronisation on synthetic
+//! flights (docs/design.md §13). Camera 2 exposes a fraction of a frame
+//! early; the 3D error is measured with the whole-frame syncs, on the same
+//! scene genlocked, with the true fractional sync, and with `--refine-sync`
+//! from the whole-frame syncs; `detect-sync` reads rendered frames whose
+//! switch-off frame is partly lit. Errors are pooled over seeded scenes.
+
+use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
+use anyhow::Result;
+use debristrack::detect::frames::{
+    brightness_trace, find_switch_off, fractional_switch_off, list_frames, Roi,
+};
+use debristrack::synth::path::PathSpec;
+use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
+use debristrack::synth::score::{read_framed_positions, read_truth, score};
+use debristrack::synth::write::write_scene;
+use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
+use std::path::Path;
+
+/// Options of `bench sync`.
+#[derive(Debug, clap::Args)]
+pub struct SyncBenchArgs {
+    /// Seeded scenes to pool the errors over (seeds 1..=N).
+    #[arg(long, default_value_t = 20)]
+    pub seeds: u64,
+    /// Frames by which camera 2 exposes early.
+    #[arg(long, value_name = "FRAMES", default_value_t = 0.37, allow_negative_numbers = true)]
+    pub offset_frames: f64,
+    /// Gaussian noise on the object's pixels, px.
+    #[arg(long, value_name = "PX", default_value_t = 0.2)]
+    pub noise_px: f64,
+    /// Exposure of the rendered frames, share of a frame, in (0, 1].
+    #[arg(long, value_name = "FRACTION_OF_FRAME", default_value_t = 1.0)]
+    pub exposure: f64,
+}
+
+/// Scale of the frames rendered for `detect-sync` (only the light matters).
+const RENDER_SCALE: f64 = 0.25;
+/// Gray-level noise of those frames.
+const RENDER_NOISE: f64 = 1.0;
+
+/// Sum of squared 3D errors, mm^2, and rows, pooled over scenes.
+#[derive(Debug, Clone, Copy, Default)]
+struct Pooled {
+    sum2: f64,
+    rows: usize,
+}
+
+impl Pooled {
+    fn add(&mut self, rms_mm: f64, rows: usize) {
+        self.sum2 += rms_mm * rms_mm * rows as f64;
+        self.rows += rows;
+    }
+
+    fn rms_mm(&self) -> f64 {
+        (self.sum2 / self.rows.max(1) as f64).sqrt()
+    }
+}
+
+/// The figures of [`measure_sync`].
+#[derive(Debug, Clone, Default)]
+pub struct SyncFigures {
+    /// Scenes.
+    pub scenes: usize,
+    /// RMS 3D error, mm: whole-frame syncs, genlocked scene, true
+    /// fractional sync, refined sync.
+    pub rms_mm: [f64; 4],
+    /// Refined minus true sync2 per scene, frames.
+    pub refine_errors: Vec<f64>,
+    /// Uncertainty the refinement stated per scene, frames.
+    pub refine_sigmas: Vec<f64>,
+    /// `detect-sync` minus the true switch-off, per scene and camera, frames.
+    pub detect_errors: Vec<f64>,
+}
+
+/// Track the scene in `dir` with the given syncs; RMS error and rows.
+fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, Option<[f64; 2]>)> {
+    let out = dir.join(format!("track-{}.csv", u8::from(refine)));
+    let args = TrackArgs {
+        rig: dir.join("rig.toml"),
+        grid1: dir.join("grid1.csv"),
+        grid2: dir.join("grid2.csv"),
+        log1: dir.join("log1.csv"),
+        log2: dir.join("log2.csv"),
+        sync1: sync[0],
+        sync2: sync[1],
+        refine_sync: refine,
+        stride: 1,
+        method: MethodArg::Midpoint,
+        mapping: MappingArg::Local,
+        output: Some(out.clone()),
+        quiet: true,
+    };
+    let mut run = TrackRun::from_args(&args)?;
+    let refined = if refine {
+        let r = run.refine()?;
+        run.config.sync2 = r.sync2;
+        Some([r.sync2, r.sigma_frames])
+    } else {
+        None
+    };
+    run.execute()?;
+    let s = score(&read_framed_positions(&out)?, &read_truth(&dir.join("truth.csv"))?);
+    Ok((s.rms_mm, s.matched, refined))
+}
+
+/// The fractional switch-off `detect-sync` reads in `frames`.
+fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<f64> {
+    let roi = Roi {
+        x: roi[0],
+        y: roi[1],
+        w: roi[2],
+        h: roi[3],
+    };
+    let trace = brightness_trace(&list_frames(frames)?, roi)?;
+    let sync = find_switch_off(&trace)?;
+    Ok(fractional_switch_off(&trace, &sync, exposure)?.frame)
+}
+
+/// Measure the figures of the module on `a.seeds` spiral flights.
+pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
+    let mut pooled = [Pooled::default(); 4];
+    let mut fig = SyncFigures::default();
+    let root = tempfile::tempdir()?;
+    for seed in 1..=a.seeds.max(1) {
+        let spec = SceneSpec {
+            path: PathSpec::spiral_default(),
+            noise_px: a.noise_px,
+            seed,
+            camera2_offset_frames: a.offset_frames,
+            ..SceneSpec::default()
+        };
+        let genlocked = SceneSpec {
+            camera2_offset_frames: 0.0,
+            ..spec.clone()
+        };
+        let whole = [spec.sync1 as f64, spec.sync2 as f64];
+        for (k, s) in [&spec, &genlocked].into_iter().enumerate() {
+            let dir = root.path().join(format!("{seed}-{k}"));
+            write_scene(&dir, s, &generate_scene(s)?)?;
+            if k == 1 {
+                let (e, n, _) = track_error(&dir, whole, false)?;
+                pooled[1].add(e, n);
+                continue;
+            }
+            let (e, n, _) = track_error(&dir, whole, false)?;
+            pooled[0].add(e, n);
+            let (e, n, _) = track_error(&dir, [whole[0], true_sync2(s)], false)?;
+            pooled[2].add(e, n);
+            let (e, n, refined) = track_error(&dir, whole, true)?;
+            pooled[3].add(e, n);
+            if let Some([s2, sigma]) = refined {
+                fig.refine_errors.push(s2 - true_sync2(s));
+                fig.refine_sigmas.push(sigma);
+            }
+        }
+        let render = RenderSpec {
+            scale: RENDER_SCALE,
+            sync_roi: default_sync_roi(RENDER_SCALE),
+            noise_sigma: RENDER_NOISE,
+            exposure: a.exposure,
+            seed,
+            ..RenderSpec::default()
+        };
+        let dir = root.path().join(format!("{seed}-render"));
+        let mut scene = generate_scene(&spec)?;
+        // Only the light is read: a short path renders fewer frames.
+        scene.truth.truncate(1);
+        write_rendered(&dir, &spec, &scene, &render, FrameFormat::Png)?;
+        for (c, truth) in [spec.sync1 as f64, true_sync2(&spec)].into_iter().enumerate() {
+            let got = detect_sync(&dir.join(format!("frames{}", c + 1)), render.sync_roi, a.exposure)?;
+            fig.detect_errors.push(got - truth);
+        }
+        fig.scenes += 1;
+    }
+    fig.rms_mm = pooled.map(|p| p.rms_mm());
+    Ok(fig)
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
+/// Run `bench sync`.
+pub fn run(a: &SyncBenchArgs) -> Result<()> {
+    let f = measure_sync(a)?;
+    let [whole, genlocked, fractional, refined] = f.rms_mm;
+    outln!(
+        "sync: spiral flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
+        a.noise_px, a.offset_frames, f.scenes
+    )?;
+    outln!("  whole-frame syncs (17, 42): {whole:.2} mm")?;
+    outln!("  same scenes genlocked (no offset): {genlocked:.2} mm")?;
+    outln!(
+        "  true fractional sync2: {fractional:.2} mm = {:.2}x genlocked (acceptance <= 1.2x)",
+        fractional / genlocked
+    )?;
+    outln!(
+        "  --refine-sync from the whole-frame syncs: {refined:.2} mm = {:.2}x genlocked (acceptance <= 2x); refined sync2 error RMS {:.4} frame, max {:.4}; stated sigma RMS {:.4} frame",
+        refined / genlocked,
+        rms(&f.refine_errors),
+        max_abs(&f.refine_errors),
+        rms(&f.refine_sigmas)
+    )?;
+    outln!(
+        "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05)",
+        a.exposure,
+        max_abs(&f.detect_errors),
+        rms(&f.detect_errors),
+        f.detect_errors.len()
+    )?;
+    Ok(())
+}
