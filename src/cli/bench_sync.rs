@@ -24,7 +24,12 @@ pub struct SyncBenchArgs {
     #[arg(long, default_value_t = 20)]
     pub seeds: u64,
     /// Frames by which camera 2 exposes early.
-    #[arg(long, value_name = "FRAMES", default_value_t = 0.37, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "FRAMES",
+        default_value_t = 0.37,
+        allow_negative_numbers = true
+    )]
     pub offset_frames: f64,
     /// Gaussian noise on the object's pixels, px.
     #[arg(long, value_name = "PX", default_value_t = 0.2)]
@@ -100,7 +105,10 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, 
         None
     };
     run.execute()?;
-    let s = score(&read_framed_positions(&out)?, &read_truth(&dir.join("truth.csv"))?);
+    let s = score(
+        &read_framed_positions(&out)?,
+        &read_truth(&dir.join("truth.csv"))?,
+    );
     Ok((s.rms_mm, s.matched, refined))
 }
 
@@ -167,8 +175,15 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
         // Only the light is read: a short path renders fewer frames.
         scene.truth.truncate(1);
         write_rendered(&dir, &spec, &scene, &render, FrameFormat::Png)?;
-        for (c, truth) in [spec.sync1 as f64, true_sync2(&spec)].into_iter().enumerate() {
-            let got = detect_sync(&dir.join(format!("frames{}", c + 1)), render.sync_roi, a.exposure)?;
+        for (c, truth) in [spec.sync1 as f64, true_sync2(&spec)]
+            .into_iter()
+            .enumerate()
+        {
+            let got = detect_sync(
+                &dir.join(format!("frames{}", c + 1)),
+                render.sync_roi,
+                a.exposure,
+            )?;
             fig.detect_errors.push(got - truth);
         }
         fig.scenes += 1;

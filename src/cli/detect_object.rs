@@ -5,8 +5,9 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    brightness_trace, build_median_background, detect_objects, find_switch_off, fractional_switch_off, list_frames,
-    load_background, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    brightness_trace, build_median_background, detect_objects, find_switch_off,
+    fractional_switch_off, list_frames, load_background, ObjectOptions, Roi,
+    DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

@@ -93,7 +93,12 @@ pub struct Args {
     /// negative = after), in [-1, 1]; default 0 (genlocked). Camera 2's true
     /// fractional sync is then sync2 + this (written to scene.toml as
     /// sync2_true); truth stays at camera-1 frames.
-    #[arg(long, value_name = "FRAMES", default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "FRAMES",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
     pub camera2_offset_frames: f64,
     /// With --path simulated: the object and start (TOML case file).
     #[arg(long, value_name = "FILE")]
@@ -141,7 +146,12 @@ pub struct Args {
     /// With --render: share of the frame interval each exposure lasts, in
     /// (0, 1]; default 1 (the whole frame). The frame in which the sync light
     /// switches off is lit for the share of its exposure before the switch.
-    #[arg(long, value_name = "FRACTION_OF_FRAME", default_value_t = 1.0, requires = "render")]
+    #[arg(
+        long,
+        value_name = "FRACTION_OF_FRAME",
+        default_value_t = 1.0,
+        requires = "render"
+    )]
     pub exposure: f64,
     /// With --render: file format of the frames (grid pictures are PNG).
     #[arg(long, value_enum, default_value_t = FramesFormatArg::Png, requires = "render")]

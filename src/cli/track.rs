@@ -218,10 +218,20 @@ impl TrackRun {
                 MapMode::Global => "global homography",
             },
             self.config.stride,
-            show_value(self.config.sync1),
-            show_value(self.config.sync2),
+            sync_text(self.config.sync1),
+            sync_text(self.config.sync2),
             self.rig.frame_rate_hz
         )
+    }
+}
+
+/// A sync frame as the summary shows it: whole frames as integers,
+/// fractional ones to 0.0001 frame.
+fn sync_text(v: f64) -> String {
+    if v.fract() == 0.0 {
+        show_value(v).to_string()
+    } else {
+        format!("{v:.4}")
     }
 }
 

@@ -283,7 +283,8 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         });
         let p_rigs = [
             spec.rig.vortex_to_rig(p),
-            spec.rig.vortex_to_rig(spec.path.position(camera2_time_s(spec, k))),
+            spec.rig
+                .vortex_to_rig(spec.path.position(camera2_time_s(spec, k))),
         ];
         for (c, cam) in cameras.iter().enumerate() {
             let noise = [rng.normal(), rng.normal()];

@@ -323,7 +323,8 @@ pub fn write_rendered(
                     })
                     .map(|p| scene_spec.rig.vortex_to_rig(p));
                 let light = light_on_share(switch_off, f, spec.exposure);
-                let (img, truth) = renderer.render_light(object, light, frame_seed(spec.seed, c, f));
+                let (img, truth) =
+                    renderer.render_light(object, light, frame_seed(spec.seed, c, f));
                 write_image(&folder.join(frame_name(f, format)), &img, format)?;
                 Ok((f, truth))
             })

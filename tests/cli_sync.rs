@@ -1,0 +1,228 @@
+//! Sub-frame synchronisation through the real binary: the acceptance ratios
+//! of `bench sync` (accuracy, not timing), fractional `--sync2` with the
+//! `pairing` column, `--refine-sync` and its refusals, and `detect-sync`'s
+//! fractional frame and `--exposure`.
+
+mod common;
+mod scratch;
+
+use common::{expect_2, run, text};
+use scratch::Scratch;
+
+/// The number after `label` in `out`, up to the next space.
+fn figure(out: &str, label: &str) -> f64 {
+    let at = out
+        .find(label)
+        .unwrap_or_else(|| panic!("{label:?} not in {out}"))
+        + label.len();
+    out[at..]
+        .trim_start()
+        .split(|c: char| c.is_whitespace() || c == 'x')
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no number after {label:?} in {out}"))
+}
+
+#[test]
+fn bench_sync_meets_the_acceptance_ratios() {
+    let o = run(&["bench", "sync", "--seeds", "4"]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let whole = figure(&out, "whole-frame syncs (17, 42):");
+    let genlocked = figure(&out, "genlocked (no offset):");
+    let fractional = figure(&out, "true fractional sync2:");
+    let refined = figure(&out, "from the whole-frame syncs:");
+    let detect = figure(&out, "error max");
+    assert!(whole > 10.0 * genlocked, "{out}");
+    assert!(fractional <= 1.2 * genlocked, "{out}");
+    assert!(refined <= 2.0 * genlocked, "{out}");
+    assert!(detect <= 0.05, "{out}");
+}
+
+/// Synthesise a spiral scene with camera 2 `offset` frames early.
+fn spiral(s: &Scratch, offset: &str) -> String {
+    let dir = s.path("scene");
+    let o = run(&[
+        "synth",
+        "--path",
+        "spiral",
+        "--noise-px",
+        "0.2",
+        "--camera2-offset-frames",
+        offset,
+        "--out",
+        &dir,
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    dir
+}
+
+fn track_args(dir: &str, sync2: &str) -> Vec<String> {
+    let f = |n: &str| format!("{dir}/{n}");
+    [
+        "track",
+        "--rig",
+        &f("rig.toml"),
+        "--grid1",
+        &f("grid1.csv"),
+        "--grid2",
+        &f("grid2.csv"),
+        "--log1",
+        &f("log1.csv"),
+        "--log2",
+        &f("log2.csv"),
+        "--sync1",
+        "17",
+        "--sync2",
+        sync2,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+#[test]
+fn fractional_sync_interpolates_and_refine_finds_the_offset() {
+    let s = Scratch::new();
+    let dir = spiral(&s, "0.37");
+    let toml = std::fs::read_to_string(format!("{dir}/scene.toml")).unwrap();
+    assert!(toml.contains("sync2_true = 42.37"), "{toml}");
+    let args = track_args(&dir, "42.37");
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let header = out.lines().next().unwrap();
+    assert!(header.ends_with(",gap_before,pairing"), "{header}");
+    let kinds: Vec<&str> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap())
+        .collect();
+    assert!(
+        kinds.iter().filter(|k| **k == "cubic").count() >= 8,
+        "{kinds:?}"
+    );
+    assert!(
+        kinds.iter().all(|k| ["cubic", "quadratic"].contains(k)),
+        "{kinds:?}"
+    );
+
+    let mut args = track_args(&dir, "42");
+    args.push("--refine-sync".into());
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let e = text(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    let sync2 = figure(&e, "refined sync2");
+    let sigma = figure(&e, "±");
+    assert!((sync2 - 42.37).abs() < 0.03, "{e}");
+    assert!(sigma > 0.0 && sigma < 0.05, "{e}");
+    assert!(e.contains("ray miss RMS"), "{e}");
+}
+
+#[test]
+fn whole_frame_syncs_pair_exactly_and_refine_refuses_what_it_cannot_tell() {
+    let s = Scratch::new();
+    let dir = spiral(&s, "0");
+    let args = track_args(&dir, "42");
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success());
+    assert!(text(&o.stdout)
+        .lines()
+        .skip(1)
+        .all(|l| l.ends_with(",exact")));
+    // A still object: the miss does not depend on the offset.
+    let still: String = std::iter::once("frame,u_px,v_px\n".to_string())
+        .chain((0..40).map(|f| format!("{},900.5,400.25\n", f + 30)))
+        .collect();
+    let still2: String = std::iter::once("frame,u_px,v_px\n".to_string())
+        .chain((0..40).map(|f| format!("{},1000.5,400.25\n", f + 55)))
+        .collect();
+    let (l1, l2) = (s.write("still1.csv", still), s.write("still2.csv", still2));
+    let mut args = track_args(&dir, "42");
+    args[8] = l1;
+    args[10] = l2;
+    args.push("--refine-sync".into());
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    s.expect(
+        &a,
+        2,
+        &[
+            "cannot refine sync2",
+            "too slow",
+            "MIN_IMAGE_SPEED_PX_PER_FRAME",
+        ],
+    );
+    // Too short: five frames.
+    let short: String = std::fs::read_to_string(format!("{dir}/log1.csv"))
+        .unwrap()
+        .lines()
+        .take(6)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut args = track_args(&dir, "42");
+    args[8] = s.write("short1.csv", short);
+    args.push("--refine-sync".into());
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    s.expect(
+        &a,
+        2,
+        &["cannot refine sync2", "too short", "MIN_REFINE_ROWS"],
+    );
+    let mut args = track_args(&dir, "nan");
+    args.push("-q".into());
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    s.expect(&a, 2, &["sync2", "out of range"]);
+}
+
+#[test]
+fn detect_sync_prints_a_fractional_frame_and_checks_exposure() {
+    let s = Scratch::new();
+    let dir = s.path("r");
+    let o = run(&[
+        "synth",
+        "--path",
+        "spiral",
+        "--camera2-offset-frames",
+        "0.2",
+        "--render",
+        "--scale",
+        "0.25",
+        "--exposure",
+        "0.5",
+        "--out",
+        &dir,
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    // Camera 2 switches off at 42.2: frame 42, exposed over [42, 42.5), is
+    // lit for 0.4 of its exposure.
+    let frames2 = format!("{dir}/frames2");
+    let o = run(&[
+        "detect-sync",
+        "--frames",
+        &frames2,
+        "--roi",
+        "4,4,6,6",
+        "--exposure",
+        "0.5",
+    ]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let v: f64 = out.split_whitespace().next().unwrap().parse().unwrap();
+    assert!((v - 42.2).abs() <= 0.05, "{out}");
+    assert!(text(&o.stderr).contains("exposure 0.5 of a frame assumed"));
+    let frames1 = format!("{dir}/frames1");
+    for bad in ["0", "1.5", "nan", "-0.2"] {
+        let flag = format!("--exposure={bad}");
+        expect_2(
+            &[
+                "detect-sync",
+                "--frames",
+                &frames1,
+                "--roi",
+                "4,4,6,6",
+                &flag,
+            ],
+            "--exposure",
+        );
+    }
+}
