@@ -234,7 +234,8 @@ pub fn refine_sync2(
     } else {
         f64::INFINITY
     };
-    if !(sigma <= MAX_SYNC_SIGMA_FRAMES) {
+    // NaN (a flat curve with no miss) is refused as well.
+    if sigma.is_nan() || sigma > MAX_SYNC_SIGMA_FRAMES {
         return Err(RefineSyncError::Flat {
             at: s_best,
             sigma,

@@ -71,9 +71,9 @@ fn texture(w: usize, h: usize, spec: &RenderSpec, seed: u64) -> Plane {
 }
 
 /// Paint the sync light (emissive, unshaded) for the share `on_share` of the
-/// exposure it was on: each pixel becomes `on_share * level + (1 - on_share)
-/// * background` (1 = fully on, painted as `level`). Returns its pixel
-/// rectangle clipped to the image.
+/// exposure it was on: each pixel becomes the mix `on_share` of `level` and
+/// `1 - on_share` of the background (1 = fully on, painted as `level`).
+/// Returns its pixel rectangle clipped to the image.
 fn paint_sync(lit: &mut Plane, roi: [u32; 4], level: f32, on_share: f32) -> Option<Rect> {
     let (w, h) = (lit.width, lit.height);
     let r = Rect {
