@@ -8,7 +8,7 @@
 use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
 use anyhow::Result;
 use debristrack::detect::frames::{
-    brightness_trace, find_switch_off, fractional_switch_off, list_frames, Roi,
+    brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
@@ -74,8 +74,11 @@ pub struct SyncFigures {
     pub refine_errors: Vec<f64>,
     /// Uncertainty the refinement stated per scene, frames.
     pub refine_sigmas: Vec<f64>,
-    /// `detect-sync` minus the true switch-off, per scene and camera, frames.
+    /// `detect-sync` minus the true switch-off, per scene and camera with a
+    /// partly lit frame, frames.
     pub detect_errors: Vec<f64>,
+    /// Readings with no partly lit frame (between exposures, exposure < 1).
+    pub between_exposures: usize,
 }
 
 /// Track the scene in `dir` with the given syncs; RMS error and rows.
@@ -113,7 +116,7 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, 
 }
 
 /// The fractional switch-off `detect-sync` reads in `frames`.
-fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<f64> {
+fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<FractionalSync> {
     let roi = Roi {
         x: roi[0],
         y: roi[1],
@@ -122,7 +125,7 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<f64> {
     };
     let trace = brightness_trace(&list_frames(frames)?, roi)?;
     let sync = find_switch_off(&trace)?;
-    Ok(fractional_switch_off(&trace, &sync, exposure)?.frame)
+    Ok(fractional_switch_off(&trace, &sync, exposure)?)
 }
 
 /// Measure the figures of the module on `a.seeds` spiral flights.
@@ -184,7 +187,11 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
                 render.sync_roi,
                 a.exposure,
             )?;
-            fig.detect_errors.push(got - truth);
+            if got.between_exposures {
+                fig.between_exposures += 1;
+            } else {
+                fig.detect_errors.push(got.frame - truth);
+            }
         }
         fig.scenes += 1;
     }
@@ -222,11 +229,12 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         rms(&f.refine_sigmas)
     )?;
     outln!(
-        "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05)",
+        "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05); {} readings between exposures left out",
         a.exposure,
         max_abs(&f.detect_errors),
         rms(&f.detect_errors),
-        f.detect_errors.len()
+        f.detect_errors.len(),
+        f.between_exposures
     )?;
     Ok(())
 }

@@ -259,5 +259,13 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         sync.threshold,
         trace.len()
     );
+    if fraction.between_exposures {
+        errln!(
+            "detect-sync: no frame is partly lit: the light switched off between two exposures, anywhere from {:.2} to {:.2}; {:.2} is the earliest",
+            fraction.frame,
+            fraction.frame + 1.0 - fraction.exposure,
+            fraction.frame
+        );
+    }
     Ok(())
 }

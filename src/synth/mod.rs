@@ -314,3 +314,55 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         truth,
     })
 }
+
+#[cfg(test)]
+mod offset_tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn camera2_offset_moves_only_camera2_to_earlier_instants() {
+        let base = SceneSpec {
+            path: PathSpec::spiral_default(),
+            noise_px: 0.2,
+            ..SceneSpec::default()
+        };
+        let early = SceneSpec {
+            camera2_offset_frames: 0.37,
+            ..base.clone()
+        };
+        let (a, b) = (
+            generate_scene(&base).unwrap(),
+            generate_scene(&early).unwrap(),
+        );
+        // Camera 1, truth and the noise draws are unchanged.
+        assert_eq!(a.logs[0], b.logs[0]);
+        assert_eq!(a.truth, b.truth);
+        assert_eq!(a.logs[1].len(), b.logs[1].len());
+        let fps = base.rig.frame_rate_hz;
+        for (o, k) in b.logs[1].iter().zip(0i64..) {
+            assert_eq!(o.frame, base.sync2 + base.lead_frames + k);
+            let p = base.path.position((k as f64 - 0.37) / fps);
+            let px = b.cameras[1].project(base.rig.vortex_to_rig(p)).unwrap();
+            let noise = [o.u_px - px[0], o.v_px - px[1]];
+            let noise0 = [
+                a.logs[1][k as usize].u_px
+                    - a.cameras[1]
+                        .project(base.rig.vortex_to_rig(a.truth[k as usize].position_m))
+                        .unwrap()[0],
+                a.logs[1][k as usize].v_px
+                    - a.cameras[1]
+                        .project(base.rig.vortex_to_rig(a.truth[k as usize].position_m))
+                        .unwrap()[1],
+            ];
+            assert_relative_eq!(noise[0], noise0[0], epsilon = 1e-9);
+            assert_relative_eq!(noise[1], noise0[1], epsilon = 1e-9);
+        }
+        assert_relative_eq!(true_sync2(&early), 42.37, epsilon = 1e-12);
+        let bad = SceneSpec {
+            camera2_offset_frames: 1.5,
+            ..base
+        };
+        assert!(generate_scene(&bad).is_err());
+    }
+}

@@ -13,12 +13,17 @@
 //! with `F` that frame. `F` is the whole-frame switch-off frame `F0` (first
 //! frame below the midpoint) when it is more lit (`b(F0)`) than `F0 - 1` is
 //! dimmed (`1 - b(F0 - 1)`), else `F0 - 1`. With `e < 1` a switch-off
-//! between exposures (`F + e` to `F + 1`) leaves no partial frame and reads
-//! as `F + e`. Both cameras must share `e` for their syncs to pair (a
+//! between exposures (`F + e` to `F + 1`) leaves no partial frame: it reads
+//! as `F + e` and is flagged ([`FractionalSync::between_exposures`], both
+//! frames within [`SATURATED_SHARE`] of fully lit and fully dark). Both cameras must share `e` for their syncs to pair (a
 //! different `e` shifts each camera's mid-exposure by `e / 2`). No thesis
 //! equation; the study read whole frames. Using the result is the caller's.
 
 use super::{FramesError, SyncResult};
+
+/// Lit shares within this of 0 or 1 count as fully dark or lit when telling
+/// whether the switch-off fell between exposures.
+pub const SATURATED_SHARE: f64 = 0.02;
 
 /// A switch-off to a fraction of a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +36,9 @@ pub struct FractionalSync {
     pub lit_share: f64,
     /// The exposure `e` assumed, share of a frame.
     pub exposure: f64,
+    /// No frame is partly lit and `e < 1`: the switch-off lies anywhere in
+    /// `[frame, frame + 1 - e]`.
+    pub between_exposures: bool,
 }
 
 /// The lit share of brightness `b` between the levels of `sync`.
@@ -75,6 +83,9 @@ pub fn fractional_switch_off(
         partial_frame,
         lit_share: b,
         exposure,
+        between_exposures: exposure < 1.0
+            && b_prev > 1.0 - SATURATED_SHARE
+            && b_cur < SATURATED_SHARE,
     })
 }
 
@@ -107,6 +118,7 @@ mod tests {
                 let sync = find_switch_off(&t).unwrap();
                 let fs = fractional_switch_off(&t, &sync, e).unwrap();
                 assert_relative_eq!(fs.frame, s, epsilon = 1e-9);
+                assert!(!fs.between_exposures || e == 1.0, "s {s} e {e}");
                 // At a frame start the fully lit frame before reads as well.
                 let want = if s.fract() == 0.0 { 11 } else { 12 };
                 assert_eq!(fs.partial_frame, want, "s {s} e {e}");
@@ -116,6 +128,7 @@ mod tests {
         let t = trace(12.7, 0.5);
         let fs = fractional_switch_off(&t, &find_switch_off(&t).unwrap(), 0.5).unwrap();
         assert_relative_eq!(fs.frame, 12.5, epsilon = 1e-9);
+        assert!(fs.between_exposures);
         let sync = find_switch_off(&t).unwrap();
         assert!(fractional_switch_off(&t, &sync, 0.0).is_err());
         assert!(fractional_switch_off(&t, &sync, f64::NAN).is_err());
