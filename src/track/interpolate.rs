@@ -150,10 +150,15 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
             let g = a.frame as f64 + self.delta;
             let g0 = g.floor() as i64;
             let last_node = g0.saturating_add(NODES[3]);
-            while !self.log2_done && self.window.back().is_none_or(|(o, _)| o.frame <= last_node) {
+            // Evict while reading, so frames far before the instant never
+            // pile up.
+            loop {
+                self.evict_before(g0.saturating_add(NODES[0]));
+                if self.log2_done || self.window.back().is_some_and(|(o, _)| o.frame > last_node) {
+                    break;
+                }
                 self.read2()?;
             }
-            self.evict_before(g0.saturating_add(NODES[0]));
             let obs: Vec<PixelObs> = self.window.iter().map(|(o, _)| *o).collect();
             let Some((obs2, kind)) = interpolate_obs(&obs, g) else {
                 self.counts.only1 += 1;
