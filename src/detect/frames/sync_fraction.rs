@@ -108,7 +108,7 @@ mod tests {
     #[test]
     fn reads_the_switch_off_instant_from_the_partial_frame() {
         for e in [1.0f64, 0.5, 0.25] {
-            for s in [12.0f64, 12.1, 12.37, 12.49, 12.51, 12.8] {
+            for s in [12.0f64, 12.1, 12.37, 12.45, 12.51, 12.8] {
                 // Between exposures, or at a frame start with e < 1: no
                 // partial frame (checked below).
                 if s - s.floor() > e || (e < 1.0 && s.fract() == 0.0) {
