@@ -319,3 +319,5 @@ impl TrackSummary {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_sync;

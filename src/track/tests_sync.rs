@@ -1,0 +1,115 @@
+//! Synthetic round trips of sub-frame sync: a scene whose camera 2 exposes
+//! early, tracked with whole-frame and true fractional syncs, and the sync
+//! refined from the ray miss.
+
+use super::refine_sync::{refine_sync2, RefineSyncError};
+use super::*;
+use crate::io::{PairKind, PixelObs};
+use crate::synth::path::PathSpec;
+use crate::synth::score::score;
+use crate::synth::{generate_scene, true_sync2, Scene, SceneSpec};
+
+fn spiral(offset: f64) -> (SceneSpec, Scene, [GridMapper; 2]) {
+    let spec = SceneSpec {
+        path: PathSpec::spiral_default(),
+        camera2_offset_frames: offset,
+        ..SceneSpec::default()
+    };
+    let scene = generate_scene(&spec).unwrap();
+    let grids = [
+        GridMapper::build(&scene.grids[0]).unwrap(),
+        GridMapper::build(&scene.grids[1]).unwrap(),
+    ];
+    (spec, scene, grids)
+}
+
+fn cfg(sync1: f64, sync2: f64) -> TrackConfig {
+    TrackConfig {
+        sync1,
+        sync2,
+        stride: 1,
+        method: Method::Midpoint,
+        map_mode: MapMode::Local,
+    }
+}
+
+fn csv(obs: &[PixelObs]) -> String {
+    let mut s = String::from("frame,u_px,v_px\n");
+    for o in obs {
+        s.push_str(&format!("{},{:.6},{:.6}\n", o.frame, o.u_px, o.v_px));
+    }
+    s
+}
+
+/// 3D RMS error, mm, and the summary of tracking `scene` with `c`.
+fn track(
+    scene: &Scene,
+    spec: &SceneSpec,
+    grids: &[GridMapper; 2],
+    c: TrackConfig,
+) -> (f64, TrackSummary) {
+    let (t1, t2) = (csv(&scene.logs[0]), csv(&scene.logs[1]));
+    let l1 = PixelLogReader::from_reader("log1.csv".as_ref(), t1.as_bytes()).unwrap();
+    let l2 = PixelLogReader::from_reader("log2.csv".as_ref(), t2.as_bytes()).unwrap();
+    let mut rows = Vec::new();
+    let s = build_track(&spec.rig, [&grids[0], &grids[1]], l1, l2, &c, &mut |r| {
+        rows.push((r.frame.unwrap(), r.position_m));
+        Ok(())
+    })
+    .unwrap();
+    (score(&rows, &scene.truth).rms_mm, s)
+}
+
+#[test]
+fn true_fractional_sync_removes_the_offset_error() {
+    let (spec, scene, grids) = spiral(0.37);
+    let whole = cfg(spec.sync1 as f64, spec.sync2 as f64);
+    let (e_whole, s_whole) = track(&scene, &spec, &grids, whole);
+    let (e_frac, s_frac) = track(&scene, &spec, &grids, cfg(17.0, true_sync2(&spec)));
+    eprintln!("no noise, camera 2 0.37 frame early: whole-frame {e_whole:.2} mm, true fractional {e_frac:.4} mm");
+    assert!(e_whole > 20.0, "{e_whole}");
+    assert!(e_frac < 0.5, "{e_frac}");
+    assert_eq!(s_whole.rows_by_pairing, [s_whole.rows, 0, 0]);
+    assert_eq!(s_frac.rows_by_pairing[0], 0);
+    assert!(
+        s_frac.rows_by_pairing[PairKind::Cubic as usize] >= 8,
+        "{s_frac:?}"
+    );
+    assert_eq!(s_frac.rows_by_pairing.iter().sum::<usize>(), s_frac.rows);
+}
+
+#[test]
+fn refined_sync_finds_the_offset_and_refuses_a_still_object() {
+    let (spec, scene, grids) = spiral(0.37);
+    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
+    let r = refine_sync2(
+        &spec.rig,
+        [&grids[0], &grids[1]],
+        [&scene.logs[0], &scene.logs[1]],
+        [&paths[0], &paths[1]],
+        &cfg(17.0, 42.0),
+    )
+    .unwrap();
+    eprintln!("{}", r.describe());
+    assert!((r.sync2 - 42.37).abs() < 0.01, "{r:?}");
+    assert!(r.sigma_frames > 0.0 && r.sigma_frames < 0.01, "{r:?}");
+    assert!(r.miss_after_mm < 0.1 * r.miss_before_mm, "{r:?}");
+    // An object that does not move cannot tell the offset.
+    let still: Vec<[PixelObs; 2]> = (0..30)
+        .map(|k| {
+            scene.logs.each_ref().map(|l| PixelObs {
+                frame: l[0].frame + k,
+                ..l[0]
+            })
+        })
+        .collect();
+    let logs = [0, 1].map(|c| still.iter().map(|p| p[c]).collect::<Vec<_>>());
+    let e = refine_sync2(
+        &spec.rig,
+        [&grids[0], &grids[1]],
+        [&logs[0], &logs[1]],
+        [&paths[0], &paths[1]],
+        &cfg(17.0, 42.0),
+    );
+    assert!(matches!(e, Err(RefineSyncError::TooSlow { .. })), "{e:?}");
+}
