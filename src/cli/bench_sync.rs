@@ -209,6 +209,12 @@ fn rms(v: &[f64]) -> f64 {
 
 /// Run `bench sync`.
 pub fn run(a: &SyncBenchArgs) -> Result<()> {
+    if !(a.exposure > 0.0 && a.exposure <= 1.0) {
+        return Err(super::exit::usage(format!(
+            "--exposure {} is out of range: it is the exposure's share of a frame, in (0, 1]",
+            a.exposure
+        )));
+    }
     let f = measure_sync(a)?;
     let [whole, genlocked, fractional, refined] = f.rms_mm;
     outln!(
