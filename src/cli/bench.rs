@@ -27,6 +27,9 @@ pub enum Which {
     Process(super::bench_process::ProcessBenchArgs),
     /// Object logs from frames encoded to H.264 and MJPEG video, against the frames'.
     Video(super::bench_video::VideoBenchArgs),
+    /// Sub-frame sync: 3D error with whole-frame, true fractional and
+    /// refined syncs, and detect-sync's fractional frame.
+    Sync(super::bench_sync::SyncBenchArgs),
 }
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
@@ -196,8 +199,8 @@ fn stereo(a: &StereoArgs) -> Result<()> {
     let px1: Vec<[f64; 2]> = pairs.iter().take(1000).map(|p| p.0).collect();
     let px2: Vec<[f64; 2]> = pairs.iter().take(1000).map(|p| p.1).collect();
     let cfg = TrackConfig {
-        sync1: 0,
-        sync2: 0,
+        sync1: 0.0,
+        sync2: 0.0,
         stride: 1,
         method,
         map_mode: MapMode::Local,
@@ -239,5 +242,6 @@ pub fn run(a: Args) -> Result<()> {
         Which::Fit(f) => super::bench_fit::run(&f),
         Which::Process(p) => super::bench_process::run(&p),
         Which::Video(v) => super::bench_video::run(&v),
+        Which::Sync(s) => super::bench_sync::run(&s),
     }
 }

@@ -38,6 +38,7 @@ mod runs;
 mod source;
 mod sync;
 mod video;
+mod sync_fraction;
 
 #[cfg(test)]
 mod tests;
@@ -65,6 +66,7 @@ pub use video::{
     is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE,
     VIDEO_EXTENSIONS,
 };
+pub use sync_fraction::{fractional_switch_off, FractionalSync};
 
 /// A rectangular region of interest in pixels: columns `x..x + w`, rows
 /// `y..y + h`.
