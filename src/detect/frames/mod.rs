@@ -37,8 +37,8 @@ mod run;
 mod runs;
 mod source;
 mod sync;
-mod video;
 mod sync_fraction;
+mod video;
 
 #[cfg(test)]
 mod tests;
@@ -62,11 +62,11 @@ pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,
     DEFAULT_SWITCH_HOLD,
 };
+pub use sync_fraction::{fractional_switch_off, FractionalSync};
 pub use video::{
     is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE,
     VIDEO_EXTENSIONS,
 };
-pub use sync_fraction::{fractional_switch_off, FractionalSync};
 
 /// A rectangular region of interest in pixels: columns `x..x + w`, rows
 /// `y..y + h`.
