@@ -311,3 +311,64 @@ fn detect_object_writes_its_log_in_the_convention_it_is_told() {
     let text = fs::read_to_string(d.path().join("matlab.csv")).unwrap();
     assert!(text.starts_with("# pixel convention: matlab"), "{text}");
 }
+
+/// A grid file written in another convention declares it, and every reader
+/// takes it back to `corner`: the track is the same.
+#[test]
+fn grid_files_declare_their_convention() {
+    let d = tempfile::tempdir().unwrap();
+    let r = root().join("samples/rendered");
+    let grid = |name: &str, conv: &str, anchor: &str| {
+        let out = d.path().join(name);
+        let o = run_in(
+            d.path(),
+            &[
+                "detect-grid",
+                "--image",
+                r.join("grid1.png").to_str().unwrap(),
+                "--anchor",
+                anchor,
+                "--pixel-convention",
+                conv,
+                "-o",
+                out.to_str().unwrap(),
+            ],
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        fs::read_to_string(out).unwrap()
+    };
+    let corner = grid("corner.csv", "corner", "484,269=1.270,0.508");
+    // The same anchor pixel in MATLAB's 1-based convention.
+    let matlab = grid("matlab.csv", "matlab", "484.5,269.5=1.270,0.508");
+    assert!(matlab.starts_with("# pixel convention: matlab"), "{matlab}");
+    assert!(!corner.starts_with('#'));
+    let first = |s: &str| -> Vec<f64> {
+        let line = s.lines().find(|l| !l.starts_with('#')).unwrap();
+        let row = s.lines().filter(|l| !l.starts_with('#')).nth(1).unwrap();
+        assert!(line.starts_with("d_m"));
+        row.split(',').map(|v| v.parse().unwrap()).collect()
+    };
+    let (c, m) = (first(&corner), first(&matlab));
+    assert_eq!(c[..2], m[..2]);
+    assert!((m[2] - c[2] - 0.5).abs() < 1e-9 && (m[3] - c[3] - 0.5).abs() < 1e-9);
+    // calibrate reads both to the same map.
+    let cal = |name: &str| {
+        let o = run_in(
+            d.path(),
+            &["calibrate", "--grid", d.path().join(name).to_str().unwrap()],
+        );
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        text(&o.stdout).replace(name, "G.csv")
+    };
+    assert_eq!(cal("corner.csv"), cal("matlab.csv"));
+    // An unknown declared convention is refused at the file's first line.
+    let bad = d.path().join("bad.csv");
+    fs::write(
+        &bad,
+        corner.replacen("d_m", "# pixel convention: argus\nd_m", 1),
+    )
+    .unwrap();
+    let o = run_in(d.path(), &["calibrate", "--grid", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("bad.csv:1: pixel convention comment \"argus\""));
+}

@@ -5,7 +5,7 @@ use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
 use debristrack::gridmap::GridDot;
-use debristrack::io::{write_grid_dots, Output, PathPlan};
+use debristrack::io::{write_grid_dots_in, Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
@@ -46,6 +46,9 @@ pub struct Args {
     /// Also write an overlay PNG with every dot's centre marked.
     #[arg(long, value_name = "OUT.png")]
     pub overlay: Option<PathBuf>,
+    /// The convention of the grid file written and of the anchor's U,V.
+    #[command(flatten)]
+    pub pixels: super::pixel_args::PixelConventionArgs,
 }
 
 /// Run `detect-grid`.
@@ -62,7 +65,7 @@ pub fn run(a: Args) -> Result<()> {
     let img = super::detect_args::read_gray(&a.image)?;
     let opts = GridDetectOptions {
         spacing_m: a.spacing,
-        anchor_px: anchor.px,
+        anchor_px: a.pixels.pixel_convention.to_corner(anchor.px),
         anchor_grid_m: anchor.grid_m,
         min_area_px: a.min_area,
         max_area_px: a.max_area,
@@ -85,7 +88,7 @@ pub fn run(a: Args) -> Result<()> {
         None => None,
     };
     let mut out = Output::create(a.output.as_deref())?;
-    write_grid_dots(&mut out, &dots)?;
+    write_grid_dots_in(&mut out, &dots, a.pixels.pixel_convention)?;
     if let Some(o) = overlay {
         o.finish()?;
     }

@@ -3,7 +3,7 @@
 
 use debristrack::io::pixel_convention::PixelConvention;
 
-/// The pixel convention of the pixel logs a command reads or writes.
+/// The pixel convention of the pixel coordinates a command reads or writes.
 #[derive(Debug, Clone, Copy, Default, clap::Args)]
 pub struct PixelConventionArgs {
     /// Pixel convention of the pixel logs: `corner` (origin at the top-left
@@ -20,13 +20,4 @@ fn parse_convention(text: &str) -> Result<PixelConvention, String> {
     text.parse()
 }
 
-/// The comment line a pixel log written in convention `c` starts with
-/// (the reader skips `#` lines; it records what the file holds): none for
-/// `corner`, so default outputs stay as they always were.
-pub fn convention_comment(c: PixelConvention) -> &'static str {
-    match c {
-        PixelConvention::Corner => "",
-        PixelConvention::Opencv => "# pixel convention: opencv (debristrack --pixel-convention)\n",
-        PixelConvention::Matlab => "# pixel convention: matlab (debristrack --pixel-convention)\n",
-    }
-}
+pub use debristrack::io::pixel_convention::convention_comment;

@@ -141,6 +141,14 @@ pub enum CsvError {
         /// File.
         path: PathBuf,
     },
+    /// A `# pixel convention:` comment naming no known convention.
+    #[error("{path}:1: pixel convention comment {text:?}: expected corner, opencv or matlab")]
+    Convention {
+        /// File.
+        path: PathBuf,
+        /// The name found.
+        text: String,
+    },
 }
 
 /// What a malformed number field was expected to hold.

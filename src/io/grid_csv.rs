@@ -1,12 +1,17 @@
 //! Grid-dot CSV, one file per camera: `d_m,h_m,u_px,v_px` (docs/design.md §3).
 //! Coordinates beyond [`MAX_PIXEL_COORD_PX`] and [`MAX_GRID_COORD_M`] are
-//! refused with their file, line and column.
+//! refused with their file, line and column. A file in a pixel convention
+//! other than `corner` says so on its first line
+//! ([`super::pixel_convention::CONVENTION_COMMENT_PREFIX`]); reading converts
+//! it to `corner`, so every map works in one convention.
 
 use super::csv::{CsvError, CsvReader, Finite};
 use super::csv_write::{write_rows, Fixed};
 use super::output::Output;
+use super::pixel_convention::{convention_comment, declared_convention, PixelConvention};
 use crate::gridmap::GridDot;
 use serde::{Deserialize, Serialize};
+use std::io::BufRead;
 use std::io::Read;
 use std::path::Path;
 
@@ -41,10 +46,34 @@ struct DotOut {
     v_px: Fixed<4>,
 }
 
-/// Read a grid-dot file.
+/// Read a grid-dot file, in `corner` whatever convention it declares.
 pub fn read_grid_dots(path: &Path) -> Result<Vec<GridDot>, CsvError> {
     let r = CsvReader::open(path, &GRID_COLUMNS, false)?;
-    collect_grid_dots(r)
+    let mut dots = collect_grid_dots(r)?;
+    let convention = read_declared_convention(path)?;
+    for d in &mut dots {
+        [d.u_px, d.v_px] = convention.to_corner([d.u_px, d.v_px]);
+    }
+    Ok(dots)
+}
+
+/// The pixel convention `path`'s first line declares (`corner` when none).
+pub fn read_declared_convention(path: &Path) -> Result<PixelConvention, CsvError> {
+    let mut first = String::new();
+    super::bounded::open(path)
+        .and_then(|mut r| r.read_line(&mut first))
+        .map_err(|source| CsvError::Open {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    match declared_convention(&first) {
+        None => Ok(PixelConvention::Corner),
+        Some(Ok(c)) => Ok(c),
+        Some(Err(text)) => Err(CsvError::Convention {
+            path: path.to_path_buf(),
+            text,
+        }),
+    }
 }
 
 /// Read grid dots from any reader (named `path` in errors).
@@ -70,13 +99,28 @@ fn collect_grid_dots<R: Read>(mut r: CsvReader<R>) -> Result<Vec<GridDot>, CsvEr
     Ok(dots)
 }
 
-/// Write grid dots with the contract header.
+/// Write grid dots (held in `corner`) with the contract header.
 pub fn write_grid_dots(out: &mut Output, dots: &[GridDot]) -> std::io::Result<()> {
-    let rows = dots.iter().map(|d| DotOut {
-        d_m: Fixed(d.d_m),
-        h_m: Fixed(d.h_m),
-        u_px: Fixed(d.u_px),
-        v_px: Fixed(d.v_px),
+    write_grid_dots_in(out, dots, PixelConvention::Corner)
+}
+
+/// Write grid dots (held in `corner`) in `convention`, which the file's
+/// first line then declares.
+pub fn write_grid_dots_in(
+    out: &mut Output,
+    dots: &[GridDot],
+    convention: PixelConvention,
+) -> std::io::Result<()> {
+    out.writer()
+        .write_all(convention_comment(convention).as_bytes())?;
+    let rows = dots.iter().map(|d| {
+        let [u, v] = convention.from_corner([d.u_px, d.v_px]);
+        DotOut {
+            d_m: Fixed(d.d_m),
+            h_m: Fixed(d.h_m),
+            u_px: Fixed(u),
+            v_px: Fixed(v),
+        }
     });
     write_rows(out.writer(), &GRID_COLUMNS, rows)
 }

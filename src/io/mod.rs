@@ -38,7 +38,7 @@ pub mod track_csv;
 
 pub use builtin::{parse_source, CalibrationSource};
 pub use csv::{CsvError, CsvReader};
-pub use grid_csv::{read_grid_dots, write_grid_dots};
+pub use grid_csv::{read_grid_dots, write_grid_dots, write_grid_dots_in};
 pub use output::{Output, OutputError};
 pub use output_dir::OutputDir;
 pub use paths::PathPlan;

@@ -91,6 +91,31 @@ impl FromStr for PixelConvention {
     }
 }
 
+/// How a file written in a convention other than `corner` says so: its
+/// first line is this prefix and the convention's name (readers skip `#`
+/// lines, so the file stays a plain CSV).
+pub const CONVENTION_COMMENT_PREFIX: &str = "# pixel convention: ";
+
+/// The comment line a file written in convention `c` starts with: none for
+/// `corner`, so default outputs stay as they always were.
+pub fn convention_comment(c: PixelConvention) -> &'static str {
+    match c {
+        PixelConvention::Corner => "",
+        PixelConvention::Opencv => "# pixel convention: opencv (debristrack --pixel-convention)\n",
+        PixelConvention::Matlab => "# pixel convention: matlab (debristrack --pixel-convention)\n",
+    }
+}
+
+/// The convention a file's first line declares: `None` when it declares
+/// none (the file is `corner`), `Some(Err(name))` for an unknown name.
+pub fn declared_convention(first_line: &str) -> Option<Result<PixelConvention, String>> {
+    let rest = first_line
+        .trim_start()
+        .strip_prefix(CONVENTION_COMMENT_PREFIX)?;
+    let name = rest.split_whitespace().next().unwrap_or("");
+    Some(name.parse().map_err(|_| name.to_string()))
+}
+
 /// Argus's `(x, y)`, origin at the image's lower-left corner and y up, in
 /// `corner`: `u = x`, `v = height - y` (`height_px`: the image height).
 pub fn argus_to_corner([x, y]: [f64; 2], height_px: f64) -> [f64; 2] {
@@ -129,5 +154,19 @@ mod tests {
             }
         }
         assert!("dlt".parse::<PixelConvention>().is_err());
+    }
+
+    #[test]
+    fn a_comment_declares_its_convention() {
+        for c in PIXEL_CONVENTIONS {
+            let line = convention_comment(c);
+            let want = (c != PixelConvention::Corner).then_some(Ok(c));
+            assert_eq!(declared_convention(line), want, "{c}");
+        }
+        assert_eq!(declared_convention("d_m,h_m,u_px,v_px"), None);
+        assert_eq!(
+            declared_convention("# pixel convention: argus"),
+            Some(Err("argus".to_string()))
+        );
     }
 }
