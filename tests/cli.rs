@@ -118,7 +118,8 @@ fn track_writes_a_csv_and_a_summary() {
         "vy_mps",
         "vz_mps",
         "miss_mm",
-        "extrapolated",
+        "outside_grid",
+        "outside_cells",
         "gap_before",
     ] {
         assert!(

@@ -3,8 +3,9 @@
 use super::format::TableFormat as Format;
 use super::track::load_grid;
 use anyhow::Result;
-use debristrack::gridmap::CalibrationReport;
-use debristrack::io::read_rig;
+use debristrack::gridmap::{CalibrationReport, GridMapper, LensFit};
+use debristrack::io::{read_grid_dots, read_rig};
+use debristrack::rig::Rig;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -16,6 +17,13 @@ use std::path::PathBuf;
 /// whole cell width), and the residual of one global homography over all
 /// dots. A global residual far above the local one is lens distortion that
 /// the local map removes.
+///
+/// The first two grids are cameras 1 and 2 of the rig (the study's rig
+/// without --rig); each gets a lens model fitted to its dots, with its
+/// centre from the rig: focal length f and principal point (cx, cy) in px,
+/// radial k1, k2 and tangential p1, p2 distortion, the reprojection RMS in
+/// px, and the model's residual at the dots in mm beside the local map's
+/// leave-one-out figure. `track` uses the lens model outside the grid cells.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Example:\n  debristrack calibrate --grid samples/hanging/grid1.csv --grid samples/hanging/grid2.csv --rig calibration/rig.toml"
@@ -24,7 +32,8 @@ pub struct Args {
     /// A camera's grid-dot file (d_m,h_m,u_px,v_px); repeat per camera.
     #[arg(long, value_name = "G.csv", required = true)]
     pub grid: Vec<PathBuf>,
-    /// The rig file, checked and summarised too.
+    /// The rig file, checked and summarised too; it places the cameras for
+    /// the lens model (default: the study's rig).
     #[arg(long, value_name = "R.toml")]
     pub rig: Option<PathBuf>,
     /// Output format.
@@ -32,7 +41,57 @@ pub struct Args {
     pub format: Format,
 }
 
-const CSV_HEADER: &str = "camera,file,dots,cells,skipped_cells,spacing_m,loo_dots,local_loo_rms_mm,local_loo_max_mm,global_rms_mm,global_max_mm";
+const CSV_HEADER: &str = "camera,file,dots,cells,skipped_cells,spacing_m,loo_dots,local_loo_rms_mm,local_loo_max_mm,global_rms_mm,global_max_mm,f_px,cx_px,cy_px,k1,k2,p1,p2,lens_rms_px,lens_dot_rms_mm,lens_trusted";
+
+/// The lens columns of the CSV (empty without a lens model).
+fn lens_csv(l: Option<&LensFit>, trusted: bool) -> String {
+    match l {
+        Some(l) => {
+            let m = &l.model;
+            format!(
+                "{:.3},{:.3},{:.3},{:.6},{:.6},{:.6},{:.6},{:.4},{:.4},{}",
+                m.f_px, m.cx_px, m.cy_px, m.k1, m.k2, m.p1, m.p2, l.rms_px, l.dot_rms_mm, trusted
+            )
+        }
+        None => ",,,,,,,,,".to_string(),
+    }
+}
+
+/// The lens-model table.
+fn lens_table(rows: &[(usize, PathBuf, CalibrationReport)], trusted: &[bool]) -> String {
+    let mut s = String::from(
+        "| camera | f (px) | cx (px) | cy (px) | k1 | k2 | p1 | p2 | reprojection RMS (px) | lens at dots RMS (mm) | local LOO RMS (mm) | trusted |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for ((i, _, r), t) in rows.iter().zip(trusted) {
+        match &r.lens {
+            Ok(l) => {
+                let m = &l.model;
+                let _ = writeln!(
+                    s,
+                    "| {i} | {:.2} | {:.2} | {:.2} | {:.5} | {:.5} | {:.5} | {:.5} | {:.4} | {:.4} | {:.3} | {} |",
+                    m.f_px, m.cx_px, m.cy_px, m.k1, m.k2, m.p1, m.p2, l.rms_px, l.dot_rms_mm, r.loo_rms_mm,
+                    if *t { "yes" } else { "no" }
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    s,
+                    "| {i} | {e} | | | | | | | | | {:.3} | no |",
+                    r.loo_rms_mm
+                );
+            }
+        }
+    }
+    s
+}
+
+/// Load a grid; the first two get the lens model of their rig camera.
+fn load(path: &std::path::Path, rig: &Rig, index: usize) -> Result<GridMapper> {
+    match index {
+        1 | 2 => load_grid(path, rig, index as u8),
+        _ => Ok(GridMapper::build(&read_grid_dots(path)?)?),
+    }
+}
 
 fn md_table(rows: &[(usize, PathBuf, CalibrationReport)]) -> String {
     let mut s = String::from(
@@ -58,18 +117,21 @@ fn md_table(rows: &[(usize, PathBuf, CalibrationReport)]) -> String {
 
 /// Run `calibrate`.
 pub fn run(a: Args) -> Result<()> {
-    let mut rows = Vec::new();
-    for (i, path) in a.grid.iter().enumerate() {
-        let r = load_grid(path)?.report();
-        rows.push((i + 1, path.clone(), r));
-    }
     let rig = a.rig.as_deref().map(read_rig).transpose()?;
+    let lens_rig = rig.clone().unwrap_or_else(Rig::thesis);
+    let mut rows = Vec::new();
+    let mut trusted = Vec::new();
+    for (i, path) in a.grid.iter().enumerate() {
+        let g = load(path, &lens_rig, i + 1)?;
+        trusted.push(g.lens_trusted());
+        rows.push((i + 1, path.clone(), g.report()));
+    }
     match a.format {
         Format::Csv => {
             outln!("{CSV_HEADER}")?;
-            for (i, p, r) in &rows {
+            for ((i, p, r), t) in rows.iter().zip(&trusted) {
                 outln!(
-                    "{},{},{},{},{},{:.6},{},{:.4},{:.4},{:.4},{:.4}",
+                    "{},{},{},{},{},{:.6},{},{:.4},{:.4},{:.4},{:.4},{}",
                     i,
                     p.display(),
                     r.dot_count,
@@ -80,7 +142,8 @@ pub fn run(a: Args) -> Result<()> {
                     r.loo_rms_mm,
                     r.loo_max_mm,
                     r.global_rms_mm,
-                    r.global_max_mm
+                    r.global_max_mm,
+                    lens_csv(r.lens.as_ref().ok(), *t)
                 )?;
             }
         }
@@ -89,9 +152,18 @@ pub fn run(a: Args) -> Result<()> {
             outln!()?;
             outln!("Local LOO: each dot predicted by a homography of its 8 neighbours without it (twice the cell size, so an upper bound on the local map's error).")?;
             outln!("Global: one normalised-DLT homography fitted to all dots; its excess over the local figure is lens distortion.")?;
+            outln!()?;
+            out!("{}", lens_table(&rows, &trusted))?;
+            outln!()?;
+            outln!(
+                "Lens model: pinhole at the rig's camera centre{} with radial (k1, k2) and tangential (p1, p2) distortion, fitted to the dots; it maps pixels outside the grid cells. It is not trusted when its residual at the dots exceeds {} times the local LOO figure (and {} mm).",
+                if rig.is_some() { "" } else { " (the study's rig: no --rig given)" },
+                debristrack::gridmap::UNTRUSTED_LENS_RATIO,
+                debristrack::gridmap::LENS_TRUST_FLOOR_MM
+            )?;
             for (i, _, r) in &rows {
                 if r.skipped_cells > 0 {
-                    outln!("camera {i}: {} folded or non-convex cells skipped (their pixels use the global map and are flagged extrapolated)", r.skipped_cells)?;
+                    outln!("camera {i}: {} folded or non-convex cells skipped (their pixels use the global map and are flagged outside_grid)", r.skipped_cells)?;
                 }
                 if r.loo_count < r.dot_count {
                     outln!("camera {i}: {} of {} dots had enough neighbours for the leave-one-out figure", r.loo_count, r.dot_count)?;

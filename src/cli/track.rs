@@ -3,7 +3,7 @@
 use super::exit::usage;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use debristrack::gridmap::{GridMapper, MapMode};
+use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
 use debristrack::io::{
     read_grid_dots, read_rig, write_track_header, write_track_row, Output, PathPlan, PixelLogReader,
 };
@@ -25,21 +25,41 @@ pub enum MethodArg {
 /// Pixel-to-grid map on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum MappingArg {
-    /// Projective map of the grid cell around the pixel (corrects lens distortion).
+    /// Local map inside the grid cells, the fitted lens model outside them,
+    /// blended across one cell (the default).
+    Hybrid,
+    /// Projective map of the grid cell around the pixel (corrects lens
+    /// distortion); the global homography outside the cells.
     Local,
     /// One homography for the whole image (for comparison).
     Global,
+    /// The fitted lens model everywhere (for comparison).
+    Lens,
+}
+
+impl MappingArg {
+    /// The library's map mode.
+    pub fn mode(self) -> MapMode {
+        match self {
+            MappingArg::Hybrid => MapMode::Hybrid,
+            MappingArg::Local => MapMode::Local,
+            MappingArg::Global => MapMode::Global,
+            MappingArg::Lens => MapMode::Lens,
+        }
+    }
 }
 
 /// Reconstruct the object's 3D track from both cameras' pixel logs.
 ///
 /// Each pixel is mapped to grid coordinates through the grid cell that holds
-/// it, the two rays camera -> grid point are triangulated, and the point is
+/// it; outside the cells, through a lens model fitted to the camera's grid
+/// dots (with its centre from the rig). The two rays camera -> grid point are triangulated, and the point is
 /// moved to the vortex frame. Camera-1 frame f pairs with camera-2 frame
 /// f - sync1 + sync2; time zero is the first frame both cameras see. The CSV
 /// has the columns time_s, frame, x_m, y_m, z_m, radius_m, theta_rad,
 /// radial_location_m, vx_mps, vy_mps, vz_mps, speed_mps, miss_mm,
-/// z_spread_mm, extrapolated, gap_before. A summary goes to stderr, with a
+/// z_spread_mm, outside_grid, outside_cells (distance outside the grid
+/// cells, in cells), gap_before. A summary goes to stderr, with a
 /// check of the mean ray miss against the grids' residuals: a miss more
 /// than 20 times the larger local leave-one-out RMS (and above 5 mm) is
 /// warned about (swapped grids or logs, wrong sync frames, a wrong rig).
@@ -81,8 +101,9 @@ pub struct Args {
     /// Triangulation method.
     #[arg(long, value_name = "M", value_enum, default_value_t = MethodArg::Midpoint)]
     pub method: MethodArg,
-    /// Pixel-to-grid map.
-    #[arg(long, value_enum, default_value_t = MappingArg::Local)]
+    /// Pixel-to-grid map (default hybrid: local map inside the grid cells,
+    /// lens model outside).
+    #[arg(long, value_enum, default_value_t = MappingArg::Hybrid)]
     pub mapping: MappingArg,
     /// Output CSV (default: standard output). Never one of the inputs.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
@@ -103,14 +124,45 @@ pub struct TrackRun {
     pub logs: [PathBuf; 2],
     /// Track settings.
     pub config: TrackConfig,
+    /// Grid files (named in warnings).
+    pub grid_paths: [PathBuf; 2],
     /// Output file, or stdout.
     pub output: Option<PathBuf>,
 }
 
-/// Load and check a camera's grid file.
-pub fn load_grid(path: &Path) -> Result<GridMapper> {
+/// Load and check a camera's grid file, and fit the lens model of camera
+/// `camera` (1 or 2) of `rig`.
+pub fn load_grid(path: &Path, rig: &Rig, camera: u8) -> Result<GridMapper> {
     let dots = read_grid_dots(path)?;
-    GridMapper::build(&dots).with_context(|| format!("{}: grid dots", path.display()))
+    let centre = if camera == 1 {
+        rig.camera1_rig_m
+    } else {
+        rig.camera2_rig_m
+    };
+    GridMapper::build_for_camera(&dots, centre, rig.grid_distance_m)
+        .with_context(|| format!("{}: grid dots", path.display()))
+}
+
+/// Warnings about a camera's lens model for a run in `mode`: none fitted,
+/// or one whose residual at the dots is far above the local map's.
+pub fn lens_warnings(grid: &GridMapper, path: &Path, mode: MapMode) -> Option<String> {
+    if !matches!(mode, MapMode::Hybrid | MapMode::Lens) {
+        return None;
+    }
+    match grid.lens() {
+        Err(e) => Some(format!(
+            "{}: {e}; pixels outside the grid cells use the global homography",
+            path.display()
+        )),
+        Ok(l) if !grid.lens_trusted() => Some(format!(
+            "{}: the lens model is not trusted: its residual at the dots, {:.3} mm RMS, is more than {} times the local map's leave-one-out {:.3} mm; rows outside the grid are less accurate than inside",
+            path.display(),
+            l.dot_rms_mm,
+            UNTRUSTED_LENS_RATIO,
+            grid.report().loo_rms_mm
+        )),
+        Ok(_) => None,
+    }
 }
 
 impl TrackRun {
@@ -135,20 +187,26 @@ impl TrackRun {
             plan.read(input);
         }
         plan.write(a.output.as_ref()).check()?;
+        let grids = [load_grid(&a.grid1, &rig, 1)?, load_grid(&a.grid2, &rig, 2)?];
+        if a.mapping == MappingArg::Lens {
+            for (g, path) in grids.iter().zip([&a.grid1, &a.grid2]) {
+                if let Err(e) = g.lens() {
+                    return Err(usage(format!("{}: --mapping lens: {e}", path.display())));
+                }
+            }
+        }
         Ok(TrackRun {
             rig,
-            grids: [load_grid(&a.grid1)?, load_grid(&a.grid2)?],
+            grids,
             logs: [a.log1.clone(), a.log2.clone()],
             config: TrackConfig {
                 sync1: a.sync1,
                 sync2: a.sync2,
                 stride: a.stride,
                 method,
-                map_mode: match a.mapping {
-                    MappingArg::Local => MapMode::Local,
-                    MappingArg::Global => MapMode::Global,
-                },
+                map_mode: a.mapping.mode(),
             },
+            grid_paths: [a.grid1.clone(), a.grid2.clone()],
             output: a.output.clone(),
         })
     }
@@ -177,8 +235,10 @@ impl TrackRun {
             "track: method {}, mapping {}, stride {}, sync1 {}, sync2 {}, {} Hz",
             self.config.method.name(),
             match self.config.map_mode {
+                MapMode::Hybrid => "hybrid (per grid cell, lens model outside)",
                 MapMode::Local => "local (per grid cell, global homography outside)",
                 MapMode::Global => "global homography",
+                MapMode::Lens => "lens model",
             },
             self.config.stride,
             self.config.sync1,
@@ -210,6 +270,11 @@ pub fn run(a: Args) -> Result<()> {
     }
     if let Some(w) = check.warning() {
         errln!("track: {w}");
+    }
+    for (g, path) in run.grids.iter().zip(&run.grid_paths) {
+        if let Some(w) = lens_warnings(g, path, run.config.map_mode) {
+            errln!("track: warning: {w}");
+        }
     }
     Ok(())
 }

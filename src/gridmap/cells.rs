@@ -210,6 +210,49 @@ impl CellGrid {
         Some(([a, b], inside))
     }
 
+    /// Grid coordinates of pixel `p` under `cell`'s map and correction (also
+    /// outside the cell, where the map is extended).
+    #[inline]
+    pub fn eval(&self, cell: &Cell, p: [f64; 2]) -> Option<[f64; 2]> {
+        let q = cell.hom.apply(p)?;
+        let ab = [
+            (q[0] - cell.origin[0]) / self.s,
+            (q[1] - cell.origin[1]) / self.s,
+        ];
+        Some(self.local_point(cell, ab))
+    }
+
+    /// Grid coordinates of local coordinates `ab` of `cell`, correction
+    /// included.
+    #[inline]
+    pub fn local_point(&self, cell: &Cell, ab: [f64; 2]) -> [f64; 2] {
+        let c = cell.corr.eval(ab[0], ab[1]);
+        let o = cell.origin;
+        [
+            o[0] + (ab[0] + c[0]) * self.s,
+            o[1] + (ab[1] + c[1]) * self.s,
+        ]
+    }
+
+    /// The complete cell nearest to grid point `g`: its distance from `g` in
+    /// cells (0 inside) and the nearest point of its square. A search over
+    /// every cell, meant for points outside the cells.
+    pub fn nearest(&self, g: [f64; 2]) -> Option<(f64, &Cell, [f64; 2])> {
+        let mut best: Option<(f64, &Cell, [f64; 2])> = None;
+        for cell in &self.cells {
+            let o = cell.origin;
+            let q = [
+                g[0].clamp(o[0], o[0] + self.s),
+                g[1].clamp(o[1], o[1] + self.s),
+            ];
+            let dist = (g[0] - q[0]).hypot(g[1] - q[1]) / self.s;
+            if best.is_none_or(|b| dist < b.0) {
+                best = Some((dist, cell, q));
+            }
+        }
+        best
+    }
+
     /// The cell containing pixel `p`, starting from its global-map grid
     /// coordinates `guess`. `None` when no cell contains it.
     #[inline]

@@ -7,7 +7,13 @@
 //! `d` along the baseline, `h` up) and their pixels `(u, v)` (`v` down), a
 //! [`GridMapper`] turns any pixel into grid coordinates:
 //!
-//! * **Local map** ([`MapMode::Local`], the default). The pixel's cell (the
+//! * **Hybrid map** ([`MapMode::Hybrid`], the default). Inside the complete
+//!   cells, the local map below; outside them, the camera's lens model
+//!   ([`lens`], fitted to the dots with the camera centre from the rig),
+//!   blended into the local map over one cell ([`hybrid`]). Without a lens
+//!   model (no camera centre given, or too few dots) the global homography
+//!   serves outside, as in the local map.
+//! * **Local map** ([`MapMode::Local`]). The pixel's cell (the
 //!   quadrilateral of dots `(i, j)`, `(i+1, j)`, `(i+1, j+1)`, `(i, j+1)`) is
 //!   found and its own homography, fitted exactly to its four corners, maps
 //!   it. Lens distortion (barrel, `k1 ~ -0.08`) bends the dot rows, so a
@@ -20,13 +26,16 @@
 //!   and holes), zero at the four corners so the map stays exact there. On
 //!   noise-free distorted synthetic data it lowers the interior error about
 //!   15x (max) to 35x (RMS); once dot centroids carry noise of about 0.1 px
-//!   the noise dominates and both maps are equally good (the cubic passes
-//!   centroid noise on with a slightly larger gain mid-cell). Pixels in no
+//!   the noise dominates and both maps are equally good. Pixels in no
 //!   complete cell (outside the dots, or in a hole left by missing dots) fall
-//!   back to the global homography and are flagged [`GridPoint::extrapolated`].
+//!   back to the global homography.
 //! * **Global map** ([`MapMode::Global`]). One Hartley-normalised DLT
-//!   homography fitted by least squares to all dots. `extrapolated` still
-//!   tells whether the pixel lies in a cell.
+//!   homography fitted by least squares to all dots.
+//! * **Lens map** ([`MapMode::Lens`]). The lens model everywhere (global
+//!   homography without one), for comparison.
+//!
+//! In every mode a pixel in no complete cell is flagged
+//! [`GridPoint::outside_grid`], with its distance from the nearest cell.
 //!
 //! The lattice (spacing, origin, index of every dot) is inferred from the
 //! grid coordinates; missing dots and irregular outlines (composited grids,
@@ -36,13 +45,15 @@
 //! residual and the global homography's residual (see [`CalibrationReport`]).
 //!
 //! Callers own reading the grid file ([`crate::io`]), choosing the mode, and
-//! deciding what to do with extrapolated points.
+//! deciding what to do with points outside the grid.
 
 use crate::value_text::show_value;
 mod cells;
 mod correction;
 pub mod homography;
+mod hybrid;
 mod lattice;
+pub mod lens;
 mod loo;
 
 #[cfg(test)]
@@ -57,7 +68,9 @@ use thiserror::Error;
 pub use cells::{INSIDE_TOL, MAX_WALK_STEPS, MIN_CORNER_SINE};
 pub use correction::CORRECTION_MAX_RESIDUAL_FRACTION;
 pub use homography::Homography;
+pub use hybrid::{BLEND_CELLS, LENS_TRUST_FLOOR_MM, UNTRUSTED_LENS_RATIO};
 pub use lattice::{CLUSTER_TOL_M, LATTICE_TOL_FRACTION, MAX_LATTICE_POINTS};
+pub use lens::{LensError, LensFit, LensModel};
 pub use loo::MIN_LOO_NEIGHBOURS;
 
 use cells::CellGrid;
@@ -79,12 +92,17 @@ pub struct GridDot {
 /// Which map turns a pixel into grid coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MapMode {
+    /// The local map inside the cells, the lens model outside, blended
+    /// across one cell.
+    #[default]
+    Hybrid,
     /// Local projective map of the containing cell (with its residual
     /// correction), global homography outside every cell.
-    #[default]
     Local,
     /// The global normalised-DLT homography everywhere.
     Global,
+    /// The fitted lens model everywhere.
+    Lens,
 }
 
 /// A pixel mapped onto the grid plane.
@@ -94,9 +112,10 @@ pub struct GridPoint {
     pub d_m: f64,
     /// Grid coordinate upward, m.
     pub h_m: f64,
-    /// True when the pixel lies in no complete grid cell (in
-    /// [`MapMode::Local`] the global homography was used).
-    pub extrapolated: bool,
+    /// True when the pixel lies in no complete grid cell.
+    pub outside_grid: bool,
+    /// Distance from the nearest complete cell, in cells (0 inside).
+    pub outside_cells: f64,
 }
 
 /// Errors of building or using a grid map.
@@ -201,6 +220,8 @@ pub struct CalibrationReport {
     pub global_rms_mm: f64,
     /// Max residual of the global homography on all dots, mm.
     pub global_max_mm: f64,
+    /// The fitted lens model and its residuals, or why there is none.
+    pub lens: Result<LensFit, LensError>,
 }
 
 /// A camera's pixel-to-grid map. Immutable after [`GridMapper::build`];
@@ -209,6 +230,7 @@ pub struct CalibrationReport {
 pub struct GridMapper {
     global: Homography,
     cells: CellGrid,
+    lens: Result<LensFit, LensError>,
     report: CalibrationReport,
 }
 
@@ -219,13 +241,31 @@ impl GridMapper {
     /// [`GridError::NotALattice`], [`GridError::DuplicateDot`],
     /// [`GridError::LatticeTooLarge`], [`GridError::Degenerate`] (global
     /// homography), [`GridError::NoCells`].
+    /// It has no lens model ([`LensError::NoCentre`]); see
+    /// [`GridMapper::build_for_camera`].
     pub fn build(dots: &[GridDot]) -> Result<Self, GridError> {
-        Self::build_with(dots, true)
+        Self::build_with(dots, true, None)
+    }
+
+    /// [`GridMapper::build`], plus the lens model of a camera whose
+    /// projection centre is `centre_m` (rig frame, m) in front of the grid
+    /// plane `y = grid_distance_m`. A lens fit that fails is no error: the
+    /// map works without it and [`GridMapper::lens`] says why.
+    pub fn build_for_camera(
+        dots: &[GridDot],
+        centre_m: crate::Vec3,
+        grid_distance_m: f64,
+    ) -> Result<Self, GridError> {
+        Self::build_with(dots, true, Some((centre_m, grid_distance_m)))
     }
 
     /// [`GridMapper::build`] with the cell maps' residual correction on or
     /// off (off: the plain four-corner cell maps).
-    pub(crate) fn build_with(dots: &[GridDot], correct: bool) -> Result<Self, GridError> {
+    pub(crate) fn build_with(
+        dots: &[GridDot],
+        correct: bool,
+        camera: Option<(crate::Vec3, f64)>,
+    ) -> Result<Self, GridError> {
         let lattice = Lattice::infer(dots)?;
         let pixels: Vec<[f64; 2]> = dots.iter().map(|g| [g.u_px, g.v_px]).collect();
         let global = Homography::fit_dlt(&pixels, &lattice.dot_coords())?;
@@ -235,6 +275,10 @@ impl GridMapper {
             return Err(GridError::NoCells { dots: dots.len() });
         }
         let loo = loo::leave_one_out(&lattice, &pixels);
+        let lens = match camera {
+            Some((c, l)) => lens::fit_lens(dots, &global, c, l),
+            None => Err(LensError::NoCentre),
+        };
         let report = CalibrationReport {
             dot_count: dots.len(),
             cell_count: cells.len(),
@@ -245,10 +289,12 @@ impl GridMapper {
             loo_max_mm: loo.max_mm,
             global_rms_mm: global_res.rms_mm,
             global_max_mm: global_res.max_mm,
+            lens: lens.clone(),
         };
         Ok(GridMapper {
             global,
             cells,
+            lens,
             report,
         })
     }
@@ -266,28 +312,38 @@ impl GridMapper {
             .apply(p)
             .ok_or(GridError::AtInfinity { u_px, v_px })?;
         let hit = self.cells.locate(g, p);
-        let (dh, extrapolated) = match (mode, hit) {
-            (MapMode::Local, Some(h)) => {
-                let c = h.cell.corr.eval(h.ab[0], h.ab[1]);
-                let s = self.report.spacing_m;
-                let o = h.cell.origin;
-                (
-                    [o[0] + (h.ab[0] + c[0]) * s, o[1] + (h.ab[1] + c[1]) * s],
-                    false,
-                )
+        let (dh, outside_cells) = match (mode, hit) {
+            (MapMode::Global, Some(_)) => (g, 0.0),
+            (MapMode::Local | MapMode::Hybrid, Some(h)) => {
+                (self.cells.local_point(h.cell, h.ab), 0.0)
             }
-            (MapMode::Local, None) | (MapMode::Global, None) => (g, true),
-            (MapMode::Global, Some(_)) => (g, false),
+            (MapMode::Lens, Some(_)) => (self.map_lens(p, g), 0.0),
+            (_, None) => self.map_outside(mode, p, g),
         };
         if dh[0].is_finite() && dh[1].is_finite() {
             Ok(GridPoint {
                 d_m: dh[0],
                 h_m: dh[1],
-                extrapolated,
+                outside_grid: hit.is_none(),
+                outside_cells,
             })
         } else {
             Err(GridError::AtInfinity { u_px, v_px })
         }
+    }
+
+    /// The lens model's point for pixel `p` (global point `g` without one).
+    fn map_lens(&self, p: [f64; 2], g: [f64; 2]) -> [f64; 2] {
+        self.lens
+            .as_ref()
+            .ok()
+            .and_then(|l| l.model.map_pixel(p[0], p[1], g))
+            .map_or(g, |h| h.dh)
+    }
+
+    /// The fitted lens model, or why there is none.
+    pub fn lens(&self) -> Result<&LensFit, &LensError> {
+        self.lens.as_ref()
     }
 
     /// Calibration figures.

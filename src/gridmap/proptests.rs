@@ -80,7 +80,7 @@ proptest! {
             if scale == 0.0 {
                 for g in &dots {
                     let p = m.map(MapMode::Local, g.u_px, g.v_px).unwrap();
-                    if !p.extrapolated {
+                    if !p.outside_grid {
                         prop_assert!((p.d_m - g.d_m).hypot(p.h_m - g.h_m) < 1e-6);
                     }
                 }

@@ -24,12 +24,12 @@ fn errors(
             continue;
         }
         let local = mapper.map(MapMode::Local, p[0], p[1]).unwrap();
-        if local.extrapolated {
+        if local.outside_grid {
             outside += 1;
             continue;
         }
         let g = mapper.map(mode, p[0], p[1]).unwrap();
-        assert!(!g.extrapolated);
+        assert!(!g.outside_grid);
         errs.push((g.d_m - d).hypot(g.h_m - h));
     }
     (errs, outside)
@@ -72,7 +72,7 @@ fn local_map_beats_the_global_one_under_barrel_distortion() {
     let cam = Camera::new(-0.08);
     let dots = cam.dots();
     let m = GridMapper::build(&dots).unwrap();
-    let plain = GridMapper::build_with(&dots, false).unwrap();
+    let plain = GridMapper::build_with(&dots, false, None).unwrap();
     let (el, _) = errors(&m, &cam, MapMode::Local, 20_000, 11);
     let (ep, _) = errors(&plain, &cam, MapMode::Local, 20_000, 11);
     let (eg, _) = errors(&m, &cam, MapMode::Global, 20_000, 11);
@@ -101,7 +101,7 @@ fn local_map_beats_the_global_one_under_barrel_distortion() {
     // Exact at the dots.
     for g in &dots {
         let p = m.map(MapMode::Local, g.u_px, g.v_px).unwrap();
-        assert!(!p.extrapolated);
+        assert!(!p.outside_grid);
         assert!(
             (p.d_m - g.d_m).hypot(p.h_m - g.h_m) < 1e-9,
             "{g:?} -> {p:?}"
@@ -132,12 +132,12 @@ fn holes_and_outside_points_are_extrapolated() {
     let hole = all.iter().find(|g| gone(g)).unwrap();
     for mode in [MapMode::Local, MapMode::Global] {
         let p = m.map(mode, hole.u_px + 3.0, hole.v_px - 2.0).unwrap();
-        assert!(p.extrapolated);
+        assert!(p.outside_grid);
         // A few cells away all is well.
         let q = cam
             .pixel_of(hole.d_m - 2.5 * SPACING, hole.h_m + 0.5 * SPACING)
             .unwrap();
-        assert!(!m.map(mode, q[0], q[1]).unwrap().extrapolated);
+        assert!(!m.map(mode, q[0], q[1]).unwrap().outside_grid);
     }
     for (u, v) in [
         (-300.0, 500.0),
@@ -145,7 +145,7 @@ fn holes_and_outside_points_are_extrapolated() {
         (960.0, -2.0e4),
     ] {
         let p = m.map(MapMode::Local, u, v).unwrap();
-        assert!(p.extrapolated, "({u}, {v})");
+        assert!(p.outside_grid, "({u}, {v})");
         let g = m.map(MapMode::Global, u, v).unwrap();
         assert_eq!(p, g);
     }
@@ -177,10 +177,10 @@ fn l_shaped_and_composited_grids_build() {
         // Strictly inside the L (not its outermost ring of cells): mapped.
         let in_l = d < mid_d - 1e-6 || h < mid_h - 1e-6;
         if d > mid_d + 1e-6 && h > mid_h + 1e-6 {
-            assert!(r.extrapolated, "({d}, {h}) in the missing quadrant");
+            assert!(r.outside_grid, "({d}, {h}) in the missing quadrant");
             out += 1;
         } else if in_l && d > -1.8 && d < 2.2 && h > 0.0 && h < 2.0 {
-            assert!(!r.extrapolated, "({d}, {h}) inside the L");
+            assert!(!r.outside_grid, "({d}, {h}) inside the L");
             assert!((r.d_m - d).hypot(r.h_m - h) < 0.5e-3);
             inside += 1;
         }
@@ -196,7 +196,7 @@ fn l_shaped_and_composited_grids_build() {
     let m2 = GridMapper::build(&two).unwrap();
     assert!(m2.report().cell_count > 50);
     let q = cam.pixel_of(0.5, 1.0).unwrap();
-    assert!(m2.map(MapMode::Local, q[0], q[1]).unwrap().extrapolated);
+    assert!(m2.map(MapMode::Local, q[0], q[1]).unwrap().outside_grid);
 }
 
 #[test]
@@ -341,8 +341,8 @@ fn point_location_agrees_with_brute_force() {
                 rng.uniform(-100.0, HEIGHT + 100.0),
             );
             let p = m.map(MapMode::Local, u, v).unwrap();
-            assert_eq!(p.extrapolated, !m.in_any_cell(u, v), "({u}, {v})");
-            inside += usize::from(!p.extrapolated);
+            assert_eq!(p.outside_grid, !m.in_any_cell(u, v), "({u}, {v})");
+            inside += usize::from(!p.outside_grid);
         }
         assert!(inside > 8000, "{inside}");
     }
@@ -371,7 +371,7 @@ fn correction_under_centroid_noise() {
             })
             .collect();
         let m = GridMapper::build(&dots).unwrap();
-        let plain = GridMapper::build_with(&dots, false).unwrap();
+        let plain = GridMapper::build_with(&dots, false, None).unwrap();
         let (el, _) = errors(&m, &cam, MapMode::Local, 20_000, 11);
         let (ep, _) = errors(&plain, &cam, MapMode::Local, 20_000, 11);
         let r = m.report();

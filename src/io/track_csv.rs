@@ -3,8 +3,9 @@
 //!
 //! Columns, vortex frame: `time_s,frame,x_m,y_m,z_m,radius_m,theta_rad,
 //! radial_location_m,vx_mps,vy_mps,vz_mps,speed_mps`, then for stereo tracks
-//! `miss_mm,z_spread_mm,extrapolated,gap_before`. `z_spread_mm` is empty
-//! unless the study's closed form was used.
+//! `miss_mm,z_spread_mm,outside_grid,outside_cells,gap_before`. `z_spread_mm`
+//! is empty unless the study's closed form was used; `outside_cells` is the
+//! larger of the two cameras' distances outside their grid cells, in cells.
 //!
 //! Reading goes through the crate's one CSV reader ([`super::csv`]). Rows are
 //! written with `write!` rather than `csv::Writer`: `track` streams a row per
@@ -35,7 +36,13 @@ pub const TRACK_COLUMNS: [&str; 12] = [
 ];
 
 /// Columns stereo tracks add.
-pub const STEREO_COLUMNS: [&str; 4] = ["miss_mm", "z_spread_mm", "extrapolated", "gap_before"];
+pub const STEREO_COLUMNS: [&str; 5] = [
+    "miss_mm",
+    "z_spread_mm",
+    "outside_grid",
+    "outside_cells",
+    "gap_before",
+];
 
 /// What stereo reconstruction adds to a track row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +52,10 @@ pub struct StereoCols {
     /// `z1 - z2` of the study's closed form, mm (None for the midpoint method).
     pub z_spread_mm: Option<f64>,
     /// A pixel of this frame lay outside the grid cells of its camera.
-    pub extrapolated: bool,
+    pub outside_grid: bool,
+    /// The larger distance of the two pixels outside their grid cells, cells
+    /// (0 inside).
+    pub outside_cells: f64,
     /// The frame expected before this one (at the stride) is missing.
     pub gap_before: bool,
 }
@@ -107,8 +117,8 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
         let spread = s.z_spread_mm.map(|v| format!("{v:.4}")).unwrap_or_default();
         write!(
             w,
-            ",{:.4},{},{},{}",
-            s.miss_mm, spread, s.extrapolated, s.gap_before
+            ",{:.4},{},{},{:.3},{}",
+            s.miss_mm, spread, s.outside_grid, s.outside_cells, s.gap_before
         )?;
     }
     writeln!(w)

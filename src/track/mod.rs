@@ -59,7 +59,7 @@ pub struct TrackSummary {
     /// Rows whose previous frame at the stride is missing.
     pub gaps: usize,
     /// Rows with a pixel outside its camera's grid cells.
-    pub extrapolated: usize,
+    pub outside_grid: usize,
     /// Mean ray miss distance, mm.
     pub miss_mean_mm: f64,
     /// Largest ray miss distance, mm.
@@ -157,7 +157,7 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
         last_kept = Some(pair.key);
         let (point, stereo) = reconstruct(rig, grids, cfg, &pair, gap_before, [&path1, &path2])?;
         s.gaps += usize::from(gap_before);
-        s.extrapolated += usize::from(stereo.extrapolated);
+        s.outside_grid += usize::from(stereo.outside_grid);
         miss_sum_mm += stereo.miss_mm;
         s.miss_max_mm = s.miss_max_mm.max(stereo.miss_mm);
         if let Some(z) = stereo.z_spread_mm {
@@ -235,7 +235,8 @@ fn reconstruct(
         StereoCols {
             miss_mm: t.miss_m * 1e3,
             z_spread_mm: t.z_spread_m.map(|z| z * 1e3),
-            extrapolated: p1.extrapolated || p2.extrapolated,
+            outside_grid: p1.outside_grid || p2.outside_grid,
+            outside_cells: p1.outside_cells.max(p2.outside_cells),
             gap_before,
         },
     ))
@@ -260,8 +261,8 @@ impl TrackSummary {
             self.only_camera1, self.only_camera2
         ));
         s.push_str(&format!(
-            "  gaps: {} rows follow a missing frame; extrapolated: {} rows outside the grid cells\n",
-            self.gaps, self.extrapolated
+            "  gaps: {} rows follow a missing frame; outside_grid: {} rows outside the grid cells\n",
+            self.gaps, self.outside_grid
         ));
         s.push_str(&format!(
             "  ray miss: mean {:.3} mm, max {:.3} mm",

@@ -71,7 +71,7 @@ fn distorted_scene_without_noise_is_reconstructed_below_half_a_millimetre() {
         assert!(local.rows.len() > 10);
         assert!(local.score.rms_mm <= 0.5, "local {:?}", local.score);
         assert!(global.score.rms_mm >= 2.0, "global {:?}", global.score);
-        assert_eq!(local.summary.extrapolated, 0);
+        assert_eq!(local.summary.outside_grid, 0);
     }
 }
 
@@ -159,7 +159,7 @@ fn velocities_follow_the_true_path() {
     }
     let mut buf = Vec::new();
     write_track_row(&mut buf, &run.rows[0]).unwrap();
-    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 16);
+    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 17);
 }
 
 #[test]
