@@ -23,6 +23,8 @@ pub enum Which {
     Detect(DetectArgs),
     /// A 4-parameter vortex fit to two flights with leave-one-out.
     Fit(super::bench_fit::FitBenchArgs),
+    /// 3D error of each map mode below the grid and through a decentred lens.
+    Lens(super::bench_lens::LensArgs),
 }
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
@@ -233,5 +235,6 @@ pub fn run(a: Args) -> Result<()> {
         Which::Sim(s) => super::bench_sim::run(&s),
         Which::Detect(d) => detect(&d),
         Which::Fit(f) => super::bench_fit::run(&f),
+        Which::Lens(l) => super::bench_lens::run(&l),
     }
 }

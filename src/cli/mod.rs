@@ -31,6 +31,7 @@ pub mod out;
 
 pub mod bench;
 pub mod bench_fit;
+pub mod bench_lens;
 pub mod bench_sim;
 pub mod calibrate;
 pub mod compare;

@@ -55,6 +55,16 @@ pub struct Args {
     /// Rig file (default: the study's rig, d = 1.5 m, l = 4.2 m, 30 Hz).
     #[arg(long, value_name = "R.toml")]
     pub rig: Option<PathBuf>,
+    /// Height of the grid's lowest dots above the floor, m (0: the grid
+    /// stands on the floor). A raised grid makes a fall end below its
+    /// lowest dot row, where `track` maps through the lens model.
+    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    pub grid_bottom: f64,
+    /// Centre of both lenses' radial distortion, normalised image
+    /// coordinates X0,Y0 (default 0,0: the principal point). A decentred lens
+    /// is one the lens model of `calibrate` only approximates.
+    #[arg(long, value_name = "X0,Y0", value_delimiter = ',', default_values_t = [0.0, 0.0], allow_negative_numbers = true)]
+    pub decentre: Vec<f64>,
     /// Radial distortion k1, normalised image coordinates (negative = barrel).
     #[arg(long, default_value_t = -0.08, allow_negative_numbers = true)]
     pub k1: f64,
@@ -217,6 +227,11 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
         k2: a.k2,
         noise_px: a.noise_px,
         grid_noise_px: a.grid_noise_px,
+        grid_bottom_m: a.grid_bottom,
+        decentre: match a.decentre[..] {
+            [x, y] if x.is_finite() && y.is_finite() && x.hypot(y) < 1.0 => [x, y],
+            _ => return Err(usage("--decentre needs two finite numbers X0,Y0 within 1 of the principal point (normalised)")),
+        },
         dropout: a.dropout,
         seed: a.seed,
         sync1: a.sync1,

@@ -4,7 +4,10 @@
 //! `(right, down, forward)`, to normalised image coordinates
 //! `x = right / forward`, `y = down / forward`, is distorted radially by
 //! `1 + k1 r^2 + k2 r^4` with `r^2 = x^2 + y^2`, and lands on pixel
-//! `(cx + f x', cy + f y')`. `k1 < 0` is barrel distortion.
+//! `(cx + f x', cy + f y')`. `k1 < 0` is barrel distortion. A decentred
+//! lens distorts about `(x0, y0)` instead of the principal point:
+//! `x' = x + (x - x0) (k1 rc^2 + k2 rc^4)`, `rc` the distance from it, a
+//! distortion the usual radial-tangential lens model only approximates.
 
 use crate::{normalize_finite, Vec3};
 
@@ -26,6 +29,9 @@ pub struct PinholeCamera {
     pub k1: f64,
     /// Second radial distortion coefficient.
     pub k2: f64,
+    /// Centre of the radial distortion in normalised image coordinates
+    /// (`[0, 0]`: the principal point).
+    pub decentre: [f64; 2],
     /// Image width, px.
     pub width_px: u32,
     /// Image height, px.
@@ -57,6 +63,7 @@ impl PinholeCamera {
             cy_px: f64::from(height_px) / 2.0,
             k1,
             k2,
+            decentre: [0.0, 0.0],
             width_px,
             height_px,
         })
@@ -72,16 +79,18 @@ impl PinholeCamera {
         }
         let x = self.axes[0].dot(&q) / z;
         let y = self.axes[1].dot(&q) / z;
-        let r2 = x * x + y * y;
+        let [x0, y0] = self.decentre;
+        let (xc, yc) = (x - x0, y - y0);
+        let r2 = xc * xc + yc * yc;
         // Past the radius where r (1 + k1 r^2 + k2 r^4) stops growing, the
         // model folds far-off points back into the image: outside the lens.
         if 1.0 + 3.0 * self.k1 * r2 + 5.0 * self.k2 * r2 * r2 <= 0.0 {
             return None;
         }
-        let k = 1.0 + self.k1 * r2 + self.k2 * r2 * r2;
+        let k = self.k1 * r2 + self.k2 * r2 * r2;
         Some([
-            self.cx_px + self.f_px * x * k,
-            self.cy_px + self.f_px * y * k,
+            self.cx_px + self.f_px * (x * (1.0 + k) - x0 * k),
+            self.cy_px + self.f_px * (y * (1.0 + k) - y0 * k),
         ])
     }
 

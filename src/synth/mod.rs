@@ -15,6 +15,7 @@
 
 use crate::value_text::show_value;
 pub mod camera;
+pub mod lens_check;
 pub mod path;
 pub mod render;
 pub mod score;
@@ -55,6 +56,9 @@ pub struct SceneSpec {
     pub k1: f64,
     /// Radial distortion k2.
     pub k2: f64,
+    /// Centre of both cameras' radial distortion, normalised image
+    /// coordinates (`[0, 0]`: the principal point; see [`camera`]).
+    pub decentre: [f64; 2],
     /// Grid spacing, m.
     pub grid_spacing_m: f64,
     /// Where both cameras look, vortex frame, m.
@@ -73,6 +77,10 @@ pub struct SceneSpec {
     pub sync2: i64,
     /// Frames between the sync and the start of the path.
     pub lead_frames: i64,
+    /// Height of the grid's lower edge above the floor, vortex frame, m: no
+    /// dots below it (0: the grid stands on the floor). Raising it makes a
+    /// fall's last frames map below the lowest dot row.
+    pub grid_bottom_m: f64,
 }
 
 impl Default for SceneSpec {
@@ -85,6 +93,7 @@ impl Default for SceneSpec {
             height_px: 1080,
             k1: -0.08,
             k2: 0.0,
+            decentre: [0.0, 0.0],
             grid_spacing_m: THESIS_GRID_SPACING_M,
             aim_vortex_m: Vec3::new(0.0, 0.0, 0.5),
             noise_px: 0.0,
@@ -94,6 +103,7 @@ impl Default for SceneSpec {
             sync1: 17,
             sync2: 42,
             lead_frames: 10,
+            grid_bottom_m: 0.0,
         }
     }
 }
@@ -164,6 +174,10 @@ pub fn make_cameras(spec: &SceneSpec) -> Result<[PinholeCamera; 2], SynthError> 
             spec.k1,
             spec.k2,
         )
+        .map(|c| PinholeCamera {
+            decentre: spec.decentre,
+            ..c
+        })
         .ok_or(SynthError::Aim(i))
     };
     Ok([
@@ -179,8 +193,9 @@ fn make_grid(spec: &SceneSpec, cam: &PinholeCamera, rng: &mut Rng) -> Vec<GridDo
         for i in -GRID_HALF_STEPS..=GRID_HALF_STEPS {
             let (d, h) = (f64::from(i) * s, f64::from(j) * s);
             let p = spec.rig.grid_point_rig(d, h);
-            // The grid stands on the floor: no dots below it.
-            if spec.rig.rig_to_vortex(p)[2] < 0.0 {
+            // The grid stands on the floor (or from grid_bottom_m up): no
+            // dots below it.
+            if spec.rig.rig_to_vortex(p)[2] < spec.grid_bottom_m {
                 continue;
             }
             let Some(px) = cam.project(p) else {
@@ -218,6 +233,12 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         "grid_noise_px",
         spec.grid_noise_px,
         spec.grid_noise_px >= 0.0,
+        "must be >= 0",
+    )?;
+    check(
+        "grid_bottom_m",
+        spec.grid_bottom_m,
+        spec.grid_bottom_m >= 0.0,
         "must be >= 0",
     )?;
     check(

@@ -96,7 +96,7 @@ fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
          noise_px = {noise}\ngrid_noise_px = {gnoise}\ndropout = {drop}\n\
          focal_px = {f}\nimage_px = [{w}, {h}]\n\
          k1 = {k1}\nk2 = {k2}\n\
-         grid_spacing_m = {gs}\n\
+         grid_spacing_m = {gs}\ngrid_bottom_m = {gb}\n\
          aim_vortex_m = [{a0}, {a1}, {a2}]\n\
          grid_dots = [{g1}, {g2}]\n\
          detections = [{l1}, {l2}]\n\
@@ -109,6 +109,7 @@ fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
         seed = spec.seed,
         noise = spec.noise_px,
         gnoise = spec.grid_noise_px,
+        gb = spec.grid_bottom_m,
         drop = spec.dropout,
         f = spec.f_px,
         w = spec.width_px,

@@ -80,7 +80,7 @@ impl LensModel {
     pub fn project(&self, dh: [f64; 2]) -> Option<([f64; 2], Matrix2<f64>)> {
         let x = Vec3::new(dh[0], self.grid_distance_m, dh[1]) - self.centre_m;
         let q = self.rotation * x;
-        if !(q[2] > MIN_DEPTH_M) {
+        if q[2].is_nan() || q[2] <= MIN_DEPTH_M {
             return None;
         }
         // dq/dd and dq/dh are R's first and third columns.

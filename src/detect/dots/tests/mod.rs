@@ -103,6 +103,7 @@ impl Scene {
             cy_px: self.cy,
             k1: self.k1,
             k2: 0.0,
+            decentre: [0.0, 0.0],
             width_px: self.w,
             height_px: self.h,
         }
