@@ -190,3 +190,67 @@ fn calibrate_prints_the_lens_fit_of_the_bundled_grids() {
         "{s}"
     );
 }
+
+#[test]
+fn pixel_sigma_gives_error_bars_and_bad_sigmas_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    synth(d.path(), &[]);
+    let o = track(d.path(), &["--pixel-sigma", "0.5"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for r in rows(&text(&o.stdout)) {
+        for c in [
+            "sigma_x_mm",
+            "sigma_y_mm",
+            "sigma_z_mm",
+            "sigma_radial_location_mm",
+        ] {
+            let s = num(&r, c);
+            assert!(s > 0.05 && s < 20.0, "{c} = {s}");
+        }
+    }
+    for bad in ["0", "-1", "NaN"] {
+        let o = track(d.path(), &["--pixel-sigma", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", text(&o.stderr));
+        assert!(
+            text(&o.stderr).contains("--pixel-sigma"),
+            "{}",
+            text(&o.stderr)
+        );
+    }
+    // A log with a sigma_px column: its values are the default; a negative
+    // one is refused with its file, line and column.
+    let log = fs::read_to_string(d.path().join("scene/log1.csv")).unwrap();
+    let mut lines: Vec<String> = log.lines().map(String::from).collect();
+    lines[0].push_str(",sigma_px");
+    for l in lines.iter_mut().skip(1) {
+        l.push_str(",0.4");
+    }
+    let good = lines.join("\n") + "\n";
+    fs::write(d.path().join("scene/log1.csv"), &good).unwrap();
+    let log2 = fs::read_to_string(d.path().join("scene/log2.csv")).unwrap();
+    let with = log2
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                format!("{l},sigma_px")
+            } else {
+                format!("{l},0.4")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    fs::write(d.path().join("scene/log2.csv"), with).unwrap();
+    let o = track(d.path(), &[]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(rows(&text(&o.stdout))
+        .iter()
+        .all(|r| num(r, "sigma_z_mm") > 0.0));
+    lines[3] = lines[3].replace(",0.4", ",-0.4");
+    fs::write(d.path().join("scene/log1.csv"), lines.join("\n") + "\n").unwrap();
+    let o = track(d.path(), &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    let e = text(&o.stderr);
+    assert!(e.contains("log1.csv:4:4") && e.contains("sigma_px"), "{e}");
+}

@@ -147,9 +147,10 @@ fn write_log(path: &std::path::Path, frames: usize, px: &[[f64; 2]]) -> std::io:
 fn stereo(a: &StereoArgs) -> Result<()> {
     let spec = SceneSpec::default();
     let scene = generate_scene(&spec)?;
+    let rig = &spec.rig;
     let grids = [
-        GridMapper::build(&scene.grids[0])?,
-        GridMapper::build(&scene.grids[1])?,
+        GridMapper::build_for_camera(&scene.grids[0], rig.camera1_rig_m, rig.grid_distance_m)?,
+        GridMapper::build_for_camera(&scene.grids[1], rig.camera2_rig_m, rig.grid_distance_m)?,
     ];
     let pairs = sample_pixel_pairs(&scene.cameras, &spec.rig, a.points.max(1), 99);
     let method = match a.method {
@@ -161,8 +162,8 @@ fn stereo(a: &StereoArgs) -> Result<()> {
         let t0 = Instant::now();
         let mut acc = 0.0;
         for (p1, p2) in &pairs {
-            let g1 = grids[0].map(MapMode::Local, p1[0], p1[1])?;
-            let g2 = grids[1].map(MapMode::Local, p2[0], p2[1])?;
+            let g1 = grids[0].map(MapMode::Hybrid, p1[0], p1[1])?;
+            let g2 = grids[1].map(MapMode::Hybrid, p2[0], p2[1])?;
             let t = triangulate(
                 &spec.rig,
                 method,
@@ -182,12 +183,23 @@ fn stereo(a: &StereoArgs) -> Result<()> {
     }
     let rate = pairs.len() as f64 / best;
     outln!(
-        "stereo: method {}, local mapping, {} point pairs per pass, best of {} passes, one thread",
+        "stereo: method {}, hybrid mapping, {} point pairs per pass, best of {} passes, one thread",
         method.name(),
         pairs.len(),
         a.passes.max(1)
     )?;
     outln!("  mapping (2 cameras) + triangulation: {:.2} million points/s ({:.0} ns/point; target >= 2 million/s)", rate / 1e6, 1e9 / rate)?;
+    let rate = time_with_uncertainty(&spec, &grids, &pairs, method, a.passes.max(1))?;
+    outln!("  the same with 3D uncertainties (hybrid map, map Jacobians, triangulation covariance): {:.2} million points/s ({:.0} ns/point; target >= 0.5 million/s)", rate / 1e6, 1e9 / rate)?;
+    let c = debristrack::synth::coverage::measure_coverage(&spec, 200, 0.5, 3)?;
+    outln!(
+        "  coverage, {} points with 0.5 px noise: {:.1} % inside their 95 % ellipsoid (target 90-99 %); scatter / stated sigma x, y, z = {:.2}, {:.2}, {:.2} (target within 20 %)",
+        c.points,
+        c.inside_95 * 100.0,
+        c.scatter_over_sigma[0],
+        c.scatter_over_sigma[1],
+        c.scatter_over_sigma[2]
+    )?;
 
     // Memory: stream a short and a long log through `track`.
     let dir = tempfile::tempdir()?;
@@ -199,6 +211,7 @@ fn stereo(a: &StereoArgs) -> Result<()> {
         stride: 1,
         method,
         map_mode: MapMode::Local,
+        pixel_sigma_px: None,
     };
     let rig = spec.rig.clone();
     for frames in [10_000usize, a.frames.max(10_000)] {
@@ -226,6 +239,43 @@ fn stereo(a: &StereoArgs) -> Result<()> {
     }
     outln!("  (peak RSS is flat in the number of frames when the two track lines show the same figure)")?;
     Ok(())
+}
+
+/// Best throughput, points/s, of mapping with Jacobians, triangulating and
+/// propagating a 0.5 px pixel sigma to a 3D covariance.
+fn time_with_uncertainty(
+    spec: &SceneSpec,
+    grids: &[GridMapper; 2],
+    pairs: &[([f64; 2], [f64; 2])],
+    method: Method,
+    passes: usize,
+) -> Result<f64> {
+    use debristrack::triangulate::uncertainty::{grid_covariance_m2, point_covariance_m2};
+    let px = nalgebra::Matrix2::identity() * 0.25;
+    let mode = MapMode::Hybrid;
+    let mut best = f64::INFINITY;
+    for _ in 0..passes {
+        let t0 = Instant::now();
+        let mut acc = 0.0;
+        for (p1, p2) in pairs {
+            let (g1, j1) = grids[0].map_with_jacobian(mode, p1[0], p1[1])?;
+            let (g2, j2) = grids[1].map_with_jacobian(mode, p2[0], p2[1])?;
+            let hits = [g1, g2].map(|g| GridHit {
+                d_m: g.d_m,
+                h_m: g.h_m,
+            });
+            let t = triangulate(&spec.rig, method, hits[0], hits[1])?;
+            let covs = [
+                grid_covariance_m2(&j1, &px, grids[0].model_variance_m2(mode, &g1)),
+                grid_covariance_m2(&j2, &px, grids[1].model_variance_m2(mode, &g2)),
+            ];
+            let c = point_covariance_m2(&spec.rig, method, hits, covs)?;
+            acc += t.point_rig_m[2] + c[(2, 2)];
+        }
+        black_box(acc);
+        best = best.min(t0.elapsed().as_secs_f64());
+    }
+    Ok(pairs.len() as f64 / best)
 }
 
 /// Run `bench`.

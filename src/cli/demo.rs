@@ -54,7 +54,8 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
         sync2,
         stride,
         method: MethodArg::Midpoint,
-        mapping: MappingArg::Local,
+        mapping: MappingArg::Hybrid,
+        pixel_sigma: None,
         output: Some(out.to_path_buf()),
         quiet: true,
     };
@@ -132,7 +133,8 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         sync2: syncs[1],
         stride: 1,
         method: MethodArg::Midpoint,
-        mapping: MappingArg::Local,
+        mapping: MappingArg::Hybrid,
+        pixel_sigma: None,
         output: Some(track_path.clone()),
         quiet: true,
     };

@@ -59,7 +59,8 @@ impl MappingArg {
 /// has the columns time_s, frame, x_m, y_m, z_m, radius_m, theta_rad,
 /// radial_location_m, vx_mps, vy_mps, vz_mps, speed_mps, miss_mm,
 /// z_spread_mm, outside_grid, outside_cells (distance outside the grid
-/// cells, in cells), gap_before. A summary goes to stderr, with a
+/// cells, in cells), gap_before, sigma_x_mm, sigma_y_mm, sigma_z_mm,
+/// sigma_radial_location_mm (see --pixel-sigma). A summary goes to stderr, with a
 /// check of the mean ray miss against the grids' residuals: a miss more
 /// than 20 times the larger local leave-one-out RMS (and above 5 mm) is
 /// warned about (swapped grids or logs, wrong sync frames, a wrong rig).
@@ -105,6 +106,13 @@ pub struct Args {
     /// lens model outside).
     #[arg(long, value_enum, default_value_t = MappingArg::Hybrid)]
     pub mapping: MappingArg,
+    /// Pixel uncertainty of both cameras' object centroids, px per axis (>
+    /// 0). Default: each log's sigma_px column (written by detect-object);
+    /// without either, the sigma_*_mm columns are empty. It is propagated
+    /// through each camera's map and the triangulation into sigma_x_mm,
+    /// sigma_y_mm, sigma_z_mm and sigma_radial_location_mm.
+    #[arg(long, value_name = "PX", allow_negative_numbers = true)]
+    pub pixel_sigma: Option<f64>,
     /// Output CSV (default: standard output). Never one of the inputs.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
@@ -175,6 +183,13 @@ impl TrackRun {
             MethodArg::Midpoint => Method::Midpoint,
             MethodArg::Thesis => Method::Thesis,
         };
+        if let Some(s) = a.pixel_sigma {
+            if !(s.is_finite() && s > 0.0) {
+                return Err(usage(format!(
+                    "--pixel-sigma {s}: must be a finite number of pixels greater than zero"
+                )));
+            }
+        }
         let rig = read_rig(&a.rig)?;
         if method == Method::Thesis && !rig.is_canonical() {
             return Err(usage(format!(
@@ -205,6 +220,7 @@ impl TrackRun {
                 stride: a.stride,
                 method,
                 map_mode: a.mapping.mode(),
+                pixel_sigma_px: a.pixel_sigma,
             },
             grid_paths: [a.grid1.clone(), a.grid2.clone()],
             output: a.output.clone(),

@@ -111,6 +111,20 @@ pub enum CsvError {
         /// The column's unit.
         unit: &'static str,
     },
+    /// A negative value in a column that must not be negative.
+    #[error("{path}:{line}:{column}: column `{name}`: {} must not be negative", show_value(*value))]
+    Negative {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Column name.
+        name: String,
+        /// The value.
+        value: f64,
+    },
     /// The same frame twice.
     #[error("{path}:{line}: frame {frame} appears again (first at line {first_line})")]
     DuplicateFrame {

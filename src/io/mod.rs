@@ -42,5 +42,6 @@ pub use paths::PathPlan;
 pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
 pub use rig_file::{read_rig, RigFileError};
 pub use track_csv::{
-    read_track_points, write_track_header, write_track_row, StereoCols, TrackPoint, TrackRow,
+    read_track_points, write_track_header, write_track_row, PointSigma, StereoCols, TrackPoint,
+    TrackRow,
 };

@@ -2,7 +2,10 @@
 //! no detection are absent. Frames must increase strictly down the file: the
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on. Pixel
-//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused.
+//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused. An optional
+//! `sigma_px` column (written by `detect-object`) gives each centroid's
+//! standard uncertainty per axis, px; it must not be negative, and an empty
+//! field means unknown.
 
 use super::bounded::BoundedRead;
 use super::csv::{CsvError, CsvReader, Finite};
@@ -17,6 +20,9 @@ use std::path::Path;
 /// The pixel-log header.
 pub const LOG_COLUMNS: [&str; 3] = ["frame", "u_px", "v_px"];
 
+/// The optional pixel-log column of each centroid's uncertainty, px.
+pub const SIGMA_COLUMN: &str = "sigma_px";
+
 /// One observation: the object's pixel in one frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PixelObs {
@@ -28,6 +34,8 @@ pub struct PixelObs {
     pub v_px: f64,
     /// 1-based line in the log (0 when not read from a file).
     pub line: usize,
+    /// Standard uncertainty of `u_px` and `v_px` each, px (None: unknown).
+    pub sigma_px: Option<f64>,
 }
 
 /// One pixel-log row as read.
@@ -36,6 +44,8 @@ struct ObsIn {
     frame: i64,
     u_px: Finite,
     v_px: Finite,
+    #[serde(default)]
+    sigma_px: Option<Finite>,
 }
 
 /// One pixel-log row as written.
@@ -56,19 +66,18 @@ pub struct PixelLogReader<R> {
 impl PixelLogReader<BufReader<BoundedRead<File>>> {
     /// Open a pixel log and check its header.
     pub fn open(path: &Path) -> Result<Self, CsvError> {
-        Ok(Self::new(CsvReader::open(path, &LOG_COLUMNS, false)?))
+        let mut csv = CsvReader::open_unchecked(path)?;
+        csv.check_columns(&LOG_COLUMNS, &[SIGMA_COLUMN], false)?;
+        Ok(Self::new(csv))
     }
 }
 
 impl<R: Read> PixelLogReader<R> {
     /// A reader over any byte source (named `path` in errors).
     pub fn from_reader(path: &Path, reader: R) -> Result<Self, CsvError> {
-        Ok(Self::new(CsvReader::from_reader(
-            path,
-            reader,
-            &LOG_COLUMNS,
-            false,
-        )?))
+        let mut csv = CsvReader::start(path, reader)?;
+        csv.check_columns(&LOG_COLUMNS, &[SIGMA_COLUMN], false)?;
+        Ok(Self::new(csv))
     }
 
     fn new(csv: CsvReader<R>) -> Self {
@@ -98,6 +107,18 @@ impl<R: Read> PixelLogReader<R> {
                     .csv
                     .check_magnitude("v_px", row.v_px.0, MAX_PIXEL_COORD_PX, "px")?,
                 line: self.csv.line(),
+                sigma_px: match row.sigma_px {
+                    Some(Finite(v)) if v < 0.0 => {
+                        return Err(CsvError::Negative {
+                            path: self.csv.path().to_path_buf(),
+                            line: self.csv.line(),
+                            column: self.csv.column(SIGMA_COLUMN).map_or(0, |i| i + 1),
+                            name: SIGMA_COLUMN.to_string(),
+                            value: v,
+                        })
+                    }
+                    s => s.map(|f| f.0),
+                },
             },
         };
         if let Some((previous, first_line)) = self.previous {
@@ -148,6 +169,7 @@ impl From<(i64, [f64; 2])> for PixelObs {
             u_px,
             v_px,
             line: 0,
+            sigma_px: None,
         }
     }
 }

@@ -5,7 +5,9 @@
 //! radial_location_m,vx_mps,vy_mps,vz_mps,speed_mps`, then for stereo tracks
 //! `miss_mm,z_spread_mm,outside_grid,outside_cells,gap_before`. `z_spread_mm`
 //! is empty unless the study's closed form was used; `outside_cells` is the
-//! larger of the two cameras' distances outside their grid cells, in cells.
+//! larger of the two cameras' distances outside their grid cells, in cells;
+//! `sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_radial_location_mm` are the
+//! propagated standard uncertainties, empty when no pixel sigma is known.
 //!
 //! Reading goes through the crate's one CSV reader ([`super::csv`]). Rows are
 //! written with `write!` rather than `csv::Writer`: `track` streams a row per
@@ -36,13 +38,37 @@ pub const TRACK_COLUMNS: [&str; 12] = [
 ];
 
 /// Columns stereo tracks add.
-pub const STEREO_COLUMNS: [&str; 5] = [
+pub const STEREO_COLUMNS: [&str; 9] = [
     "miss_mm",
     "z_spread_mm",
     "outside_grid",
     "outside_cells",
     "gap_before",
+    "sigma_x_mm",
+    "sigma_y_mm",
+    "sigma_z_mm",
+    "sigma_radial_location_mm",
 ];
+
+/// Standard uncertainties of a stereo point, propagated from its pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointSigma {
+    /// Per axis (x, y, z), mm.
+    pub xyz_mm: [f64; 3],
+    /// Of the radial location `|p|`, mm.
+    pub radial_location_mm: f64,
+}
+
+impl PointSigma {
+    /// From a covariance `c` (m^2) of the point `p` (vortex frame, m).
+    pub fn of(c: &crate::Mat3, p: Vec3) -> Self {
+        let g = p / p.norm().max(f64::MIN_POSITIVE);
+        PointSigma {
+            xyz_mm: [0, 1, 2].map(|k| c[(k, k)].max(0.0).sqrt() * 1e3),
+            radial_location_mm: (g.transpose() * c * g)[(0, 0)].max(0.0).sqrt() * 1e3,
+        }
+    }
+}
 
 /// What stereo reconstruction adds to a track row.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,6 +84,8 @@ pub struct StereoCols {
     pub outside_cells: f64,
     /// The frame expected before this one (at the stride) is missing.
     pub gap_before: bool,
+    /// Propagated uncertainty (None when no pixel sigma is known).
+    pub sigma: Option<PointSigma>,
 }
 
 /// One row of a track.
@@ -120,6 +148,14 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
             ",{:.4},{},{},{:.3},{}",
             s.miss_mm, spread, s.outside_grid, s.outside_cells, s.gap_before
         )?;
+        match s.sigma {
+            Some(p) => write!(
+                w,
+                ",{:.4},{:.4},{:.4},{:.4}",
+                p.xyz_mm[0], p.xyz_mm[1], p.xyz_mm[2], p.radial_location_mm
+            )?,
+            None => write!(w, ",,,,")?,
+        }
     }
     writeln!(w)
 }

@@ -15,6 +15,7 @@
 
 use crate::value_text::show_value;
 pub mod camera;
+pub mod coverage;
 pub mod lens_check;
 pub mod path;
 pub mod render;
@@ -286,6 +287,7 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
                 u_px: px[0] + spec.noise_px * noise[0],
                 v_px: px[1] + spec.noise_px * noise[1],
                 line: 0,
+                sigma_px: None,
             });
         }
     }

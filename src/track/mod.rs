@@ -19,8 +19,10 @@ pub mod pairing;
 pub mod velocity;
 
 use crate::gridmap::{GridError, GridMapper, MapMode};
+use crate::io::PointSigma;
 use crate::io::{CsvError, PixelLogReader, StereoCols, TrackRow};
 use crate::rig::Rig;
+use crate::triangulate::uncertainty::{grid_covariance_m2, point_covariance_m2};
 use crate::triangulate::{triangulate, GridHit, Method, TriangulateError};
 use pairing::{Pair, Pairing};
 use std::io::BufRead;
@@ -41,6 +43,9 @@ pub struct TrackConfig {
     pub method: Method,
     /// Pixel-to-grid map.
     pub map_mode: MapMode,
+    /// Pixel uncertainty of both cameras, px per axis; None: each log's
+    /// `sigma_px` column where present, else no uncertainty columns.
+    pub pixel_sigma_px: Option<f64>,
 }
 
 /// Counts and figures of a finished track.
@@ -209,19 +214,11 @@ fn reconstruct(
     };
     let p1 = map(1, grids[0], &pair.obs1)?;
     let p2 = map(2, grids[1], &pair.obs2)?;
-    let t = triangulate(
-        rig,
-        cfg.method,
-        GridHit {
-            d_m: p1.d_m,
-            h_m: p1.h_m,
-        },
-        GridHit {
-            d_m: p2.d_m,
-            h_m: p2.h_m,
-        },
-    )
-    .map_err(|source| TrackError::Triangulate {
+    let hits = [p1, p2].map(|p| GridHit {
+        d_m: p.d_m,
+        h_m: p.h_m,
+    });
+    let tri_err = |source| TrackError::Triangulate {
         frame1: pair.obs1.frame,
         frame2: pair.obs2.frame,
         path1: paths[0].clone(),
@@ -229,10 +226,43 @@ fn reconstruct(
         line1: pair.obs1.line,
         line2: pair.obs2.line,
         source,
-    })?;
+    };
+    let t = triangulate(rig, cfg.method, hits[0], hits[1]).map_err(tri_err)?;
+    let point = rig.rig_to_vortex(t.point_rig_m);
+    let sigmas = [&pair.obs1, &pair.obs2].map(|o| cfg.pixel_sigma_px.or(o.sigma_px));
+    let sigma = match sigmas {
+        [Some(s1), Some(s2)] => {
+            let cov = |camera: u8, grid: &GridMapper, o: &crate::io::PixelObs, s: f64| {
+                let (p, j) = grid
+                    .map_with_jacobian(cfg.map_mode, o.u_px, o.v_px)
+                    .map_err(|source| TrackError::Map {
+                        path: paths[usize::from(camera - 1)].clone(),
+                        line: o.line,
+                        camera,
+                        frame: o.frame,
+                        source,
+                    })?;
+                // Hook: a refined sync adds sync_covariance_px2 here.
+                let px = nalgebra::Matrix2::identity() * (s * s);
+                Ok::<_, TrackError>(grid_covariance_m2(
+                    &j,
+                    &px,
+                    grid.model_variance_m2(cfg.map_mode, &p),
+                ))
+            };
+            let g = [
+                cov(1, grids[0], &pair.obs1, s1)?,
+                cov(2, grids[1], &pair.obs2, s2)?,
+            ];
+            let c = point_covariance_m2(rig, cfg.method, hits, g).map_err(tri_err)?;
+            Some(PointSigma::of(&c, point))
+        }
+        _ => None,
+    };
     Ok((
-        rig.rig_to_vortex(t.point_rig_m).into(),
+        point.into(),
         StereoCols {
+            sigma,
             miss_mm: t.miss_m * 1e3,
             z_spread_mm: t.z_spread_m.map(|z| z * 1e3),
             outside_grid: p1.outside_grid || p2.outside_grid,

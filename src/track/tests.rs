@@ -46,6 +46,7 @@ fn cfg(spec: &SceneSpec, map_mode: MapMode, method: Method) -> TrackConfig {
         stride: 1,
         method,
         map_mode,
+        pixel_sigma_px: None,
     }
 }
 

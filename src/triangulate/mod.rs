@@ -18,6 +18,7 @@
 
 pub mod midpoint;
 pub mod thesis;
+pub mod uncertainty;
 
 use crate::rig::Rig;
 use crate::Vec3;
