@@ -160,7 +160,7 @@ fn velocities_follow_the_true_path() {
     }
     let mut buf = Vec::new();
     write_track_row(&mut buf, &run.rows[0]).unwrap();
-    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 17);
+    assert_eq!(String::from_utf8(buf).unwrap().split(',').count(), 21);
 }
 
 #[test]
