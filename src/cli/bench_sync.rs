@@ -99,6 +99,7 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, 
         output: Some(out.clone()),
         quiet: true,
         pixels: Default::default(),
+        pixel_sigma: None,
     };
     let mut run = TrackRun::from_args(&args)?;
     let refined = if refine {

@@ -198,7 +198,7 @@ pub struct TrackInputs<'a> {
     pub stride: u32,
 }
 
-/// The 3D track, written to `out` (midpoint triangulation, local mapping:
+/// The 3D track, written to `out` (midpoint triangulation, hybrid mapping:
 /// the defaults of `track`).
 pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     let args = TrackArgs {
@@ -212,10 +212,11 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
         refine_sync: false,
         stride: t.stride,
         method: MethodArg::Midpoint,
-        mapping: MappingArg::Local,
+        mapping: MappingArg::Hybrid,
         output: Some(out.to_path_buf()),
         quiet: true,
         pixels: Default::default(),
+        pixel_sigma: None,
     };
     let s = TrackRun::from_args(&args)?.execute()?;
     Ok((

@@ -3,9 +3,13 @@
 //!
 //! Columns, vortex frame: `time_s,frame,x_m,y_m,z_m,radius_m,theta_rad,
 //! radial_location_m,vx_mps,vy_mps,vz_mps,speed_mps`, then for stereo tracks
-//! `miss_mm,z_spread_mm,extrapolated,gap_before,pairing`. `z_spread_mm` is
-//! empty unless the study's closed form was used; `pairing` says how the
-//! camera-2 pixel was found ([`PairKind`]).
+//! `miss_mm,z_spread_mm,outside_grid,outside_cells,gap_before,pairing`,
+//! `sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_radial_location_mm`.
+//! `z_spread_mm` is empty unless the study's closed form was used;
+//! `outside_cells` is the larger of the two cameras' distances outside their
+//! grid cells, in cells; `pairing` says how the camera-2 pixel was found
+//! ([`PairKind`]); the sigmas are the propagated standard uncertainties,
+//! empty when no pixel sigma is known.
 //!
 //! Reading goes through the crate's one CSV reader ([`super::csv`]). Rows are
 //! written with `write!` rather than `csv::Writer`: `track` streams a row per
@@ -36,12 +40,17 @@ pub const TRACK_COLUMNS: [&str; 12] = [
 ];
 
 /// Columns stereo tracks add.
-pub const STEREO_COLUMNS: [&str; 5] = [
+pub const STEREO_COLUMNS: [&str; 10] = [
     "miss_mm",
     "z_spread_mm",
-    "extrapolated",
+    "outside_grid",
+    "outside_cells",
     "gap_before",
     "pairing",
+    "sigma_x_mm",
+    "sigma_y_mm",
+    "sigma_z_mm",
+    "sigma_radial_location_mm",
 ];
 
 /// How a row's camera-2 pixel was found (the `pairing` column).
@@ -71,6 +80,26 @@ impl PairKind {
     }
 }
 
+/// Standard uncertainties of a stereo point, propagated from its pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointSigma {
+    /// Per axis (x, y, z), mm.
+    pub xyz_mm: [f64; 3],
+    /// Of the radial location `|p|`, mm.
+    pub radial_location_mm: f64,
+}
+
+impl PointSigma {
+    /// From a covariance `c` (m^2) of the point `p` (vortex frame, m).
+    pub fn of(c: &crate::Mat3, p: Vec3) -> Self {
+        let g = p / p.norm().max(f64::MIN_POSITIVE);
+        PointSigma {
+            xyz_mm: [0, 1, 2].map(|k| c[(k, k)].max(0.0).sqrt() * 1e3),
+            radial_location_mm: (g.transpose() * c * g)[(0, 0)].max(0.0).sqrt() * 1e3,
+        }
+    }
+}
+
 /// What stereo reconstruction adds to a track row.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StereoCols {
@@ -79,11 +108,16 @@ pub struct StereoCols {
     /// `z1 - z2` of the study's closed form, mm (None for the midpoint method).
     pub z_spread_mm: Option<f64>,
     /// A pixel of this frame lay outside the grid cells of its camera.
-    pub extrapolated: bool,
+    pub outside_grid: bool,
+    /// The larger distance of the two pixels outside their grid cells, cells
+    /// (0 inside).
+    pub outside_cells: f64,
     /// The frame expected before this one (at the stride) is missing.
     pub gap_before: bool,
     /// How the camera-2 pixel was found.
     pub pairing: PairKind,
+    /// Propagated uncertainty (None when no pixel sigma is known).
+    pub sigma: Option<PointSigma>,
 }
 
 /// One row of a track.
@@ -143,13 +177,22 @@ pub fn write_track_row(w: &mut dyn Write, r: &TrackRow) -> std::io::Result<()> {
         let spread = s.z_spread_mm.map(|v| format!("{v:.4}")).unwrap_or_default();
         write!(
             w,
-            ",{:.4},{},{},{},{}",
+            ",{:.4},{},{},{:.3},{},{}",
             s.miss_mm,
             spread,
-            s.extrapolated,
+            s.outside_grid,
+            s.outside_cells,
             s.gap_before,
             s.pairing.name()
         )?;
+        match s.sigma {
+            Some(p) => write!(
+                w,
+                ",{:.4},{:.4},{:.4},{:.4}",
+                p.xyz_mm[0], p.xyz_mm[1], p.xyz_mm[2], p.radial_location_mm
+            )?,
+            None => write!(w, ",,,,")?,
+        }
     }
     writeln!(w)
 }
