@@ -198,6 +198,7 @@ mod tests {
                     u_px: u,
                     v_px: v,
                     line: k as usize + 2,
+                    sigma_px: None,
                 }
             })
             .collect()

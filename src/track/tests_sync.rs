@@ -30,6 +30,7 @@ fn cfg(sync1: f64, sync2: f64) -> TrackConfig {
         stride: 1,
         method: Method::Midpoint,
         map_mode: MapMode::Local,
+        pixel_sigma_px: None,
     }
 }
 

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 
 use super::background::{build_median_background, median_of_images, sample_indices};
 use super::run::{check_roi, collect, detect_objects, judge_frame};
-use super::sync::{brightness_trace, mean_in_roi};
+use super::sync::brightness_trace;
 use super::video::{is_video_file, probe_video, VideoFrames, VideoInfo};
 use super::{list_frames, FrameFile, FramesError, MedianBackground, ObjectOptions, ObjectRun, Roi};
 
@@ -193,18 +193,7 @@ impl FrameSource {
         let mut trace = Vec::with_capacity(self.len());
         for item in stream {
             let (frame, img) = item?;
-            let mean = mean_in_roi(&img, roi).map_err(|e| match e {
-                FramesError::RoiOutside {
-                    roi, width, height, ..
-                } => FramesError::RoiOutside {
-                    roi,
-                    width,
-                    height,
-                    path: Some(path.to_path_buf()),
-                },
-                e => e,
-            })?;
-            trace.push((frame, mean));
+            trace.push((frame, super::sync::mean_in_frame_roi(&img, roi, path)?));
         }
         Ok(trace)
     }

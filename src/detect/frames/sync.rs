@@ -48,6 +48,25 @@ pub fn mean_in_roi(img: &GrayImage, roi: Roi) -> Result<f64, FramesError> {
     Ok(sum as f64 / roi.area() as f64)
 }
 
+/// [`mean_in_roi`] of the frame read from `path`, whose error names it.
+pub(super) fn mean_in_frame_roi(
+    img: &GrayImage,
+    roi: Roi,
+    path: &std::path::Path,
+) -> Result<f64, FramesError> {
+    mean_in_roi(img, roi).map_err(|e| match e {
+        FramesError::RoiOutside {
+            roi, width, height, ..
+        } => FramesError::RoiOutside {
+            roi,
+            width,
+            height,
+            path: Some(path.to_path_buf()),
+        },
+        e => e,
+    })
+}
+
 /// Mean intensity inside `roi` for every frame (decoded in parallel), in the
 /// order of `frames`.
 ///
@@ -59,18 +78,7 @@ pub fn brightness_trace(frames: &[FrameFile], roi: Roi) -> Result<Vec<(i64, f64)
         .par_iter()
         .map(|f| {
             let img = decode_frame(&f.path)?;
-            let mean = mean_in_roi(&img, roi).map_err(|e| match e {
-                FramesError::RoiOutside {
-                    roi, width, height, ..
-                } => FramesError::RoiOutside {
-                    roi,
-                    width,
-                    height,
-                    path: Some(f.path.clone()),
-                },
-                e => e,
-            })?;
-            Ok((f.frame, mean))
+            Ok((f.frame, mean_in_frame_roi(&img, roi, &f.path)?))
         })
         .collect()
 }
