@@ -81,6 +81,16 @@ fn track_args(dir: &str, sync2: &str) -> Vec<String> {
     .collect()
 }
 
+/// The `pairing` field of every row of a track CSV.
+fn pairing_column(csv: &str) -> Vec<String> {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap_or("");
+    let at = header.split(',').position(|h| h == "pairing").unwrap();
+    lines
+        .map(|l| l.split(',').nth(at).unwrap().to_string())
+        .collect()
+}
+
 #[test]
 fn fractional_sync_interpolates_and_refine_finds_the_offset() {
     let s = Scratch::new();
@@ -92,18 +102,16 @@ fn fractional_sync_interpolates_and_refine_finds_the_offset() {
     let out = text(&o.stdout);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let header = out.lines().next().unwrap();
-    assert!(header.ends_with(",gap_before,pairing"), "{header}");
-    let kinds: Vec<&str> = out
-        .lines()
-        .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap())
-        .collect();
+    assert!(header.contains(",gap_before,pairing,"), "{header}");
+    let kinds = pairing_column(&out);
     assert!(
-        kinds.iter().filter(|k| **k == "cubic").count() >= 8,
+        kinds.iter().filter(|k| k.as_str() == "cubic").count() >= 8,
         "{kinds:?}"
     );
     assert!(
-        kinds.iter().all(|k| ["cubic", "quadratic"].contains(k)),
+        kinds
+            .iter()
+            .all(|k| ["cubic", "quadratic"].contains(&k.as_str())),
         "{kinds:?}"
     );
 
@@ -126,10 +134,11 @@ fn whole_frame_syncs_pair_exactly_and_refine_refuses_what_it_cannot_tell() {
     let args = track_args(&dir, "42");
     let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(o.status.success());
-    assert!(text(&o.stdout)
-        .lines()
-        .skip(1)
-        .all(|l| l.ends_with(",exact")));
+    let kinds = pairing_column(&text(&o.stdout));
+    assert!(
+        !kinds.is_empty() && kinds.iter().all(|k| k == "exact"),
+        "{kinds:?}"
+    );
     // A still object: the miss does not depend on the offset.
     let still: String = std::iter::once("frame,u_px,v_px\n".to_string())
         .chain((0..40).map(|f| format!("{},900.5,400.25\n", f + 30)))
