@@ -67,13 +67,5 @@ pub fn run(_a: &LensArgs) -> Result<()> {
         "lens: the fall below the grid through the decentred lenses (the lens model is not trusted there)",
         &score_modes(&both, &modes)?,
     )?;
-    let both = debristrack::synth::SceneSpec {
-        decentre: DECENTRE,
-        ..below_grid_spec()
-    };
-    print_table(
-        "lens: the fall below the grid through the decentred lenses (the lens model is not trusted there)",
-        &score_modes(&both, &modes)?,
-    )?;
     Ok(())
 }

@@ -5,7 +5,7 @@
 //! from the whole-frame syncs; `detect-sync` reads rendered frames whose
 //! switch-off frame is partly lit. Errors are pooled over seeded scenes.
 
-use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
+use super::track::{Args as TrackArgs, MappingArg, TrackRun};
 use anyhow::Result;
 use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
@@ -85,21 +85,9 @@ pub struct SyncFigures {
 fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, Option<[f64; 2]>)> {
     let out = dir.join(format!("track-{}.csv", u8::from(refine)));
     let args = TrackArgs {
-        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
-        grid1: dir.join("grid1.csv"),
-        grid2: dir.join("grid2.csv"),
-        log1: dir.join("log1.csv"),
-        log2: dir.join("log2.csv"),
-        sync1: sync[0],
-        sync2: sync[1],
         refine_sync: refine,
-        stride: 1,
-        method: MethodArg::Midpoint,
         mapping: MappingArg::Local,
-        output: Some(out.clone()),
-        quiet: true,
-        pixels: Default::default(),
-        pixel_sigma: None,
+        ..TrackArgs::quiet_scene(dir, sync, &out)
     };
     let mut run = TrackRun::from_args(&args)?;
     let refined = if refine {

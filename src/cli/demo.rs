@@ -1,7 +1,7 @@
 //! `debristrack demo`: the main job on the bundled samples, end to end.
 
 use super::exit::usage;
-use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
+use super::track::{Args as TrackArgs, TrackRun};
 use anyhow::{Context, Result};
 use debristrack::io::{read_track_points, Output, OutputDir, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
@@ -45,21 +45,8 @@ fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
 fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, TruthScore)> {
     let (sync1, sync2) = scene_syncs(dir)?;
     let args = TrackArgs {
-        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
-        grid1: dir.join("grid1.csv"),
-        grid2: dir.join("grid2.csv"),
-        log1: dir.join("log1.csv"),
-        log2: dir.join("log2.csv"),
-        sync1: sync1 as f64,
-        sync2: sync2 as f64,
-        refine_sync: false,
         stride,
-        method: MethodArg::Midpoint,
-        mapping: MappingArg::Hybrid,
-        pixel_sigma: None,
-        output: Some(out.to_path_buf()),
-        quiet: true,
-        pixels: Default::default(),
+        ..TrackArgs::quiet_scene(dir, [sync1 as f64, sync2 as f64], out)
     };
     let summary = TrackRun::from_args(&args)?.execute()?;
     let truth = read_truth(&dir.join("truth.csv"))?;
@@ -125,23 +112,13 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         syncs.push(find_switch_off(&brightness_trace(&frames, roi("sync_roi")?)?)?.frame);
     }
     let track_path = out.join("rendered-track.csv");
-    let args = TrackArgs {
-        rig: debristrack::io::CalibrationSource::File(dir.join("rig.toml")),
-        grid1: work.join("grid1.csv"),
-        grid2: work.join("grid2.csv"),
-        log1: work.join("log1.csv"),
-        log2: work.join("log2.csv"),
-        sync1: syncs[0] as f64,
-        sync2: syncs[1] as f64,
-        refine_sync: false,
-        stride: 1,
-        method: MethodArg::Midpoint,
-        mapping: MappingArg::Hybrid,
-        pixel_sigma: None,
-        output: Some(track_path.clone()),
-        quiet: true,
-        pixels: Default::default(),
-    };
+    let args = TrackArgs::quiet(
+        dir.join("rig.toml"),
+        [work.join("grid1.csv"), work.join("grid2.csv")],
+        [work.join("log1.csv"), work.join("log2.csv")],
+        [syncs[0] as f64, syncs[1] as f64],
+        &track_path,
+    );
     let summary = TrackRun::from_args(&args)?.execute()?;
     let e = score(
         &read_framed_positions(&track_path)?,

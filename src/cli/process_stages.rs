@@ -5,7 +5,7 @@
 
 use super::detect_args::{parse_anchor, parse_region};
 use super::exit::usage;
-use super::track::{Args as TrackArgs, MappingArg, MethodArg, TrackRun};
+use super::track::{Args as TrackArgs, TrackRun};
 use anyhow::Result;
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
@@ -202,21 +202,14 @@ pub struct TrackInputs<'a> {
 /// the defaults of `track`).
 pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     let args = TrackArgs {
-        rig: debristrack::io::CalibrationSource::File(t.rig.to_path_buf()),
-        grid1: t.grids[0].clone(),
-        grid2: t.grids[1].clone(),
-        log1: t.logs[0].clone(),
-        log2: t.logs[1].clone(),
-        sync1: t.syncs[0] as f64,
-        sync2: t.syncs[1] as f64,
-        refine_sync: false,
         stride: t.stride,
-        method: MethodArg::Midpoint,
-        mapping: MappingArg::Hybrid,
-        output: Some(out.to_path_buf()),
-        quiet: true,
-        pixels: Default::default(),
-        pixel_sigma: None,
+        ..TrackArgs::quiet(
+            t.rig.to_path_buf(),
+            t.grids.clone(),
+            t.logs.clone(),
+            [t.syncs[0] as f64, t.syncs[1] as f64],
+            out,
+        )
     };
     let s = TrackRun::from_args(&args)?.execute()?;
     Ok((

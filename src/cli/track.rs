@@ -138,9 +138,56 @@ pub struct Args {
     /// Print no summary on stderr.
     #[arg(short, long)]
     pub quiet: bool,
-    /// The pixel logs' convention (the grid files are always `corner`).
+    /// The pixel logs' convention (grid files declare theirs on their first
+    /// line).
     #[command(flatten)]
     pub pixels: super::pixel_args::PixelConventionArgs,
+}
+
+impl Args {
+    /// `track` with its defaults (stride 1, midpoint, hybrid map, no pixel
+    /// sigma, no refinement) on these files, written quietly to `out`: for
+    /// commands that run a track themselves (demo, process, bench).
+    pub fn quiet(
+        rig: PathBuf,
+        grids: [PathBuf; 2],
+        logs: [PathBuf; 2],
+        sync: [f64; 2],
+        out: &Path,
+    ) -> Self {
+        let [grid1, grid2] = grids;
+        let [log1, log2] = logs;
+        Args {
+            rig: debristrack::io::CalibrationSource::File(rig),
+            grid1,
+            grid2,
+            log1,
+            log2,
+            sync1: sync[0],
+            sync2: sync[1],
+            refine_sync: false,
+            stride: 1,
+            method: MethodArg::Midpoint,
+            mapping: MappingArg::Hybrid,
+            pixel_sigma: None,
+            output: Some(out.to_path_buf()),
+            quiet: true,
+            pixels: Default::default(),
+        }
+    }
+
+    /// [`Args::quiet`] on a synthetic scene folder (`rig.toml`,
+    /// `grid1.csv`, `grid2.csv`, `log1.csv`, `log2.csv`).
+    pub fn quiet_scene(dir: &Path, sync: [f64; 2], out: &Path) -> Self {
+        let f = |name: &str| dir.join(name);
+        Args::quiet(
+            f("rig.toml"),
+            [f("grid1.csv"), f("grid2.csv")],
+            [f("log1.csv"), f("log2.csv")],
+            sync,
+            out,
+        )
+    }
 }
 
 /// The checked configuration of a `track` run.

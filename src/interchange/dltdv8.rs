@@ -60,15 +60,7 @@ fn parse_column(name: &str) -> Option<(CameraColumn, String)> {
     };
     let (track, cam) = rest.rsplit_once('_')?;
     let camera: u32 = cam.strip_prefix("cam")?.parse().ok()?;
-    if track.is_empty() {
-        return None;
-    }
-    let col = CameraColumn {
-        track: track.to_string(),
-        camera,
-        axis,
-    };
-    Some((col, format!("{rest}_{partner}")))
+    CameraColumn::named(track, camera, axis, format!("{rest}_{partner}"))
 }
 
 /// Read track `track` (default: the first) of cameras 1 and 2 from an

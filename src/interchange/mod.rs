@@ -124,6 +124,22 @@ pub struct CameraColumn {
     pub axis: usize,
 }
 
+impl CameraColumn {
+    /// The column of `track` (None when the name has no track part), with
+    /// the name of its partner column.
+    fn named(track: &str, camera: u32, axis: usize, partner: String) -> Option<(Self, String)> {
+        if track.is_empty() {
+            return None;
+        }
+        let col = CameraColumn {
+            track: track.to_string(),
+            camera,
+            axis,
+        };
+        Some((col, partner))
+    }
+}
+
 /// A point digitised in one frame, in the file's own coordinates.
 pub type FramePoint = (i64, [f64; 2]);
 

@@ -36,27 +36,12 @@ pub const DECENTRE: [f64; 2] = [0.12, -0.08];
 /// The spiral fall in front of a grid whose lowest dots are
 /// [`BELOW_GRID_BOTTOM_M`] above the floor (k1 = -0.08, no noise).
 pub fn below_grid_spec() -> SceneSpec {
+    let mut path = PathSpec::spiral_default();
+    if let PathSpec::Spiral { floor_m, .. } = &mut path {
+        *floor_m = BELOW_GRID_END_M;
+    }
     SceneSpec {
-        path: match PathSpec::spiral_default() {
-            PathSpec::Spiral {
-                r0_m,
-                h0_m,
-                theta0_rad,
-                omega_radps,
-                radial_accel_mps2,
-                fall_share_of_g,
-                ..
-            } => PathSpec::Spiral {
-                r0_m,
-                h0_m,
-                theta0_rad,
-                omega_radps,
-                radial_accel_mps2,
-                fall_share_of_g,
-                floor_m: BELOW_GRID_END_M,
-            },
-            other => other,
-        },
+        path,
         grid_bottom_m: BELOW_GRID_BOTTOM_M,
         ..SceneSpec::default()
     }

@@ -240,18 +240,27 @@ pub(crate) fn reconstruct(
     gap_before: bool,
     paths: [&PathBuf; 2],
 ) -> Result<([f64; 3], StereoCols), TrackError> {
+    // Each pixel is mapped once; with a pixel sigma for both cameras the
+    // map's Jacobian comes with it.
+    let sigmas = [&pair.obs1, &pair.obs2].map(|o| cfg.pixel_sigma_px.or(o.sigma_px));
+    let with_jacobian = sigmas.iter().all(Option::is_some);
     let map = |camera: u8, grid: &GridMapper, o: &crate::io::PixelObs| {
-        grid.map(cfg.map_mode, o.u_px, o.v_px)
-            .map_err(|source| TrackError::Map {
-                path: paths[usize::from(camera - 1)].clone(),
-                line: o.line,
-                camera,
-                frame: o.frame,
-                source,
-            })
+        let mapped = if with_jacobian {
+            grid.map_with_jacobian(cfg.map_mode, o.u_px, o.v_px)
+                .map(|(p, j)| (p, Some(j)))
+        } else {
+            grid.map(cfg.map_mode, o.u_px, o.v_px).map(|p| (p, None))
+        };
+        mapped.map_err(|source| TrackError::Map {
+            path: paths[usize::from(camera - 1)].clone(),
+            line: o.line,
+            camera,
+            frame: o.frame,
+            source,
+        })
     };
-    let p1 = map(1, grids[0], &pair.obs1)?;
-    let p2 = map(2, grids[1], &pair.obs2)?;
+    let (p1, j1) = map(1, grids[0], &pair.obs1)?;
+    let (p2, j2) = map(2, grids[1], &pair.obs2)?;
     let hits = [p1, p2].map(|p| GridHit {
         d_m: p.d_m,
         h_m: p.h_m,
@@ -267,31 +276,14 @@ pub(crate) fn reconstruct(
     };
     let t = triangulate(rig, cfg.method, hits[0], hits[1]).map_err(tri_err)?;
     let point = rig.rig_to_vortex(t.point_rig_m);
-    let sigmas = [&pair.obs1, &pair.obs2].map(|o| cfg.pixel_sigma_px.or(o.sigma_px));
-    let sigma = match sigmas {
-        [Some(s1), Some(s2)] => {
-            let cov = |camera: u8, grid: &GridMapper, o: &crate::io::PixelObs, s: f64| {
-                let (p, j) = grid
-                    .map_with_jacobian(cfg.map_mode, o.u_px, o.v_px)
-                    .map_err(|source| TrackError::Map {
-                        path: paths[usize::from(camera - 1)].clone(),
-                        line: o.line,
-                        camera,
-                        frame: o.frame,
-                        source,
-                    })?;
+    let sigma = match (sigmas, j1, j2) {
+        ([Some(s1), Some(s2)], Some(j1), Some(j2)) => {
+            let cov = |grid: &GridMapper, p: &crate::gridmap::GridPoint, j, s: f64| {
                 // Hook: a refined sync adds sync_covariance_px2 here.
                 let px = nalgebra::Matrix2::identity() * (s * s);
-                Ok::<_, TrackError>(grid_covariance_m2(
-                    &j,
-                    &px,
-                    grid.model_variance_m2(cfg.map_mode, &p),
-                ))
+                grid_covariance_m2(&j, &px, grid.model_variance_m2(cfg.map_mode, p))
             };
-            let g = [
-                cov(1, grids[0], &pair.obs1, s1)?,
-                cov(2, grids[1], &pair.obs2, s2)?,
-            ];
+            let g = [cov(grids[0], &p1, j1, s1), cov(grids[1], &p2, j2, s2)];
             let c = point_covariance_m2(rig, cfg.method, hits, g).map_err(tri_err)?;
             Some(PointSigma::of(&c, point))
         }
