@@ -219,6 +219,7 @@ fn stereo(a: &StereoArgs) -> Result<()> {
         method,
         map_mode: MapMode::Local,
         pixel_sigma_px: None,
+        sync_sigma_frames: None,
     };
     let rig = spec.rig.clone();
     for frames in [10_000usize, a.frames.max(10_000)] {

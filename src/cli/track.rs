@@ -115,6 +115,14 @@ pub struct Args {
     /// to tell. Off by default. Holds both logs in memory.
     #[arg(long)]
     pub refine_sync: bool,
+    /// Standard uncertainty of camera 2's sync relative to camera 1's, in
+    /// frames (>= 0), propagated into the sigma_*_mm columns along camera
+    /// 2's image motion (sigma^2 v v^T added to its pixel covariance; needs
+    /// a pixel sigma). Default: the refined sync's uncertainty with
+    /// --refine-sync, else 0 (the syncs taken as exact). Give it for a
+    /// sync you read yourself, e.g. about 0.02 frame from detect-sync.
+    #[arg(long, value_name = "FRAMES", allow_negative_numbers = true)]
+    pub sync_sigma: Option<f64>,
     /// Keep every K-th paired frame (the study used 5).
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub stride: u32,
@@ -166,6 +174,7 @@ impl Args {
             sync1: sync[0],
             sync2: sync[1],
             refine_sync: false,
+            sync_sigma: None,
             stride: 1,
             method: MethodArg::Midpoint,
             mapping: MappingArg::Hybrid,
@@ -263,6 +272,7 @@ impl TrackRun {
                 )));
             }
         }
+
         let rig = read_rig_source(&a.rig)?;
         if method == Method::Thesis && !rig.is_canonical() {
             return Err(usage(format!(
@@ -278,6 +288,7 @@ impl TrackRun {
             method,
             map_mode: a.mapping.mode(),
             pixel_sigma_px: a.pixel_sigma,
+            sync_sigma_frames: a.sync_sigma,
         };
         check_syncs(&config).map_err(|e| usage(format!("--{e}")))?;
         plan.read_source(&a.rig);
@@ -340,6 +351,22 @@ impl TrackRun {
 
     /// One line naming the models and defaults of the run.
     pub fn describe(&self) -> String {
+        let pixel = match self.config.pixel_sigma_px {
+            Some(s) => format!("{s} px (--pixel-sigma)"),
+            None => "each log's sigma_px column where present".into(),
+        };
+        let sync = match self.config.sync_sigma_frames {
+            Some(s) if s > 0.0 => format!("{s:.4} frame along camera 2's image motion"),
+            _ => "none (syncs taken as exact)".into(),
+        };
+        format!(
+            "{}\n  uncertainty: pixel sigma {pixel}; sync2 sigma {sync}; first-order propagation through the maps and the triangulation",
+            self.describe_models()
+        )
+    }
+
+    /// The models and settings of the run, one line.
+    fn describe_models(&self) -> String {
         format!(
             "track: method {}, mapping {}, stride {}, sync1 {}, sync2 {}, {} Hz",
             self.config.method.name(),
@@ -379,6 +406,9 @@ pub fn run(a: Args) -> Result<()> {
         let r = run.refine()?;
         errln!("{}", r.describe());
         run.config.sync2 = r.sync2;
+        if a.sync_sigma.is_none() {
+            run.config.sync_sigma_frames = Some(r.sigma_frames);
+        }
         Some(r)
     } else {
         None

@@ -43,11 +43,67 @@ fn lagrange_weights(nodes: &[i64], t: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Camera 2's pixel found at a fractional frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interpolated {
+    /// The pixel, with the frame (and log line) nearest the instant.
+    pub obs: PixelObs,
+    /// How it was found.
+    pub kind: PairKind,
+    /// The pixel's image velocity at the instant, px per frame: the
+    /// derivative of the interpolant (at a logged frame, of the cubic,
+    /// quadratic or line through its logged neighbours); `None` with no
+    /// logged neighbour. Used for the covariance of an uncertain sync.
+    pub velocity_px_per_frame: Option<[f64; 2]>,
+}
+
+/// Derivative of the Lagrange weights of `nodes` at `t`.
+fn lagrange_slopes(nodes: &[i64], t: f64) -> Vec<f64> {
+    nodes
+        .iter()
+        .map(|&xj| {
+            nodes
+                .iter()
+                .filter(|&&xk| xk != xj)
+                .map(|&xk| {
+                    let rest: f64 = nodes
+                        .iter()
+                        .filter(|&&xm| xm != xj && xm != xk)
+                        .map(|&xm| (t - xm as f64) / (xj - xm) as f64)
+                        .product();
+                    rest / (xj - xk) as f64
+                })
+                .sum()
+        })
+        .collect()
+}
+
+/// Weighted sum of the pixels at frames `g0 + nodes`.
+fn combine(at: &dyn Fn(i64) -> Option<PixelObs>, g0: i64, nodes: &[i64], w: &[f64]) -> Option<[f64; 2]> {
+    let (mut u, mut v) = (0.0, 0.0);
+    for (&n, wj) in nodes.iter().zip(w) {
+        let o = at(g0 + n)?;
+        u += wj * o.u_px;
+        v += wj * o.v_px;
+    }
+    Some([u, v])
+}
+
+/// Node sets tried, in order, for the velocity at a logged frame.
+const VELOCITY_NODES_AT_FRAME: [&[i64]; 6] = [
+    &NODES,
+    &[-1, 0, 1],
+    &[0, 1, 2],
+    &[-2, -1, 0],
+    &[0, 1],
+    &[-1, 0],
+];
+
 /// Camera 2's pixel at fractional frame `g`, from `obs` (sorted by frame,
-/// as the log reader guarantees), with how it was found; `None` when fewer
-/// than [`MIN_INTERP_FRAMES`] consecutive frames surround `g`. The returned
-/// observation carries the frame (and log line) nearest `g`.
-pub fn interpolate_obs(obs: &[PixelObs], g: f64) -> Option<(PixelObs, PairKind)> {
+/// as the log reader guarantees), with how it was found and its image
+/// velocity; `None` when fewer than [`MIN_INTERP_FRAMES`] consecutive
+/// frames surround `g`.
+pub fn interpolate_obs(obs: &[PixelObs], g: f64) -> Option<Interpolated> {
     let g0f = g.floor();
     let t = g - g0f;
     // Frames are i64 and `g` is bounded by the caller's checked syncs.
@@ -59,7 +115,15 @@ pub fn interpolate_obs(obs: &[PixelObs], g: f64) -> Option<(PixelObs, PairKind)>
     };
     let here = at(g0)?;
     if t == 0.0 {
-        return Some((here, PairKind::Exact));
+        let velocity = VELOCITY_NODES_AT_FRAME.iter().find_map(|nodes| {
+            nodes.iter().all(|&n| at(g0 + n).is_some()).then_some(())?;
+            combine(&at, g0, nodes, &lagrange_slopes(nodes, 0.0))
+        });
+        return Some(Interpolated {
+            obs: here,
+            kind: PairKind::Exact,
+            velocity_px_per_frame: velocity,
+        });
     }
     let next = at(g0 + 1)?;
     let (before, after) = (at(g0 - 1), at(g0 + 2));
@@ -69,22 +133,18 @@ pub fn interpolate_obs(obs: &[PixelObs], g: f64) -> Option<(PixelObs, PairKind)>
         (None, Some(_)) => (&NODES[1..], PairKind::Quadratic),
         (None, None) => return None,
     };
-    let w = lagrange_weights(nodes, t);
-    let (mut u, mut v) = (0.0, 0.0);
-    for (&n, wj) in nodes.iter().zip(&w) {
-        let o = at(g0 + n)?;
-        u += wj * o.u_px;
-        v += wj * o.v_px;
-    }
+    let [u, v] = combine(&at, g0, nodes, &lagrange_weights(nodes, t))?;
+    let velocity = combine(&at, g0, nodes, &lagrange_slopes(nodes, t));
     let nearest = if t < 0.5 { here } else { next };
-    Some((
-        PixelObs {
+    Some(Interpolated {
+        obs: PixelObs {
             u_px: u,
             v_px: v,
             ..nearest
         },
         kind,
-    ))
+        velocity_px_per_frame: velocity,
+    })
 }
 
 /// A pairing of two streamed logs by fractional sync frames: camera 1's
@@ -160,18 +220,20 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
                 self.read2()?;
             }
             let obs: Vec<PixelObs> = self.window.iter().map(|(o, _)| *o).collect();
-            let Some((obs2, kind)) = interpolate_obs(&obs, g) else {
+            let Some(found) = interpolate_obs(&obs, g) else {
                 self.counts.only1 += 1;
                 continue;
             };
+            let kind = found.kind;
             for (o, used) in self.window.iter_mut() {
                 *used |= o.frame == g0 || (kind != PairKind::Exact && o.frame == g0 + 1);
             }
             return Ok(Some(Pair {
                 key: a.frame,
                 obs1: a,
-                obs2,
+                obs2: found.obs,
                 kind,
+                velocity2_px_per_frame: found.velocity_px_per_frame,
             }));
         }
     }
@@ -208,25 +270,41 @@ mod tests {
     fn cubic_is_exact_for_cubics_and_quadratic_for_quadratics() {
         let cubic = |x: f64| [2.0 + x - 0.5 * x * x + 0.1 * x * x * x, 3.0 * x];
         let obs = log(&[3, 4, 5, 6, 7], cubic);
-        let (o, k) = interpolate_obs(&obs, 5.37).unwrap();
+        let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&obs, 5.37).unwrap();
         assert_eq!(k, PairKind::Cubic);
         assert_relative_eq!(o.u_px, cubic(5.37)[0], epsilon = 1e-9);
         assert_relative_eq!(o.v_px, cubic(5.37)[1], epsilon = 1e-9);
         assert_eq!(o.frame, 5);
+        // The velocity is the cubic's derivative, between frames and at one.
+        let slope = |x: f64| [1.0 - x + 0.3 * x * x, 3.0];
+        for g in [5.37, 5.0] {
+            let w = interpolate_obs(&obs, g).unwrap().velocity_px_per_frame.unwrap();
+            assert_relative_eq!(w[0], slope(g)[0], epsilon = 1e-9);
+            assert_relative_eq!(w[1], slope(g)[1], epsilon = 1e-9);
+        }
         // At the end of the log: the quadratic through 5, 6, 7.
         let quad = |x: f64| [1.0 - x * x, 0.5 * x];
         let obs = log(&[3, 4, 5, 6, 7], quad);
-        let (o, k) = interpolate_obs(&obs, 6.8).unwrap();
+        let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&obs, 6.8).unwrap();
         assert_eq!((k, o.frame), (PairKind::Quadratic, 7));
         assert_relative_eq!(o.u_px, quad(6.8)[0], epsilon = 1e-9);
         // Exact frames are returned as logged, fractional ones past the end
         // or across a gap are not made.
-        assert_eq!(interpolate_obs(&obs, 7.0).unwrap().1, PairKind::Exact);
+        assert_eq!(interpolate_obs(&obs, 7.0).unwrap().kind, PairKind::Exact);
         assert!(interpolate_obs(&obs, 7.2).is_none());
+        // At the last frame the velocity comes from its logged neighbours
+        // (the quadratic through 5, 6, 7 here); a lone frame has none.
+        let end = interpolate_obs(&obs, 7.0).unwrap().velocity_px_per_frame.unwrap();
+        assert_relative_eq!(end[0], -14.0, epsilon = 1e-9);
+        let pair = log(&[3, 4], quad);
+        let line = interpolate_obs(&pair, 4.0).unwrap().velocity_px_per_frame.unwrap();
+        assert_relative_eq!(line[0], quad(4.0)[0] - quad(3.0)[0], epsilon = 1e-9);
+        let lone = log(&[3], quad);
+        assert_eq!(interpolate_obs(&lone, 3.0).unwrap().velocity_px_per_frame, None);
         let gappy = log(&[3, 4, 6, 7, 8], quad);
         assert!(interpolate_obs(&gappy, 4.5).is_none());
         assert!(interpolate_obs(&gappy, 3.5).is_none());
-        assert_eq!(interpolate_obs(&gappy, 6.5).unwrap().1, PairKind::Quadratic);
+        assert_eq!(interpolate_obs(&gappy, 6.5).unwrap().kind, PairKind::Quadratic);
     }
 
     #[test]
@@ -248,7 +326,7 @@ mod tests {
         let mut p = InterpPairing::new(r1, r2, 0.0, 25.4);
         let mut n = 0;
         while let Some(pair) = p.next_pair().unwrap() {
-            let (o, k) = interpolate_obs(&l2, pair.key as f64 + 25.4).unwrap();
+            let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&l2, pair.key as f64 + 25.4).unwrap();
             assert_eq!(pair.kind, k);
             assert_eq!((pair.obs2.frame, pair.obs2.u_px), (o.frame, o.u_px));
             assert!(o.frame != 30);

@@ -28,9 +28,12 @@ use crate::gridmap::{GridError, GridMapper, MapMode};
 use crate::io::PointSigma;
 use crate::io::{CsvError, PixelLogReader, StereoCols, TrackRow};
 use crate::rig::Rig;
-use crate::triangulate::uncertainty::{grid_covariance_m2, point_covariance_m2};
+use crate::triangulate::uncertainty::{
+    grid_covariance_m2, point_covariance_m2, sync_covariance_px2,
+};
 use crate::triangulate::{triangulate, GridHit, Method, TriangulateError};
 use crate::value_text::show_value;
+use nalgebra::Matrix2;
 use pairing::{Pair, PairSource};
 use refine_sync::RefinedSync;
 use std::io::BufRead;
@@ -54,6 +57,11 @@ pub struct TrackConfig {
     /// Pixel uncertainty of both cameras, px per axis; None: each log's
     /// `sigma_px` column where present, else no uncertainty columns.
     pub pixel_sigma_px: Option<f64>,
+    /// Standard uncertainty of camera 2's sync relative to camera 1's,
+    /// frames (e.g. a refined sync's); None or 0: the syncs are taken as
+    /// exact. It adds `sigma^2 v v^T` to camera 2's pixel covariance, `v`
+    /// its image velocity ([`crate::triangulate::uncertainty::sync_covariance_px2`]).
+    pub sync_sigma_frames: Option<f64>,
 }
 
 /// Counts and figures of a finished track.
@@ -89,6 +97,10 @@ pub struct TrackSummary {
 /// Largest |sync frame| accepted (frame numbers are whole `i64`s; this
 /// keeps `f - sync1 + sync2` exact in `f64`).
 pub const MAX_SYNC_FRAME: f64 = 1e12;
+
+/// Largest sync uncertainty accepted, frames (the refinement's search
+/// half-width: beyond it the pairing itself is in doubt).
+pub const MAX_SYNC_SIGMA_FRAMES: f64 = 1.0;
 
 /// Why a track could not be built.
 #[derive(Debug, Error)]
@@ -151,6 +163,9 @@ pub enum TrackError {
         /// The value.
         value: f64,
     },
+    /// A sync uncertainty that is not a number of frames in range.
+    #[error("sync-sigma {} is out of range: must be a number of frames from 0 to {}", show_value(*.0), show_value(MAX_SYNC_SIGMA_FRAMES))]
+    SyncSigma(f64),
     /// The sink failed (e.g. the output could not be written).
     #[error("writing the track")]
     Write(#[from] std::io::Error),
@@ -170,7 +185,8 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
     }
     check_syncs(cfg)?;
     let (path1, path2) = (log1.path().to_path_buf(), log2.path().to_path_buf());
-    let mut pairing = PairSource::new(log1, log2, cfg.sync1, cfg.sync2);
+    let want_velocity = cfg.sync_sigma_frames.is_some_and(|s| s > 0.0);
+    let mut pairing = PairSource::new(log1, log2, cfg.sync1, cfg.sync2, want_velocity);
     let mut window = VelocityWindow::default();
     let mut s = TrackSummary::default();
     let mut miss_sum_mm = 0.0;
@@ -221,14 +237,18 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
     Ok(s)
 }
 
-/// Check that both syncs are finite and within [`MAX_SYNC_FRAME`].
+/// Check that both syncs are finite and within [`MAX_SYNC_FRAME`], and
+/// the sync uncertainty within `0..=`[`MAX_SYNC_SIGMA_FRAMES`].
 pub fn check_syncs(cfg: &TrackConfig) -> Result<(), TrackError> {
     for (which, value) in [("sync1", cfg.sync1), ("sync2", cfg.sync2)] {
         if !(value.is_finite() && value.abs() <= MAX_SYNC_FRAME) {
             return Err(TrackError::Sync { which, value });
         }
     }
-    Ok(())
+    match cfg.sync_sigma_frames {
+        Some(s) if !(0.0..=MAX_SYNC_SIGMA_FRAMES).contains(&s) => Err(TrackError::SyncSigma(s)),
+        _ => Ok(()),
+    }
 }
 
 /// One pair mapped, triangulated and moved to the vortex frame.
@@ -278,12 +298,17 @@ pub(crate) fn reconstruct(
     let point = rig.rig_to_vortex(t.point_rig_m);
     let sigma = match (sigmas, j1, j2) {
         ([Some(s1), Some(s2)], Some(j1), Some(j2)) => {
-            let cov = |grid: &GridMapper, p: &crate::gridmap::GridPoint, j, s: f64| {
-                // Hook: a refined sync adds sync_covariance_px2 here.
-                let px = nalgebra::Matrix2::identity() * (s * s);
+            let cov = |grid: &GridMapper, p: &crate::gridmap::GridPoint, j, px| {
                 grid_covariance_m2(&j, &px, grid.model_variance_m2(cfg.map_mode, p))
             };
-            let g = [cov(grids[0], &p1, j1, s1), cov(grids[1], &p2, j2, s2)];
+            let px1 = Matrix2::identity() * (s1 * s1);
+            // An uncertain sync moves camera 2's pixel along its velocity.
+            let px2 = Matrix2::identity() * (s2 * s2)
+                + match (cfg.sync_sigma_frames, pair.velocity2_px_per_frame) {
+                    (Some(s), Some(v)) => sync_covariance_px2(s, v),
+                    _ => Matrix2::zeros(),
+                };
+            let g = [cov(grids[0], &p1, j1, px1), cov(grids[1], &p2, j2, px2)];
             let c = point_covariance_m2(rig, cfg.method, hits, g).map_err(tri_err)?;
             Some(PointSigma::of(&c, point))
         }

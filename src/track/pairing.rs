@@ -20,6 +20,9 @@ pub struct Pair {
     pub obs2: PixelObs,
     /// How camera 2's observation was found.
     pub kind: PairKind,
+    /// Camera 2's image velocity at the instant, px per frame, when the
+    /// pairing interpolates (see [`super::interpolate::Interpolated`]).
+    pub velocity2_px_per_frame: Option<[f64; 2]>,
 }
 
 /// What the join has seen so far.
@@ -95,6 +98,7 @@ impl<R1: BufRead, R2: BufRead> Pairing<R1, R2> {
                             obs1: a,
                             obs2: b,
                             kind: PairKind::Exact,
+                            velocity2_px_per_frame: None,
                         }));
                     } else if k1 < k2 {
                         self.counts.only1 += 1;
@@ -134,9 +138,16 @@ pub enum PairSource<R1, R2> {
 
 impl<R1: BufRead, R2: BufRead> PairSource<R1, R2> {
     /// The pairing for the syncs: the merge join when both are whole frames
-    /// (in range of `i64`, checked by the caller), else interpolation.
-    pub fn new(log1: PixelLogReader<R1>, log2: PixelLogReader<R2>, sync1: f64, sync2: f64) -> Self {
-        if sync1.fract() == 0.0 && sync2.fract() == 0.0 {
+    /// (in range of `i64`, checked by the caller) and no image velocity is
+    /// wanted, else interpolation (which also gives camera 2's velocity).
+    pub fn new(
+        log1: PixelLogReader<R1>,
+        log2: PixelLogReader<R2>,
+        sync1: f64,
+        sync2: f64,
+        want_velocity: bool,
+    ) -> Self {
+        if sync1.fract() == 0.0 && sync2.fract() == 0.0 && !want_velocity {
             PairSource::Whole(Pairing::new(log1, log2, sync1 as i64, sync2 as i64))
         } else {
             PairSource::Fractional(InterpPairing::new(log1, log2, sync1, sync2))

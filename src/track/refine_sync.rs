@@ -150,14 +150,15 @@ impl Miss<'_> {
         let mut sum = 0.0;
         for o in &self.rows {
             let g = o.frame as f64 - self.cfg.sync1 + sync2;
-            let Some((obs2, kind)) = interpolate_obs(self.log2, g) else {
+            let Some(found) = interpolate_obs(self.log2, g) else {
                 return Ok(None);
             };
             let pair = Pair {
                 key: o.frame,
                 obs1: *o,
-                obs2,
-                kind,
+                obs2: found.obs,
+                kind: found.kind,
+                velocity2_px_per_frame: found.velocity_px_per_frame,
             };
             let (_, st) = reconstruct(self.rig, self.grids, self.cfg, &pair, false, self.paths)?;
             sum += st.miss_mm * st.miss_mm;

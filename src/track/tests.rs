@@ -47,6 +47,7 @@ fn cfg(spec: &SceneSpec, map_mode: MapMode, method: Method) -> TrackConfig {
         method,
         map_mode,
         pixel_sigma_px: None,
+        sync_sigma_frames: None,
     }
 }
 

@@ -31,6 +31,7 @@ fn cfg(sync1: f64, sync2: f64) -> TrackConfig {
         method: Method::Midpoint,
         map_mode: MapMode::Local,
         pixel_sigma_px: None,
+        sync_sigma_frames: None,
     }
 }
 
@@ -113,4 +114,78 @@ fn refined_sync_finds_the_offset_and_refuses_a_still_object() {
         &cfg(17.0, 42.0),
     );
     assert!(matches!(e, Err(RefineSyncError::TooSlow { .. })), "{e:?}");
+}
+
+/// Rows of tracking `scene` with `c`: frame, position (m), sigma (mm).
+fn rows_with_sigma(
+    scene: &Scene,
+    spec: &SceneSpec,
+    grids: &[GridMapper; 2],
+    c: TrackConfig,
+) -> Vec<(i64, crate::Vec3, Option<PointSigma>)> {
+    let (t1, t2) = (csv(&scene.logs[0]), csv(&scene.logs[1]));
+    let l1 = PixelLogReader::from_reader("log1.csv".as_ref(), t1.as_bytes()).unwrap();
+    let l2 = PixelLogReader::from_reader("log2.csv".as_ref(), t2.as_bytes()).unwrap();
+    let mut rows = Vec::new();
+    build_track(&spec.rig, [&grids[0], &grids[1]], l1, l2, &c, &mut |r| {
+        let sigma = r.stereo.as_ref().and_then(|s| s.sigma);
+        rows.push((r.frame.unwrap(), r.position_m, sigma));
+        Ok(())
+    })
+    .unwrap();
+    rows
+}
+
+#[test]
+fn sync_sigma_predicts_the_error_of_a_sync_offset() {
+    // Noise-free scene: moving sync2 by DELTA moves each point by about
+    // J v DELTA, which the sync term of a sigma DELTA should state.
+    const DELTA: f64 = 0.05;
+    let (spec, scene, grids) = spiral(0.37);
+    let truth = true_sync2(&spec);
+    let with = |sync2: f64, sync_sigma: Option<f64>| TrackConfig {
+        pixel_sigma_px: Some(1e-9),
+        sync_sigma_frames: sync_sigma,
+        ..cfg(17.0, sync2)
+    };
+    let exact = rows_with_sigma(&scene, &spec, &grids, with(truth, None));
+    let moved = rows_with_sigma(&scene, &spec, &grids, with(truth + DELTA, Some(DELTA)));
+    let (mut err2, mut var, mut n) = (0.0, 0.0, 0);
+    for (f, p, _) in &exact {
+        let Some((_, q, Some(s))) = moved.iter().find(|r| r.0 == *f) else {
+            continue;
+        };
+        err2 += ((q - p).norm() * 1e3).powi(2);
+        var += s.xyz_mm.iter().map(|x| x * x).sum::<f64>();
+        n += 1;
+    }
+    let ratio = (err2 / var).sqrt();
+    eprintln!("sync offset {DELTA} frame over {n} rows: RMS shift / stated sync sigma = {ratio:.3}");
+    assert!(n >= 10, "{n}");
+    assert!((0.8..=1.2).contains(&ratio), "{ratio}");
+    // Without the term the stated sigma is the (tiny) pixel one.
+    assert!(exact.iter().all(|r| r.2.unwrap().xyz_mm.iter().all(|x| *x < 1e-3)));
+}
+
+#[test]
+fn a_sync_sigma_with_whole_syncs_still_pairs_exactly_and_widens_the_sigmas() {
+    let (spec, scene, grids) = spiral(0.0);
+    let with = |sync_sigma| TrackConfig {
+        pixel_sigma_px: Some(0.2),
+        sync_sigma_frames: sync_sigma,
+        ..cfg(spec.sync1 as f64, spec.sync2 as f64)
+    };
+    let plain = rows_with_sigma(&scene, &spec, &grids, with(None));
+    let wide = rows_with_sigma(&scene, &spec, &grids, with(Some(0.05)));
+    assert_eq!(plain.len(), wide.len());
+    let (_, s) = track(&scene, &spec, &grids, with(Some(0.05)));
+    assert_eq!(s.rows_by_pairing, [s.rows, 0, 0], "{s:?}");
+    let mut grew = 0;
+    for (a, b) in plain.iter().zip(&wide) {
+        assert_eq!(a.1, b.1, "positions do not depend on the sigma");
+        let (sa, sb) = (a.2.unwrap().radial_location_mm, b.2.unwrap().radial_location_mm);
+        assert!(sb >= sa * (1.0 - 1e-9), "{sa} {sb}");
+        grew += usize::from(sb > 1.5 * sa);
+    }
+    assert!(grew > plain.len() / 2, "{grew} of {}", plain.len());
 }

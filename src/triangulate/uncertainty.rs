@@ -11,10 +11,12 @@
 //! central differences of [`GRID_STEP_M`]. The rig-to-vortex transform is a
 //! translation, so `C` holds in the vortex frame too.
 //!
-//! **Refined sync hook.** A fractional sync offset known to `sigma_frames`
+//! **Uncertain sync.** A fractional sync offset known to `sigma_frames`
 //! moves a camera's pixel along its image velocity `v` (px/frame); its
-//! covariance is `sigma_frames^2 v v^T`, added to that camera's `S_px`.
-//! `track` passes no such term yet; `--refine-sync` will supply it.
+//! covariance is `sigma_frames^2 v v^T` ([`sync_covariance_px2`]), added to
+//! that camera's `S_px`. `track` adds it to camera 2 with the refined
+//! sync's uncertainty (or `--sync-sigma`), `v` from the interpolant's
+//! derivative ([`crate::track::interpolate::Interpolated`]).
 //!
 //! Left to callers: choosing the pixel sigmas and reporting the result.
 
