@@ -17,7 +17,7 @@ fn figure(out: &str, label: &str) -> f64 {
         + label.len();
     out[at..]
         .trim_start()
-        .split(|c: char| c.is_whitespace() || c == 'x')
+        .split(|c: char| c.is_whitespace() || c == 'x' || c == ',')
         .next()
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no number after {label:?} in {out}"))
@@ -37,6 +37,13 @@ fn bench_sync_meets_the_acceptance_ratios() {
     assert!(fractional <= 1.2 * genlocked, "{out}");
     assert!(refined <= 2.0 * genlocked, "{out}");
     assert!(detect <= 0.05, "{out}");
+    // The refined sync's uncertainty brings the stated sigmas to the
+    // scatter in x (the axis the sync error moves most); without it they
+    // understate it.
+    let without = figure(&out, "pixel term only");
+    let with = figure(&out, "with the refined sync's uncertainty");
+    assert!(without > 1.3, "{out}");
+    assert!((0.8..=1.25).contains(&with), "{out}");
 }
 
 /// Synthesise a spiral scene with camera 2 `offset` frames early.
@@ -125,6 +132,51 @@ fn fractional_sync_interpolates_and_refine_finds_the_offset() {
     assert!((sync2 - 42.37).abs() < 0.03, "{e}");
     assert!(sigma > 0.0 && sigma < 0.05, "{e}");
     assert!(e.contains("ray miss RMS"), "{e}");
+
+    // With a pixel sigma, the refined sync's uncertainty widens the stated
+    // sigmas (stated on stderr); --sync-sigma 0 takes the sync as exact.
+    args.extend(["--pixel-sigma".into(), "0.2".into()]);
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let e = text(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("sync2 sigma 0.0"), "{e}");
+    let wide = sigma_radial_column(&text(&o.stdout));
+    args.extend(["--sync-sigma".into(), "0".into()]);
+    let o = run(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(
+        text(&o.stderr).contains("sync2 sigma none"),
+        "{}",
+        text(&o.stderr)
+    );
+    let narrow = sigma_radial_column(&text(&o.stdout));
+    assert_eq!(wide.len(), narrow.len());
+    assert!(
+        wide.iter().zip(&narrow).all(|(w, n)| w >= n),
+        "{wide:?} {narrow:?}"
+    );
+    assert!(
+        wide.iter().sum::<f64>() > 1.1 * narrow.iter().sum::<f64>(),
+        "{wide:?} {narrow:?}"
+    );
+    let n = args.len();
+    args[n - 1] = "-0.1".into();
+    expect_2(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        "sync-sigma -0.1 is out of range",
+    );
+}
+
+/// The `sigma_radial_location_mm` field of every row of a track CSV.
+fn sigma_radial_column(csv: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap_or("");
+    let at = header
+        .split(',')
+        .position(|h| h == "sigma_radial_location_mm")
+        .unwrap();
+    lines
+        .map(|l| l.split(',').nth(at).unwrap().parse().unwrap())
+        .collect()
 }
 
 #[test]

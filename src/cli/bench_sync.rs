@@ -12,7 +12,9 @@ use debristrack::detect::frames::{
 };
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
-use debristrack::synth::score::{read_framed_positions, read_truth, score};
+use debristrack::synth::score::{
+    read_framed_positions, read_truth, score, score_sigmas, SigmaSums,
+};
 use debristrack::synth::write::write_scene;
 use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
 use std::path::Path;
@@ -79,30 +81,59 @@ pub struct SyncFigures {
     pub detect_errors: Vec<f64>,
     /// Readings with no partly lit frame (between exposures, exposure < 1).
     pub between_exposures: usize,
+    /// The refined tracks' stated sigmas (pixel sigma = the noise) against
+    /// truth, pooled: without the sync term, with it.
+    pub sigma_sums: [SigmaSums; 2],
 }
 
-/// Track the scene in `dir` with the given syncs; RMS error and rows.
-fn track_error(dir: &Path, sync: [f64; 2], refine: bool) -> Result<(f64, usize, Option<[f64; 2]>)> {
+/// One track of a scene, and what it gave.
+struct Tracked {
+    rms_mm: f64,
+    rows: usize,
+    /// Refined sync2 and its sigma, frames.
+    refined: Option<[f64; 2]>,
+    /// Stated sigmas against truth, with and without the sync term
+    /// (refined tracks with a pixel sigma only).
+    sigmas: Option<[SigmaSums; 2]>,
+}
+
+/// Track the scene in `dir` with the given syncs; with `pixel_sigma` the
+/// refined track is scored for its stated sigmas too, with the refined
+/// sync's uncertainty and without it.
+fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Result<Tracked> {
     let out = dir.join(format!("track-{}.csv", u8::from(refine)));
     let args = TrackArgs {
         refine_sync: refine,
         mapping: MappingArg::Local,
+        pixel_sigma: refine.then_some(pixel_sigma),
         ..TrackArgs::quiet_scene(dir, sync, &out)
     };
     let mut run = TrackRun::from_args(&args)?;
-    let refined = if refine {
+    let truth = read_truth(&dir.join("truth.csv"))?;
+    let mut tracked = Tracked {
+        rms_mm: 0.0,
+        rows: 0,
+        refined: None,
+        sigmas: None,
+    };
+    if refine {
         let r = run.refine()?;
         run.config.sync2 = r.sync2;
-        Some([r.sync2, r.sigma_frames])
+        tracked.refined = Some([r.sync2, r.sigma_frames]);
+        let mut sums = [SigmaSums::default(); 2];
+        for (k, sync_sigma) in [0.0, r.sigma_frames].into_iter().enumerate() {
+            run.config.sync_sigma_frames = Some(sync_sigma);
+            run.execute()?;
+            sums[k] = score_sigmas(&out, &truth)?;
+        }
+        tracked.sigmas = Some(sums);
     } else {
-        None
-    };
-    run.execute()?;
-    let s = score(
-        &read_framed_positions(&out)?,
-        &read_truth(&dir.join("truth.csv"))?,
-    );
-    Ok((s.rms_mm, s.matched, refined))
+        run.execute()?;
+    }
+    let s = score(&read_framed_positions(&out)?, &truth);
+    tracked.rms_mm = s.rms_mm;
+    tracked.rows = s.matched;
+    Ok(tracked)
 }
 
 /// The fractional switch-off `detect-sync` reads in `frames`.
@@ -139,20 +170,25 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
         for (k, s) in [&spec, &genlocked].into_iter().enumerate() {
             let dir = root.path().join(format!("{seed}-{k}"));
             write_scene(&dir, s, &generate_scene(s)?)?;
+            let noise = a.noise_px;
             if k == 1 {
-                let (e, n, _) = track_error(&dir, whole, false)?;
-                pooled[1].add(e, n);
+                let t = track_error(&dir, whole, false, noise)?;
+                pooled[1].add(t.rms_mm, t.rows);
                 continue;
             }
-            let (e, n, _) = track_error(&dir, whole, false)?;
-            pooled[0].add(e, n);
-            let (e, n, _) = track_error(&dir, [whole[0], true_sync2(s)], false)?;
-            pooled[2].add(e, n);
-            let (e, n, refined) = track_error(&dir, whole, true)?;
-            pooled[3].add(e, n);
-            if let Some([s2, sigma]) = refined {
+            let t = track_error(&dir, whole, false, noise)?;
+            pooled[0].add(t.rms_mm, t.rows);
+            let t = track_error(&dir, [whole[0], true_sync2(s)], false, noise)?;
+            pooled[2].add(t.rms_mm, t.rows);
+            let t = track_error(&dir, whole, true, noise)?;
+            pooled[3].add(t.rms_mm, t.rows);
+            if let Some([s2, sigma]) = t.refined {
                 fig.refine_errors.push(s2 - true_sync2(s));
                 fig.refine_sigmas.push(sigma);
+            }
+            if let Some(sums) = t.sigmas {
+                fig.sigma_sums[0].add(&sums[0]);
+                fig.sigma_sums[1].add(&sums[1]);
             }
         }
         let render = RenderSpec {
@@ -223,6 +259,18 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         rms(&f.refine_errors),
         max_abs(&f.refine_errors),
         rms(&f.refine_sigmas)
+    )?;
+    let [without, with] = f.sigma_sums.map(|s| s.scatter_over_sigma());
+    outln!(
+        "  3D sigmas of the refined tracks (pixel sigma {} px), RMS error / RMS stated sigma x, y, z over {} rows: pixel term only {:.2}, {:.2}, {:.2}; with the refined sync's uncertainty {:.2}, {:.2}, {:.2} (1 = sigmas right)",
+        a.noise_px,
+        f.sigma_sums[1].rows,
+        without[0],
+        without[1],
+        without[2],
+        with[0],
+        with[1],
+        with[2]
     )?;
     outln!(
         "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05); {} readings between exposures left out",

@@ -68,6 +68,81 @@ pub fn read_framed_positions(path: &Path) -> Result<Vec<(i64, Vec3)>, CsvError> 
     Ok(rows)
 }
 
+/// A framed position with its stated sigmas, as read from a track.
+#[derive(Deserialize)]
+struct FramedSigmaIn {
+    frame: i64,
+    x_m: Finite,
+    y_m: Finite,
+    z_m: Finite,
+    sigma_x_mm: Option<Finite>,
+    sigma_y_mm: Option<Finite>,
+    sigma_z_mm: Option<Finite>,
+}
+
+/// Per-axis sums over tracked rows with a stated sigma: squared error
+/// against truth and stated variance, mm^2.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SigmaSums {
+    /// Rows summed.
+    pub rows: usize,
+    /// Squared errors, x, y, z.
+    pub err2_mm2: [f64; 3],
+    /// Stated variances, x, y, z.
+    pub var_mm2: [f64; 3],
+}
+
+impl SigmaSums {
+    /// Pool another set of sums into these.
+    pub fn add(&mut self, o: &SigmaSums) {
+        self.rows += o.rows;
+        for k in 0..3 {
+            self.err2_mm2[k] += o.err2_mm2[k];
+            self.var_mm2[k] += o.var_mm2[k];
+        }
+    }
+
+    /// RMS error over RMS stated sigma, per axis (1 when the sigmas are
+    /// right; NaN with no rows).
+    pub fn scatter_over_sigma(&self) -> [f64; 3] {
+        [0, 1, 2].map(|k| (self.err2_mm2[k] / self.var_mm2[k]).sqrt())
+    }
+}
+
+/// The stated sigmas of the track at `path` (`sigma_x_mm` ... columns)
+/// against `truth`, matched by frame; rows without a sigma are left out.
+pub fn score_sigmas(path: &Path, truth: &[TruthRow]) -> Result<SigmaSums, CsvError> {
+    const COLS: [&str; 7] = [
+        "frame",
+        "x_m",
+        "y_m",
+        "z_m",
+        "sigma_x_mm",
+        "sigma_y_mm",
+        "sigma_z_mm",
+    ];
+    let by_frame: HashMap<i64, Vec3> = truth.iter().map(|t| (t.frame, t.position_m)).collect();
+    let mut r = CsvReader::open(path, &COLS, true)?;
+    let mut s = SigmaSums::default();
+    while let Some(p) = r.next_row::<FramedSigmaIn>()? {
+        let (Some(t), Some(sx), Some(sy), Some(sz)) = (
+            by_frame.get(&p.frame),
+            p.sigma_x_mm,
+            p.sigma_y_mm,
+            p.sigma_z_mm,
+        ) else {
+            continue;
+        };
+        let e = (Vec3::new(p.x_m.0, p.y_m.0, p.z_m.0) - t) * 1e3;
+        for (k, sk) in [sx.0, sy.0, sz.0].into_iter().enumerate() {
+            s.err2_mm2[k] += e[k] * e[k];
+            s.var_mm2[k] += sk * sk;
+        }
+        s.rows += 1;
+    }
+    Ok(s)
+}
+
 /// Read a scene's `truth.csv` (`time_s,frame,x_m,y_m,z_m`).
 pub fn read_truth(path: &Path) -> Result<Vec<TruthRow>, CsvError> {
     let mut r = CsvReader::open(path, &super::write::TRUTH_COLUMNS, false)?;

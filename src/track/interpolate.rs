@@ -79,7 +79,12 @@ fn lagrange_slopes(nodes: &[i64], t: f64) -> Vec<f64> {
 }
 
 /// Weighted sum of the pixels at frames `g0 + nodes`.
-fn combine(at: &dyn Fn(i64) -> Option<PixelObs>, g0: i64, nodes: &[i64], w: &[f64]) -> Option<[f64; 2]> {
+fn combine(
+    at: &dyn Fn(i64) -> Option<PixelObs>,
+    g0: i64,
+    nodes: &[i64],
+    w: &[f64],
+) -> Option<[f64; 2]> {
     let (mut u, mut v) = (0.0, 0.0);
     for (&n, wj) in nodes.iter().zip(w) {
         let o = at(g0 + n)?;
@@ -270,7 +275,9 @@ mod tests {
     fn cubic_is_exact_for_cubics_and_quadratic_for_quadratics() {
         let cubic = |x: f64| [2.0 + x - 0.5 * x * x + 0.1 * x * x * x, 3.0 * x];
         let obs = log(&[3, 4, 5, 6, 7], cubic);
-        let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&obs, 5.37).unwrap();
+        let Interpolated {
+            obs: o, kind: k, ..
+        } = interpolate_obs(&obs, 5.37).unwrap();
         assert_eq!(k, PairKind::Cubic);
         assert_relative_eq!(o.u_px, cubic(5.37)[0], epsilon = 1e-9);
         assert_relative_eq!(o.v_px, cubic(5.37)[1], epsilon = 1e-9);
@@ -278,14 +285,19 @@ mod tests {
         // The velocity is the cubic's derivative, between frames and at one.
         let slope = |x: f64| [1.0 - x + 0.3 * x * x, 3.0];
         for g in [5.37, 5.0] {
-            let w = interpolate_obs(&obs, g).unwrap().velocity_px_per_frame.unwrap();
+            let w = interpolate_obs(&obs, g)
+                .unwrap()
+                .velocity_px_per_frame
+                .unwrap();
             assert_relative_eq!(w[0], slope(g)[0], epsilon = 1e-9);
             assert_relative_eq!(w[1], slope(g)[1], epsilon = 1e-9);
         }
         // At the end of the log: the quadratic through 5, 6, 7.
         let quad = |x: f64| [1.0 - x * x, 0.5 * x];
         let obs = log(&[3, 4, 5, 6, 7], quad);
-        let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&obs, 6.8).unwrap();
+        let Interpolated {
+            obs: o, kind: k, ..
+        } = interpolate_obs(&obs, 6.8).unwrap();
         assert_eq!((k, o.frame), (PairKind::Quadratic, 7));
         assert_relative_eq!(o.u_px, quad(6.8)[0], epsilon = 1e-9);
         // Exact frames are returned as logged, fractional ones past the end
@@ -294,17 +306,29 @@ mod tests {
         assert!(interpolate_obs(&obs, 7.2).is_none());
         // At the last frame the velocity comes from its logged neighbours
         // (the quadratic through 5, 6, 7 here); a lone frame has none.
-        let end = interpolate_obs(&obs, 7.0).unwrap().velocity_px_per_frame.unwrap();
+        let end = interpolate_obs(&obs, 7.0)
+            .unwrap()
+            .velocity_px_per_frame
+            .unwrap();
         assert_relative_eq!(end[0], -14.0, epsilon = 1e-9);
         let pair = log(&[3, 4], quad);
-        let line = interpolate_obs(&pair, 4.0).unwrap().velocity_px_per_frame.unwrap();
+        let line = interpolate_obs(&pair, 4.0)
+            .unwrap()
+            .velocity_px_per_frame
+            .unwrap();
         assert_relative_eq!(line[0], quad(4.0)[0] - quad(3.0)[0], epsilon = 1e-9);
         let lone = log(&[3], quad);
-        assert_eq!(interpolate_obs(&lone, 3.0).unwrap().velocity_px_per_frame, None);
+        assert_eq!(
+            interpolate_obs(&lone, 3.0).unwrap().velocity_px_per_frame,
+            None
+        );
         let gappy = log(&[3, 4, 6, 7, 8], quad);
         assert!(interpolate_obs(&gappy, 4.5).is_none());
         assert!(interpolate_obs(&gappy, 3.5).is_none());
-        assert_eq!(interpolate_obs(&gappy, 6.5).unwrap().kind, PairKind::Quadratic);
+        assert_eq!(
+            interpolate_obs(&gappy, 6.5).unwrap().kind,
+            PairKind::Quadratic
+        );
     }
 
     #[test]
@@ -326,7 +350,9 @@ mod tests {
         let mut p = InterpPairing::new(r1, r2, 0.0, 25.4);
         let mut n = 0;
         while let Some(pair) = p.next_pair().unwrap() {
-            let Interpolated { obs: o, kind: k, .. } = interpolate_obs(&l2, pair.key as f64 + 25.4).unwrap();
+            let Interpolated {
+                obs: o, kind: k, ..
+            } = interpolate_obs(&l2, pair.key as f64 + 25.4).unwrap();
             assert_eq!(pair.kind, k);
             assert_eq!((pair.obs2.frame, pair.obs2.u_px), (o.frame, o.u_px));
             assert!(o.frame != 30);

@@ -160,11 +160,15 @@ fn sync_sigma_predicts_the_error_of_a_sync_offset() {
         n += 1;
     }
     let ratio = (err2 / var).sqrt();
-    eprintln!("sync offset {DELTA} frame over {n} rows: RMS shift / stated sync sigma = {ratio:.3}");
+    eprintln!(
+        "sync offset {DELTA} frame over {n} rows: RMS shift / stated sync sigma = {ratio:.3}"
+    );
     assert!(n >= 10, "{n}");
     assert!((0.8..=1.2).contains(&ratio), "{ratio}");
     // Without the term the stated sigma is the (tiny) pixel one.
-    assert!(exact.iter().all(|r| r.2.unwrap().xyz_mm.iter().all(|x| *x < 1e-3)));
+    assert!(exact
+        .iter()
+        .all(|r| r.2.unwrap().xyz_mm.iter().all(|x| *x < 1e-3)));
 }
 
 #[test]
@@ -183,7 +187,10 @@ fn a_sync_sigma_with_whole_syncs_still_pairs_exactly_and_widens_the_sigmas() {
     let mut grew = 0;
     for (a, b) in plain.iter().zip(&wide) {
         assert_eq!(a.1, b.1, "positions do not depend on the sigma");
-        let (sa, sb) = (a.2.unwrap().radial_location_mm, b.2.unwrap().radial_location_mm);
+        let (sa, sb) = (
+            a.2.unwrap().radial_location_mm,
+            b.2.unwrap().radial_location_mm,
+        );
         assert!(sb >= sa * (1.0 - 1e-9), "{sa} {sb}");
         grew += usize::from(sb > 1.5 * sa);
     }
