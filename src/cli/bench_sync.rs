@@ -117,8 +117,7 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Re
         sigmas: None,
     };
     if refine {
-        let r = run.refine()?;
-        run.config.sync2 = r.sync2;
+        let r = run.apply_refined_sync()?;
         tracked.refined = Some([r.sync2, r.sigma_frames]);
         let mut sums = [SigmaSums::default(); 2];
         for (k, sync_sigma) in [0.0, r.sigma_frames].into_iter().enumerate() {

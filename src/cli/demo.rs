@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 ///
 /// For each sample scene (synthetic cameras with k1 = -0.08 lens distortion
 /// and 0.3 px pixel noise, made by `debristrack synth`): pixel logs -> 3D
-/// track (midpoint triangulation, local grid mapping), scored against the
+/// track (midpoint triangulation, hybrid grid mapping), scored against the
 /// scene's known truth. The hanging-object scene also gets the study's Table
 /// 2.2 stereo check against its known height and radius. Outputs go to
 /// --out.
@@ -54,79 +54,63 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
     Ok((summary, score(&track, &truth)))
 }
 
-/// The rendered sample from images: grid dots, object and sync light found
-/// in the pictures, then tracked and scored against the scene's truth.
+/// The rendered sample from images, through `process`'s stages (grid, sync
+/// light and object per camera, then track; `rendered/experiment.toml`),
+/// scored against the scene's truth.
 fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
-    use debristrack::detect::dots::{detect_grid, GridDetectOptions};
-    use debristrack::detect::frames::{
-        brightness_trace, detect_objects, find_switch_off, list_frames, median_background,
-        ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    use super::process_stages::{
+        region_at, run_grid, run_object, run_sync, run_track, TrackInputs,
     };
-    use debristrack::gridmap::GridDot;
-    use debristrack::io::{write_grid_dots, write_pixel_log, PixelObs};
+    use debristrack::detect::frames::FrameSource;
+    use debristrack::process::{read_experiment, GridSource};
     let dir = samples.join("rendered");
-    let setup_path = dir.join("setup.toml");
-    let text = debristrack::io::bounded::read_text(&setup_path)
-        .with_context(|| format!("cannot read {}", setup_path.display()))?;
-    let setup: toml::Table = toml::from_str(&text)
-        .map_err(|e| usage(format!("{}: {}", setup_path.display(), e.message())))?;
-    let get = |k: &str| {
-        setup
-            .get(k)
-            .and_then(toml::Value::as_str)
-            .map(str::to_string)
-            .ok_or_else(|| usage(format!("{}: no `{k}`", setup_path.display())))
-    };
-    let roi = |k: &str| -> Result<Roi> { super::detect_args::parse_region(&get(k)?) };
+    let exp = read_experiment(&dir.join("experiment.toml"))?;
     let work = out.join("images");
     std::fs::create_dir_all(&work).with_context(|| format!("cannot create {}", work.display()))?;
-    let mut syncs = Vec::new();
-    let mut placed = Vec::new();
-    for cam in ["1", "2"] {
-        let anchor = super::detect_args::parse_anchor(&get(&format!("anchor{cam}"))?)?;
-        let img = super::detect_args::read_gray(&dir.join(format!("grid{cam}.png")))?;
-        let det = detect_grid(
-            &img,
-            &GridDetectOptions {
-                anchor_px: anchor.px,
-                anchor_grid_m: anchor.grid_m,
-                ..GridDetectOptions::default()
-            },
-        )?;
-        placed.push(det.dots.len());
-        let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
-        let mut o = Output::create(Some(&work.join(format!("grid{cam}.csv"))))?;
-        write_grid_dots(&mut o, &dots)?;
-        o.finish()?;
-        let frames = list_frames(&dir.join(format!("frames{cam}")))?;
-        let background = median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?;
-        let opts = ObjectOptions {
-            roi: Some(roi("object_roi")?),
-            ..ObjectOptions::default()
-        };
-        let run = detect_objects(&frames, &background, &opts, false, &|_| {})?;
-        let obs: Vec<PixelObs> = run.hits.iter().copied().map(PixelObs::from).collect();
-        let mut o = Output::create(Some(&work.join(format!("log{cam}.csv"))))?;
-        write_pixel_log(&mut o, &obs)?;
-        o.finish()?;
-        syncs.push(find_switch_off(&brightness_trace(&frames, roi("sync_roi")?)?)?.frame);
+    let file = |name: &str, n: usize| work.join(format!("{name}{n}.csv"));
+    let mut syncs = [0.0; 2];
+    let mut grids = [file("grid", 1), file("grid", 2)];
+    let mut found = Vec::new();
+    for (i, cam) in exp.cameras.iter().enumerate() {
+        let n = i + 1;
+        match &cam.grid {
+            GridSource::Image { path, anchor } => {
+                found.push(format!("grid {}", run_grid(path, anchor, &grids[i])?.1));
+            }
+            GridSource::Csv(path) => grids[i] = path.clone(),
+        }
+        let source = FrameSource::open(&cam.frames, cam.first_frame)?;
+        let sync_roi = region_at(&cam.sync_roi)?;
+        let object_roi = cam.object_roi.as_ref().map(region_at).transpose()?;
+        let (sync, line) = run_sync(&source, sync_roi, exp.exposure, &file("sync", n))?;
+        syncs[i] = sync.ok_or_else(|| anyhow::anyhow!("camera {n}: no sync frame"))?;
+        found.push(format!("sync {line}"));
+        found.push(format!(
+            "object {}",
+            run_object(&source, sync_roi, object_roi, &file("log", n))?.1
+        ));
     }
     let track_path = out.join("rendered-track.csv");
-    let args = TrackArgs::quiet(
-        dir.join("rig.toml"),
-        [work.join("grid1.csv"), work.join("grid2.csv")],
-        [work.join("log1.csv"), work.join("log2.csv")],
-        [syncs[0] as f64, syncs[1] as f64],
-        &track_path,
-    );
-    let summary = TrackRun::from_args(&args)?.execute()?;
+    let inputs = TrackInputs {
+        rig: &exp.rig,
+        grids,
+        logs: [file("log", 1), file("log", 2)],
+        syncs,
+        stride: exp.stride,
+        refine_sync: exp.refine_sync,
+    };
+    let (_, tracked) = run_track(&inputs, &track_path)?;
     let e = score(
         &read_framed_positions(&track_path)?,
         &read_truth(&dir.join("truth.csv"))?,
     );
     Ok(format!(
-        "images: {} + {} grid dots found, sync frames {} and {}, {} rows tracked from the pictures, 3D error vs truth RMS {:.2} mm -> {}",
-        placed[0], placed[1], syncs[0], syncs[1], summary.rows, e.rms_mm, track_path.display()
+        "images (the stages of `process {}`):\n  camera 1: {}\n  camera 2: {}\n  track: {tracked}, 3D error vs truth RMS {:.2} mm -> {}",
+        exp.path.display(),
+        found[..3].join("; "),
+        found[3..].join("; "),
+        e.rms_mm,
+        track_path.display()
     ))
 }
 
@@ -359,7 +343,7 @@ pub fn run(a: Args) -> Result<()> {
         a.samples.display(),
         a.out.display()
     )];
-    lines.push("stereo models: local grid mapping (per-cell projective map with a 4x4-dot correction), midpoint triangulation, central-difference velocities".into());
+    lines.push("stereo models: hybrid grid mapping (per-cell projective map with a 4x4-dot correction inside the grid cells, the lens model fitted to the dots outside), midpoint triangulation, central-difference velocities".into());
 
     lines.push(track_from_images(&a.samples, &a.out)?);
     for (name, stride) in [("hanging", 5u32), ("freeflight", 1u32), ("simflight", 1u32)] {

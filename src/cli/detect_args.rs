@@ -1,8 +1,8 @@
 //! Parsing of the image front end's small argument forms: an anchor
 //! `U,V=D,H` (D and H lengths, with units or bare metres) and a region
 //! `X,Y,W,H`. The parsers serve both as clap value parsers (a malformed form
-//! is a clap usage error naming its flag) and for the forms in the demo's
-//! `setup.toml`.
+//! is a clap usage error naming its flag) and for the forms of `process`'s
+//! experiment file.
 
 use super::exit::usage;
 use anyhow::Result;

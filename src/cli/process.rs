@@ -28,8 +28,12 @@ use std::time::Instant;
 /// report/). A stage whose inputs (file contents, settings, the stages
 /// upstream) have not changed since the last run is skipped (keys in
 /// .debristrack-stages.toml). The sync light's region, grown by 4 px, is
-/// left out of the object search. The summary on standard output states
-/// what ran, what each stage found, and the times.
+/// left out of the object search. The sync light's switch-off is read to a
+/// fraction of a frame from the partly lit frame ([track] exposure, default
+/// the whole frame), so cameras that are not genlocked pair by
+/// interpolation; [track] refine_sync = true refines camera 2's sync from
+/// the ray miss as well. The summary on standard output states what ran,
+/// what each stage found, and the times.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  debristrack process samples/rendered/experiment.toml\n  debristrack process lab/run3.toml --out lab/run3-output\n  debristrack process --init lab/run4     # writes lab/run4/experiment.toml"
@@ -133,10 +137,11 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
         let mut key = StageKey::new(&format!("sync{n}"));
         key.text("frames", &frames_hash)
             .text("first_frame", &cam.first_frame.to_string())
-            .text("sync_roi", &sync_roi.to_string());
+            .text("sync_roi", &sync_roi.to_string())
+            .text("exposure", &exp.exposure.to_string());
         let name = sync_out(n);
         let sync = st.run(&format!("sync{n}"), &key, &[&name], |s| {
-            run_sync(source, sync_roi, &s.path(&name))
+            run_sync(source, sync_roi, exp.exposure, &s.path(&name))
         })?;
         syncs.push((sync, key));
         let mut key = StageKey::new(&format!("object{n}"));
@@ -165,11 +170,13 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
         logs: [st.path(&log_out(1)), st.path(&log_out(2))],
         syncs: [sync_frame(0)?, sync_frame(1)?],
         stride: exp.stride,
+        refine_sync: exp.refine_sync,
     };
     let mut track_key = StageKey::new("track");
     track_key
         .text("rig", &hash_file(&exp.rig)?)
-        .text("stride", &exp.stride.to_string());
+        .text("stride", &exp.stride.to_string())
+        .text("refine_sync", &exp.refine_sync.to_string());
     for k in grid_keys
         .iter()
         .chain(&log_keys)

@@ -10,7 +10,8 @@ use anyhow::Result;
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
 use debristrack::detect::frames::{
-    find_switch_off, FrameSource, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    find_switch_off, fractional_switch_off, FrameSource, ObjectOptions, Roi,
+    DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::gridmap::GridDot;
 use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
@@ -40,7 +41,7 @@ pub struct Stages {
 }
 
 /// What a stage's work returns: its small result and its summary line.
-pub type StageDone = (Option<i64>, String);
+pub type StageDone = (Option<f64>, String);
 
 impl Stages {
     /// A runner writing into `out`, reading the last run's manifest there.
@@ -66,7 +67,7 @@ impl Stages {
         key: &StageKey,
         outputs: &[&str],
         work: impl FnOnce(&Stages) -> Result<StageDone>,
-    ) -> Result<Option<i64>> {
+    ) -> Result<Option<f64>> {
         if let Some(r) = self.old.unchanged(&self.out, name, key).cloned() {
             self.lines.push(StageLine {
                 name: name.into(),
@@ -133,16 +134,27 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone>
     ))
 }
 
-/// The sync light's switch-off frame; its brightness trace written to `out`.
-pub fn run_sync(frames: &FrameSource, roi: Roi, out: &Path) -> Result<StageDone> {
+/// The sync light's switch-off, to a fraction of a frame from the partly
+/// lit frame (exposure `exposure`, share of a frame, as `detect-sync
+/// --exposure`); its brightness trace written to `out`.
+pub fn run_sync(frames: &FrameSource, roi: Roi, exposure: f64, out: &Path) -> Result<StageDone> {
     let trace = frames.brightness_trace(roi)?;
     let sync = find_switch_off(&trace)?;
+    let f = fractional_switch_off(&trace, &sync, exposure)?;
     super::detect_object::write_trace(out, &trace)?;
-    Ok((
-        Some(sync.frame),
+    let how = if f.between_exposures {
         format!(
-            "light off from frame {} (on {:.1}, off {:.1})",
-            sync.frame, sync.on_level, sync.off_level
+            "between exposures: anywhere to {:.2}",
+            f.frame + 1.0 - exposure
+        )
+    } else {
+        format!("frame {} lit {:.2}", f.partial_frame, f.lit_share)
+    };
+    Ok((
+        Some(f.frame),
+        format!(
+            "light off at frame {:.2} ({how}, exposure {exposure} of a frame; on {:.1}, off {:.1})",
+            f.frame, sync.on_level, sync.off_level
         ),
     ))
 }
@@ -192,10 +204,12 @@ pub struct TrackInputs<'a> {
     pub grids: [PathBuf; 2],
     /// Pixel logs.
     pub logs: [PathBuf; 2],
-    /// Sync frames.
-    pub syncs: [i64; 2],
+    /// Sync frames, fractional.
+    pub syncs: [f64; 2],
     /// Frame stride.
     pub stride: u32,
+    /// Refine camera 2's sync from the ray miss first.
+    pub refine_sync: bool,
 }
 
 /// The 3D track, written to `out` (midpoint triangulation, hybrid mapping:
@@ -203,20 +217,33 @@ pub struct TrackInputs<'a> {
 pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     let args = TrackArgs {
         stride: t.stride,
+        refine_sync: t.refine_sync,
         ..TrackArgs::quiet(
             t.rig.to_path_buf(),
             t.grids.clone(),
             t.logs.clone(),
-            [t.syncs[0] as f64, t.syncs[1] as f64],
+            t.syncs,
             out,
         )
     };
-    let s = TrackRun::from_args(&args)?.execute()?;
+    let mut run = TrackRun::from_args(&args)?;
+    let refined = if t.refine_sync {
+        Some(run.apply_refined_sync()?)
+    } else {
+        None
+    };
+    let s = run.execute()?;
+    let syncs = match refined {
+        Some(r) => format!("sync frames {:.2} and {}", t.syncs[0], r.describe()),
+        None => format!("sync frames {:.2} and {:.2}", t.syncs[0], t.syncs[1]),
+    };
     Ok((
         None,
         format!(
-            "{} rows, mean ray miss {:.2} mm (sync frames {} and {})",
-            s.rows, s.miss_mean_mm, t.syncs[0], t.syncs[1]
+            "{} rows, mean ray miss {:.2} mm ({syncs}; pairing {})",
+            s.rows,
+            s.miss_mean_mm,
+            s.pairing_counts()
         ),
     ))
 }

@@ -349,6 +349,17 @@ impl TrackRun {
         Ok(summary)
     }
 
+    /// Refine camera 2's sync and set it in the config, with its
+    /// uncertainty unless one was given (`--sync-sigma`).
+    pub fn apply_refined_sync(&mut self) -> Result<RefinedSync> {
+        let r = self.refine()?;
+        self.config.sync2 = r.sync2;
+        if self.config.sync_sigma_frames.is_none() {
+            self.config.sync_sigma_frames = Some(r.sigma_frames);
+        }
+        Ok(r)
+    }
+
     /// One line naming the models and defaults of the run.
     pub fn describe(&self) -> String {
         let pixel = match self.config.pixel_sigma_px {
@@ -403,12 +414,8 @@ const INCOMPLETE_STDOUT: &str =
 pub fn run(a: Args) -> Result<()> {
     let mut run = TrackRun::from_args(&a)?;
     let refined = if run.refine_sync {
-        let r = run.refine()?;
+        let r = run.apply_refined_sync()?;
         errln!("{}", r.describe());
-        run.config.sync2 = r.sync2;
-        if a.sync_sigma.is_none() {
-            run.config.sync_sigma_frames = Some(r.sigma_frames);
-        }
         Some(r)
     } else {
         None

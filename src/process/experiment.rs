@@ -43,7 +43,18 @@ pub enum ExperimentError {
         /// Where the value sits.
         at: Box<Location>,
     },
+    /// An exposure outside `(0, 1]` of a frame.
+    #[error("{at}: [track] exposure = {}: must be the exposure's share of a frame, in (0, 1]", crate::value_text::show_value(*value))]
+    Exposure {
+        /// Where the value sits.
+        at: Box<Location>,
+        /// The value.
+        value: f64,
+    },
 }
+
+/// The exposure assumed when the file gives none: the whole frame.
+pub const DEFAULT_EXPOSURE: f64 = 1.0;
 
 /// A text of the file and where it sits.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -98,6 +109,11 @@ pub struct Experiment {
     pub output: PathBuf,
     /// Frame stride of the track.
     pub stride: u32,
+    /// Both cameras' exposure, share of a frame: the sync light's
+    /// switch-off is read to a fraction of a frame with it.
+    pub exposure: f64,
+    /// Refine camera 2's sync from the ray miss before tracking.
+    pub refine_sync: bool,
     /// The two cameras.
     pub cameras: [Camera; 2],
 }
@@ -130,6 +146,8 @@ struct CameraToml {
 #[serde(deny_unknown_fields)]
 struct TrackToml {
     stride: Option<Spanned<u32>>,
+    exposure: Option<Spanned<f64>>,
+    refine_sync: Option<bool>,
 }
 
 /// Reads and checks the experiment file at `path`.
@@ -196,12 +214,24 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
         Some(s) => *s.get_ref(),
         None => 1,
     };
+    let exposure = match &t.track.exposure {
+        Some(e) if !(*e.get_ref() > 0.0 && *e.get_ref() <= 1.0) => {
+            return Err(ExperimentError::Exposure {
+                at: Box::new(at(e.span())),
+                value: *e.get_ref(),
+            })
+        }
+        Some(e) => *e.get_ref(),
+        None => DEFAULT_EXPOSURE,
+    };
     Ok(Experiment {
         path: path.to_path_buf(),
         rig: base.join(&t.rig),
         case: base.join(&t.case),
         output: base.join(t.output.as_deref().unwrap_or(Path::new(DEFAULT_OUTPUT_DIR))),
         stride,
+        exposure,
+        refine_sync: t.track.refine_sync.unwrap_or(false),
         cameras: [
             camera("camera1", &t.camera1)?,
             camera("camera2", &t.camera2)?,
@@ -227,6 +257,10 @@ mod tests {
         };
         assert_eq!((anchor.at.line, anchor.at.column), (5, 10));
         assert_eq!(e.stride, 1);
+        assert_eq!((e.exposure, e.refine_sync), (DEFAULT_EXPOSURE, false));
+        let t = format!("{GOOD}[track]\nexposure = 0.5\nrefine_sync = true\n");
+        let e = parse_experiment(Path::new("x.toml"), &t).unwrap();
+        assert_eq!((e.exposure, e.refine_sync), (0.5, true));
     }
 
     #[test]
@@ -250,5 +284,12 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("x.toml:15:10"), "{e}");
+        let e = parse_experiment(
+            Path::new("x.toml"),
+            &format!("{GOOD}[track]\nexposure = 1.5\n"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("x.toml:15:12") && e.contains("in (0, 1]"), "{e}");
     }
 }

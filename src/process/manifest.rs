@@ -22,16 +22,16 @@ use std::path::Path;
 pub const STAGE_MANIFEST: &str = ".debristrack-stages.toml";
 
 /// What the manifest records of one stage.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StageRecord {
     /// The stage's key (hex).
     pub key: String,
     /// Its outputs, relative to the output folder.
     pub outputs: Vec<String>,
-    /// Its small result, when it has one (the sync frame).
+    /// Its small result, when it has one (the fractional sync frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub value: Option<i64>,
+    pub value: Option<f64>,
     /// One line saying what it found, for the summary of a run that skips it.
     #[serde(default)]
     pub summary: String,
@@ -49,7 +49,7 @@ pub struct HashError {
 }
 
 /// Every stage's record, by stage name.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StageManifest {
     /// The records.
@@ -192,7 +192,7 @@ mod tests {
             StageRecord {
                 key: key.hex(),
                 outputs: vec!["logs/sync1.csv".into()],
-                value: Some(17),
+                value: Some(17.4),
                 summary: "light off from frame 17".into(),
             },
         );
@@ -205,7 +205,7 @@ mod tests {
         std::fs::write(dir.path().join("logs/sync1.csv"), "x").unwrap();
         assert_eq!(
             back.unchanged(dir.path(), "sync1", &key).unwrap().value,
-            Some(17)
+            Some(17.4)
         );
         assert!(back
             .unchanged(dir.path(), "sync1", &StageKey::new("other"))

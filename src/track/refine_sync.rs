@@ -299,14 +299,19 @@ impl TrackSummary {
         if self.rows_by_pairing[1..].iter().all(|n| *n == 0) {
             return String::new();
         }
+        format!(
+            "\n  pairing: camera 2 interpolated at camera-1 instants: {} (camera-1 frames without 3 consecutive camera-2 frames around their instant are dropped)",
+            self.pairing_counts()
+        )
+    }
+
+    /// Rows by how they were paired: `N exact, N cubic, N quadratic`.
+    pub fn pairing_counts(&self) -> String {
         let kinds: Vec<String> = PairKind::ALL
             .iter()
             .zip(self.rows_by_pairing)
             .map(|(k, n)| format!("{n} {}", k.name()))
             .collect();
-        format!(
-            "\n  pairing: camera 2 interpolated at camera-1 instants: {} (camera-1 frames without 3 consecutive camera-2 frames around their instant are dropped)",
-            kinds.join(", ")
-        )
+        kinds.join(", ")
     }
 }
