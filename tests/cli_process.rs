@@ -133,7 +133,7 @@ fn a_camera_may_be_a_video() {
     fs::write(&exp, t).unwrap();
     let s = process(&exp);
     assert!(
-        s.contains("light off from frame 17") && s.contains("12 rows"),
+        s.contains("light off at frame 17.00") && s.contains("12 rows"),
         "{s}"
     );
 }
@@ -188,4 +188,98 @@ fn init_writes_a_template_once() {
     assert!(t.contains("[camera2]") && t.contains("sync_roi"), "{t}");
     let o = run(&["process", "--init", &d]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+}
+
+/// `frame -> (x, y, z)` of a track or truth CSV (`#` lines skipped).
+fn framed(path: &Path) -> std::collections::HashMap<i64, [f64; 3]> {
+    let t = fs::read_to_string(path).unwrap();
+    let mut lines = t.lines().filter(|l| !l.starts_with('#'));
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (f, x, y, z) = (col("frame"), col("x_m"), col("y_m"), col("z_m"));
+    lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            let num = |i: usize| v[i].parse::<f64>().unwrap();
+            (v[f].parse().unwrap(), [num(x), num(y), num(z)])
+        })
+        .collect()
+}
+
+/// RMS 3D error, mm, of the track at `track` against `truth`.
+fn rms_error_mm(track: &Path, truth: &Path) -> f64 {
+    let (a, t) = (framed(track), framed(truth));
+    let e2: Vec<f64> = a
+        .iter()
+        .filter_map(|(k, p)| {
+            let q = t.get(k)?;
+            Some((0..3).map(|i| (p[i] - q[i]).powi(2)).sum::<f64>())
+        })
+        .collect();
+    assert!(e2.len() >= 8, "{} rows matched", e2.len());
+    (e2.iter().sum::<f64>() / e2.len() as f64).sqrt() * 1e3
+}
+
+#[test]
+fn cameras_that_are_not_genlocked_pair_by_the_fractional_sync() {
+    // Camera 2 exposes 0.37 frame early: its sync light's switch-off frame
+    // is partly lit, and process reads the fraction from it.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("offset");
+    let d = dir.display().to_string();
+    let o = run(&[
+        "synth",
+        "--path",
+        "spiral",
+        "--render",
+        "--scale",
+        "0.5",
+        "--seed",
+        "8",
+        "--camera2-offset-frames",
+        "0.37",
+        "--out",
+        &d,
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    for f in ["experiment.toml", "case.toml"] {
+        fs::copy(root().join("samples/rendered").join(f), dir.join(f)).unwrap();
+    }
+    let s = process(&dir.join("experiment.toml"));
+    assert!(s.contains("light off at frame 42.3"), "{s}");
+    assert!(s.contains("0 exact") && s.contains("cubic"), "{s}");
+    let fractional = rms_error_mm(
+        &dir.join("process-output/track.csv"),
+        &dir.join("truth.csv"),
+    );
+    // The same logs paired by the whole frames.
+    let out = dir.join("whole.csv");
+    let f = |n: &str| dir.join(n).display().to_string();
+    let o = run(&[
+        "track",
+        "--rig",
+        &f("rig.toml"),
+        "--grid1",
+        &f("process-output/grids/grid1.csv"),
+        "--grid2",
+        &f("process-output/grids/grid2.csv"),
+        "--log1",
+        &f("process-output/logs/log1.csv"),
+        "--log2",
+        &f("process-output/logs/log2.csv"),
+        "--sync1",
+        "17",
+        "--sync2",
+        "42",
+        "-q",
+        "-o",
+        &out.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let whole = rms_error_mm(&out, &dir.join("truth.csv"));
+    eprintln!("from images, camera 2 0.37 frame early: fractional sync {fractional:.2} mm, whole frames {whole:.2} mm");
+    assert!(
+        fractional < 2.0 && whole > 20.0 * fractional,
+        "{fractional} {whole}"
+    );
 }

@@ -234,7 +234,11 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     };
     let s = run.execute()?;
     let syncs = match refined {
-        Some(r) => format!("sync frames {:.2} and {}", t.syncs[0], r.describe()),
+        Some(r) => format!(
+            "sync frames {:.2} and {}",
+            t.syncs[0],
+            r.describe().replace("\n  ", "; ")
+        ),
         None => format!("sync frames {:.2} and {:.2}", t.syncs[0], t.syncs[1]),
     };
     Ok((

@@ -11,9 +11,8 @@ use debristrack::io::{
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
 use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
-use debristrack::track::{build_track, check_syncs, TrackConfig, TrackSummary};
+use debristrack::track::{build_track, check_syncs, show_sync, TrackConfig, TrackSummary};
 use debristrack::triangulate::Method;
-use debristrack::value_text::show_value;
 use std::path::{Path, PathBuf};
 
 /// Triangulation method on the command line.
@@ -388,20 +387,10 @@ impl TrackRun {
                 MapMode::Lens => "lens model",
             },
             self.config.stride,
-            sync_text(self.config.sync1),
-            sync_text(self.config.sync2),
+            show_sync(self.config.sync1),
+            show_sync(self.config.sync2),
             self.rig.frame_rate_hz
         )
-    }
-}
-
-/// A sync frame as the summary shows it: whole frames as integers,
-/// fractional ones to 0.0001 frame.
-fn sync_text(v: f64) -> String {
-    if v.fract() == 0.0 {
-        show_value(v).to_string()
-    } else {
-        format!("{v:.4}")
     }
 }
 

@@ -251,6 +251,16 @@ pub fn check_syncs(cfg: &TrackConfig) -> Result<(), TrackError> {
     }
 }
 
+/// A sync frame as summaries show it: whole frames as integers, fractional
+/// ones to 0.0001 frame.
+pub fn show_sync(v: f64) -> String {
+    if v.fract() == 0.0 {
+        show_value(v).to_string()
+    } else {
+        format!("{v:.4}")
+    }
+}
+
 /// One pair mapped, triangulated and moved to the vortex frame.
 pub(crate) fn reconstruct(
     rig: &Rig,

@@ -283,7 +283,7 @@ impl RefinedSync {
             self.sync2,
             self.sigma_frames,
             self.miss_before_mm,
-            crate::value_text::show_value(self.start_sync2),
+            super::show_sync(self.start_sync2),
             self.miss_after_mm,
             self.sync2,
             self.rows,
