@@ -3,6 +3,15 @@
 //! (`time_s,radial_location_m` or `time_s,experimental_radial_location_m`,
 //! as the study's tables hold), optionally with the study's own numerical
 //! column `thesis_numerical_radial_location_m`.
+//!
+//! Optional standard uncertainties (the first-order propagation `track`
+//! writes with `--pixel-sigma`) ride along: `sigma_radial_location_mm` (or
+//! `sigma_radial_location_m`) on either kind of file, and
+//! `sigma_x_mm,sigma_y_mm,sigma_z_mm` on tracks. They are held in metres; a
+//! row with an empty sigma cell gets NaN there, and a file whose sigma cells
+//! are all empty (no pixel sigma was known) has none (`None`). A negative
+//! sigma is refused at its line and column. What the sigmas mean for the
+//! comparison is the caller's ([`super::table`]).
 
 use super::CompareError;
 use crate::io::CsvReader;
@@ -17,6 +26,14 @@ pub const MIN_POINTS: usize = 2;
 pub const MIN_RADIAL_LOCATION_M: f64 = 0.5 * crate::object::MIN_SIZE_M;
 /// Largest experimental radial location, m (100 m, as the largest start).
 pub const MAX_RADIAL_LOCATION_M: f64 = crate::object::MAX_START_M;
+/// Columns of the radial location's standard uncertainty with their scale
+/// to metres, in order of preference.
+pub const SIGMA_RADIAL_COLUMNS: [(&str, f64); 2] = [
+    ("sigma_radial_location_mm", 1e-3),
+    ("sigma_radial_location_m", 1.0),
+];
+/// Columns of a track's per-axis standard uncertainties, mm.
+pub const SIGMA_XYZ_COLUMNS: [&str; 3] = ["sigma_x_mm", "sigma_y_mm", "sigma_z_mm"];
 
 /// A measured trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +48,12 @@ pub struct Experiment {
     pub positions_m: Option<Vec<Vec3>>,
     /// The study's numerical radial locations, m, when the file has them.
     pub thesis_m: Option<Vec<f64>>,
+    /// Standard uncertainty of each radial location, m (NaN on a row that
+    /// left it empty; `None` when the file has no such values).
+    pub sigma_radial_m: Option<Vec<f64>>,
+    /// Standard uncertainties of each position along x, y, z, m (tracks
+    /// only; NaN where empty; `None` when the file has no such values).
+    pub sigma_xyz_m: Option<Vec<Vec3>>,
 }
 
 impl Experiment {
@@ -54,6 +77,36 @@ impl Experiment {
     pub fn start_position_m(&self) -> Option<Vec3> {
         self.positions_m.as_ref().and_then(|p| p.first().copied())
     }
+
+    /// The standard uncertainty of radial location `k`, m, when known.
+    pub fn sigma_radial_at(&self, k: usize) -> Option<f64> {
+        self.sigma_radial_m
+            .as_ref()
+            .and_then(|v| v.get(k).copied())
+            .filter(|s| s.is_finite())
+    }
+}
+
+/// Field `i` of the current row as a standard uncertainty in metres (`scale`
+/// converts the column's unit): NaN when empty, an error when negative.
+fn read_sigma<R: std::io::Read>(row: &CsvReader<R>, i: usize, scale: f64) -> Result<f64, CompareError> {
+    match row.opt_f64(i)? {
+        None => Ok(f64::NAN),
+        Some(v) if v < 0.0 => Err(crate::io::CsvError::Negative {
+            path: row.path().to_path_buf(),
+            line: row.line(),
+            column: i + 1,
+            name: row.names().get(i).cloned().unwrap_or_default(),
+            value: v,
+        }
+        .into()),
+        Some(v) => Ok(v * scale),
+    }
+}
+
+/// `v`, or `None` when it holds no finite value.
+fn keep_known<T>(v: Vec<T>, known: impl Fn(&T) -> bool) -> Option<Vec<T>> {
+    v.iter().any(known).then_some(v)
 }
 
 /// Read an experiment file (track or bare series).
@@ -65,6 +118,8 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         .into_iter()
         .find(|c| has(c));
     let thesis_col = has("thesis_numerical_radial_location_m");
+    let sigma_radial_col = SIGMA_RADIAL_COLUMNS.into_iter().find(|(c, _)| has(c));
+    let sigma_xyz_cols = track && SIGMA_XYZ_COLUMNS.iter().all(|c| has(c));
     drop(probe);
     let mut required: Vec<&str> = vec!["time_s"];
     if track {
@@ -80,12 +135,19 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
     let mut r = CsvReader::open(path, &required, true)?;
     let idx: Vec<usize> = required.iter().map(|c| r.column(c).unwrap_or(0)).collect();
     let ti = r.column("thesis_numerical_radial_location_m");
+    let sri = sigma_radial_col.and_then(|(c, scale)| r.column(c).map(|i| (i, scale)));
+    let sxi: Option<Vec<usize>> = sigma_xyz_cols
+        .then(|| SIGMA_XYZ_COLUMNS.iter().filter_map(|c| r.column(c)).collect());
+    let mut sigma_radial = Vec::new();
+    let mut sigma_xyz = Vec::new();
     let mut e = Experiment {
         source: path.to_path_buf(),
         times_s: Vec::new(),
         radial_m: Vec::new(),
         positions_m: track.then(Vec::new),
         thesis_m: thesis_col.then(Vec::new),
+        sigma_radial_m: None,
+        sigma_xyz_m: None,
     };
     let mut last: Option<(f64, usize)> = None;
     // Columns are chosen at run time, so fields are read by index.
@@ -128,7 +190,19 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         if let (Some(v), Some(i)) = (e.thesis_m.as_mut(), ti) {
             v.push(row.opt_f64(i)?.unwrap_or(f64::NAN));
         }
+        if let Some((i, scale)) = sri {
+            sigma_radial.push(read_sigma(row, i, scale)?);
+        }
+        if let Some(c) = &sxi {
+            let mut s = Vec3::zeros();
+            for (k, &i) in c.iter().enumerate() {
+                s[k] = read_sigma(row, i, 1e-3)?;
+            }
+            sigma_xyz.push(s);
+        }
     }
+    e.sigma_radial_m = keep_known(sigma_radial, |s| s.is_finite());
+    e.sigma_xyz_m = keep_known(sigma_xyz, |s| s.iter().any(|v| v.is_finite()));
     if e.times_s.len() < MIN_POINTS {
         return Err(CompareError::TooFew {
             path: path.to_path_buf(),
@@ -136,4 +210,64 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
         });
     }
     Ok(e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn read(text: &str) -> Result<Experiment, CompareError> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("e.csv");
+        std::fs::write(&path, text).unwrap();
+        read_experiment(&path)
+    }
+
+    const TRACK: &str = "time_s,x_m,y_m,z_m,sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_radial_location_mm\n";
+
+    #[test]
+    fn sigma_columns_are_read_in_metres_with_nan_for_empty_cells() {
+        let e = read(&format!(
+            "{TRACK}0,0.3,0.4,0.2,0.5,1.5,0.4,0.6\n0.1,0.3,0.4,0.1,,,,\n"
+        ))
+        .unwrap();
+        let r = e.sigma_radial_m.as_ref().unwrap();
+        assert_relative_eq!(r[0], 0.6e-3, epsilon = 1e-15);
+        assert!(r[1].is_nan());
+        assert_eq!(e.sigma_radial_at(0), Some(r[0]));
+        assert_eq!(e.sigma_radial_at(1), None);
+        let xyz = e.sigma_xyz_m.as_ref().unwrap();
+        assert_relative_eq!(xyz[0], Vec3::new(0.5e-3, 1.5e-3, 0.4e-3), epsilon = 1e-15);
+        assert!(xyz[1].iter().all(|v| v.is_nan()));
+        // A bare series may carry the radial sigma in metres.
+        let s = read("time_s,radial_location_m,sigma_radial_location_m\n0,0.4,0.002\n1,0.5,0.003\n")
+            .unwrap();
+        assert_eq!(s.sigma_radial_m, Some(vec![0.002, 0.003]));
+        assert_eq!(s.sigma_xyz_m, None);
+    }
+
+    #[test]
+    fn all_empty_or_absent_sigmas_are_none() {
+        let e = read(&format!("{TRACK}0,0.3,0.4,0.2,,,,\n0.1,0.3,0.4,0.1,,,,\n")).unwrap();
+        assert_eq!((e.sigma_radial_m, e.sigma_xyz_m), (None, None));
+        let e = read("time_s,x_m,y_m,z_m\n0,0.3,0.4,0.2\n0.1,0.3,0.4,0.1\n").unwrap();
+        assert_eq!(e.sigma_radial_at(0), None);
+        assert_eq!((e.sigma_radial_m, e.sigma_xyz_m), (None, None));
+    }
+
+    #[test]
+    fn a_negative_or_unreadable_sigma_names_its_line_and_column() {
+        let e = read(&format!(
+            "{TRACK}0,0.3,0.4,0.2,0.5,1.5,0.4,0.6\n0.1,0.3,0.4,0.1,0.5,-1.5,0.4,0.6\n"
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("e.csv:3:6") && e.contains("sigma_y_mm"), "{e}");
+        assert!(e.contains("negative"), "{e}");
+        let e = read("time_s,radial_location_m,sigma_radial_location_mm\n0,0.4,1\n1,0.5,inf\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("e.csv:3:3") && e.contains("not finite"), "{e}");
+    }
 }

@@ -3,6 +3,7 @@
 //! computed by [`super::run`]; this only lays them out.
 
 use super::run::CompareRun;
+use super::{Comparison, AGREEMENT_SIGMAS};
 use crate::io::csv_write::{write_rows, Fixed};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -11,25 +12,81 @@ fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| format!("{v:.digits$}"))
 }
 
+/// Fewest decimals of a value shown with its uncertainty (a millimetre).
+pub const SIGMA_MIN_DECIMALS: i32 = 3;
+/// Most decimals of a value shown with its uncertainty (a micrometre).
+pub const SIGMA_MAX_DECIMALS: i32 = 6;
+
+/// `value ± sigma`, both to the decimal of the sigma's second significant
+/// digit (within [`SIGMA_MIN_DECIMALS`]..=[`SIGMA_MAX_DECIMALS`]); the bare
+/// value with the minimum decimals when there is no sigma.
+pub fn format_with_sigma(value: f64, sigma: Option<f64>) -> String {
+    let Some(s) = sigma.filter(|s| s.is_finite()) else {
+        return format!("{value:.0$}", SIGMA_MIN_DECIMALS as usize);
+    };
+    let lead = if s > 0.0 { s.log10().floor() as i32 } else { 0 };
+    let d = (1 - lead).clamp(SIGMA_MIN_DECIMALS, SIGMA_MAX_DECIMALS) as usize;
+    format!("{value:.d$} ± {s:.d$}")
+}
+
+/// A row's agreement mark: `yes`, `no`, or `-` without a sigma.
+pub fn agreement_mark(within: Option<bool>) -> &'static str {
+    match within {
+        Some(true) => "yes",
+        Some(false) => "no",
+        None => "-",
+    }
+}
+
+/// The summary sentence of the sigma test, when any row has a sigma.
+pub fn describe_agreement(c: &Comparison) -> Option<String> {
+    c.sigma_agreement.map(|a| {
+        format!(
+            "The simulation lies within {AGREEMENT_SIGMAS}σ of the measurement at {} of the {} rows with a measurement uncertainty.",
+            a.within, a.rows
+        )
+    })
+}
+
+/// What σ is and what the within-2σ test leaves out.
+pub const SIGMA_NOTE: &str = "σ: the measurement's standard uncertainty, propagated from the pixel sigma by `track` (first order); the within-2σ test uses the measurement's uncertainty only, not any uncertainty of the model or its inputs.";
+
 /// The thesis-style table with final rows, summary and models.
 pub fn markdown(run: &CompareRun) -> String {
     let c = &run.comparison;
     let thesis = c.rows.iter().any(|r| r.thesis_m.is_some());
     let band = c.rows.iter().any(|r| r.band_m.is_some());
-    let mut s = format!("## {}\n\n| time (s) | experimental (m) |", run.name);
+    let sigma = c.sigma_agreement.is_some();
+    let mut s = format!(
+        "## {}\n\n| time (s) | {} |",
+        run.name,
+        if sigma {
+            "experimental ± 1σ (m)"
+        } else {
+            "experimental (m)"
+        }
+    );
     if thesis {
         s.push_str(" thesis numerical (m) | thesis % diff |");
     }
     s.push_str(" debristrack (m) | % diff |");
+    if sigma {
+        let _ = write!(s, " within {AGREEMENT_SIGMAS}σ |");
+    }
     if band {
         s.push_str(" 5-95 % band (m) |");
     }
     s.push('\n');
-    let cols = 4 + if thesis { 2 } else { 0 } + usize::from(band);
+    let cols = 4 + if thesis { 2 } else { 0 } + usize::from(band) + usize::from(sigma);
     s.push_str(&"|---".repeat(cols));
     s.push_str("|\n");
     for r in &c.rows {
-        let _ = write!(s, "| {:.3} | {:.3} |", r.time_s, r.experimental_m);
+        let _ = write!(
+            s,
+            "| {:.3} | {} |",
+            r.time_s,
+            format_with_sigma(r.experimental_m, r.sigma_m)
+        );
         if thesis {
             let _ = write!(
                 s,
@@ -40,6 +97,9 @@ pub fn markdown(run: &CompareRun) -> String {
         }
         let mark = if r.simulated_landed { " (landed)" } else { "" };
         let _ = write!(s, " {:.3}{mark} | {:+.1} |", r.numerical_m, r.percent);
+        if sigma {
+            let _ = write!(s, " {} |", agreement_mark(r.within_sigmas));
+        }
         if band {
             match r.band_m {
                 Some(b) => {
@@ -101,7 +161,14 @@ pub fn markdown(run: &CompareRun) -> String {
             cov * 100.0
         );
     }
-    s.push_str("\n% diff = 100 (numerical - experimental) / experimental. Final time: experiment's last observed frame; simulation's ground impact (or time limit). Final velocity: distance between the last two frames times the frame rate.\n\nInputs:\n");
+    if let Some(a) = describe_agreement(c) {
+        let _ = writeln!(s, "{a}");
+    }
+    s.push_str("\n% diff = 100 (numerical - experimental) / experimental. Final time: experiment's last observed frame; simulation's ground impact (or time limit). Final velocity: distance between the last two frames times the frame rate.");
+    if sigma {
+        let _ = write!(s, " {SIGMA_NOTE}");
+    }
+    s.push_str("\n\nInputs:\n");
     for l in &run.inputs {
         let _ = writeln!(s, "- {l}");
     }
@@ -112,7 +179,7 @@ pub fn markdown(run: &CompareRun) -> String {
     s
 }
 
-/// One comparison row as written to CSV. The thesis and band columns are
+/// One comparison row as written to CSV. The thesis, band and sigma columns are
 /// left out (outer `None`) when no row has them, and empty (inner `None`)
 /// on a row without them.
 #[derive(Serialize)]
@@ -128,6 +195,10 @@ struct CompareCsvRow {
     thesis_percent_difference: Option<Option<Fixed<4>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     band_m: Option<[Option<Fixed<6>>; 5]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    experimental_sigma_radial_location_m: Option<Option<Fixed<7>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    within_2_sigma: Option<Option<u8>>,
 }
 
 /// One CSV row per experimental time.
@@ -157,6 +228,10 @@ pub fn csv(run: &CompareRun) -> String {
             "band_p95_m",
         ]);
     }
+    let sigma = c.sigma_agreement.is_some();
+    if sigma {
+        columns.extend(["experimental_sigma_radial_location_m", "within_2_sigma"]);
+    }
     let rows = c.rows.iter().map(|r| CompareCsvRow {
         time_s: Fixed(r.time_s),
         experimental_radial_location_m: Fixed(r.experimental_m),
@@ -166,6 +241,8 @@ pub fn csv(run: &CompareRun) -> String {
         thesis_numerical_radial_location_m: thesis.then(|| r.thesis_m.map(Fixed)),
         thesis_percent_difference: thesis.then(|| r.thesis_percent.map(Fixed)),
         band_m: band.then(|| r.band_m.map_or([None; 5], |b| b.map(|v| Some(Fixed(v))))),
+        experimental_sigma_radial_location_m: sigma.then(|| r.sigma_m.map(Fixed)),
+        within_2_sigma: sigma.then(|| r.within_sigmas.map(u8::from)),
     });
     let mut out = Vec::new();
     // Writing to memory cannot fail, and every field is ASCII.
@@ -188,6 +265,8 @@ pub fn json(run: &CompareRun) -> String {
                 "thesis_numerical_radial_location_m": r.thesis_m,
                 "thesis_percent_difference": r.thesis_percent,
                 "band_m": r.band_m,
+                "experimental_sigma_radial_location_m": r.sigma_m,
+                "within_2_sigma": r.within_sigmas,
                 "simulated_landed": r.simulated_landed,
             })
         })
@@ -203,6 +282,9 @@ pub fn json(run: &CompareRun) -> String {
         "rms_error_m": c.rms_m,
         "thesis_mean_abs_percent_difference": c.thesis_mean_abs_percent,
         "band_coverage": c.band_coverage,
+        "rows_with_sigma": c.sigma_agreement.map(|a| a.rows),
+        "rows_within_2_sigma": c.sigma_agreement.map(|a| a.within),
+        "sigma_note": c.sigma_agreement.map(|_| SIGMA_NOTE),
         "rows_after_landing": c.rows_after_landing,
         "rows_beyond_simulation": c.rows_beyond_simulation,
         "inputs": run.inputs,

@@ -26,7 +26,10 @@ use thiserror::Error;
 
 pub use experiment::{read_experiment, Experiment};
 pub use run::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
-pub use table::{compare, Comparison, ComparisonRow, FinalFigure, MeasuredFinals, SimulatedPath};
+pub use table::{
+    compare, Comparison, ComparisonRow, FinalFigure, MeasuredFinals, SigmaAgreement, SimulatedPath,
+    AGREEMENT_SIGMAS,
+};
 
 /// Why a comparison cannot be made.
 #[derive(Debug, Error)]

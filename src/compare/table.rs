@@ -6,11 +6,21 @@
 //! stays at its impact point (as in `fit`): a model that lands early pays
 //! for every row it misses instead of dropping them. Only a simulation cut
 //! by its time limit before the experiment ends leaves rows uncompared.
+//!
+//! Where the experiment carries standard uncertainties of its radial
+//! locations, each such row says whether the simulation lies within
+//! [`AGREEMENT_SIGMAS`] of them: a test against the measurement's own
+//! uncertainty only (no model uncertainty is included).
 
 use super::{CompareError, Experiment};
 use crate::interp::{eval_hermite_basis, find_bracket, interpolate_hermite};
 use crate::sim::{EnsembleSummary, Sample};
 use crate::Vec3;
+
+/// How many standard uncertainties of the measurement a simulated radial
+/// location may lie from the experimental one and still agree with it (2:
+/// about 95 % of a normal error; the report's error bars span the same).
+pub const AGREEMENT_SIGMAS: f64 = 2.0;
 
 /// A simulated trajectory, as sampled.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -78,6 +88,12 @@ pub struct ComparisonRow {
     pub thesis_percent: Option<f64>,
     /// Ensemble 5/25/50/75/95 % radial locations, m.
     pub band_m: Option<[f64; 5]>,
+    /// Standard uncertainty of the experimental radial location, m, when
+    /// the experiment has one for this row.
+    pub sigma_m: Option<f64>,
+    /// Whether `|numerical - experimental| <= AGREEMENT_SIGMAS * sigma_m`
+    /// (`None` without a sigma).
+    pub within_sigmas: Option<bool>,
     /// The simulated object had landed by this time and is held at its
     /// impact point.
     pub simulated_landed: bool,
@@ -146,6 +162,20 @@ pub struct Comparison {
     pub thesis_mean_abs_percent: Option<f64>,
     /// Share of experimental points inside the 5-95 % band.
     pub band_coverage: Option<f64>,
+    /// Rows with a measurement sigma, and how many of them have the
+    /// simulation within [`AGREEMENT_SIGMAS`] of the measurement (`None`
+    /// when no row has a sigma).
+    pub sigma_agreement: Option<SigmaAgreement>,
+}
+
+/// The simulation against the measurement's uncertainty, over the rows that
+/// have one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SigmaAgreement {
+    /// Rows with the simulation within [`AGREEMENT_SIGMAS`] of the measurement.
+    pub within: usize,
+    /// Rows with a measurement sigma.
+    pub rows: usize,
 }
 
 fn pct(numerical: f64, experimental: f64) -> f64 {
@@ -180,6 +210,7 @@ pub fn compare(
             .as_ref()
             .and_then(|v| v.get(k).copied())
             .filter(|v| v.is_finite());
+        let sigma_m = exp.sigma_radial_at(k);
         rows.push(ComparisonRow {
             time_s: t,
             experimental_m: e,
@@ -188,6 +219,8 @@ pub fn compare(
             thesis_m,
             thesis_percent: thesis_m.map(|v| pct(v, e)),
             band_m: band.and_then(|b| b.quantiles.get(k).map(|q| q[0])),
+            sigma_m,
+            within_sigmas: sigma_m.map(|s| (n - e).abs() <= AGREEMENT_SIGMAS * s),
             simulated_landed: landed,
         });
     }
@@ -213,6 +246,13 @@ pub fn compare(
             .count();
         inside as f64 / m
     });
+    let sigma_agreement = rows
+        .iter()
+        .any(|r| r.within_sigmas.is_some())
+        .then(|| SigmaAgreement {
+            within: rows.iter().filter(|r| r.within_sigmas == Some(true)).count(),
+            rows: rows.iter().filter(|r| r.within_sigmas.is_some()).count(),
+        });
     let after = rows.iter().filter(|r| r.simulated_landed).count();
     let exp_end = exp.times_s.last().copied().unwrap_or(0.0);
     let sim_speed = sim.velocities_mps.last().map_or(0.0, |v| v.norm());
@@ -237,6 +277,7 @@ pub fn compare(
         rms_m,
         thesis_mean_abs_percent,
         band_coverage,
+        sigma_agreement,
     };
     check_finite(&c)?;
     Ok(c)
@@ -310,6 +351,8 @@ mod tests {
             radial_m: vec![1.1, 1.0, 1.2, 1.3],
             positions_m: None,
             thesis_m: Some(vec![1.1, 1.05, f64::NAN, 1.2]),
+            sigma_radial_m: None,
+            sigma_xyz_m: None,
         };
         let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
         assert_eq!(c.rows.len(), 4);
@@ -356,5 +399,40 @@ mod tests {
             100.0 * (r1.numerical_m - 1.0) / 1.0,
             epsilon = 1e-12
         );
+    }
+
+    #[test]
+    fn rows_with_a_sigma_say_whether_the_simulation_is_within_two() {
+        // The simulation sits at radial location 1.0 m throughout.
+        let mut sim = SimulatedPath::default();
+        for k in 0..=10 {
+            sim.times_s.push(f64::from(k) * 0.1);
+            sim.positions_m.push(Vec3::new(0.6, 0.0, 0.8));
+            sim.velocities_mps.push(Vec3::zeros());
+        }
+        let exp = Experiment {
+            source: "e.csv".into(),
+            times_s: vec![0.0, 0.1, 0.2, 0.3],
+            radial_m: vec![1.01, 1.03, 0.99, 1.2],
+            positions_m: None,
+            thesis_m: None,
+            // 0.01 off with 2 sigma 0.012 (in); 0.03 off with 2 sigma 0.02
+            // (out); no sigma; 0.2 off with 2 sigma 0.4 (in).
+            sigma_radial_m: Some(vec![0.006, 0.01, f64::NAN, 0.2]),
+            sigma_xyz_m: None,
+        };
+        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
+        let within: Vec<Option<bool>> = c.rows.iter().map(|r| r.within_sigmas).collect();
+        assert_eq!(within, [Some(true), Some(false), None, Some(true)]);
+        assert_eq!(c.rows[2].sigma_m, None);
+        assert_relative_eq!(c.rows[3].sigma_m.unwrap(), 0.2);
+        assert_eq!(c.sigma_agreement, Some(SigmaAgreement { within: 2, rows: 3 }));
+        let bare = Experiment {
+            sigma_radial_m: None,
+            ..exp
+        };
+        let c = compare(&bare, &sim, None, MeasuredFinals::default()).unwrap();
+        assert_eq!(c.sigma_agreement, None);
+        assert!(c.rows.iter().all(|r| r.within_sigmas.is_none()));
     }
 }

@@ -48,6 +48,8 @@ pub fn synthetic_problem(starts: &[(f64, f64)], free: &[&str]) -> Result<Problem
                 positions_m: Some(vec![Vec3::zeros(); times.len()]),
                 times_s: times,
                 thesis_m: None,
+                sigma_radial_m: None,
+                sigma_xyz_m: None,
             },
             object: o,
             start: StartSpec::new(&o, r0, h0, 0.0).map_err(|e| FitError::Param {

@@ -70,6 +70,8 @@ pub(super) fn item(name: &str, with_band: bool) -> ReportItem {
         radial_m: vec![0.41, 0.44, 0.47, 0.5, 0.55],
         positions_m: None,
         thesis_m: Some(vec![0.41, 0.43, f64::NAN, 0.49, 0.5]),
+        sigma_radial_m: None,
+        sigma_xyz_m: None,
     };
     let simulated = sim_path();
     let band = with_band.then(|| band(&times));
