@@ -43,6 +43,15 @@ pub enum Format {
 /// off the frames). With
 /// --ensemble N the 5-95 % band and the share of experimental points inside
 /// it are added.
+///
+/// Uncertainties: a track from `track --pixel-sigma` (or a series with
+/// sigma_radial_location_mm or sigma_radial_location_m) carries the
+/// measurement's standard uncertainty sigma. The table then shows each
+/// experimental value ± 1σ and whether the simulation lies within 2σ of it
+/// (CSV columns experimental_sigma_radial_location_m and within_2_sigma,
+/// 1/0, empty where a row has no sigma), and the summary counts those rows.
+/// The test uses the measurement's uncertainty only, not the model's. A
+/// negative sigma is refused (exit 2).
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  debristrack compare --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml\n  debristrack compare --experiment hanging-track.csv --object sphere --diameter 25.4mm --mass 0.19g --format json\n  debristrack compare --experiment samples/thesis/test2.csv --case samples/thesis/test2.toml --ensemble 1000 --seed 7"

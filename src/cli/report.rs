@@ -19,6 +19,14 @@ use std::path::{Path, PathBuf};
 /// DIR/report.md, DIR/summary.csv and, per experiment, the CSVs behind every
 /// plot. With --ensemble N the plots show the 5-95 % and 25-75 % bands.
 ///
+/// A track written with `track --pixel-sigma` carries the propagated
+/// (first-order) uncertainties sigma_x_mm, sigma_y_mm, sigma_z_mm and
+/// sigma_radial_location_mm: the plots then draw error bars of ±2σ on the
+/// experimental points (radial location, height, plan view), the table shows
+/// each experimental value ± 1σ and whether the simulation lies within 2σ of
+/// it (the measurement's uncertainty only, no model uncertainty). Without
+/// sigmas the plots have no bars.
+///
 /// The folder is written under a temporary name and renamed into place. An
 /// existing report is replaced only with --force; a folder that is not a
 /// report, or an existing file, is never replaced (exit 2). The page's path
@@ -216,6 +224,9 @@ pub fn run(a: Args) -> Result<()> {
             c.band_coverage.map_or(String::new(), |b| format!(
                 ", {:.0} % inside the 5-95 % band",
                 b * 100.0
+            )) + &c.sigma_agreement.map_or(String::new(), |a| format!(
+                ", {} of {} rows within 2σ of the measurement",
+                a.within, a.rows
             ))
         );
     }

@@ -63,15 +63,24 @@ fn simulation_csv(item: &ReportItem) -> String {
     t
 }
 
+/// The experiment's points; the sigma columns (standard uncertainties, m)
+/// follow only when the experiment has them.
 fn experiment_csv(item: &ReportItem) -> String {
     let e = &item.experiment;
     let mut t = String::from(
-        "time_s,radial_location_m,x_m,y_m,z_m,radius_m,thesis_numerical_radial_location_m\n",
+        "time_s,radial_location_m,x_m,y_m,z_m,radius_m,thesis_numerical_radial_location_m",
     );
+    if e.sigma_radial_m.is_some() {
+        t.push_str(",sigma_radial_location_m");
+    }
+    if e.sigma_xyz_m.is_some() {
+        t.push_str(",sigma_x_m,sigma_y_m,sigma_z_m");
+    }
+    t.push('\n');
     for (k, (time, radial)) in e.times_s.iter().zip(&e.radial_m).enumerate() {
         let p = e.positions_m.as_ref().and_then(|p| p.get(k).copied());
         let th = e.thesis_m.as_ref().and_then(|v| v.get(k).copied());
-        let _ = writeln!(
+        let _ = write!(
             t,
             "{time:.6},{},{},{},{},{},{}",
             cell(Some(*radial), 6),
@@ -81,6 +90,16 @@ fn experiment_csv(item: &ReportItem) -> String {
             cell(p.map(|p| p[0].hypot(p[1])), 6),
             cell(th, 6),
         );
+        if let Some(s) = &e.sigma_radial_m {
+            let _ = write!(t, ",{}", cell(s.get(k).copied(), 7));
+        }
+        if let Some(s) = &e.sigma_xyz_m {
+            let s = s.get(k).copied();
+            for axis in 0..3 {
+                let _ = write!(t, ",{}", cell(s.map(|s| s[axis]), 7));
+            }
+        }
+        t.push('\n');
     }
     t
 }

@@ -6,7 +6,8 @@
 use super::markdown::{opt, opt_pct};
 use super::plots::Figure;
 use super::{ReportItem, MARKDOWN_FILE, SUMMARY_FILE};
-use crate::compare::FinalFigure;
+use crate::compare::format::{agreement_mark, describe_agreement, format_with_sigma, SIGMA_NOTE};
+use crate::compare::{FinalFigure, AGREEMENT_SIGMAS};
 use std::fmt::Write as _;
 
 const STYLE: &str = "
@@ -109,6 +110,12 @@ fn cards(it: &ReportItem) -> String {
             "the study's mean |% diff|, same rows".into(),
         ));
     }
+    if let Some(a) = c.sigma_agreement {
+        v.push((
+            format!("{} / {}", a.within, a.rows),
+            format!("rows with the simulation within {AGREEMENT_SIGMAS}σ of the measurement"),
+        ));
+    }
     if let Some(b) = c.band_coverage {
         v.push((
             format!("{:.0} %", b * 100.0),
@@ -156,11 +163,23 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
     let c = &it.comparison;
     let thesis = c.rows.iter().any(|r| r.thesis_m.is_some());
     let band = c.rows.iter().any(|r| r.band_m.is_some());
-    let mut s = format!("<table class=\"comparison\" id=\"{}-table\"><thead><tr><th>time (s)</th><th>experimental (m)</th>", escape(slug));
+    let sigma = c.sigma_agreement.is_some();
+    let mut s = format!(
+        "<table class=\"comparison\" id=\"{}-table\"><thead><tr><th>time (s)</th><th>{}</th>",
+        escape(slug),
+        if sigma {
+            "experimental ± 1σ (m)"
+        } else {
+            "experimental (m)"
+        }
+    );
     if thesis {
         s.push_str("<th>study's numerical (m)</th><th>study's % diff</th>");
     }
     s.push_str("<th>debristrack (m)</th><th>% diff</th>");
+    if sigma {
+        let _ = write!(s, "<th>within {AGREEMENT_SIGMAS}σ</th>");
+    }
     if band {
         s.push_str(
             "<th>ensemble 5 % (m)</th><th>25 %</th><th>median</th><th>75 %</th><th>95 %</th>",
@@ -173,7 +192,13 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
             "<tr class=\"cmp-row\" data-time=\"{:.3}\">{}{}",
             r.time_s,
             num(r.time_s, 3),
-            num(r.experimental_m, 3)
+            match r.sigma_m {
+                Some(_) => format!(
+                    "<td class=\"num\">{}</td>",
+                    escape(&format_with_sigma(r.experimental_m, r.sigma_m))
+                ),
+                None => num(r.experimental_m, 3),
+            }
         );
         if thesis {
             let _ = write!(
@@ -192,6 +217,9 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
             );
         } else {
             let _ = write!(s, "{}{}", num(r.numerical_m, 3), pct(Some(r.percent)));
+        }
+        if sigma {
+            let _ = write!(s, "<td>{}</td>", agreement_mark(r.within_sigmas));
         }
         if band {
             for j in 0..5 {
@@ -222,6 +250,14 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
             s,
             "<p class=\"note\">{} experimental point(s) come after the simulation's time limit and are not compared.</p>",
             c.rows_beyond_simulation
+        );
+    }
+    if let Some(a) = describe_agreement(c) {
+        let _ = writeln!(
+            s,
+            "<p class=\"note sigma\">{} {} The plots' error bars span the same ±{AGREEMENT_SIGMAS}σ.</p>",
+            escape(&a),
+            escape(SIGMA_NOTE)
         );
     }
     s

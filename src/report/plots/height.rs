@@ -1,7 +1,9 @@
 //! Height above the floor against time: the simulation, the experiment
 //! (tracks only; a bare radial-location series has no height) and the
-//! ensemble's height bands.
+//! ensemble's height bands; error bars z ± sigma_z when the track has
+//! sigmas ([`super::bars`]).
 
+use super::bars::{bar_ends, bar_note, draw_vertical_bars, position_bars};
 use super::radial::{band_points, draw_bands, time_span};
 use super::{
     chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite, legend,
@@ -31,8 +33,10 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         ),
         None => Vec::new(),
     };
+    let bars = position_bars(item, 2, |t, _| t);
     let mut all: Vec<(f64, f64)> = band_points(item, HEIGHT);
     all.extend(exp.iter().chain(&sim));
+    all.extend(bar_ends(&bars));
     let y = span(all.iter().map(|p| p.1), Some(0.0));
     let x = time_span(item);
     let corner = emptiest_corner(&all, x, y);
@@ -46,6 +50,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .map_err(plot_err(WHAT))?;
         draw_bands(&mut chart, item, HEIGHT, WHAT)?;
         draw_simulation(&mut chart, sim, WHAT)?;
+        draw_vertical_bars(&mut chart, &bars, true, WHAT)?;
         draw_experiment(&mut chart, &exp, WHAT)?;
         legend(&mut chart, WHAT, corner)
     })?;
@@ -63,7 +68,8 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         title: "Height against time".into(),
         svg,
         caption: format!(
-            "Height of the object's centre above the floor (grey line: the floor).{note}"
+            "Height of the object's centre above the floor (grey line: the floor).{note}{}",
+            bar_note(!bars.is_empty())
         ),
         data,
     })

@@ -5,6 +5,7 @@
 //! estimates text extents), so no font file is read here. Plot titles and
 //! captions are HTML around the SVG, not part of it.
 
+mod bars;
 mod height;
 mod plan;
 mod radial;

@@ -1,7 +1,9 @@
 //! Plan view (x-y, seen from above) with equal axis scales: the simulated
 //! path, the experimental path (tracks only), the start, the vortex axis
-//! and the core radius as a circle.
+//! and the core radius as a circle; error bars x ± sigma_x and y ± sigma_y
+//! when the track has sigmas ([`super::bars`]).
 
+use super::bars::{bar_note, draw_horizontal_bars, draw_vertical_bars, position_bars, Bar};
 use super::{
     chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite, legend,
     list_path_data_and_note, plot_err, span, svg, Figure, CIRCLE_SEGMENTS, CORE_COLOUR,
@@ -53,11 +55,20 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         None
     };
     let core = rc.map(circle).unwrap_or_default();
+    // Upright bars on y at x, lying bars on x at y.
+    let y_bars = position_bars(item, 1, |_, p| p[0]);
+    let x_bars = position_bars(item, 0, |_, p| p[1]);
+    let ends: Vec<(f64, f64)> = y_bars
+        .iter()
+        .flat_map(|b: &Bar| [(b.0, b.1), (b.0, b.3)])
+        .chain(x_bars.iter().flat_map(|b| [(b.1, b.0), (b.3, b.0)]))
+        .collect();
     let start = item.start.position_m();
     let all = || {
         exp.iter()
             .chain(&sim)
             .chain(&core)
+            .chain(&ends)
             .copied()
             .chain([(0.0, 0.0), (start[0], start[1])])
     };
@@ -94,6 +105,8 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
             .label("vortex axis")
             .legend(|(x, y)| Cross::new((x + 10, y), 5, GUIDE_COLOUR.stroke_width(2)));
         draw_simulation(&mut chart, sim, WHAT)?;
+        draw_vertical_bars(&mut chart, &y_bars, true, WHAT)?;
+        draw_horizontal_bars(&mut chart, &x_bars, WHAT)?;
         draw_experiment(&mut chart, &exp, WHAT)?;
         chart
             .draw_series(std::iter::once(TriangleMarker::new(
@@ -112,7 +125,8 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         title: "Plan view (x-y, from above)".into(),
         svg,
         caption: format!(
-            "Vortex frame seen from above, equal scales; the dashed circle is the core radius (radius of peak tangential wind).{note}"
+            "Vortex frame seen from above, equal scales; the dashed circle is the core radius (radius of peak tangential wind).{note}{}",
+            bar_note(!y_bars.is_empty())
         ),
         data,
     })

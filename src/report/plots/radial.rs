@@ -1,7 +1,9 @@
 //! Radial location (distance from the vortex origin) against time: the
 //! experimental points, the simulation line, the study's numerical column
-//! and the ensemble's 5-95 % and 25-75 % bands with its median.
+//! and the ensemble's 5-95 % and 25-75 % bands with its median; error bars
+//! on the experimental points when the experiment has sigmas ([`super::bars`]).
 
+use super::bars::{bar_ends, bar_note, draw_vertical_bars, radial_bars};
 use super::{
     band_polygon, chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite,
     legend, plot_err, span, svg, Chart2d, Figure, BAND_INNER_ALPHA, BAND_OUTER_ALPHA, PLOT_SIZE,
@@ -106,8 +108,10 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         ),
         None => Vec::new(),
     };
+    let bars = radial_bars(item);
     let mut all: Vec<(f64, f64)> = band_points(item, RADIAL);
     all.extend(exp.iter().chain(&sim).chain(&thesis));
+    all.extend(bar_ends(&bars));
     let y = span(all.iter().map(|p| p.1), Some(0.0));
     let x = time_span(item);
     let corner = emptiest_corner(&all, x, y);
@@ -128,6 +132,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
                     Cross::new((x + 10, y), POINT_SIZE + 1, THESIS_COLOUR.stroke_width(2))
                 });
         }
+        draw_vertical_bars(&mut chart, &bars, true, WHAT)?;
         draw_experiment(&mut chart, &exp, WHAT)?;
         legend(&mut chart, WHAT, corner)
     })?;
@@ -143,7 +148,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         id: format!("{slug}-radial"),
         title: "Radial location against time".into(),
         svg,
-        caption: "Distance from the vortex origin on the floor, sqrt(r² + z²), the quantity of the study's Tables 4.1-4.6. Points: experiment; line: simulation (interpolated between integrator steps); shaded: the turbulent ensemble's 5-95 % (light) and 25-75 % (dark) bands.".into(),
+        caption: format!("Distance from the vortex origin on the floor, sqrt(r² + z²), the quantity of the study's Tables 4.1-4.6. Points: experiment; line: simulation (interpolated between integrator steps); shaded: the turbulent ensemble's 5-95 % (light) and 25-75 % (dark) bands.{}", bar_note(!bars.is_empty())),
         data,
     })
 }
