@@ -263,3 +263,121 @@ fn measured_finals_replace_the_last_frame() {
         assert!(text(&o.stderr).contains("--final-time"), "{bad}");
     }
 }
+
+/// `track` on the bundled simulated flight (the study's Test 2 sphere) into
+/// `out`, with `extra` flags.
+fn track_simflight(out: &std::path::Path, extra: &[&str]) {
+    let s = "samples/simflight";
+    let f = |n: &str| format!("{s}/{n}");
+    let out = out.display().to_string();
+    let (rig, g1, g2, l1, l2) = (
+        f("rig.toml"),
+        f("grid1.csv"),
+        f("grid2.csv"),
+        f("log1.csv"),
+        f("log2.csv"),
+    );
+    let mut args = vec![
+        "track", "--rig", &rig, "--grid1", &g1, "--grid2", &g2, "--log1", &l1, "--log2", &l2,
+        "--sync1", "17", "--sync2", "42", "--quiet", "-o", &out,
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+}
+
+/// The column `name` of a CSV as numbers (empty cells as NaN).
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("{name}: {header:?}"));
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap_or(f64::NAN))
+        .collect()
+}
+
+#[test]
+fn a_track_with_pixel_sigma_gets_sigmas_and_error_bars() {
+    let d = tempfile::tempdir().unwrap();
+    let with = d.path().join("sigma-track.csv");
+    track_simflight(&with, &["--pixel-sigma", "0.3"]);
+    let exp = with.display().to_string();
+    let case = ["--case", "samples/thesis/test2.toml"];
+    let cmp = |exp: &str, format: &str| {
+        let o = run(&[
+            &["compare", "--experiment", &exp, "--format", format],
+            &case[..],
+        ]
+        .concat());
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        text(&o.stdout)
+    };
+    let csv = cmp(&exp, "csv");
+    let sigma = column(&csv, "experimental_sigma_radial_location_m");
+    assert!(sigma.iter().all(|s| *s > 0.0 && *s < 0.01), "{sigma:?}");
+    // The flag is exactly |numerical - experimental| <= 2 sigma.
+    let (e, n) = (
+        column(&csv, "experimental_radial_location_m"),
+        column(&csv, "numerical_radial_location_m"),
+    );
+    for (k, w) in column(&csv, "within_2_sigma").iter().enumerate() {
+        let inside = (n[k] - e[k]).abs() <= 2.0 * sigma[k];
+        assert_eq!(*w == 1.0, inside, "row {k}: {csv}");
+    }
+    let md = cmp(&exp, "md");
+    for needle in [
+        "experimental ± 1σ (m)",
+        " ± 0.00",
+        "within 2σ |",
+        "rows with a measurement uncertainty",
+        "measurement's uncertainty only",
+    ] {
+        assert!(md.contains(needle), "{needle} missing:\n{md}");
+    }
+    let v: serde_json::Value = serde_json::from_str(&cmp(&exp, "json")).unwrap();
+    assert_eq!(v["rows_with_sigma"].as_u64(), Some(sigma.len() as u64));
+    assert!(
+        v["rows"][0]["experimental_sigma_radial_location_m"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+    // The report draws the bars (lines in their own colour) and says why.
+    let out = d.path().join("rep").display().to_string();
+    let o = run(&[&["report", "--experiment", &exp, "--out", &out], &case[..]].concat());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let bar = "<line opacity=\"1\" stroke=\"#404040\"";
+    let html = fs::read_to_string(d.path().join("rep/index.html")).unwrap();
+    // Radial location and height: a bar per point; plan view: two.
+    assert_eq!(html.matches(bar).count(), 3 * 4 * sigma.len(), "bars");
+    assert!(
+        html.contains("measurement ±2σ")
+            && html.contains("propagated from the pixel sigma by `track`")
+    );
+    // Without --pixel-sigma the sigma columns are empty: no bars, no columns.
+    let without = d.path().join("track.csv");
+    track_simflight(&without, &[]);
+    let exp = without.display().to_string();
+    let csv = cmp(&exp, "csv");
+    assert!(!csv.contains("sigma"), "{csv}");
+    let out = d.path().join("rep0").display().to_string();
+    let o = run(&[&["report", "--experiment", &exp, "--out", &out], &case[..]].concat());
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let html = fs::read_to_string(d.path().join("rep0/index.html")).unwrap();
+    assert_eq!(html.matches(bar).count(), 0);
+    assert!(!html.contains("±2σ"));
+    // A negative sigma is refused at its line.
+    let text_with = fs::read_to_string(&with).unwrap();
+    let mut lines: Vec<String> = text_with.lines().map(String::from).collect();
+    lines[3] = format!("{},-0.5", lines[3].rsplit_once(',').unwrap().0);
+    let bad = d.path().join("bad.csv");
+    fs::write(&bad, lines.join("\n") + "\n").unwrap();
+    let bad = bad.display().to_string();
+    expect_2(
+        &[&["compare", "--experiment", &bad], &case[..]].concat(),
+        "bad.csv:4:",
+    );
+}

@@ -89,7 +89,11 @@ impl Experiment {
 
 /// Field `i` of the current row as a standard uncertainty in metres (`scale`
 /// converts the column's unit): NaN when empty, an error when negative.
-fn read_sigma<R: std::io::Read>(row: &CsvReader<R>, i: usize, scale: f64) -> Result<f64, CompareError> {
+fn read_sigma<R: std::io::Read>(
+    row: &CsvReader<R>,
+    i: usize,
+    scale: f64,
+) -> Result<f64, CompareError> {
     match row.opt_f64(i)? {
         None => Ok(f64::NAN),
         Some(v) if v < 0.0 => Err(crate::io::CsvError::Negative {
@@ -136,8 +140,12 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
     let idx: Vec<usize> = required.iter().map(|c| r.column(c).unwrap_or(0)).collect();
     let ti = r.column("thesis_numerical_radial_location_m");
     let sri = sigma_radial_col.and_then(|(c, scale)| r.column(c).map(|i| (i, scale)));
-    let sxi: Option<Vec<usize>> = sigma_xyz_cols
-        .then(|| SIGMA_XYZ_COLUMNS.iter().filter_map(|c| r.column(c)).collect());
+    let sxi: Option<Vec<usize>> = sigma_xyz_cols.then(|| {
+        SIGMA_XYZ_COLUMNS
+            .iter()
+            .filter_map(|c| r.column(c))
+            .collect()
+    });
     let mut sigma_radial = Vec::new();
     let mut sigma_xyz = Vec::new();
     let mut e = Experiment {
@@ -224,7 +232,8 @@ mod tests {
         read_experiment(&path)
     }
 
-    const TRACK: &str = "time_s,x_m,y_m,z_m,sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_radial_location_mm\n";
+    const TRACK: &str =
+        "time_s,x_m,y_m,z_m,sigma_x_mm,sigma_y_mm,sigma_z_mm,sigma_radial_location_mm\n";
 
     #[test]
     fn sigma_columns_are_read_in_metres_with_nan_for_empty_cells() {
@@ -241,8 +250,9 @@ mod tests {
         assert_relative_eq!(xyz[0], Vec3::new(0.5e-3, 1.5e-3, 0.4e-3), epsilon = 1e-15);
         assert!(xyz[1].iter().all(|v| v.is_nan()));
         // A bare series may carry the radial sigma in metres.
-        let s = read("time_s,radial_location_m,sigma_radial_location_m\n0,0.4,0.002\n1,0.5,0.003\n")
-            .unwrap();
+        let s =
+            read("time_s,radial_location_m,sigma_radial_location_m\n0,0.4,0.002\n1,0.5,0.003\n")
+                .unwrap();
         assert_eq!(s.sigma_radial_m, Some(vec![0.002, 0.003]));
         assert_eq!(s.sigma_xyz_m, None);
     }

@@ -302,3 +302,25 @@ pub fn final_label(what: &str, f: &super::FinalFigure) -> String {
         format!("{what}, from the frames")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_with_sigmas_share_the_sigmas_second_digit() {
+        assert_eq!(
+            format_with_sigma(0.473194, Some(0.0004565)),
+            "0.47319 ± 0.00046"
+        );
+        assert_eq!(format_with_sigma(0.8124, Some(0.0021)), "0.8124 ± 0.0021");
+        // Never coarser than a millimetre, never finer than a micrometre.
+        assert_eq!(format_with_sigma(0.8124, Some(0.05)), "0.812 ± 0.050");
+        assert_eq!(format_with_sigma(0.8124, Some(0.0)), "0.812 ± 0.000");
+        assert_eq!(format_with_sigma(0.8, Some(1e-9)), "0.800000 ± 0.000000");
+        assert_eq!(format_with_sigma(0.8124, None), "0.812");
+        assert_eq!(format_with_sigma(0.8124, Some(f64::NAN)), "0.812");
+        assert_eq!(agreement_mark(Some(true)), "yes");
+        assert_eq!(agreement_mark(None), "-");
+    }
+}

@@ -250,7 +250,10 @@ pub fn compare(
         .iter()
         .any(|r| r.within_sigmas.is_some())
         .then(|| SigmaAgreement {
-            within: rows.iter().filter(|r| r.within_sigmas == Some(true)).count(),
+            within: rows
+                .iter()
+                .filter(|r| r.within_sigmas == Some(true))
+                .count(),
             rows: rows.iter().filter(|r| r.within_sigmas.is_some()).count(),
         });
     let after = rows.iter().filter(|r| r.simulated_landed).count();
@@ -426,7 +429,10 @@ mod tests {
         assert_eq!(within, [Some(true), Some(false), None, Some(true)]);
         assert_eq!(c.rows[2].sigma_m, None);
         assert_relative_eq!(c.rows[3].sigma_m.unwrap(), 0.2);
-        assert_eq!(c.sigma_agreement, Some(SigmaAgreement { within: 2, rows: 3 }));
+        assert_eq!(
+            c.sigma_agreement,
+            Some(SigmaAgreement { within: 2, rows: 3 })
+        );
         let bare = Experiment {
             sigma_radial_m: None,
             ..exp

@@ -377,6 +377,59 @@ fn odd_data_draws_without_panicking() {
         .all(|f| f.svg.contains("<svg") && f.svg.contains("</svg>")));
 }
 
+/// The SVG opening of one error-bar line (its colour is the plots'
+/// `ERROR_BAR_COLOUR`, used by nothing else).
+const BAR_LINE: &str = "<line opacity=\"1\" stroke=\"#404040\"";
+
+#[test]
+fn error_bars_are_drawn_only_where_the_experiment_has_sigmas() {
+    let plain = flown();
+    let lines = |it: &ReportItem| -> Vec<usize> {
+        let figs = render_all(it, "flown").expect("plots");
+        assert_eq!(
+            figs.iter().filter(|f| f.caption.contains("Bars:")).count(),
+            if it.experiment.sigma_radial_m.is_some() {
+                3
+            } else {
+                0
+            }
+        );
+        figs.iter()
+            .map(|f| f.svg.matches(BAR_LINE).count())
+            .collect()
+    };
+    assert_eq!(lines(&plain), [0, 0, 0, 0], "no sigmas, no bars");
+    let n = plain.experiment.times_s.len();
+    let mut it = plain.clone();
+    let mut radial = vec![0.004; n];
+    radial[2] = f64::NAN; // a row without a sigma gets no bar
+    it.experiment.sigma_radial_m = Some(radial);
+    it.experiment.sigma_xyz_m = Some(vec![Vec3::new(0.003, 0.006, 0.002); n]);
+    // Three lines a bar (stem and two caps): radial location (one sigma
+    // missing), height, plan view (x and y); none in the 3D view.
+    assert_eq!(lines(&it), [3 * (n - 1), 3 * n, 6 * n, 0]);
+    let figs = render_all(&it, "flown").expect("plots");
+    for f in &figs[..3] {
+        assert!(f.svg.contains("measurement ±2σ"), "legend in {}", f.id);
+    }
+    let csvs = csv::item_csvs(&it);
+    let exp = &csvs
+        .iter()
+        .find(|(n, _)| *n == csv::EXPERIMENT_CSV)
+        .expect("csv")
+        .1;
+    assert!(exp
+        .lines()
+        .next()
+        .is_some_and(|h| h.ends_with(",sigma_radial_location_m,sigma_x_m,sigma_y_m,sigma_z_m")));
+    assert!(
+        exp.lines()
+            .nth(1)
+            .is_some_and(|l| l.ends_with(",0.0040000,0.0030000,0.0060000,0.0020000")),
+        "{exp}"
+    );
+}
+
 #[test]
 fn legends_go_to_the_emptiest_corner() {
     let pts: Vec<(f64, f64)> = (0..10)

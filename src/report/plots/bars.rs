@@ -88,9 +88,7 @@ pub(crate) fn position_bars(
 
 /// Both ends of every bar as (key, end) points, for the axis ranges.
 pub(crate) fn bar_ends(bars: &[Bar]) -> Vec<(f64, f64)> {
-    bars.iter()
-        .flat_map(|b| [(b.0, b.1), (b.0, b.3)])
-        .collect()
+    bars.iter().flat_map(|b| [(b.0, b.1), (b.0, b.3)]).collect()
 }
 
 /// Draw `bars` upright (value on the y axis), with the legend entry when
@@ -114,7 +112,10 @@ pub(crate) fn draw_vertical_bars(
     if labelled {
         series.label(bar_label()).legend(move |(x, y)| {
             PathElement::new(
-                vec![(x + 10, y - LEGEND_BAR_HALF_PX), (x + 10, y + LEGEND_BAR_HALF_PX)],
+                vec![
+                    (x + 10, y - LEGEND_BAR_HALF_PX),
+                    (x + 10, y + LEGEND_BAR_HALF_PX),
+                ],
                 style,
             )
         });
