@@ -308,7 +308,7 @@ fn a_track_with_pixel_sigma_gets_sigmas_and_error_bars() {
     let case = ["--case", "samples/thesis/test2.toml"];
     let cmp = |exp: &str, format: &str| {
         let o = run(&[
-            &["compare", "--experiment", &exp, "--format", format],
+            &["compare", "--experiment", exp, "--format", format],
             &case[..],
         ]
         .concat());
