@@ -20,6 +20,7 @@ use crate::Vec3;
 /// How many standard uncertainties of the measurement a simulated radial
 /// location may lie from the experimental one and still agree with it (2:
 /// about 95 % of a normal error; the report's error bars span the same).
+/// The CSV/JSON field `within_2_sigma` is named after this value.
 pub const AGREEMENT_SIGMAS: f64 = 2.0;
 
 /// A simulated trajectory, as sampled.
