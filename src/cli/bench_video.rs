@@ -78,12 +78,15 @@ fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
 
 /// Largest |du|, |dv| between two runs, or None when their frames differ.
 fn largest_gap(a: &ObjectRun, b: &ObjectRun) -> Option<f64> {
-    let frames = |r: &ObjectRun| r.hits.iter().map(|h| h.0).collect::<Vec<_>>();
+    let frames = |r: &ObjectRun| r.hits.iter().map(|h| h.frame).collect::<Vec<_>>();
     (frames(a) == frames(b)).then(|| {
         a.hits
             .iter()
             .zip(&b.hits)
-            .map(|(p, q)| (p.1[0] - q.1[0]).abs().max((p.1[1] - q.1[1]).abs()))
+            .map(|(p, q)| {
+                let ([pu, pv], [qu, qv]) = (p.uv_px, q.uv_px);
+                (pu - qu).abs().max((pv - qv).abs())
+            })
             .fold(0.0, f64::max)
     })
 }

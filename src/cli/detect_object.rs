@@ -5,7 +5,8 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions, Roi,
+    find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions, ObjectPoint,
+    Roi,
     DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
@@ -35,7 +36,13 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 /// with two candidates leave no row and are listed on stderr with the
 /// reason; an unreadable frame is reported and skipped unless --strict.
 /// Keep the sync light out of the search with --exclude (or --roi).
-/// Output: the pixel log frame,u_px,v_px.
+/// Output: the pixel log frame,u_px,v_px,sigma_px. sigma_px is each
+/// centroid's standard uncertainty per axis from image noise: the noise of
+/// frame - background (1.4826 x its MAD over the search region, at least
+/// 1/sqrt(12) gray level for 8-bit rounding) propagated through the
+/// centroid weights, one value for u and v (sqrt((var_u + var_v)/2)). It
+/// leaves out systematic errors (motion blur, a partly hidden object).
+/// track uses it as the pixel sigma when --pixel-sigma is not given.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  debristrack detect-object --frames samples/rendered/frames1 -o log1.csv\n  debristrack detect-object --frames camera1.mp4 --first-frame 12 --exclude 0,0,30,30 -o log1.csv"
@@ -161,14 +168,14 @@ fn progress_bar(len: usize) -> ProgressBar {
 fn write_overlays(
     dir: &std::path::Path,
     frames: &FrameSource,
-    hits: &[(i64, [f64; 2])],
+    hits: &[ObjectPoint],
 ) -> Result<()> {
-    let wanted: Vec<i64> = hits.iter().map(|h| h.0).collect();
+    let wanted: Vec<i64> = hits.iter().map(|h| h.frame).collect();
     frames.for_frames(&wanted, |frame, gray| -> Result<()> {
-        let Ok(i) = hits.binary_search_by_key(&frame, |h| h.0) else {
+        let Ok(i) = hits.binary_search_by_key(&frame, |h| h.frame) else {
             return Ok(());
         };
-        let [u, v] = hits[i].1;
+        let [u, v] = hits[i].uv_px;
         let rgb = debristrack::detect::frames::draw_hit_overlay(gray, [u, v]);
         let mut bytes = Vec::new();
         rgb.write_to(
@@ -234,7 +241,15 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     let obs: Vec<PixelObs> = run
         .hits
         .iter()
-        .map(|&(frame, uv)| PixelObs::from((frame, c.from_corner(uv))))
+        .map(|&p| {
+            // The convention shifts u and v; sigma_px, a length, stays.
+            let [u_px, v_px] = c.from_corner(p.uv_px);
+            PixelObs {
+                u_px,
+                v_px,
+                ..PixelObs::from(p)
+            }
+        })
         .collect();
     // Overlays first, the log last, and the overlay folder kept only when
     // both are written: a failure leaves neither.

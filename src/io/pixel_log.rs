@@ -7,6 +7,8 @@
 //! convention the rest of the pipeline uses. An optional `sigma_px` column
 //! (written by `detect-object`) gives each centroid's standard uncertainty
 //! per axis, px; it must not be negative, and an empty field means unknown.
+//! The writer adds that column when some observation carries a sigma, and
+//! leaves it out otherwise (synthetic truth, imported logs).
 
 use super::bounded::BoundedRead;
 use super::csv::{CsvError, CsvReader, Finite};
@@ -56,6 +58,15 @@ struct ObsOut {
     frame: i64,
     u_px: Fixed<4>,
     v_px: Fixed<4>,
+}
+
+/// One pixel-log row with its uncertainty, as written.
+#[derive(Serialize)]
+struct ObsSigmaOut {
+    frame: i64,
+    u_px: Fixed<4>,
+    v_px: Fixed<4>,
+    sigma_px: Option<Fixed<4>>,
 }
 
 /// A streaming pixel-log reader.
@@ -162,14 +173,36 @@ impl<R: Read> PixelLogReader<R> {
     }
 }
 
-/// Write a pixel log with the contract header.
+/// Write a pixel log with the contract header, plus the [`SIGMA_COLUMN`]
+/// last when any observation has a sigma (an unknown one is written empty).
 pub fn write_pixel_log(out: &mut Output, obs: &[PixelObs]) -> std::io::Result<()> {
-    let rows = obs.iter().map(|o| ObsOut {
+    if obs.iter().all(|o| o.sigma_px.is_none()) {
+        let rows = obs.iter().map(|o| ObsOut {
+            frame: o.frame,
+            u_px: Fixed(o.u_px),
+            v_px: Fixed(o.v_px),
+        });
+        return write_rows(out.writer(), &LOG_COLUMNS, rows);
+    }
+    let [frame, u, v] = LOG_COLUMNS;
+    let rows = obs.iter().map(|o| ObsSigmaOut {
         frame: o.frame,
         u_px: Fixed(o.u_px),
         v_px: Fixed(o.v_px),
+        sigma_px: o.sigma_px.map(Fixed),
     });
-    write_rows(out.writer(), &LOG_COLUMNS, rows)
+    write_rows(out.writer(), &[frame, u, v, SIGMA_COLUMN], rows)
+}
+
+/// An object detection (pixel-log convention) as a pixel-log row with its
+/// `sigma_px`; `line` is 0.
+impl From<crate::detect::frames::ObjectPoint> for PixelObs {
+    fn from(p: crate::detect::frames::ObjectPoint) -> Self {
+        PixelObs {
+            sigma_px: Some(p.sigma_px),
+            ..PixelObs::from((p.frame, p.uv_px))
+        }
+    }
 }
 
 /// A detector hit `(frame, [u, v])` (pixel-log convention) as a pixel-log

@@ -1,8 +1,17 @@
 //! Sub-pixel weighted centroid of a detected blob: hole fill, the blob's
 //! interior and rim (square erosion / dilation by
 //! [`super::ObjectOptions::dilate`], `imageproc::morphology`), robust
-//! weights (see [`super::ObjectOptions::fill_core`]). No thesis equation:
-//! the study read object positions by hand; the caller picks the blob.
+//! weights (see [`super::ObjectOptions::fill_core`]), and the centroid's
+//! sensitivity to pixel noise. No thesis equation: the study read object
+//! positions by hand; the caller picks the blob and supplies the noise.
+//!
+//! Noise model of the sensitivity: for `u = Σ w_i x_i / Σ w_i`, with each
+//! weight responding to its pixel's difference by `g_i = ∂w_i/∂d_i` and
+//! independent pixel noise σ_n, `var(u) = σ_n² Σ g_i² (x_i − u)² / (Σ w)²`
+//! (first order). `g_i` is 1 for plain differences; with robust weights it is
+//! 0 in the interior (median contrast) and `C / (o − b')` on the rim where
+//! the coverage is not clamped. The noise of the medians `C` and `o` (shared
+//! by many pixels) and of the mask's shape is left out.
 
 use super::object::{ObjectOptions, Polarity};
 use super::runs::Run;
@@ -12,7 +21,19 @@ use image::{GrayImage, Luma};
 use imageproc::distance_transform::Norm;
 use imageproc::morphology::{dilate, erode};
 
-/// Weighted centroid over the dilated blob; returns `([u, v], contrast)`.
+/// A blob's weighted centroid (see [`centroid`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Centroid {
+    /// `[u, v]`, px (pixel centres at integers).
+    pub uv: [f64; 2],
+    /// Median contrast of the blob, gray levels.
+    pub contrast: f64,
+    /// Standard uncertainty of `[u, v]` per gray level of pixel noise,
+    /// px / gray level (see the module docs).
+    pub spread_px_per_gray: [f64; 2],
+}
+
+/// Weighted centroid over the dilated blob.
 pub(super) fn centroid(
     fr: &[u8],
     bg: &[u8],
@@ -21,7 +42,7 @@ pub(super) fn centroid(
     blob: &[Run],
     m: f64,
     opts: &ObjectOptions,
-) -> ([f64; 2], f64) {
+) -> Centroid {
     let pad = opts.dilate as usize;
     let bx0 = blob.iter().map(|r| r.x0).min().unwrap_or(0) as usize;
     let bx1 = blob.iter().map(|r| r.x1).max().unwrap_or(0) as usize;
@@ -131,6 +152,8 @@ pub(super) fn centroid(
         None
     };
     let (mut sw, mut su, mut sv) = (0.0, 0.0, 0.0);
+    // Σ g², Σ g² x, Σ g² x² per axis, in window coordinates.
+    let mut sens = [[0.0f64; 3]; 2];
     for y in 0..lh {
         for x in 0..lw {
             let i = y * lw + x;
@@ -139,41 +162,79 @@ pub(super) fn centroid(
             }
             let (gx, gy) = (x + lx0, y + ly0);
             let d = s * diff(gx, gy);
-            let wgt = match obj_level {
-                Some(_) if core[i] => contrast,
+            // (weight, its derivative with respect to the pixel's difference)
+            let (wgt, g) = match obj_level {
+                Some(_) if core[i] => (contrast, 0.0),
                 Some(o) => {
                     let b = f64::from(bg[gy * stride + gx]) + m;
                     let full = s * (o - b);
                     if full > 0.5 * contrast {
-                        (d / full).clamp(-0.5, 1.5) * contrast
+                        let alpha = d / full;
+                        let g = if (-0.5..=1.5).contains(&alpha) {
+                            contrast / full
+                        } else {
+                            0.0
+                        };
+                        (alpha.clamp(-0.5, 1.5) * contrast, g)
                     } else if filled[i] {
                         // Background about as dark/light as the object
                         // (e.g. a grid dot): coverage from the mask.
-                        contrast
+                        (contrast, 0.0)
                     } else {
-                        0.0
+                        (0.0, 0.0)
                     }
                 }
-                None => d,
+                None => (d, 1.0),
             };
             sw += wgt;
             su += wgt * gx as f64;
             sv += wgt * gy as f64;
+            let g2 = g * g;
+            for (acc, c) in sens.iter_mut().zip([x as f64, y as f64]) {
+                acc[0] += g2;
+                acc[1] += g2 * c;
+                acc[2] += g2 * c * c;
+            }
         }
     }
     if sw <= 0.0 {
-        // Degenerate weights: fall back to the area centroid of the mask.
-        let (mut n, mut su, mut sv) = (0.0, 0.0, 0.0);
-        for r in blob {
-            for x in r.x0..r.x1 {
-                n += 1.0;
-                su += f64::from(x);
-                sv += f64::from(r.y);
+        return area_centroid(blob, contrast);
+    }
+    let uv = [su / sw, sv / sw];
+    let spread = |k: usize, origin: usize| {
+        let [s0, s1, s2] = sens[k];
+        let c = uv[k] - origin as f64;
+        (s2 - 2.0 * c * s1 + c * c * s0).max(0.0).sqrt() / sw
+    };
+    Centroid {
+        uv,
+        contrast,
+        spread_px_per_gray: [spread(0, lx0), spread(1, ly0)],
+    }
+}
+
+/// Degenerate weights: the area centroid of the blob mask, its uncertainty
+/// per gray level that of plain-difference weights with every mask pixel
+/// weighing the contrast (at least one gray level).
+fn area_centroid(blob: &[Run], contrast: f64) -> Centroid {
+    let (mut n, mut s1, mut s2) = (0.0, [0.0; 2], [0.0; 2]);
+    for r in blob {
+        for x in r.x0..r.x1 {
+            let p = [f64::from(x), f64::from(r.y)];
+            n += 1.0;
+            for k in 0..2 {
+                s1[k] += p[k];
+                s2[k] += p[k] * p[k];
             }
         }
-        return ([su / n, sv / n], contrast);
     }
-    ([su / sw, sv / sw], contrast)
+    let uv = [s1[0] / n, s1[1] / n];
+    let sd = |k: usize| (s2[k] / n - uv[k] * uv[k]).max(0.0).sqrt() / (n.sqrt() * contrast.max(1.0));
+    Centroid {
+        uv,
+        contrast,
+        spread_px_per_gray: [sd(0), sd(1)],
+    }
 }
 
 /// Largest square dilation / erosion radius, px (imageproc's distance

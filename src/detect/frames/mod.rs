@@ -7,8 +7,8 @@
 //! centre of the top-left pixel is at `(0.0, 0.0)` (pixel `(i, j)` covers
 //! `[i - 0.5, i + 0.5] x [j - 0.5, j + 0.5]`).
 //!
-//! Typical use (the caller writes the `frame,u_px,v_px` CSV and draws the
-//! progress bar):
+//! Typical use (the caller writes the `frame,u_px,v_px,sigma_px` CSV and
+//! draws the progress bar):
 //!
 //! ```text
 //! let frames = list_frames(dir)?;                       // sorted by frame
@@ -16,7 +16,7 @@
 //! let bg = median_background(&frames, DEFAULT_BACKGROUND_SAMPLES)?;
 //! let run = detect_objects(&frames, &bg, &ObjectOptions::default(),
 //!                          false, &|done| bar.set_position(done as u64))?;
-//! for (frame, [u, v]) in &run.hits { /* CSV row */ }
+//! for p in &run.hits { /* CSV row p.frame, p.uv_px, p.sigma_px */ }
 //! let trace = brightness_trace(&frames, Roi::new(x, y, w, h))?;
 //! let sync = find_switch_off(&trace)?;                  // sync.frame
 //! ```
@@ -29,6 +29,7 @@ use std::path::PathBuf;
 
 mod background;
 mod bench;
+mod bench_sigma;
 mod centroid;
 mod listing;
 mod object;
@@ -52,11 +53,14 @@ pub use background::{
     MedianBackground, DEFAULT_BACKGROUND_SAMPLES,
 };
 pub use bench::{bench_detect, BenchResult};
+pub use bench_sigma::{check_centroid_sigma, SigmaCheck, SigmaCheckError};
 pub use image::GrayImage;
 pub use listing::{decode_frame, list_frames, FrameFile};
-pub use object::{detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold};
+pub use object::{
+    detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold, QUANTISATION_SIGMA_GRAY,
+};
 pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
-pub use run::{detect_objects, detect_objects_sequential, ObjectRun};
+pub use run::{detect_objects, detect_objects_sequential, ObjectPoint, ObjectRun};
 pub use source::{FrameSource, VIDEO_FRAMES_PER_THREAD};
 pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,

@@ -1,11 +1,19 @@
 //! Single-object detection by background difference, threshold, connected
 //! components (a run-length labeller, see [`detect_object`]) and a sub-pixel
-//! weighted centroid. No thesis equation: the study clicked the object in
-//! every frame; writing the pixel log is the caller's.
+//! weighted centroid with its standard uncertainty. No thesis equation: the
+//! study clicked the object in every frame; writing the pixel log is the
+//! caller's.
+//!
+//! The uncertainty ([`ObjectHit::sigma_px`]) is the image noise propagated
+//! through the centroid weights (model at [`super::centroid`]): the noise
+//! σ_n of `frame − background` is 1.4826 × the MAD the robust threshold
+//! reads from its difference histogram, interpolated within the bin (not
+//! below [`QUANTISATION_SIGMA_GRAY`]). It covers pixel noise only, not the
+//! weighting's own bias, motion blur or a partly hidden object.
 
 use image::GrayImage;
 
-use super::centroid::centroid;
+use super::centroid::{centroid, Centroid};
 use super::runs::{label_runs, Labelled, Run};
 use super::Roi;
 
@@ -35,6 +43,14 @@ pub enum Threshold {
     /// A fixed level in gray levels away from the median difference.
     Fixed(f64),
 }
+
+/// Scale from a MAD to the standard deviation of a normal distribution.
+const MAD_TO_SIGMA: f64 = 1.4826;
+
+/// Least per-pixel noise assumed for [`ObjectHit::sigma_px`], gray levels:
+/// the rounding of an 8-bit pixel, uniform over one gray level
+/// (σ = 1/√12), present even in a noise-free render.
+pub const QUANTISATION_SIGMA_GRAY: f64 = 0.288_675_134_594_812_9;
 
 /// A copy of `frame` with the pixels of every `exclude` region (clipped to
 /// the image) replaced by the background's, so nothing there can differ.
@@ -137,6 +153,12 @@ pub struct ObjectHit {
     pub threshold: f64,
     /// Bounding box of the blob.
     pub bbox: Roi,
+    /// Standard uncertainty of each of `centroid`'s coordinates from image
+    /// noise, px: `sqrt((var_u + var_v) / 2)`, one isotropic value (see
+    /// the module docs for the model).
+    pub sigma_px: f64,
+    /// The noise σ_n of `frame − background` behind `sigma_px`, gray levels.
+    pub noise_gray: f64,
     /// The blob touches the ROI (or image) border: the object may be only
     /// partly visible and its centroid biased towards the inside.
     pub touches_edge: bool,
@@ -207,6 +229,29 @@ fn hist_median(hist: &[u32], total: u64) -> usize {
     hist.len() - 1
 }
 
+/// The median of integer deviations `dev` (bin `k` = deviation `k`) read
+/// as a continuous value: bin `k > 0` spans `[k − ½, k + ½)`, bin 0
+/// `[0, ½)`, and the half count is found by linear interpolation in its bin.
+/// The integer median of [`hist_median`] is too coarse for a noise of a
+/// gray level or two.
+fn interpolated_median(dev: &[u32], total: u64) -> f64 {
+    let half = total as f64 / 2.0;
+    let mut acc = 0.0;
+    for (k, &c) in dev.iter().enumerate() {
+        let c = f64::from(c);
+        if c > 0.0 && acc + c >= half {
+            let (lo, hi) = if k == 0 {
+                (0.0, 0.5)
+            } else {
+                (k as f64 - 0.5, k as f64 + 0.5)
+            };
+            return lo + (hi - lo) * (half - acc) / c;
+        }
+        acc += c;
+    }
+    dev.len() as f64
+}
+
 /// Detects the single moving object in `frame` against `background`.
 ///
 /// Steps: (1) exposure check on the ROI (mean and saturated fraction);
@@ -221,6 +266,9 @@ fn hist_median(hist: &[u32], total: u64) -> usize {
 /// dilated by `dilate` pixels, weights `±(d − m)` refined as described at
 /// [`ObjectOptions::fill_core`]. Features present in both
 /// the frame and the background (grid dots) cancel in the difference.
+///
+/// The uncertainty [`ObjectHit::sigma_px`] is σ_n (module docs) times the
+/// centroid's sensitivity to pixel noise.
 ///
 /// A blob cut by the ROI or image border is still reported (its centroid is
 /// then that of the visible part) with [`ObjectHit::touches_edge`] set.
@@ -300,7 +348,7 @@ pub fn detect_object(
     let mad = hist_median(&dev, count) as f64;
     let m = med as f64 - 255.0;
     let t = match opts.threshold {
-        Threshold::Robust { k, min_level } => (k * 1.4826 * mad).max(min_level),
+        Threshold::Robust { k, min_level } => (k * MAD_TO_SIGMA * mad).max(min_level),
         Threshold::Fixed(level) => level,
     }
     .max(0.0);
@@ -347,17 +395,21 @@ pub fn detect_object(
         .filter(|&i| roots[i] as usize == root)
         .map(|i| runs[i])
         .collect();
-    let c = centroid(fr, bg, stride, roi, &blob, m, opts);
+    let c: Centroid = centroid(fr, bg, stride, roi, &blob, m, opts);
+    let noise_gray = (MAD_TO_SIGMA * interpolated_median(&dev, count)).max(QUANTISATION_SIGMA_GRAY);
+    let [su, sv] = c.spread_px_per_gray;
     let (bx0, bx1) = blob
         .iter()
         .fold((u32::MAX, 0), |(a, b), r| (a.min(r.x0), b.max(r.x1)));
     let (by0, by1) = (blob[0].y, blob[blob.len() - 1].y + 1);
     Ok(ObjectHit {
-        centroid: c.0,
+        centroid: c.uv,
         area: area[root],
-        contrast: c.1,
+        contrast: c.contrast,
         threshold: t,
         bbox: Roi::new(bx0, by0, bx1 - bx0, by1 - by0),
+        sigma_px: noise_gray * (0.5 * (su * su + sv * sv)).sqrt(),
+        noise_gray,
         touches_edge: bx0 == roi.x || by0 == roi.y || bx1 == roi.x + roi.w || by1 == roi.y + roi.h,
     })
 }

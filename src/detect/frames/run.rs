@@ -20,13 +20,24 @@ fn to_log_convention(c: [f64; 2]) -> [f64; 2] {
     [c[0] + PIXEL_CENTRE_OFFSET, c[1] + PIXEL_CENTRE_OFFSET]
 }
 
+/// The object in one frame, as a pixel log records it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectPoint {
+    /// Frame number.
+    pub frame: i64,
+    /// Centroid `[u, v]` in the pixel-log convention (pixel centres at
+    /// half-integers; see [`PIXEL_CENTRE_OFFSET`]), px.
+    pub uv_px: [f64; 2],
+    /// Standard uncertainty of `u` and of `v` from image noise, px
+    /// ([`super::ObjectHit::sigma_px`]).
+    pub sigma_px: f64,
+}
+
 /// Result of [`detect_objects`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ObjectRun {
-    /// `(frame, [u, v])` for every frame with exactly one object, sorted by
-    /// frame, in the pixel-log convention (pixel centres at half-integers;
-    /// see [`PIXEL_CENTRE_OFFSET`]).
-    pub hits: Vec<(i64, [f64; 2])>,
+    /// The object in every frame with exactly one, sorted by frame.
+    pub hits: Vec<ObjectPoint>,
     /// `(frame, reason)` for decoded frames without a usable object (missing,
     /// ambiguous, too dark, overexposed), sorted by frame.
     pub skipped: Vec<(i64, String)>,
@@ -37,7 +48,7 @@ pub struct ObjectRun {
 
 /// What one frame gave.
 pub(crate) enum Outcome {
-    Hit(i64, [f64; 2]),
+    Hit(ObjectPoint),
     Skip(i64, String),
     Bad(PathBuf, String),
 }
@@ -68,7 +79,11 @@ pub(crate) fn judge_frame(
     path: &Path,
 ) -> Result<Outcome, FramesError> {
     match detect_object(img, background, opts) {
-        Ok(hit) => Ok(Outcome::Hit(frame, to_log_convention(hit.centroid))),
+        Ok(hit) => Ok(Outcome::Hit(ObjectPoint {
+            frame,
+            uv_px: to_log_convention(hit.centroid),
+            sigma_px: hit.sigma_px,
+        })),
         Err(NoObject::SizeMismatch { width, height, .. }) => Err(FramesError::SizeMismatch {
             path: path.to_path_buf(),
             width,
@@ -105,12 +120,12 @@ pub(crate) fn collect(outcomes: Vec<Outcome>) -> ObjectRun {
     let mut run = ObjectRun::default();
     for o in outcomes {
         match o {
-            Outcome::Hit(f, c) => run.hits.push((f, c)),
+            Outcome::Hit(p) => run.hits.push(p),
             Outcome::Skip(f, r) => run.skipped.push((f, r)),
             Outcome::Bad(p, m) => run.bad_files.push((p, m)),
         }
     }
-    run.hits.sort_by_key(|h| h.0);
+    run.hits.sort_by_key(|h| h.frame);
     run.skipped.sort_by_key(|s| s.0);
     run
 }

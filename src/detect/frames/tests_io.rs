@@ -116,12 +116,12 @@ fn run_truncated_strict_parallel() {
     assert_eq!(run.bad_files[0].0, bad);
     assert_eq!(run.hits.len(), 11);
     assert!(run.skipped.is_empty());
-    for &(f, c) in &run.hits {
-        let t = truth[(f - 100) as usize];
-        let e = dist(c, [t[0] + 0.5, t[1] + 0.5]);
+    for h in &run.hits {
+        let (f, t) = (h.frame, truth[(h.frame - 100) as usize]);
+        let e = dist(h.uv_px, [t[0] + 0.5, t[1] + 0.5]);
         assert!(e < 0.2, "frame {f}: error {e}");
     }
-    assert!(run.hits.windows(2).all(|w| w[0].0 < w[1].0));
+    assert!(run.hits.windows(2).all(|w| w[0].frame < w[1].frame));
     let seq = detect_objects_sequential(&frames, &bg, &opts, false, &|_| {}).unwrap();
     assert_eq!(run, seq);
 
@@ -261,7 +261,7 @@ fn jpeg_frames_decode_and_detect() {
     assert_eq!(frames[0].frame, 77);
     let run = detect_objects(&frames, &bg, &ObjectOptions::default(), true, &|_| {}).unwrap();
     assert_eq!(run.hits.len(), 1, "{run:?}");
-    let e = dist(run.hits[0].1, [c[0] + 0.5, c[1] + 0.5]);
+    let e = dist(run.hits[0].uv_px, [c[0] + 0.5, c[1] + 0.5]);
     eprintln!("JPEG q95 frame: error {e:.3} px");
     assert!(e < 0.3, "{:?}", run.hits);
 }

@@ -1,0 +1,143 @@
+//! The stated centroid uncertainty against the actual centroid error, on
+//! frames rendered with known truth and pixel noise (`debristrack bench
+//! detect`, and the test that holds the model to it).
+//!
+//! No thesis equation. The frames are camera 1's view of a synthetic
+//! scene's first positions, the sync light off; the background is the
+//! per-pixel median of up to [`super::DEFAULT_BACKGROUND_SAMPLES`] of them,
+//! as `detect-object` makes it. The truth is the silhouette's exact area
+//! centroid (the renderer's). What noise levels to try is the caller's.
+
+use rayon::prelude::*;
+
+use super::background::sample_indices;
+use super::object::{detect_object, ObjectOptions};
+use super::run::PIXEL_CENTRE_OFFSET;
+use super::{median_of_images, FramesError, DEFAULT_BACKGROUND_SAMPLES};
+use crate::synth::render::write::frame_seed;
+use crate::synth::render::{FrameRenderer, RenderError, RenderSpec};
+use crate::synth::{Scene, SceneSpec};
+
+/// What [`check_centroid_sigma`] measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaCheck {
+    /// Frames with the whole object in view and detected.
+    pub frames: usize,
+    /// RMS centroid error per axis against the truth,
+    /// `sqrt(mean((du² + dv²) / 2))`, px.
+    pub rms_error_px: f64,
+    /// Mean stated [`super::ObjectHit::sigma_px`], px.
+    pub mean_sigma_px: f64,
+    /// `rms_error_px / mean_sigma_px` (1 when the statement is right).
+    pub ratio: f64,
+    /// Mean estimated noise of `frame − background`, gray levels.
+    pub mean_noise_gray: f64,
+}
+
+/// Why [`check_centroid_sigma`] measured nothing.
+#[derive(Debug, thiserror::Error)]
+pub enum SigmaCheckError {
+    /// The frames cannot be rendered.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// The background cannot be made.
+    #[error(transparent)]
+    Frames(#[from] FramesError),
+    /// No frame gave a complete, detected object.
+    #[error("no rendered frame shows the whole object where the detector finds it")]
+    NoFrames,
+}
+
+/// Renders camera 1's frames of the first `frames` truth rows of `scene`
+/// (made from `scene_spec`) with `render`, detects the object in each with
+/// `opts` and compares centroid and stated sigma with the truth.
+///
+/// # Errors
+/// [`SigmaCheckError`].
+pub fn check_centroid_sigma(
+    scene_spec: &SceneSpec,
+    scene: &Scene,
+    render: &RenderSpec,
+    opts: &ObjectOptions,
+    frames: usize,
+) -> Result<SigmaCheck, SigmaCheckError> {
+    let renderer = FrameRenderer::new(&scene.cameras[0], render, render.seed)?;
+    let rendered: Vec<_> = scene
+        .truth
+        .iter()
+        .take(frames)
+        .enumerate()
+        .collect::<Vec<_>>()
+        .into_par_iter()
+        .map(|(i, t)| {
+            let p = scene_spec.rig.vortex_to_rig(t.position_m);
+            renderer.render(Some(p), false, frame_seed(render.seed, 0, i as i64))
+        })
+        .collect();
+    let picks: Vec<_> = sample_indices(rendered.len(), DEFAULT_BACKGROUND_SAMPLES)
+        .into_iter()
+        .map(|i| rendered[i].0.clone())
+        .collect();
+    let background = median_of_images(&picks)?;
+    let found: Vec<([f64; 2], f64, f64)> = rendered
+        .par_iter()
+        .filter_map(|(img, truth)| {
+            let t = truth.filter(|t| t.complete)?;
+            let hit = detect_object(img, &background, opts).ok()?;
+            let d = [0, 1].map(|k| hit.centroid[k] + PIXEL_CENTRE_OFFSET - t.centroid_px[k]);
+            Some((d, hit.sigma_px, hit.noise_gray))
+        })
+        .collect();
+    if found.is_empty() {
+        return Err(SigmaCheckError::NoFrames);
+    }
+    let n = found.len() as f64;
+    let rms_error_px = (found
+        .iter()
+        .map(|(d, _, _)| 0.5 * (d[0] * d[0] + d[1] * d[1]))
+        .sum::<f64>()
+        / n)
+        .sqrt();
+    let mean_sigma_px = found.iter().map(|f| f.1).sum::<f64>() / n;
+    Ok(SigmaCheck {
+        frames: found.len(),
+        rms_error_px,
+        mean_sigma_px,
+        ratio: rms_error_px / mean_sigma_px,
+        mean_noise_gray: found.iter().map(|f| f.2).sum::<f64>() / n,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::generate_scene;
+
+    /// On 40 seeded noisy frames (half resolution) the stated sigma matches
+    /// the actual centroid scatter within a factor of two and grows with the
+    /// noise.
+    #[test]
+    fn stated_sigma_matches_the_centroid_scatter() {
+        let spec = SceneSpec::default();
+        let scene = generate_scene(&spec).unwrap();
+        let mut last = 0.0;
+        for noise in [2.0, 5.0, 10.0] {
+            let render = RenderSpec {
+                noise_sigma: noise,
+                scale: 0.5,
+                seed: 11,
+                ..RenderSpec::default()
+            };
+            let c = check_centroid_sigma(&spec, &scene, &render, &ObjectOptions::default(), 40)
+                .unwrap();
+            eprintln!(
+                "noise {noise}: {} frames, noise est {:.2}, RMS error {:.4} px, mean sigma {:.4} px, ratio {:.2}",
+                c.frames, c.mean_noise_gray, c.rms_error_px, c.mean_sigma_px, c.ratio
+            );
+            assert!(c.frames >= 30, "{c:?}");
+            assert!((0.5..=2.0).contains(&c.ratio), "noise {noise}: {c:?}");
+            assert!(c.mean_sigma_px > last, "noise {noise}: {c:?}");
+            last = c.mean_sigma_px;
+        }
+    }
+}
