@@ -172,11 +172,23 @@ fn rendered_frames_to_track_within_a_millimetre() {
             })
             .collect();
         let mut err = Vec::new();
+        let mut sigma = Vec::new();
         for r in rows(&s.join(&log)) {
             let (u, v) = truth[&(f(&r, "frame") as i64)];
             err.push((f(&r, "u_px") - u).hypot(f(&r, "v_px") - v));
+            sigma.push(f(&r, "sigma_px"));
         }
         assert!(err.len() >= 10);
+        // Each row states its centroid's noise uncertainty: positive, and
+        // (1 gray level of noise) far below the 0.2 px error bound.
+        assert!(
+            sigma.iter().all(|&s| s > 0.0 && s < 0.05),
+            "camera {cam}: sigma_px {sigma:?}"
+        );
+        eprintln!(
+            "camera {cam}: mean sigma_px {:.4}",
+            sigma.iter().sum::<f64>() / sigma.len() as f64
+        );
         eprintln!(
             "camera {cam}: {} frames, object centroids {:.4} px RMS",
             err.len(),
@@ -248,6 +260,13 @@ fn rendered_frames_to_track_within_a_millimetre() {
         })
         .collect();
     assert!(err.len() >= 10);
+    // Without --pixel-sigma, track takes the logs' sigma_px.
+    assert!(
+        rows(&s.join("track.csv"))
+            .iter()
+            .all(|r| r["sigma_x_mm"].parse::<f64>().is_ok_and(|v| v > 0.0)),
+        "track wrote no 3D sigma from the logs' sigma_px"
+    );
     eprintln!(
         "images -> track: {} rows, 3D RMS {:.3} mm",
         err.len(),

@@ -19,7 +19,8 @@ pub enum Which {
     Stereo(StereoArgs),
     /// One Test-1 sphere flight (rk4, dt 0.0035 s) and a turbulent ensemble of it.
     Sim(super::bench_sim::SimArgs),
-    /// Decode vs decode + object detection on rendered 1920x1080 frames.
+    /// Decode vs decode + object detection on rendered 1920x1080 frames, and
+    /// the stated centroid sigma_px against the actual error per noise level.
     Detect(DetectArgs),
     /// A 4-parameter vortex fit to two flights with leave-one-out.
     Fit(super::bench_fit::FitBenchArgs),
@@ -36,6 +37,14 @@ pub enum Which {
 
 /// Pixel noise of the benchmark's rendered frames, gray levels.
 const BENCH_FRAME_NOISE: f64 = 2.0;
+
+/// Pixel noise levels, gray levels, at which `bench detect` compares the
+/// stated centroid sigma with the actual error (0: the weighting's own bias
+/// alone, which sigma_px does not cover).
+const SIGMA_CHECK_NOISE: [f64; 4] = [0.0, 2.0, 5.0, 10.0];
+
+/// Seed of the frames of the sigma check.
+const SIGMA_CHECK_SEED: u64 = 21;
 
 /// Options of `bench detect`.
 #[derive(Debug, clap::Args)]
@@ -92,6 +101,36 @@ fn detect(a: &DetectArgs) -> Result<()> {
         four.hits.len() + four.skipped.len(),
         rss()
     )?;
+    print_sigma_check(&spec, &scene, a.frames.max(2))
+}
+
+/// The stated centroid sigma against the actual error at each of
+/// [`SIGMA_CHECK_NOISE`], on camera 1's rendered 1920x1080 frames.
+fn print_sigma_check(
+    spec: &SceneSpec,
+    scene: &debristrack::synth::Scene,
+    frames: usize,
+) -> Result<()> {
+    use debristrack::detect::frames::{check_centroid_sigma, ObjectOptions};
+    use debristrack::synth::render::RenderSpec;
+    outln!("  centroid sigma_px against the truth (camera 1, {frames} frames, seed {SIGMA_CHECK_SEED}):")?;
+    outln!("    noise_gray  frames  noise_est_gray  rms_error_px  mean_sigma_px  rms/sigma")?;
+    for noise in SIGMA_CHECK_NOISE {
+        let render = RenderSpec {
+            noise_sigma: noise,
+            seed: SIGMA_CHECK_SEED,
+            ..RenderSpec::default()
+        };
+        let c = check_centroid_sigma(spec, scene, &render, &ObjectOptions::default(), frames)?;
+        outln!(
+            "    {noise:>10.1}  {:>6}  {:>14.2}  {:>12.4}  {:>13.4}  {:>9.2}",
+            c.frames,
+            c.mean_noise_gray,
+            c.rms_error_px,
+            c.mean_sigma_px,
+            c.ratio
+        )?;
+    }
     Ok(())
 }
 

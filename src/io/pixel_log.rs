@@ -218,3 +218,41 @@ impl From<(i64, [f64; 2])> for PixelObs {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::detect::frames::ObjectPoint;
+
+    fn written(obs: &[PixelObs]) -> (tempfile::TempDir, std::path::PathBuf, String) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("log.csv");
+        let mut out = Output::create(Some(&path)).unwrap();
+        write_pixel_log(&mut out, obs).unwrap();
+        out.finish().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        (dir, path, text)
+    }
+
+    #[test]
+    fn sigma_column_is_written_only_when_known_and_reads_back() {
+        let hit = ObjectPoint {
+            frame: 3,
+            uv_px: [10.25, 20.5],
+            sigma_px: 0.0125,
+        };
+        let obs = [PixelObs::from(hit), PixelObs::from((4, [11.0, 21.0]))];
+        let (_d, path, text) = written(&obs);
+        assert_eq!(
+            text,
+            "frame,u_px,v_px,sigma_px\n3,10.2500,20.5000,0.0125\n4,11.0000,21.0000,\n"
+        );
+        let mut r = PixelLogReader::open(&path).unwrap();
+        let a = r.next_obs().unwrap().unwrap();
+        let b = r.next_obs().unwrap().unwrap();
+        assert_eq!((a.frame, a.sigma_px), (3, Some(0.0125)));
+        assert_eq!((b.frame, b.sigma_px), (4, None));
+        let (_d, _, text) = written(&obs[1..]);
+        assert_eq!(text, "frame,u_px,v_px\n4,11.0000,21.0000\n");
+    }
+}
