@@ -302,9 +302,10 @@ fn detect_object_writes_its_log_in_the_convention_it_is_told() {
     );
     let (_, corner) = table(&d.path().join("corner.csv"));
     let (_, matlab) = table(&d.path().join("matlab.csv"));
+    // u and v move by half a pixel; sigma_px, a length, stays.
     let shifted: Vec<Vec<f64>> = corner
         .iter()
-        .map(|r| vec![r[0], r[1] + 0.5, r[2] + 0.5])
+        .map(|r| vec![r[0], r[1] + 0.5, r[2] + 0.5, r[3]])
         .collect();
     assert!(!corner.is_empty());
     assert_same(&matlab, &shifted);

@@ -5,9 +5,8 @@ use super::detect_args::parse_region;
 use super::exit::usage;
 use anyhow::Result;
 use debristrack::detect::frames::{
-    find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions, ObjectPoint,
-    Roi,
-    DEFAULT_BACKGROUND_SAMPLES,
+    find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
+    ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -165,11 +164,7 @@ fn progress_bar(len: usize) -> ProgressBar {
 }
 
 /// Write `DIR/overlay_NNNNN.png` for every hit: the frame with a red cross.
-fn write_overlays(
-    dir: &std::path::Path,
-    frames: &FrameSource,
-    hits: &[ObjectPoint],
-) -> Result<()> {
+fn write_overlays(dir: &std::path::Path, frames: &FrameSource, hits: &[ObjectPoint]) -> Result<()> {
     let wanted: Vec<i64> = hits.iter().map(|h| h.frame).collect();
     frames.for_frames(&wanted, |frame, gray| -> Result<()> {
         let Ok(i) = hits.binary_search_by_key(&frame, |h| h.frame) else {

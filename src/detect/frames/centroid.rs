@@ -229,7 +229,8 @@ fn area_centroid(blob: &[Run], contrast: f64) -> Centroid {
         }
     }
     let uv = [s1[0] / n, s1[1] / n];
-    let sd = |k: usize| (s2[k] / n - uv[k] * uv[k]).max(0.0).sqrt() / (n.sqrt() * contrast.max(1.0));
+    let sd =
+        |k: usize| (s2[k] / n - uv[k] * uv[k]).max(0.0).sqrt() / (n.sqrt() * contrast.max(1.0));
     Centroid {
         uv,
         contrast,

@@ -217,7 +217,7 @@ pub enum NoObject {
 }
 
 /// Value at which the cumulative count of `hist` reaches half of `total`.
-fn hist_median(hist: &[u32], total: u64) -> usize {
+pub(super) fn hist_median(hist: &[u32], total: u64) -> usize {
     let half = total.div_ceil(2);
     let mut acc = 0u64;
     for (i, &c) in hist.iter().enumerate() {
@@ -234,7 +234,7 @@ fn hist_median(hist: &[u32], total: u64) -> usize {
 /// `[0, ½)`, and the half count is found by linear interpolation in its bin.
 /// The integer median of [`hist_median`] is too coarse for a noise of a
 /// gray level or two.
-fn interpolated_median(dev: &[u32], total: u64) -> f64 {
+pub(super) fn interpolated_median(dev: &[u32], total: u64) -> f64 {
     let half = total as f64 / 2.0;
     let mut acc = 0.0;
     for (k, &c) in dev.iter().enumerate() {

@@ -360,3 +360,28 @@ fn non_convex_blob_is_one_component() {
         Err(NoObject::Ambiguous { count: 2 })
     );
 }
+
+/// The interpolated MAD of rounded normal noise recovers its sigma where
+/// the integer MAD cannot (2 gray levels: the integer MAD reads 1).
+#[test]
+fn interpolated_mad_reads_a_small_noise() {
+    use super::object::{hist_median, interpolated_median};
+    use approx::assert_relative_eq;
+    assert_relative_eq!(interpolated_median(&[10, 0], 10), 0.25);
+    assert_relative_eq!(interpolated_median(&[10, 20, 10], 40), 1.0);
+    let sigma = 2.0;
+    let mut rng = Rng(9);
+    let mut dev = vec![0u32; 64];
+    let n = 200_000u64;
+    for _ in 0..n {
+        dev[(sigma * rng.normal()).round().abs() as usize] += 1;
+    }
+    // Rounding adds a uniform error of variance 1/12.
+    let want = (sigma * sigma + 1.0 / 12.0).sqrt();
+    let interpolated = 1.4826 * interpolated_median(&dev, n);
+    let integer = 1.4826 * hist_median(&dev, n) as f64;
+    eprintln!("sigma {want:.3}: interpolated MAD {interpolated:.3}, integer MAD {integer:.3}");
+    // (Uniform spreading within a bin reads a few per cent high.)
+    assert_relative_eq!(interpolated, want, max_relative = 0.06);
+    assert!((integer - want).abs() > 0.1 * want);
+}
