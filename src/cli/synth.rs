@@ -81,7 +81,8 @@ pub struct Args {
     /// Image height, px, 16 to 16384.
     #[arg(long, default_value_t = 1080)]
     pub height: u32,
-    /// Standard deviation of Gaussian noise on the object's pixels, px.
+    /// Standard deviation of Gaussian noise on the object's pixels, px;
+    /// the logs state it in their sigma_px column (absent at 0).
     #[arg(long, default_value_t = 0.0)]
     pub noise_px: f64,
     /// Standard deviation of Gaussian noise on the grid dots' pixels, px.

@@ -323,7 +323,8 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
                 u_px: px[0] + spec.noise_px * noise[0],
                 v_px: px[1] + spec.noise_px * noise[1],
                 line: 0,
-                sigma_px: None,
+                // The noise added is known exactly: the log states it.
+                sigma_px: (spec.noise_px > 0.0).then_some(spec.noise_px),
             });
         }
     }
