@@ -212,16 +212,25 @@ fn malformed_dltdv8_files_exit_2_at_their_place() {
 }
 
 /// A pixel log or grid-dot file shifted from `corner` into `opencv` (0.5
-/// px less on its last two columns, `u_px` and `v_px`).
-fn shift_to_opencv(from: &Path, to: &Path) {
+/// px less on its `u_px` and `v_px` columns), declared on its first line
+/// when `declare`.
+fn shift_to_opencv(from: &Path, to: &Path, declare: bool) {
     let t = fs::read_to_string(from).unwrap();
-    let mut out = String::from("# pixel convention: opencv\n");
+    let mut out = String::from(if declare {
+        "# pixel convention: opencv\n"
+    } else {
+        ""
+    });
+    let mut cols: Vec<usize> = Vec::new();
     for line in t.lines() {
         let mut f: Vec<String> = line.split(',').map(String::from).collect();
-        let n = f.len();
-        if n >= 3 && f[0].parse::<f64>().is_ok() {
-            for x in &mut f[n - 2..] {
-                *x = format!("{}", x.parse::<f64>().unwrap() - 0.5);
+        if f.iter().any(|h| h == "u_px") {
+            cols = ["u_px", "v_px"]
+                .map(|c| f.iter().position(|h| h == c).unwrap())
+                .to_vec();
+        } else if f[0].parse::<f64>().is_ok() {
+            for &i in &cols {
+                f[i] = format!("{}", f[i].parse::<f64>().unwrap() - 0.5);
             }
         }
         out.push_str(&f.join(","));
@@ -232,13 +241,16 @@ fn shift_to_opencv(from: &Path, to: &Path) {
 
 #[test]
 fn track_reads_logs_in_the_convention_it_is_told() {
-    // The logs in opencv, the grids (always corner) as shipped: a pure
-    // shift of both would give the same track whatever the flag.
+    // The logs in opencv (not declared: as from another tool), the grids
+    // as shipped: a pure shift of both would give the same track whatever
+    // the flag.
     let d = tempfile::tempdir().unwrap();
     let sample = |n: &str| root().join("samples/hanging").join(n).display().to_string();
     let files = ["grid1.csv", "grid2.csv", "log1.csv", "log2.csv"];
     for n in &files[2..] {
-        shift_to_opencv(Path::new(&sample(n)), &d.path().join(n));
+        shift_to_opencv(Path::new(&sample(n)), &d.path().join(n), false);
+        let declared = d.path().join(format!("declared-{n}"));
+        shift_to_opencv(Path::new(&sample(n)), &declared, true);
     }
     let run = |paths: [String; 4], extra: &[&str], out: &str| {
         let mut v: Vec<String> = [
@@ -267,8 +279,17 @@ fn track_reads_logs_in_the_convention_it_is_told() {
         "opencv.csv",
     );
     let untold = run(shifted, &[], "wrong.csv");
+    // Declared on their first line, they need no flag.
+    let declared = [
+        sample(files[0]),
+        sample(files[1]),
+        format!("declared-{}", files[2]),
+        format!("declared-{}", files[3]),
+    ];
+    let own = run(declared, &[], "declared.csv");
     assert!(corner.lines().count() > 10);
     assert_eq!(told, corner);
+    assert_eq!(own, corner);
     assert_ne!(untold, corner);
 }
 
@@ -372,4 +393,98 @@ fn grid_files_declare_their_convention() {
     let o = run_in(d.path(), &["calibrate", "--grid", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
     assert!(text(&o.stderr).contains("bad.csv:1: pixel convention comment \"argus\""));
+}
+
+/// A log that declares its convention is read in it by `track` with no
+/// flag (and by `--refine-sync`); a flag that contradicts it is exit 2.
+#[test]
+fn track_reads_a_log_in_the_convention_it_declares() {
+    let d = tempfile::tempdir().unwrap();
+    let s = |n: &str| {
+        root()
+            .join("samples/rendered")
+            .join(n)
+            .display()
+            .to_string()
+    };
+    for (cam, anchor) in [("1", "484,269=1.270,0.508"), ("2", "478,269=0.635,0.508")] {
+        ok(
+            d.path(),
+            &[
+                "detect-grid",
+                "--image",
+                &s(&format!("grid{cam}.png")),
+                "--anchor",
+                anchor,
+                "-o",
+                &format!("grid{cam}.csv"),
+            ],
+        );
+        for conv in ["corner", "matlab"] {
+            ok(
+                d.path(),
+                &[
+                    "detect-object",
+                    "--frames",
+                    &s(&format!("frames{cam}")),
+                    "--roi",
+                    "0,30,960,510",
+                    "--pixel-convention",
+                    conv,
+                    "-o",
+                    &format!("{conv}{cam}.csv"),
+                ],
+            );
+        }
+    }
+    let track = |conv: &str, extra: &[&str], out: &str| {
+        let mut a: Vec<String> = [
+            "track",
+            "--rig",
+            &s("rig.toml"),
+            "--grid1",
+            "grid1.csv",
+            "--grid2",
+            "grid2.csv",
+            "--log1",
+            &format!("{conv}1.csv"),
+            "--log2",
+            &format!("{conv}2.csv"),
+            "--sync1",
+            "17",
+            "--sync2",
+            "42",
+            "-q",
+            "-o",
+            out,
+        ]
+        .iter()
+        .map(|w| w.to_string())
+        .collect();
+        a.extend(extra.iter().map(|w| w.to_string()));
+        run_in(d.path(), &args(&a))
+    };
+    for (extra, name) in [(&[][..], "plain"), (&["--refine-sync"][..], "refined")] {
+        let c = track("corner", extra, &format!("corner-{name}.csv"));
+        let m = track("matlab", extra, &format!("matlab-{name}.csv"));
+        assert!(
+            c.status.success() && m.status.success(),
+            "{}",
+            text(&m.stderr)
+        );
+        let read = |f: &str| fs::read_to_string(d.path().join(f)).unwrap();
+        assert_eq!(
+            read(&format!("corner-{name}.csv")),
+            read(&format!("matlab-{name}.csv")),
+            "{name}"
+        );
+    }
+    let o = track("matlab", &["--pixel-convention", "opencv"], "bad.csv");
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("matlab1.csv:1: the file declares pixel convention matlab"),
+        "{e}"
+    );
+    assert!(!d.path().join("bad.csv").exists());
 }

@@ -3,10 +3,11 @@
 //! ([`debristrack::interchange::dltdv8`]).
 
 use super::exit::usage;
-use super::pixel_args::PixelConventionArgs;
+use super::pixel_args::LogConventionArgs;
 use anyhow::Result;
 use clap::{Subcommand, ValueEnum};
 use debristrack::interchange::dltdv8::{read_track_rows, write_xypts, write_xyzpts, HeaderStyle};
+use debristrack::io::pixel_convention::PixelConvention;
 use debristrack::io::{Output, OutputDir, PathPlan, PixelLogReader, PixelObs};
 use std::path::{Path, PathBuf};
 
@@ -61,7 +62,7 @@ pub struct Dltdv8Args {
     #[arg(long, value_enum, default_value_t = StyleArg::Xy)]
     pub header_style: StyleArg,
     #[command(flatten)]
-    pub pixels: PixelConventionArgs,
+    pub pixels: LogConventionArgs,
     /// Folder to write into: new, empty, or written earlier by debristrack.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -74,9 +75,10 @@ pub fn run(a: Args) -> Result<()> {
     }
 }
 
-/// Read a whole pixel log.
-fn read_log(path: &Path) -> Result<Vec<PixelObs>> {
-    let mut r = PixelLogReader::open(path)?;
+/// Read a whole pixel log, in `corner` (from its declared convention or
+/// `convention`).
+fn read_log(path: &Path, convention: Option<PixelConvention>) -> Result<Vec<PixelObs>> {
+    let mut r = PixelLogReader::open(path)?.with_convention(convention)?;
     let mut out = Vec::new();
     while let Some(o) = r.next_obs()? {
         out.push(o);
@@ -109,7 +111,13 @@ fn export_dltdv8(a: &Dltdv8Args) -> Result<()> {
     plan.check()?;
     let rows = a.track.as_deref().map(read_track_rows).transpose()?;
     let pixel_logs = match logs {
-        Some((p1, p2)) => Some(([p1, p2], [read_log(p1)?, read_log(p2)?])),
+        Some((p1, p2)) => Some((
+            [p1, p2],
+            [
+                read_log(p1, a.pixels.pixel_convention)?,
+                read_log(p2, a.pixels.pixel_convention)?,
+            ],
+        )),
         None => None,
     };
     let guard = OutputDir::open(&a.out)?;
@@ -137,12 +145,14 @@ fn export_dltdv8(a: &Dltdv8Args) -> Result<()> {
             &a.name,
             style,
             [(paths[0].as_path(), &obs[0]), (paths[1].as_path(), &obs[1])],
-            a.pixels.pixel_convention,
+            PixelConvention::Corner,
         )?;
         o.finish()?;
         outln!(
             "pixel logs ({} pixels) -> {}",
-            a.pixels.pixel_convention,
+            a.pixels
+                .pixel_convention
+                .map_or_else(|| "as each declares".to_string(), |c| c.to_string()),
             xy.display()
         )?;
     }

@@ -1,5 +1,7 @@
-//! The `--pixel-convention` flag, one struct flattened into every command
-//! that reads or writes pixel coordinates (`import`, `export`).
+//! The `--pixel-convention` flag: [`PixelConventionArgs`] for the commands
+//! that write pixel coordinates (`detect-object`, `detect-grid`, `import`),
+//! [`LogConventionArgs`] for those that read pixel logs (`track`, `export`),
+//! where a log's own declaration is the default.
 
 use debristrack::io::pixel_convention::PixelConvention;
 
@@ -13,6 +15,19 @@ pub struct PixelConventionArgs {
     /// three. Default: corner (e.g. --pixel-convention opencv).
     #[arg(long, value_name = "C", default_value = "corner", value_parser = parse_convention)]
     pub pixel_convention: PixelConvention,
+}
+
+/// The pixel convention of the pixel logs a command reads (`track`,
+/// `export`).
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct LogConventionArgs {
+    /// Pixel convention of the pixel logs read: `corner`, `opencv` or
+    /// `matlab` (see detect-object --help). Default: the one each log
+    /// declares on its first line (`# pixel convention: matlab`, as import
+    /// and detect-object --pixel-convention write it), else corner. A log
+    /// that declares another convention than this flag is an error (exit 2).
+    #[arg(long, value_name = "C", value_parser = parse_convention)]
+    pub pixel_convention: Option<PixelConvention>,
 }
 
 /// Parse a convention name.

@@ -148,7 +148,7 @@ pub struct Args {
     /// The pixel logs' convention (grid files declare theirs on their first
     /// line).
     #[command(flatten)]
-    pub pixels: super::pixel_args::PixelConventionArgs,
+    pub pixels: super::pixel_args::LogConventionArgs,
 }
 
 impl Args {
@@ -207,8 +207,8 @@ pub struct TrackRun {
     pub grids: [GridMapper; 2],
     /// Pixel logs.
     pub logs: [PathBuf; 2],
-    /// The pixel logs' convention.
-    pub log_convention: debristrack::io::pixel_convention::PixelConvention,
+    /// The pixel logs' convention from the flag (None: each log's own).
+    pub log_convention: Option<debristrack::io::pixel_convention::PixelConvention>,
     /// Track settings.
     pub config: TrackConfig,
     /// Grid files (named in warnings).
@@ -315,11 +315,19 @@ impl TrackRun {
         })
     }
 
+    /// Camera `k + 1`'s pixel log, read in its convention.
+    fn open_log(
+        &self,
+        k: usize,
+    ) -> Result<PixelLogReader<impl std::io::BufRead>, debristrack::io::CsvError> {
+        PixelLogReader::open(&self.logs[k])?.with_convention(self.log_convention)
+    }
+
     /// Camera 2's sync refined from both logs (read into memory).
     pub fn refine(&self) -> Result<RefinedSync> {
         let logs = [
-            collect_obs(PixelLogReader::open(&self.logs[0])?)?,
-            collect_obs(PixelLogReader::open(&self.logs[1])?)?,
+            collect_obs(self.open_log(0)?)?,
+            collect_obs(self.open_log(1)?)?,
         ];
         Ok(refine_sync2(
             &self.rig,
@@ -332,8 +340,7 @@ impl TrackRun {
 
     /// Build the track and write it; returns the summary.
     pub fn execute(&self) -> Result<TrackSummary> {
-        let log1 = PixelLogReader::open(&self.logs[0])?.with_convention(self.log_convention);
-        let log2 = PixelLogReader::open(&self.logs[1])?.with_convention(self.log_convention);
+        let (log1, log2) = (self.open_log(0)?, self.open_log(1)?);
         let mut out = Output::create(self.output.as_deref())?;
         write_track_header(out.writer(), true)?;
         let summary = build_track(

@@ -163,6 +163,16 @@ pub enum CsvError {
         /// The name found.
         text: String,
     },
+    /// A file that declares one pixel convention read as another.
+    #[error("{path}:1: the file declares pixel convention {declared}, but --pixel-convention says {given}: leave the flag out to use the file's, or fix the comment")]
+    ConventionMismatch {
+        /// File.
+        path: PathBuf,
+        /// What its first line declares.
+        declared: crate::io::pixel_convention::PixelConvention,
+        /// What the caller asked for.
+        given: crate::io::pixel_convention::PixelConvention,
+    },
 }
 
 /// What a malformed number field was expected to hold.

@@ -59,6 +59,11 @@ pub fn read_grid_dots(path: &Path) -> Result<Vec<GridDot>, CsvError> {
 
 /// The pixel convention `path`'s first line declares (`corner` when none).
 pub fn read_declared_convention(path: &Path) -> Result<PixelConvention, CsvError> {
+    Ok(read_declared(path)?.unwrap_or(PixelConvention::Corner))
+}
+
+/// The pixel convention `path`'s first line declares, if any.
+pub fn read_declared(path: &Path) -> Result<Option<PixelConvention>, CsvError> {
     let mut first = String::new();
     super::bounded::open(path)
         .and_then(|mut r| r.read_line(&mut first))
@@ -67,8 +72,8 @@ pub fn read_declared_convention(path: &Path) -> Result<PixelConvention, CsvError
             source,
         })?;
     match declared_convention(&first) {
-        None => Ok(PixelConvention::Corner),
-        Some(Ok(c)) => Ok(c),
+        None => Ok(None),
+        Some(Ok(c)) => Ok(Some(c)),
         Some(Err(text)) => Err(CsvError::Convention {
             path: path.to_path_buf(),
             text,

@@ -2,9 +2,12 @@
 //! no detection are absent. Frames must increase strictly down the file: the
 //! reader streams, so a log of any length is read in constant memory, and a
 //! repeated frame is reported with the line it first appeared on. Pixel
-//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused. A reader given
-//! another [`PixelConvention`] converts every row to `corner`, the
-//! convention the rest of the pipeline uses. An optional `sigma_px` column
+//! coordinates beyond [`MAX_PIXEL_COORD_PX`] are refused. A log not in
+//! `corner` declares its [`PixelConvention`] on its first line (`# pixel
+//! convention: matlab`, as `import` and `detect-object` write it); the reader
+//! converts every row from the declared convention (or the caller's, for a
+//! log that declares none; a caller's that contradicts the declaration is an
+//! error) to `corner`, the convention the rest of the pipeline uses. An optional `sigma_px` column
 //! (written by `detect-object`) gives each centroid's standard uncertainty
 //! per axis, px; it must not be negative, and an empty field means unknown.
 //! The writer adds that column when some observation carries a sigma, and
@@ -75,14 +78,20 @@ pub struct PixelLogReader<R> {
     previous: Option<(i64, usize)>,
     rows: usize,
     convention: PixelConvention,
+    declared: Option<PixelConvention>,
 }
 
 impl PixelLogReader<BufReader<BoundedRead<File>>> {
-    /// Open a pixel log and check its header.
+    /// Open a pixel log, check its header, and read the pixel convention
+    /// its first line declares (`corner` when none).
     pub fn open(path: &Path) -> Result<Self, CsvError> {
+        let declared = super::grid_csv::read_declared(path)?;
         let mut csv = CsvReader::open_unchecked(path)?;
         csv.check_columns(&LOG_COLUMNS, &[SIGMA_COLUMN], false)?;
-        Ok(Self::new(csv))
+        let mut r = Self::new(csv);
+        r.declared = declared;
+        r.convention = declared.unwrap_or(PixelConvention::Corner);
+        Ok(r)
     }
 }
 
@@ -100,14 +109,39 @@ impl<R: Read> PixelLogReader<R> {
             previous: None,
             rows: 0,
             convention: PixelConvention::Corner,
+            declared: None,
         }
     }
 
-    /// Read the log's pixels as being in `convention` (default `corner`),
-    /// handing them out in `corner`.
-    pub fn with_convention(mut self, convention: PixelConvention) -> Self {
-        self.convention = convention;
-        self
+    /// Read the log's pixels as being in `convention`, handing them out in
+    /// `corner`; `None` keeps the convention the log declares (`corner`
+    /// when none).
+    ///
+    /// # Errors
+    /// [`CsvError::ConventionMismatch`] when the log declares another.
+    pub fn with_convention(
+        mut self,
+        convention: Option<PixelConvention>,
+    ) -> Result<Self, CsvError> {
+        match (self.declared, convention) {
+            (Some(declared), Some(given)) if declared != given => {
+                Err(CsvError::ConventionMismatch {
+                    path: self.csv.path().to_path_buf(),
+                    declared,
+                    given,
+                })
+            }
+            (_, Some(given)) => {
+                self.convention = given;
+                Ok(self)
+            }
+            (_, None) => Ok(self),
+        }
+    }
+
+    /// The convention the rows are read in.
+    pub fn convention(&self) -> PixelConvention {
+        self.convention
     }
 
     /// The next observation; `Ok(None)` at the end. An empty log (header
@@ -232,6 +266,37 @@ mod tests {
         out.finish().unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         (dir, path, text)
+    }
+
+    #[test]
+    fn a_declared_convention_is_read_and_a_contradicting_one_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("log.csv");
+        std::fs::write(
+            &path,
+            "# pixel convention: matlab (debristrack --pixel-convention)\nframe,u_px,v_px\n3,11.0,21.0\n",
+        )
+        .unwrap();
+        let first = |c: Option<PixelConvention>| {
+            let mut r = PixelLogReader::open(&path).unwrap().with_convention(c)?;
+            Ok::<_, CsvError>(r.next_obs().unwrap().unwrap())
+        };
+        // matlab's (1, 1) is corner's (0.5, 0.5): both ways give corner.
+        for c in [None, Some(PixelConvention::Matlab)] {
+            let o = first(c).unwrap();
+            assert_eq!((o.u_px, o.v_px), (10.5, 20.5), "{c:?}");
+        }
+        let e = first(Some(PixelConvention::Opencv))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("log.csv:1: the file declares pixel convention matlab"),
+            "{e}"
+        );
+        // A log declaring none is read in the caller's convention.
+        std::fs::write(&path, "frame,u_px,v_px\n3,11.0,21.0\n").unwrap();
+        assert_eq!(first(None).unwrap().u_px, 11.0);
+        assert_eq!(first(Some(PixelConvention::Opencv)).unwrap().u_px, 11.5);
     }
 
     #[test]
