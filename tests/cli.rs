@@ -148,19 +148,19 @@ fn track_writes_a_csv_and_a_summary() {
 #[test]
 fn malformed_numbers_columns_and_non_finite_values() {
     expect_bad(
-        |d| replace_line(&d.join("log1.csv"), 3, "29,12x.5,400.0"),
+        |d| replace_line(&d.join("log1.csv"), 3, "29,12x.5,400.0,0.3"),
         &["log1.csv:3:2", "u_px", "12x.5"],
     );
     expect_bad(
         |d| replace_line(&d.join("log2.csv"), 4, "45,100.0"),
-        &["log2.csv:4", "2 fields", "3"],
+        &["log2.csv:4", "2 fields", "the header has 4"],
     );
     expect_bad(
-        |d| replace_line(&d.join("log2.csv"), 5, "46,100.0,200.0,7"),
-        &["log2.csv:5", "4 fields"],
+        |d| replace_line(&d.join("log2.csv"), 5, "46,100.0,200.0,0.3,7"),
+        &["log2.csv:5", "5 fields"],
     );
     expect_bad(
-        |d| replace_line(&d.join("log1.csv"), 2, "27,NaN,400.0"),
+        |d| replace_line(&d.join("log1.csv"), 2, "27,NaN,400.0,0.3"),
         &["log1.csv:2:2", "not finite"],
     );
     expect_bad(
@@ -176,7 +176,7 @@ fn malformed_numbers_columns_and_non_finite_values() {
         &["grid2.csv:1", "`w`"],
     );
     expect_bad(
-        |d| replace_line(&d.join("log1.csv"), 2, "27.5,100,400.0"),
+        |d| replace_line(&d.join("log1.csv"), 2, "27.5,100,400.0,0.3"),
         &["log1.csv:2:1", "integer"],
     );
 }
@@ -192,7 +192,7 @@ fn duplicate_and_unsorted_frames() {
         &["log1.csv:3", "frame 27 appears again", "line 2"],
     );
     expect_bad(
-        |d| replace_line(&d.join("log2.csv"), 5, "3,100,100"),
+        |d| replace_line(&d.join("log2.csv"), 5, "3,100,100,0.3"),
         &["log2.csv:5", "sorted"],
     );
 }
@@ -332,11 +332,11 @@ fn usage_errors_exit_2_and_help_exits_0() {
 fn a_closed_pipe_is_not_an_error() {
     let d = scene();
     // A long log, so the output overflows the pipe after the reader is gone.
-    let mut s = String::from("frame,u_px,v_px\n");
     let (l1, l2) = (
         fs::read_to_string(d.path().join("log1.csv")).unwrap(),
         fs::read_to_string(d.path().join("log2.csv")).unwrap(),
     );
+    let mut s = format!("{}\n", l1.lines().next().unwrap());
     let row = |l: &str| {
         l.lines()
             .nth(1)

@@ -267,23 +267,38 @@ fn measured_finals_replace_the_last_frame() {
 /// `track` on the bundled simulated flight (the study's Test 2 sphere) into
 /// `out`, with `extra` flags.
 fn track_simflight(out: &std::path::Path, extra: &[&str]) {
+    let logs = ["samples/simflight/log1.csv", "samples/simflight/log2.csv"];
+    track_simflight_logs(out, logs, extra);
+}
+
+/// `track` of the simflight sample with pixel logs `logs`, written to `out`.
+fn track_simflight_logs(out: &std::path::Path, logs: [&str; 2], extra: &[&str]) {
     let s = "samples/simflight";
     let f = |n: &str| format!("{s}/{n}");
     let out = out.display().to_string();
-    let (rig, g1, g2, l1, l2) = (
-        f("rig.toml"),
-        f("grid1.csv"),
-        f("grid2.csv"),
-        f("log1.csv"),
-        f("log2.csv"),
-    );
+    let (rig, g1, g2) = (f("rig.toml"), f("grid1.csv"), f("grid2.csv"));
     let mut args = vec![
-        "track", "--rig", &rig, "--grid1", &g1, "--grid2", &g2, "--log1", &l1, "--log2", &l2,
-        "--sync1", "17", "--sync2", "42", "--quiet", "-o", &out,
+        "track", "--rig", &rig, "--grid1", &g1, "--grid2", &g2, "--log1", logs[0], "--log2",
+        logs[1], "--sync1", "17", "--sync2", "42", "--quiet", "-o", &out,
     ];
     args.extend_from_slice(extra);
     let o = run(&args);
     assert!(o.status.success(), "{}", text(&o.stderr));
+}
+
+/// The simflight sample's pixel logs without their `sigma_px` column, in
+/// `dir`, as a tool that states no uncertainty writes them.
+fn logs_without_sigma(dir: &std::path::Path) -> [String; 2] {
+    ["log1.csv", "log2.csv"].map(|n| {
+        let t = fs::read_to_string(format!("samples/simflight/{n}")).unwrap();
+        let out: String = t
+            .lines()
+            .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",") + "\n")
+            .collect();
+        let p = dir.join(n);
+        fs::write(&p, out).unwrap();
+        p.display().to_string()
+    })
 }
 
 /// The column `name` of a CSV as numbers (empty cells as NaN).
@@ -357,9 +372,11 @@ fn a_track_with_pixel_sigma_gets_sigmas_and_error_bars() {
         html.contains("measurement ±2σ")
             && html.contains("propagated from the pixel sigma by `track`")
     );
-    // Without --pixel-sigma the sigma columns are empty: no bars, no columns.
+    // With no pixel sigma (logs without sigma_px, no --pixel-sigma) the
+    // sigma columns are empty: no bars, no columns.
     let without = d.path().join("track.csv");
-    track_simflight(&without, &[]);
+    let [l1, l2] = logs_without_sigma(d.path());
+    track_simflight_logs(&without, [&l1, &l2], &[]);
     let exp = without.display().to_string();
     let csv = cmp(&exp, "csv");
     assert!(!csv.contains("sigma"), "{csv}");

@@ -298,7 +298,7 @@ fn a_huge_grid_coordinate_is_out_of_range_not_collinear() {
     let frame = log.lines().nth(1).unwrap().split(',').next().unwrap();
     s.write(
         "huge-log.csv",
-        replace_line(&log, 2, &format!("{frame},-2e9,300")),
+        replace_line(&log, 2, &format!("{frame},-2e9,300,0.3")),
     );
     s.expect(
         &strs(
@@ -416,7 +416,7 @@ fn track_on_stdout_says_printed_rows_are_incomplete_after_an_error() {
     let frame = log.lines().nth(49).unwrap().split(',').next().unwrap();
     s.write(
         "late.csv",
-        replace_line(&log, 50, &format!("{frame},abc,300")),
+        replace_line(&log, 50, &format!("{frame},abc,300,0.3")),
     );
     let args = track_args(&s, "grid1.csv", "grid2.csv", "late.csv");
     let o = s.run(&strs(&args));
