@@ -14,6 +14,10 @@
 //! (the background model) are a different thing, a pixel value, and stay
 //! with the image code.
 
+/// Scale from a median absolute deviation to the standard deviation of a
+/// normal distribution (1 / Φ⁻¹(3/4)).
+pub const MAD_TO_SIGMA: f64 = 1.4826;
+
 /// Median of `values` (see the module docs for the convention). Runs in
 /// O(n) by selection; `values` is reordered.
 pub fn median(values: &mut [f64]) -> Option<f64> {

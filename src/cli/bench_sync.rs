@@ -79,6 +79,8 @@ pub struct SyncFigures {
     /// `detect-sync` minus the true switch-off, per scene and camera with a
     /// partly lit frame, frames.
     pub detect_errors: Vec<f64>,
+    /// The uncertainty `detect-sync` stated for each of those, frames.
+    pub detect_sigmas: Vec<f64>,
     /// Readings with no partly lit frame (between exposures, exposure < 1).
     pub between_exposures: usize,
     /// The refined tracks' stated sigmas (pixel sigma = the noise) against
@@ -145,7 +147,7 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<Fractional
     };
     let trace = brightness_trace(&list_frames(frames)?, roi)?;
     let sync = find_switch_off(&trace)?;
-    Ok(fractional_switch_off(&trace, &sync, exposure)?)
+    Ok(fractional_switch_off(&trace, &sync, exposure, roi.area())?)
 }
 
 /// Measure the figures of the module on `a.seeds` spiral flights.
@@ -216,6 +218,7 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
                 fig.between_exposures += 1;
             } else {
                 fig.detect_errors.push(got.frame - truth);
+                fig.detect_sigmas.push(got.sigma_frames);
             }
         }
         fig.scenes += 1;
@@ -272,11 +275,12 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         with[2]
     )?;
     outln!(
-        "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05); {} readings between exposures left out",
+        "  detect-sync on rendered frames (partly lit switch-off frame, exposure {}): error max {:.4} frame, RMS {:.4} over {} readings (acceptance <= 0.05); stated sigma RMS {:.4} frame; {} readings between exposures left out",
         a.exposure,
         max_abs(&f.detect_errors),
         rms(&f.detect_errors),
         f.detect_errors.len(),
+        rms(&f.detect_sigmas),
         f.between_exposures
     )?;
     Ok(())

@@ -62,13 +62,16 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         region_at, run_grid, run_object, run_sync, run_track, TrackInputs,
     };
     use debristrack::detect::frames::FrameSource;
-    use debristrack::process::{read_experiment, GridSource};
+    use debristrack::process::{read_experiment, GridSource, SyncReading};
     let dir = samples.join("rendered");
     let exp = read_experiment(&dir.join("experiment.toml"))?;
     let work = out.join("images");
     std::fs::create_dir_all(&work).with_context(|| format!("cannot create {}", work.display()))?;
     let file = |name: &str, n: usize| work.join(format!("{name}{n}.csv"));
-    let mut syncs = [0.0; 2];
+    let mut syncs = [SyncReading {
+        frame: 0.0,
+        sigma_frames: 0.0,
+    }; 2];
     let mut grids = [file("grid", 1), file("grid", 2)];
     let mut found = Vec::new();
     for (i, cam) in exp.cameras.iter().enumerate() {

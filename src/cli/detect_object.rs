@@ -306,14 +306,15 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         .check()?;
     let trace = frames.brightness_trace(a.roi)?;
     let sync = find_switch_off(&trace)?;
-    let fraction = fractional_switch_off(&trace, &sync, a.exposure)?;
+    let fraction = fractional_switch_off(&trace, &sync, a.exposure, a.roi.area())?;
     if let Some(t) = &a.trace {
         write_trace(t, &trace)?;
     }
     outln!("{:.2}", fraction.frame)?;
     errln!(
-        "detect-sync: light off at frame {:.2}: frame {} lit for {:.3} of its exposure (exposure {} of a frame assumed, --exposure); first frame off {} (on level {:.1}, off level {:.1}, threshold {:.1}; {} frames)",
+        "detect-sync: light off at frame {:.3} ± {:.3}: frame {} lit for {:.3} of its exposure (exposure {} of a frame assumed, --exposure); first frame off {} (on level {:.1}, off level {:.1}, threshold {:.1}, brightness noise {:.2} gray; {} frames)",
         fraction.frame,
+        fraction.sigma_frames,
         fraction.partial_frame,
         fraction.lit_share,
         fraction.exposure,
@@ -321,6 +322,7 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
         sync.on_level,
         sync.off_level,
         sync.threshold,
+        fraction.noise_gray,
         trace.len()
     );
     if fraction.between_exposures {

@@ -15,7 +15,10 @@ use debristrack::detect::frames::{
 };
 use debristrack::gridmap::GridDot;
 use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
-use debristrack::process::{sync_mask, Located, StageKey, StageManifest, StageRecord};
+use debristrack::process::{
+    sync_mask, Located, StageKey, StageManifest, StageRecord, SyncReading,
+};
+use debristrack::track::MAX_SYNC_SIGMA_FRAMES;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -41,7 +44,7 @@ pub struct Stages {
 }
 
 /// What a stage's work returns: its small result and its summary line.
-pub type StageDone = (Option<f64>, String);
+pub type StageDone = (Option<SyncReading>, String);
 
 impl Stages {
     /// A runner writing into `out`, reading the last run's manifest there.
@@ -67,7 +70,7 @@ impl Stages {
         key: &StageKey,
         outputs: &[&str],
         work: impl FnOnce(&Stages) -> Result<StageDone>,
-    ) -> Result<Option<f64>> {
+    ) -> Result<Option<SyncReading>> {
         if let Some(r) = self.old.unchanged(&self.out, name, key).cloned() {
             self.lines.push(StageLine {
                 name: name.into(),
@@ -140,7 +143,7 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone>
 pub fn run_sync(frames: &FrameSource, roi: Roi, exposure: f64, out: &Path) -> Result<StageDone> {
     let trace = frames.brightness_trace(roi)?;
     let sync = find_switch_off(&trace)?;
-    let f = fractional_switch_off(&trace, &sync, exposure)?;
+    let f = fractional_switch_off(&trace, &sync, exposure, roi.area())?;
     super::detect_object::write_trace(out, &trace)?;
     let how = if f.between_exposures {
         format!(
@@ -151,10 +154,13 @@ pub fn run_sync(frames: &FrameSource, roi: Roi, exposure: f64, out: &Path) -> Re
         format!("frame {} lit {:.2}", f.partial_frame, f.lit_share)
     };
     Ok((
-        Some(f.frame),
+        Some(SyncReading {
+            frame: f.frame,
+            sigma_frames: f.sigma_frames,
+        }),
         format!(
-            "light off at frame {:.2} ({how}, exposure {exposure} of a frame; on {:.1}, off {:.1})",
-            f.frame, sync.on_level, sync.off_level
+            "light off at frame {:.3} ± {:.3} ({how}, exposure {exposure} of a frame; on {:.1}, off {:.1})",
+            f.frame, f.sigma_frames, sync.on_level, sync.off_level
         ),
     ))
 }
@@ -204,8 +210,8 @@ pub struct TrackInputs<'a> {
     pub grids: [PathBuf; 2],
     /// Pixel logs.
     pub logs: [PathBuf; 2],
-    /// Sync frames, fractional.
-    pub syncs: [f64; 2],
+    /// Sync readings, fractional, with their uncertainties.
+    pub syncs: [SyncReading; 2],
     /// Frame stride.
     pub stride: u32,
     /// Refine camera 2's sync from the ray miss first.
@@ -215,14 +221,18 @@ pub struct TrackInputs<'a> {
 /// The 3D track, written to `out` (midpoint triangulation, hybrid mapping:
 /// the defaults of `track`).
 pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
+    // The two readings' uncertainties combine into the offset's; a
+    // refinement replaces it with its own.
+    let offset_sigma = t.syncs[0].sigma_frames.hypot(t.syncs[1].sigma_frames);
     let args = TrackArgs {
         stride: t.stride,
         refine_sync: t.refine_sync,
+        sync_sigma: (!t.refine_sync).then_some(offset_sigma.min(MAX_SYNC_SIGMA_FRAMES)),
         ..TrackArgs::quiet(
             t.rig.to_path_buf(),
             t.grids.clone(),
             t.logs.clone(),
-            t.syncs,
+            t.syncs.map(|s| s.frame),
             out,
         )
     };
@@ -235,11 +245,14 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     let s = run.execute()?;
     let syncs = match refined {
         Some(r) => format!(
-            "sync frames {:.2} and {}",
-            t.syncs[0],
+            "sync frames {:.3} and {}",
+            t.syncs[0].frame,
             r.describe().replace("\n  ", "; ")
         ),
-        None => format!("sync frames {:.2} and {:.2}", t.syncs[0], t.syncs[1]),
+        None => format!(
+            "sync frames {:.3} and {:.3}, offset ± {offset_sigma:.3} frame in the sigmas",
+            t.syncs[0].frame, t.syncs[1].frame
+        ),
     };
     Ok((
         None,

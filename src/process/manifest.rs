@@ -31,10 +31,21 @@ pub struct StageRecord {
     pub outputs: Vec<String>,
     /// Its small result, when it has one (the fractional sync frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub value: Option<f64>,
+    pub value: Option<SyncReading>,
     /// One line saying what it found, for the summary of a run that skips it.
     #[serde(default)]
     pub summary: String,
+}
+
+/// The sync stage's result: the switch-off frame, fractional, and its
+/// standard uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SyncReading {
+    /// Switch-off, frames.
+    pub frame: f64,
+    /// Its standard uncertainty, frames.
+    pub sigma_frames: f64,
 }
 
 /// A file whose contents cannot be hashed.
@@ -192,7 +203,10 @@ mod tests {
             StageRecord {
                 key: key.hex(),
                 outputs: vec!["logs/sync1.csv".into()],
-                value: Some(17.4),
+                value: Some(SyncReading {
+                    frame: 17.4,
+                    sigma_frames: 0.006,
+                }),
                 summary: "light off from frame 17".into(),
             },
         );
@@ -204,7 +218,10 @@ mod tests {
         std::fs::create_dir(dir.path().join("logs")).unwrap();
         std::fs::write(dir.path().join("logs/sync1.csv"), "x").unwrap();
         assert_eq!(
-            back.unchanged(dir.path(), "sync1", &key).unwrap().value,
+            back.unchanged(dir.path(), "sync1", &key)
+                .unwrap()
+                .value
+                .map(|v| v.frame),
             Some(17.4)
         );
         assert!(back

@@ -12,7 +12,8 @@ pub mod manifest;
 
 pub use experiment::{read_experiment, Camera, Experiment, ExperimentError, GridSource, Located};
 pub use manifest::{
-    hash_file, hash_frames, HashError, StageKey, StageManifest, StageRecord, STAGE_MANIFEST,
+    hash_file, hash_frames, HashError, StageKey, StageManifest, StageRecord, SyncReading,
+    STAGE_MANIFEST,
 };
 
 use crate::detect::frames::Roi;

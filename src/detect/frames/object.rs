@@ -16,6 +16,7 @@ use image::GrayImage;
 use super::centroid::{centroid, Centroid};
 use super::runs::{label_runs, Labelled, Run};
 use super::Roi;
+use crate::stats::MAD_TO_SIGMA;
 
 /// Which way the object differs from the background.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,9 +44,6 @@ pub enum Threshold {
     /// A fixed level in gray levels away from the median difference.
     Fixed(f64),
 }
-
-/// Scale from a MAD to the standard deviation of a normal distribution.
-const MAD_TO_SIGMA: f64 = 1.4826;
 
 /// Least per-pixel noise assumed for [`ObjectHit::sigma_px`], gray levels:
 /// the rounding of an 8-bit pixel, uniform over one gray level
