@@ -143,6 +143,7 @@ pub mod config;
 pub mod cubic;
 pub mod error;
 pub mod limits;
+pub mod param_specs;
 pub mod params;
 pub mod rankine;
 pub mod special;
