@@ -7,7 +7,8 @@
 //!
 //! * [`data`] reads the experiments (a batch file) and hanging tables into
 //!   [`problem::Item`]s.
-//! * [`problem`] predicts every observation for a parameter vector.
+//! * [`problem`] holds the items, free parameters and weights; [`predict`]
+//!   predicts every observation for a parameter vector.
 //! * [`solve`] runs Levenberg-Marquardt from several starts and computes
 //!   the uncertainty.
 //! * [`cross`] does leave-one-out: each held-out item is predicted by a fit
@@ -21,6 +22,7 @@
 use crate::value_text::show_value;
 pub mod cross;
 pub mod data;
+pub mod predict;
 pub mod problem;
 pub mod run;
 pub mod solve;
