@@ -248,6 +248,9 @@ fn cameras_that_are_not_genlocked_pair_by_the_fractional_sync() {
     let s = process(&dir.join("experiment.toml"));
     assert!(s.contains("light off at frame 42.3"), "{s}");
     assert!(s.contains("0 exact") && s.contains("cubic"), "{s}");
+    // The readings' uncertainty is in the track's sigmas.
+    assert!(s.contains("light off at frame 42.375 ± 0.0"), "{s}");
+    assert!(s.contains("offset ± 0.0"), "{s}");
     let fractional = rms_error_mm(
         &dir.join("process-output/track.csv"),
         &dir.join("truth.csv"),

@@ -15,9 +15,7 @@ use debristrack::detect::frames::{
 };
 use debristrack::gridmap::GridDot;
 use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
-use debristrack::process::{
-    sync_mask, Located, StageKey, StageManifest, StageRecord, SyncReading,
-};
+use debristrack::process::{sync_mask, Located, StageKey, StageManifest, StageRecord, SyncReading};
 use debristrack::track::MAX_SYNC_SIGMA_FRAMES;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -118,8 +118,9 @@ pub struct Args {
     /// frames (>= 0), propagated into the sigma_*_mm columns along camera
     /// 2's image motion (sigma^2 v v^T added to its pixel covariance; needs
     /// a pixel sigma). Default: the refined sync's uncertainty with
-    /// --refine-sync, else 0 (the syncs taken as exact). Give it for a
-    /// sync you read yourself, e.g. about 0.02 frame from detect-sync.
+    /// --refine-sync, else 0 (the syncs taken as exact). Give it for syncs
+    /// you read yourself: detect-sync states each reading's sigma, and the
+    /// offset's is sqrt(s1^2 + s2^2).
     #[arg(long, value_name = "FRAMES", allow_negative_numbers = true)]
     pub sync_sigma: Option<f64>,
     /// Keep every K-th paired frame (the study used 5).

@@ -117,7 +117,9 @@ pub fn fractional_switch_off(
         QUANTISATION_SIGMA_GRAY
     };
     let read = exposure * noise_gray.hypot(rounding)
-        / (sync.on_level - sync.off_level).abs().max(f64::MIN_POSITIVE);
+        / (sync.on_level - sync.off_level)
+            .abs()
+            .max(f64::MIN_POSITIVE);
     let spread = if between_exposures {
         (1.0 - exposure) / 12f64.sqrt()
     } else {
