@@ -12,8 +12,9 @@
 //!   the uncertainty.
 //! * [`cross`] does leave-one-out: each held-out item is predicted by a fit
 //!   made without it.
-//! * [`write`] renders Markdown, CSV and JSON; [`vortex_out`] writes the
-//!   fitted vortex file with its provenance.
+//! * [`table`] gathers the residual table; [`write`] renders Markdown, CSV
+//!   and JSON; [`vortex_out`] writes the fitted vortex file with its
+//!   provenance.
 //!
 //! Left to callers: which parameters to free (a recommendation is in
 //! [`recommended_free`]) and where to write.
@@ -25,6 +26,7 @@ pub mod problem;
 pub mod run;
 pub mod solve;
 pub mod synthetic;
+pub mod table;
 pub mod vortex_out;
 pub mod weights;
 pub mod write;

@@ -3,127 +3,18 @@
 //! residual tables before and after the fit, and the leave-one-out and
 //! held-back predictions beside the in-sample ones.
 //!
-//! Flights are tabulated by radial location per frame (the study's Tables
-//! 4.1-4.2) plus final time and velocity; hanging rows by radius (Tables
-//! 3.2-3.3). The CSV holds one of these tables (flights or hanging rows).
-//! Left to callers: where the text goes.
+//! The rows come from [`super::table`] (re-exported here); the CSV holds
+//! one of its tables (flights or hanging rows). No thesis equation. Left to
+//! callers: where the text goes.
 
-use super::cross::HeldOut;
-use super::problem::{Item, ItemEval, ObsKind};
-use super::run::{FitGroup, FitReport};
+use super::problem::Item;
+use super::run::FitReport;
+use super::table::pct;
+pub use super::table::{mean_abs_percent, table_rows, TableRow};
 use serde::Serialize;
 use std::fmt::Write as _;
 
-/// One table row: an observation of interest with its values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TableRow {
-    /// Group label.
-    pub group: String,
-    /// Item name.
-    pub item: String,
-    /// "fitted" (in the fit), "predicted" (held back).
-    pub role: &'static str,
-    /// What is compared.
-    pub quantity: &'static str,
-    /// Frame time, s.
-    pub time_s: Option<f64>,
-    /// Hanging rows: swirl ratio.
-    pub swirl_ratio: Option<f64>,
-    /// Measured.
-    pub measured: f64,
-    /// With the starting values.
-    pub default: f64,
-    /// With the estimate.
-    pub fitted: f64,
-    /// Leave-one-out prediction.
-    pub loo: Option<f64>,
-}
-
-fn pct(v: f64, m: f64) -> f64 {
-    100.0 * (v - m) / m
-}
-
-/// `(time, measured, predicted)` of the comparable quantities of an eval:
-/// radial locations per frame, final time and speed, hanging radius.
-fn quantities(e: &ItemEval) -> Vec<(&'static str, Option<f64>, f64, f64)> {
-    let mut v: Vec<_> = e
-        .radial
-        .iter()
-        .map(|&(t, m, p)| ("radial_location_m", Some(t), m, p))
-        .collect();
-    for o in &e.obs {
-        let q = match o.kind {
-            ObsKind::FinalTime => "final_time_s",
-            ObsKind::FinalVelocity => "final_velocity_mps",
-            ObsKind::HangRadius => "hang_radius_m",
-            _ => continue,
-        };
-        v.push((q, None, o.measured, o.predicted));
-    }
-    v
-}
-
-fn rows_of(
-    group: &FitGroup,
-    item: &Item,
-    role: &'static str,
-    before: &ItemEval,
-    after: &ItemEval,
-    loo: Option<&ItemEval>,
-) -> Vec<TableRow> {
-    let b = quantities(before);
-    let a = quantities(after);
-    let l = loo.map(quantities);
-    let swirl = match item {
-        Item::Hang(h) => Some(h.row.swirl_ratio),
-        Item::Flight(_) => None,
-    };
-    b.iter()
-        .zip(&a)
-        .enumerate()
-        .map(|(k, (b, a))| TableRow {
-            group: group.label.clone(),
-            item: item.name().to_string(),
-            role,
-            quantity: a.0,
-            time_s: a.1,
-            swirl_ratio: swirl,
-            measured: a.2,
-            default: b.3,
-            fitted: a.3,
-            loo: l.as_ref().and_then(|l| l.get(k)).map(|x| x.3),
-        })
-        .collect()
-}
-
-/// Every table row of `report`, fitted items first, then predicted ones.
-pub fn table_rows(report: &FitReport) -> Vec<TableRow> {
-    let mut out = Vec::new();
-    for g in &report.groups {
-        for (k, &i) in g.items.iter().enumerate() {
-            let loo = g
-                .held_out
-                .as_ref()
-                .and_then(|h| h.iter().find(|h| h.item == i))
-                .and_then(|h: &HeldOut| h.eval.as_ref());
-            out.extend(rows_of(
-                g,
-                &report.problem.items[i],
-                "fitted",
-                &g.before[k],
-                &g.after[k],
-                loo,
-            ));
-        }
-    }
-    for g in &report.groups {
-        for (k, b, a) in &g.predictions {
-            out.extend(rows_of(g, &report.predicted[*k], "predicted", b, a, None));
-        }
-    }
-    out
-}
-
+/// `x` with four decimals, or "-" when it is not finite.
 fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.4}")
@@ -132,22 +23,9 @@ fn num(x: f64) -> String {
     }
 }
 
+/// `f(x)`, or "-" when there is no `x`.
 fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
     x.map_or("-".into(), f)
-}
-
-/// Mean |% difference| of `pick(row)` against each row's measured value,
-/// over the rows where it is given and finite.
-pub fn mean_abs_percent(
-    rows: &[&TableRow],
-    pick: impl Fn(&TableRow) -> Option<f64>,
-) -> Option<f64> {
-    let v: Vec<f64> = rows
-        .iter()
-        .filter_map(|r| pick(r).map(|x| pct(x, r.measured).abs()))
-        .filter(|x| x.is_finite())
-        .collect();
-    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
 /// The report as Markdown. `header` lines (data, models, weights) come first.
@@ -460,6 +338,7 @@ pub fn json(report: &FitReport, header: &[String]) -> String {
     serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
 }
 
+/// `x` when finite (JSON has no NaN or infinity).
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
