@@ -1,27 +1,24 @@
 //! `debristrack fit`: learn the unmeasured vortex parameters from measured
 //! flights and hanging tables, with standard errors and cross-validation.
+//!
+//! This file holds the arguments and the command's order of work:
+//! [`super::fit_inputs`] checks the arguments, reads every input once and
+//! builds the problem; the library fits it ([`debristrack::fit::run_fit`])
+//! and renders the report ([`debristrack::fit::write`]);
+//! [`super::fit_output`] prints the summary and writes the fitted vortex
+//! files. No thesis equation.
 
 use super::exit::usage;
+use super::fit_inputs::{build_problem, check_numbers, read_inputs};
+use super::fit_output::{header_lines, print_summary, write_vortices};
 use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::ValueEnum;
-use debristrack::aero::drag_fast::FastDragCurve;
-use debristrack::aero::DragCurve;
-use debristrack::equilibrium::rows::check_hang_geometry;
-use debristrack::equilibrium::table::HangRow;
-use debristrack::fit::data::{check_points, free_params, load_flights, load_hang, parse_bound};
-use debristrack::fit::problem::Weights;
-use debristrack::fit::vortex_out::{fitted_vortex_text, Provenance};
-use debristrack::fit::write::{csv, json, markdown, mean_abs_percent, table_rows, TableRow};
-use debristrack::fit::{
-    recommended_free, run_fit, FitGroup, FitOptions, FitReport, FitRequest, Item, Problem,
-};
-use debristrack::io::batch::read_batch;
-use debristrack::io::CalibrationSource;
-use debristrack::io::{Output, PathPlan};
+use debristrack::fit::write::{csv, json, markdown};
+use debristrack::fit::{run_fit, FitOptions, FitRequest};
+use debristrack::io::Output;
 use debristrack::units::parse_length_m;
-use debristrack::wind::VortexConfig;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Most starts of one fit: each is a whole Levenberg-Marquardt run, so
 /// the run time grows with it.
@@ -144,120 +141,20 @@ pub struct Args {
 
 /// Run `fit`.
 pub fn run(a: Args) -> Result<()> {
-    for (name, v) in [
-        ("--sigma-position", a.sigma_position),
-        ("--sigma-final-time", a.sigma_final_time),
-        ("--sigma-final-velocity", a.sigma_final_velocity),
-        ("--sigma-hang-radius", a.sigma_hang_radius),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(usage(format!(
-                "{name} must be a positive number, not {}",
-                debristrack::value_text::show_value(v)
-            )));
-        }
-    }
-    if a.starts == 0 || a.starts > MAX_STARTS {
-        return Err(usage(format!(
-            "--starts must be 1..={MAX_STARTS} (each start is a whole fit), not {}",
-            a.starts
-        )));
-    }
-    let plan = plan_paths(&a)?;
-    let mut items: Vec<Item> = Vec::new();
-    let mut data = Vec::new();
-    let flight_vortex = if a.batch.is_some() {
-        Some(VortexConfig::read_source(&a.vortex)?)
-    } else {
-        None
-    };
-    if let (Some(b), Some(v)) = (&a.batch, &flight_vortex) {
-        let batch = read_batch(b)?;
-        data.push(format!("batch file {}", b.display()));
-        for e in &batch.experiments {
-            data.push(format!(
-                "experiment {}{}{}",
-                e.file.display(),
-                e.final_time_s
-                    .map_or(String::new(), |t| format!(", final time {t} s")),
-                e.final_velocity_mps
-                    .map_or(String::new(), |v| format!(", final velocity {v} m/s"))
-            ));
-        }
-        items.extend(load_flights(&batch, v)?);
-    }
-    for t in &a.hang {
-        items.extend(load_hang(t, &a.vortices.vortex_dir, a.swirl)?);
-        data.push(format!("hanging table {}", t.display()));
-    }
-    let mut predict = Vec::new();
-    for t in &a.predict {
-        predict.extend(load_hang(t, &a.vortices.vortex_dir, a.swirl)?);
-        data.push(format!("predicted (not fitted) table {}", t.display()));
-    }
-    if items.is_empty() {
-        return Err(usage(
-            "no data: give --batch FILE.toml (flights) and/or --hang TABLE.csv",
-        ));
-    }
-    let has_flights = items.iter().any(|i| matches!(i, Item::Flight(_)));
-    let names: Vec<String> = if a.free.is_empty() {
-        let rec: Vec<String> = recommended_free(has_flights)
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
-        errln!(
-            "fit: no --free given; freeing the recommended set for {}: {}",
-            if has_flights {
-                "flights"
-            } else {
-                "hanging tables"
-            },
-            rec.join(",")
-        );
-        rec
-    } else {
-        a.free.iter().map(|s| s.trim().to_string()).collect()
-    };
-    let bounds = a
-        .bound
-        .iter()
-        .map(|b| parse_bound(b))
-        .collect::<Result<Vec<_>, _>>()?;
-    let all: Vec<Item> = items.iter().chain(&predict).cloned().collect();
-    let free = free_params(&names, &bounds, &all)?;
-    check_points(&items, free.len())?;
-    let mut problem = Problem::new(items, free);
-    problem.weights = Weights {
-        position_m: a.sigma_position,
-        final_time_s: a.sigma_final_time,
-        final_velocity_mps: a.sigma_final_velocity,
-        hang_radius_m: a.sigma_hang_radius,
-    };
-    problem.drag = FastDragCurve::new(a.forces.drag_curve()?.as_ref());
-    problem.coefficients = a.forces.cylinder_table()?;
-    problem.pressure_force = !a.forces.no_pressure_force;
-    problem.suspension_height_m = a.vortices.suspension_height;
-    for item in &problem.items {
-        if let debristrack::fit::problem::Item::Hang(h) = item {
-            // The item's name gives the file and line.
-            let row = HangRow { line: 0, ..h.row };
-            check_hang_geometry(&row, problem.suspension_height_m)
-                .with_context(|| h.name.clone())?;
-        }
-    }
-    let options = FitOptions {
-        starts: a.starts,
-        seed: a.seed,
-    };
+    check_numbers(&a)?;
+    let inputs = read_inputs(&a)?;
+    let problem = build_problem(&a, inputs.items, &inputs.predict)?;
     let report = run_fit(FitRequest {
         problem,
         per_swirl: a.per_swirl,
         cross_validate: a.cross_validate.is_some(),
-        predict,
-        options,
+        predict: inputs.predict,
+        options: FitOptions {
+            starts: a.starts,
+            seed: a.seed,
+        },
     })?;
-    let header = header_lines(&a, &report, &data);
+    let header = header_lines(&a, &report, &inputs.data);
     print_summary(&report);
     let text = match a.format {
         FitFormat::Md => markdown(&report, &header),
@@ -265,216 +162,10 @@ pub fn run(a: Args) -> Result<()> {
         FitFormat::Json => json(&report, &header),
     };
     if let Some(dest) = &a.write_vortex {
-        write_vortices(dest, &report, &data, &plan)?;
+        write_vortices(dest, &report, &inputs.data, &inputs.plan)?;
     }
     let mut out = Output::create(a.output.as_deref())?;
     out.writer().write_all(text.as_bytes())?;
     out.finish()?;
     Ok(())
-}
-
-fn header_lines(a: &Args, report: &FitReport, data: &[String]) -> Vec<String> {
-    let p = &report.problem;
-    let mut h: Vec<String> = data.iter().map(|d| format!("data: {d}")).collect();
-    if a.batch.is_some() {
-        h.push(format!("flights' vortex: {}", a.vortex));
-    }
-    if !a.hang.is_empty() {
-        h.push(format!(
-            "hanging rows' vortices: the files of {} by swirl ratio; suspension point {} m above the floor",
-            a.vortices.vortex_dir.display(),
-            a.vortices.suspension_height
-        ));
-    }
-    h.push(format!(
-        "objective: sum of ((predicted - measured) / sigma)^2; sigmas: position {} m, final time {} s, final velocity {} m/s, hanging radius {} m",
-        p.weights.position_m, p.weights.final_time_s, p.weights.final_velocity_mps, p.weights.hang_radius_m
-    ));
-    h.push(format!(
-        "free: {}",
-        p.free
-            .iter()
-            .map(|f| format!("{} in {}..{}", f.spec.name, f.min, f.max))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ));
-    h.push(format!(
-        "solver: Levenberg-Marquardt (levenberg-marquardt crate), bounds by a sine transform, {} starts (the file's values, then seeded random points, seed {}), forward-difference Jacobian",
-        report.options.starts, report.options.seed
-    ));
-    h.push(format!(
-        "force model: sphere drag {}; {}; {}; flights: adaptive Dormand-Prince, 3 s limit, exact wind",
-        p.drag.describe(),
-        p.coefficients.describe(),
-        if p.pressure_force { "pressure force on" } else { "pressure force off" }
-    ));
-    h.push(format!(
-        "cross-validation: {}",
-        if report.cross_validated {
-            "leave one out (each experiment or hanging row predicted by a fit without it)"
-        } else {
-            "none (give --cross-validate loo)"
-        }
-    ));
-    h.push(format!("debristrack {}", env!("CARGO_PKG_VERSION")));
-    h
-}
-
-fn print_summary(report: &FitReport) {
-    let rows = table_rows(report);
-    for g in &report.groups {
-        let r = &g.result;
-        let est: Vec<String> = report
-            .problem
-            .free
-            .iter()
-            .enumerate()
-            .map(|(k, f)| {
-                format!(
-                    "{} = {:.4}{}",
-                    f.spec.name,
-                    r.params[k],
-                    r.std_errors[k].map_or(" (no std error)".into(), |e| format!(" +- {e:.4}"))
-                )
-            })
-            .collect();
-        errln!(
-            "fit [{}]: {}; cost {:.3} -> {:.3}",
-            g.label,
-            est.join(", "),
-            r.initial_cost,
-            r.cost
-        );
-        for w in &r.warnings {
-            errln!("  warning: {w}");
-        }
-        let mine = fitted_rows(&rows, g);
-        errln!(
-            "  mean |% diff|: starting values {}, fitted (in-sample) {}, leave-one-out {}",
-            percent_text(mean_abs_percent(&mine, |t| Some(t.default)), 1),
-            percent_text(mean_abs_percent(&mine, |t| Some(t.fitted)), 1),
-            percent_text(mean_abs_percent(&mine, |t| t.loo), 1)
-        );
-    }
-}
-
-/// The fitted (not predicted) rows of group `g`.
-fn fitted_rows<'a>(rows: &'a [TableRow], g: &FitGroup) -> Vec<&'a TableRow> {
-    rows.iter()
-        .filter(|t| t.group == g.label && t.role == "fitted")
-        .collect()
-}
-
-/// `x` as a percentage with `decimals` decimals, or "-".
-fn percent_text(x: Option<f64>, decimals: usize) -> String {
-    x.map_or("-".into(), |x| format!("{x:.decimals$} %"))
-}
-
-/// Write the fitted vortex file(s): one per group, each from its own base file.
-/// Every file is checked against `plan` (inputs, the main output) before
-/// any is written.
-fn write_vortices(dest: &Path, report: &FitReport, data: &[String], plan: &PathPlan) -> Result<()> {
-    let several = report.groups.len() > 1;
-    let rows = table_rows(report);
-    let mut files: Vec<(PathBuf, String)> = Vec::new();
-    for g in &report.groups {
-        let Some(&first) = g.items.first() else {
-            continue;
-        };
-        let base = report.problem.items[first].vortex();
-        let source = base.source();
-        let stem = source
-            .as_ref()
-            .map_or("vortex".into(), CalibrationSource::stem);
-        let (src, text) = match source {
-            Some(CalibrationSource::File(p)) => {
-                let text = debristrack::io::bounded::read_text(&p)
-                    .with_context(|| format!("reading {}", p.display()))?;
-                (p, text)
-            }
-            Some(s @ CalibrationSource::Builtin(f)) => (s.path_for_errors(), f.text.to_string()),
-            None => {
-                return Err(usage(
-                    "the starting vortex came from no file; nothing to rewrite",
-                ))
-            }
-        };
-        let src = src.as_path();
-        let mine = fitted_rows(&rows, g);
-        let prov = Provenance {
-            data: data.to_vec(),
-            objective: format!(
-                "least squares of (predicted - measured)/sigma, sigmas position {} m, final time {} s, final velocity {} m/s, hanging radius {} m; group {}",
-                report.problem.weights.position_m, report.problem.weights.final_time_s,
-                report.problem.weights.final_velocity_mps, report.problem.weights.hang_radius_m, g.label
-            ),
-            in_sample: vec![format!(
-                "mean |% diff| fitted {} (in-sample, not a validation)",
-                percent_text(mean_abs_percent(&mine, |t| Some(t.fitted)), 2)
-            )],
-            cross_validation: match mean_abs_percent(&mine, |t| t.loo) {
-                Some(x) => vec![format!("leave-one-out mean |% diff| {x:.2} %")],
-                None => vec!["not run".into()],
-            },
-            warnings: g.result.warnings.clone(),
-        };
-        let out_text = fitted_vortex_text(
-            src,
-            &text,
-            base,
-            &report.problem,
-            &g.result.params,
-            &g.result.std_errors,
-            &prov,
-        )?;
-        let path = if several || dest.is_dir() {
-            dest.join(format!("{stem}-fitted.toml"))
-        } else {
-            dest.to_path_buf()
-        };
-        if path == src {
-            return Err(usage(format!(
-                "{}: would overwrite the starting vortex file",
-                path.display()
-            )));
-        }
-        files.push((path, out_text));
-    }
-    let mut plan = plan.clone();
-    for (path, _) in &files {
-        plan.write(Some(path));
-    }
-    plan.check()?;
-    for (path, text) in &files {
-        let mut out = Output::create(Some(path))?;
-        out.writer().write_all(text.as_bytes())?;
-        out.finish()?;
-        errln!("fit: wrote {}", path.display());
-    }
-    Ok(())
-}
-
-/// What `fit` reads (the vortex, the batch and every file it names, the
-/// tables, the vortex folder, the force tables) and its main output.
-fn plan_paths(a: &Args) -> Result<PathPlan> {
-    let mut plan = PathPlan::new();
-    plan.read_source(&a.vortex).write(a.output.as_ref());
-    if let Some(b) = &a.batch {
-        plan.read(b);
-        if let Ok(batch) = read_batch(b) {
-            for e in &batch.experiments {
-                plan.read(&e.file).read_opt(e.case.as_ref());
-            }
-        }
-    }
-    for t in a.hang.iter().chain(&a.predict) {
-        plan.read(t);
-    }
-    a.vortices.add_inputs(&mut plan);
-    a.forces.add_inputs(&mut plan);
-    if let Some(w) = a.write_vortex.as_ref().filter(|w| !w.is_dir()) {
-        plan.clone().write(Some(w)).check()?;
-    }
-    plan.check()?;
-    Ok(plan)
 }

@@ -46,6 +46,8 @@ pub mod detect_object;
 pub mod exit;
 pub mod export;
 pub mod fit;
+pub mod fit_inputs;
+pub mod fit_output;
 pub mod format;
 pub mod hang;
 pub mod import;

@@ -138,4 +138,3 @@ pub fn mean_abs_percent(
         .collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
-
