@@ -13,7 +13,7 @@
 //!   the uncertainty.
 //! * [`cross`] does leave-one-out: each held-out item is predicted by a fit
 //!   made without it.
-//! * [`table`] gathers the residual table; [`write`] renders Markdown, CSV
+//! * [`table`] gathers the residual table; [`write`](mod@write) renders Markdown, CSV
 //!   and JSON; [`vortex_out`] writes the fitted vortex file with its
 //!   provenance.
 //!

@@ -10,7 +10,7 @@
 //! * **Hybrid map** ([`MapMode::Hybrid`], the default). Inside the complete
 //!   cells, the local map below; outside them, the camera's lens model
 //!   ([`lens`], fitted to the dots with the camera centre from the rig),
-//!   blended into the local map over one cell ([`hybrid`]). Without a lens
+//!   blended into the local map over one cell (`hybrid`). Without a lens
 //!   model (no camera centre given, or too few dots) the global homography
 //!   serves outside, as in the local map.
 //! * **Local map** ([`MapMode::Local`]). The pixel's cell (the

@@ -1,5 +1,5 @@
-//! Argus (Jackson et al. 2016) 2D exports: `<track>_cam_<n>_x,
-//! <track>_cam_<n>_y` per camera, a row per frame from 1, `NaN` or empty
+//! Argus (Jackson et al. 2016) 2D exports: `<track>_cam_<n>_x`,
+//! `<track>_cam_<n>_y` per camera, a row per frame from 1, `NaN` or empty
 //! where not digitised, pixels with the origin at the image's lower-left
 //! corner and y up. Reading converts them with the image height
 //! ([`argus_to_corner`]), which the file does not record: the caller

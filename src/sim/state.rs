@@ -4,7 +4,7 @@
 //! The attitude is nalgebra's `UnitQuaternion` (Hamilton convention, body to
 //! world: `v_world = q * v_body`). nalgebra stores a quaternion's coordinates
 //! as `[i, j, k, w]`; the flat state stores them as `[w, x, y, z]`, and
-//! [`State::to_y`] and [`State::from_y`] are the only places that convert.
+//! `State::to_y` and `State::from_y` are the only places that convert.
 
 use super::SimError;
 use crate::Vec3;

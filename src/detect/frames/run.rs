@@ -26,7 +26,7 @@ pub struct ObjectPoint {
     /// Frame number.
     pub frame: i64,
     /// Centroid `[u, v]` in the pixel-log convention (pixel centres at
-    /// half-integers; see [`PIXEL_CENTRE_OFFSET`]), px.
+    /// half-integers; see `PIXEL_CENTRE_OFFSET`), px.
     pub uv_px: [f64; 2],
     /// Standard uncertainty of `u` and of `v` from image noise, px
     /// ([`super::ObjectHit::sigma_px`]).

@@ -15,7 +15,7 @@
 //!
 //! [`LensModel::map_pixel`] inverts it for one pixel by Newton's method on
 //! the grid coordinates, started from a caller's guess, and returns the
-//! Jacobian `d(d, h) / d(u, v)` with the point. Fitting is [`fit`]
+//! Jacobian `d(d, h) / d(u, v)` with the point. Fitting is `fit`
 //! (closed-form start from the global homography, then Levenberg-Marquardt).
 //!
 //! Left to callers: which pixels to map with it (the hybrid map in

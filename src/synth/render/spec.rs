@@ -40,7 +40,7 @@ const MIN_IMAGE_SIDE_PX: u32 = 16;
 /// above any lab camera; a frame buffer of this side is still allocatable).
 pub const MAX_IMAGE_SIDE_PX: u32 = 16_384;
 /// Largest rendered image, in pixels (40 Mpx, 4x4 the study's 1920x1080
-/// cameras, i.e. [`MAX_SCALE`] at full resolution, plus margin): a render
+/// cameras, i.e. `MAX_SCALE` at full resolution, plus margin): a render
 /// keeps a few `f32` planes of this size, so at most a few hundred MB.
 pub const MAX_IMAGE_PIXELS: u64 = 40_000_000;
 

@@ -1,5 +1,5 @@
 //! Vortex description files (`calibration/vortex-*.toml`) and building a
-//! [`WindField`] from them.
+//! [`WindField`](crate::wind::WindField) from them.
 //!
 //! ```toml
 //! model = "thesis"            # thesis | rankine | burgers-rott | baker-sterling
@@ -42,7 +42,7 @@
 //! continuity for the thesis vortex, analytic (and divergence-free) for the
 //! others. `table` and `zero` replace it. `pressure.model = "cubic"` replaces
 //! the model's cyclostrophic pressure with a clamped cubic
-//! ([`CubicPressure`]) for any model.
+//! ([`CubicPressure`](crate::wind::CubicPressure)) for any model.
 //!
 //! Unknown keys, missing required keys, wrong types and out-of-range values
 //! are errors naming the file, line and column (a section that belongs to

@@ -17,13 +17,13 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ModelKind {
-    /// The study's vortex, Eq. 3.1-3.4 ([`ThesisVortex`]).
+    /// The study's vortex, Eq. 3.1-3.4 ([`ThesisVortex`](crate::wind::ThesisVortex)).
     Thesis,
-    /// Rankine vortex ([`RankineVortex`]).
+    /// Rankine vortex ([`RankineVortex`](crate::wind::RankineVortex)).
     Rankine,
-    /// Burgers-Rott vortex ([`BurgersRottVortex`]).
+    /// Burgers-Rott vortex ([`BurgersRottVortex`](crate::wind::BurgersRottVortex)).
     BurgersRott,
-    /// Baker & Sterling (2017) vortex ([`BakerSterlingVortex`]).
+    /// Baker & Sterling (2017) vortex ([`BakerSterlingVortex`](crate::wind::BakerSterlingVortex)).
     BakerSterling,
 }
 
@@ -95,7 +95,7 @@ pub enum VerticalSource {
     /// The model's own Vz (from continuity for the thesis vortex).
     #[default]
     Continuity,
-    /// A `r_m,z_m,vz_mps` table ([`VzTable`]).
+    /// A `r_m,z_m,vz_mps` table ([`VzTable`](crate::wind::VzTable)).
     Table,
     /// Zero.
     Zero,
