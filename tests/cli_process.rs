@@ -285,4 +285,26 @@ fn cameras_that_are_not_genlocked_pair_by_the_fractional_sync() {
         fractional < 2.0 && whole > 20.0 * fractional,
         "{fractional} {whole}"
     );
+    // The other two sync modes rerun only the track and what follows it.
+    let exp = dir.join("experiment.toml");
+    let text = fs::read_to_string(&exp).unwrap();
+    let track = dir.join("process-output/track.csv");
+    fs::write(&exp, format!("{text}\n[track]\nsync = \"refine\"\n")).unwrap();
+    let s = process(&exp);
+    assert_eq!(ran(&s), ["track", "compare", "report"], "{s}");
+    assert!(s.contains("refined sync2 42.37"), "{s}");
+    let refined = rms_error_mm(&track, &dir.join("truth.csv"));
+    assert!(refined < 2.0, "{refined}");
+    fs::write(&exp, format!("{text}\n[track]\nsync = \"genlocked\"\n")).unwrap();
+    let s = process(&exp);
+    assert!(s.contains("genlocked: sync frames 17 and 42, exact"), "{s}");
+    assert!(
+        s.contains("camera 2's light reads 42.375") && s.contains("is the rig genlocked?"),
+        "{s}"
+    );
+    let genlocked = rms_error_mm(&track, &dir.join("truth.csv"));
+    assert!(
+        (genlocked - whole).abs() < 1e-6 * whole,
+        "{genlocked} {whole}"
+    );
 }

@@ -100,7 +100,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         logs: [file("log", 1), file("log", 2)],
         syncs,
         stride: exp.stride,
-        refine_sync: exp.refine_sync,
+        sync_mode: exp.sync,
     };
     let (_, tracked) = run_track(&inputs, &track_path)?;
     let e = score(

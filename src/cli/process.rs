@@ -31,8 +31,9 @@ use std::time::Instant;
 /// left out of the object search. The sync light's switch-off is read to a
 /// fraction of a frame from the partly lit frame ([track] exposure, default
 /// the whole frame), so cameras that are not genlocked pair by
-/// interpolation; [track] refine_sync = true refines camera 2's sync from
-/// the ray miss as well. The summary on standard output states what ran,
+/// interpolation, with the readings' uncertainty in the track's sigmas;
+/// [track] sync = "refine" refines camera 2's sync from the ray miss, and
+/// sync = "genlocked" rounds the readings to whole frames, taken as exact. The summary on standard output states what ran,
 /// what each stage found, and the times.
 #[derive(Debug, clap::Args)]
 #[command(
@@ -170,13 +171,13 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
         logs: [st.path(&log_out(1)), st.path(&log_out(2))],
         syncs: [sync_frame(0)?, sync_frame(1)?],
         stride: exp.stride,
-        refine_sync: exp.refine_sync,
+        sync_mode: exp.sync,
     };
     let mut track_key = StageKey::new("track");
     track_key
         .text("rig", &hash_file(&exp.rig)?)
         .text("stride", &exp.stride.to_string())
-        .text("refine_sync", &exp.refine_sync.to_string());
+        .text("sync", exp.sync.name());
     for k in grid_keys
         .iter()
         .chain(&log_keys)

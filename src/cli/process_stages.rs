@@ -15,7 +15,9 @@ use debristrack::detect::frames::{
 };
 use debristrack::gridmap::GridDot;
 use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
-use debristrack::process::{sync_mask, Located, StageKey, StageManifest, StageRecord, SyncReading};
+use debristrack::process::{
+    sync_mask, Located, StageKey, StageManifest, StageRecord, SyncMode, SyncReading,
+};
 use debristrack::track::MAX_SYNC_SIGMA_FRAMES;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -212,44 +214,70 @@ pub struct TrackInputs<'a> {
     pub syncs: [SyncReading; 2],
     /// Frame stride.
     pub stride: u32,
-    /// Refine camera 2's sync from the ray miss first.
-    pub refine_sync: bool,
+    /// How the syncs are taken.
+    pub sync_mode: SyncMode,
 }
+
+/// A genlocked rig's reading farther than this from a whole frame is
+/// flagged in the summary, frames.
+pub const GENLOCK_WARN_FRAMES: f64 = 0.1;
 
 /// The 3D track, written to `out` (midpoint triangulation, hybrid mapping:
 /// the defaults of `track`).
 pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
+    let readings = t.syncs.map(|s| s.frame);
     // The two readings' uncertainties combine into the offset's; a
-    // refinement replaces it with its own.
+    // refinement replaces it with its own; a genlocked rig has none.
     let offset_sigma = t.syncs[0].sigma_frames.hypot(t.syncs[1].sigma_frames);
+    let (syncs, sync_sigma) = match t.sync_mode {
+        SyncMode::Light => (readings, Some(offset_sigma.min(MAX_SYNC_SIGMA_FRAMES))),
+        SyncMode::Refine => (readings, None),
+        SyncMode::Genlocked => (readings.map(f64::round), None),
+    };
     let args = TrackArgs {
         stride: t.stride,
-        refine_sync: t.refine_sync,
-        sync_sigma: (!t.refine_sync).then_some(offset_sigma.min(MAX_SYNC_SIGMA_FRAMES)),
+        refine_sync: t.sync_mode == SyncMode::Refine,
+        sync_sigma,
         ..TrackArgs::quiet(
             t.rig.to_path_buf(),
             t.grids.clone(),
             t.logs.clone(),
-            t.syncs.map(|s| s.frame),
+            syncs,
             out,
         )
     };
     let mut run = TrackRun::from_args(&args)?;
-    let refined = if t.refine_sync {
+    let refined = if t.sync_mode == SyncMode::Refine {
         Some(run.apply_refined_sync()?)
     } else {
         None
     };
     let s = run.execute()?;
-    let syncs = match refined {
-        Some(r) => format!(
+    let syncs = match (t.sync_mode, refined) {
+        (_, Some(r)) => format!(
             "sync frames {:.3} and {}",
-            t.syncs[0].frame,
+            readings[0],
             r.describe().replace("\n  ", "; ")
         ),
-        None => format!(
+        (SyncMode::Genlocked, _) => {
+            let mut text = format!(
+                "genlocked: sync frames {} and {}, exact",
+                syncs[0], syncs[1]
+            );
+            for (k, r) in readings.iter().enumerate() {
+                if (r - r.round()).abs() > GENLOCK_WARN_FRAMES {
+                    text.push_str(&format!(
+                        "; warning: camera {}'s light reads {r:.3}, {:.3} frame from a whole frame: is the rig genlocked?",
+                        k + 1,
+                        (r - r.round()).abs()
+                    ));
+                }
+            }
+            text
+        }
+        _ => format!(
             "sync frames {:.3} and {:.3}, offset ± {offset_sigma:.3} frame in the sigmas",
-            t.syncs[0].frame, t.syncs[1].frame
+            readings[0], readings[1]
         ),
     };
     Ok((

@@ -43,6 +43,14 @@ pub enum ExperimentError {
         /// Where the value sits.
         at: Box<Location>,
     },
+    /// A `[track] sync` that names no mode.
+    #[error("{at}: [track] sync = {value:?}: expected \"light\", \"refine\" or \"genlocked\"")]
+    SyncMode {
+        /// Where the value sits.
+        at: Box<Location>,
+        /// The value.
+        value: String,
+    },
     /// An exposure outside `(0, 1]` of a frame.
     #[error("{at}: [track] exposure = {}: must be the exposure's share of a frame, in (0, 1]", crate::value_text::show_value(*value))]
     Exposure {
@@ -55,6 +63,31 @@ pub enum ExperimentError {
 
 /// The exposure assumed when the file gives none: the whole frame.
 pub const DEFAULT_EXPOSURE: f64 = 1.0;
+
+/// How the track stage takes the two cameras' syncs (`[track] sync`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SyncMode {
+    /// `"light"` (default): each sync light read to a fraction of a frame,
+    /// with the readings' uncertainty in the track's sigmas.
+    #[default]
+    Light,
+    /// `"refine"`: camera 2's sync refined from the ray miss, starting at
+    /// the readings, with the refinement's uncertainty.
+    Refine,
+    /// `"genlocked"`: the cameras expose together; the readings are
+    /// rounded to whole frames and taken as exact.
+    Genlocked,
+}
+
+impl SyncMode {
+    /// The names the file takes, in variant order.
+    pub const NAMES: [&'static str; 3] = ["light", "refine", "genlocked"];
+
+    /// The mode's name in the file.
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
 
 /// A text of the file and where it sits.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -112,8 +145,8 @@ pub struct Experiment {
     /// Both cameras' exposure, share of a frame: the sync light's
     /// switch-off is read to a fraction of a frame with it.
     pub exposure: f64,
-    /// Refine camera 2's sync from the ray miss before tracking.
-    pub refine_sync: bool,
+    /// How the track stage takes the syncs.
+    pub sync: SyncMode,
     /// The two cameras.
     pub cameras: [Camera; 2],
 }
@@ -147,7 +180,7 @@ struct CameraToml {
 struct TrackToml {
     stride: Option<Spanned<u32>>,
     exposure: Option<Spanned<f64>>,
-    refine_sync: Option<bool>,
+    sync: Option<Spanned<String>>,
 }
 
 /// Reads and checks the experiment file at `path`.
@@ -224,6 +257,20 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
         Some(e) => *e.get_ref(),
         None => DEFAULT_EXPOSURE,
     };
+    let sync = match &t.track.sync {
+        None => SyncMode::default(),
+        Some(v) => match SyncMode::NAMES.iter().position(|n| n == v.get_ref()) {
+            Some(0) => SyncMode::Light,
+            Some(1) => SyncMode::Refine,
+            Some(_) => SyncMode::Genlocked,
+            None => {
+                return Err(ExperimentError::SyncMode {
+                    at: Box::new(at(v.span())),
+                    value: v.get_ref().clone(),
+                })
+            }
+        },
+    };
     Ok(Experiment {
         path: path.to_path_buf(),
         rig: base.join(&t.rig),
@@ -231,7 +278,7 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
         output: base.join(t.output.as_deref().unwrap_or(Path::new(DEFAULT_OUTPUT_DIR))),
         stride,
         exposure,
-        refine_sync: t.track.refine_sync.unwrap_or(false),
+        sync,
         cameras: [
             camera("camera1", &t.camera1)?,
             camera("camera2", &t.camera2)?,
@@ -257,10 +304,15 @@ mod tests {
         };
         assert_eq!((anchor.at.line, anchor.at.column), (5, 10));
         assert_eq!(e.stride, 1);
-        assert_eq!((e.exposure, e.refine_sync), (DEFAULT_EXPOSURE, false));
-        let t = format!("{GOOD}[track]\nexposure = 0.5\nrefine_sync = true\n");
-        let e = parse_experiment(Path::new("x.toml"), &t).unwrap();
-        assert_eq!((e.exposure, e.refine_sync), (0.5, true));
+        assert_eq!((e.exposure, e.sync), (DEFAULT_EXPOSURE, SyncMode::Light));
+        for (i, name) in SyncMode::NAMES.iter().enumerate() {
+            let t = format!("{GOOD}[track]\nexposure = 0.5\nsync = \"{name}\"\n");
+            let e = parse_experiment(Path::new("x.toml"), &t).unwrap();
+            assert_eq!(
+                (e.exposure, e.sync.name(), e.sync as usize),
+                (0.5, *name, i)
+            );
+        }
     }
 
     #[test]
@@ -291,5 +343,15 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("x.toml:15:12") && e.contains("in (0, 1]"), "{e}");
+        let e = parse_experiment(
+            Path::new("x.toml"),
+            &format!("{GOOD}[track]\nsync = \"both\"\n"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("x.toml:15:8") && e.contains("\"genlocked\""),
+            "{e}"
+        );
     }
 }

@@ -10,7 +10,9 @@
 pub mod experiment;
 pub mod manifest;
 
-pub use experiment::{read_experiment, Camera, Experiment, ExperimentError, GridSource, Located};
+pub use experiment::{
+    read_experiment, Camera, Experiment, ExperimentError, GridSource, Located, SyncMode,
+};
 pub use manifest::{
     hash_file, hash_frames, HashError, StageKey, StageManifest, StageRecord, SyncReading,
     STAGE_MANIFEST,
