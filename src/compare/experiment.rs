@@ -96,15 +96,10 @@ fn read_sigma<R: std::io::Read>(
 ) -> Result<f64, CompareError> {
     match row.opt_f64(i)? {
         None => Ok(f64::NAN),
-        Some(v) if v < 0.0 => Err(crate::io::CsvError::Negative {
-            path: row.path().to_path_buf(),
-            line: row.line(),
-            column: i + 1,
-            name: row.names().get(i).cloned().unwrap_or_default(),
-            value: v,
+        Some(v) => {
+            let name = row.names().get(i).cloned().unwrap_or_default();
+            Ok(row.check_non_negative(&name, v)? * scale)
         }
-        .into()),
-        Some(v) => Ok(v * scale),
     }
 }
 

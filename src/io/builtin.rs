@@ -52,50 +52,56 @@ impl BuiltinFile {
     }
 }
 
+/// A [`BuiltinFile`] whose text is the shipped file itself: the path is
+/// written once, for both the listing and `include_str!`.
+macro_rules! shipped {
+    ($name:literal, $path:literal, $what:literal) => {
+        BuiltinFile {
+            name: $name,
+            shipped_path: $path,
+            what: $what,
+            text: include_str!(concat!("../../", $path)),
+        }
+    };
+}
+
 /// Every shipped calibration file, in `calibration list` order.
 pub const BUILTIN_FILES: &[BuiltinFile] = &[
-    BuiltinFile {
-        name: "rig",
-        shipped_path: "calibration/rig.toml",
-        what: "the study's stereo rig (section 2.1.2)",
-        text: include_str!("../../calibration/rig.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane5-fitted",
-        shipped_path: "calibration/vortex-vane5-fitted.toml",
-        what: "Vane-5 vortex fitted to Tests 1 and 2 (default of the flight commands)",
-        text: include_str!("../../calibration/vortex-vane5-fitted.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane5",
-        shipped_path: "calibration/vortex-vane5.toml",
-        what: "Vane-5 vortex as printed (Eq. 3.1-3.4, 3.18)",
-        text: include_str!("../../calibration/vortex-vane5.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane1",
-        shipped_path: "calibration/vortex-vane1.toml",
-        what: "Vane-1 low-swirl vortex as printed (hanging tables)",
-        text: include_str!("../../calibration/vortex-vane1.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane3",
-        shipped_path: "calibration/vortex-vane3.toml",
-        what: "Vane-3 low-swirl vortex as printed (hanging tables)",
-        text: include_str!("../../calibration/vortex-vane3.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane1-fitted",
-        shipped_path: "calibration/fitted/vortex-vane1-fitted.toml",
-        what: "Vane-1 vortex fitted to Tables 3.2 and 3.3",
-        text: include_str!("../../calibration/fitted/vortex-vane1-fitted.toml"),
-    },
-    BuiltinFile {
-        name: "vortex-vane3-fitted",
-        shipped_path: "calibration/fitted/vortex-vane3-fitted.toml",
-        what: "Vane-3 vortex fitted to Tables 3.2 and 3.3",
-        text: include_str!("../../calibration/fitted/vortex-vane3-fitted.toml"),
-    },
+    shipped!(
+        "rig",
+        "calibration/rig.toml",
+        "the study's stereo rig (section 2.1.2)"
+    ),
+    shipped!(
+        "vortex-vane5-fitted",
+        "calibration/vortex-vane5-fitted.toml",
+        "Vane-5 vortex fitted to Tests 1 and 2 (default of the flight commands)"
+    ),
+    shipped!(
+        "vortex-vane5",
+        "calibration/vortex-vane5.toml",
+        "Vane-5 vortex as printed (Eq. 3.1-3.4, 3.18)"
+    ),
+    shipped!(
+        "vortex-vane1",
+        "calibration/vortex-vane1.toml",
+        "Vane-1 low-swirl vortex as printed (hanging tables)"
+    ),
+    shipped!(
+        "vortex-vane3",
+        "calibration/vortex-vane3.toml",
+        "Vane-3 low-swirl vortex as printed (hanging tables)"
+    ),
+    shipped!(
+        "vortex-vane1-fitted",
+        "calibration/fitted/vortex-vane1-fitted.toml",
+        "Vane-1 vortex fitted to Tables 3.2 and 3.3"
+    ),
+    shipped!(
+        "vortex-vane3-fitted",
+        "calibration/fitted/vortex-vane3-fitted.toml",
+        "Vane-3 vortex fitted to Tables 3.2 and 3.3"
+    ),
     BuiltinFile {
         name: "cylinder-3to1-coefficients",
         shipped_path: "calibration/cylinder-3to1-coefficients.csv",

@@ -387,6 +387,21 @@ impl<R: Read> CsvReader<R> {
         })
     }
 
+    /// `value`, read from column `name` of the current record, if it is not
+    /// negative; else [`CsvError::Negative`].
+    pub fn check_non_negative(&self, name: &str, value: f64) -> Result<f64, CsvError> {
+        if value >= 0.0 {
+            return Ok(value);
+        }
+        Err(CsvError::Negative {
+            path: self.path.clone(),
+            line: self.line,
+            column: self.column(name).map_or(0, |i| i + 1),
+            name: name.to_string(),
+            value,
+        })
+    }
+
     /// Field `i` as a finite `f64`, or `None` when the field is empty.
     pub fn opt_f64(&self, i: usize) -> Result<Option<f64>, CsvError> {
         if self.field(i).is_empty() {

@@ -163,18 +163,10 @@ impl<R: Read> PixelLogReader<R> {
                     .csv
                     .check_magnitude("v_px", row.v_px.0, MAX_PIXEL_COORD_PX, "px")?,
                 line: self.csv.line(),
-                sigma_px: match row.sigma_px {
-                    Some(Finite(v)) if v < 0.0 => {
-                        return Err(CsvError::Negative {
-                            path: self.csv.path().to_path_buf(),
-                            line: self.csv.line(),
-                            column: self.csv.column(SIGMA_COLUMN).map_or(0, |i| i + 1),
-                            name: SIGMA_COLUMN.to_string(),
-                            value: v,
-                        })
-                    }
-                    s => s.map(|f| f.0),
-                },
+                sigma_px: row
+                    .sigma_px
+                    .map(|f| self.csv.check_non_negative(SIGMA_COLUMN, f.0))
+                    .transpose()?,
             },
         };
         if let Some((previous, first_line)) = self.previous {

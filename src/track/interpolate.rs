@@ -29,18 +29,18 @@ pub const MIN_INTERP_FRAMES: usize = 3;
 /// Frames of camera 2 (relative to `g0`) the interpolants may use.
 const NODES: [i64; 4] = [-1, 0, 1, 2];
 
-/// Lagrange weights of `nodes` at `t`.
-fn lagrange_weights(nodes: &[i64], t: f64) -> Vec<f64> {
-    nodes
-        .iter()
-        .map(|&xj| {
-            nodes
-                .iter()
-                .filter(|&&xm| xm != xj)
-                .map(|&xm| (t - xm as f64) / (xj - xm) as f64)
-                .product()
-        })
-        .collect()
+/// Lagrange weights of `nodes` (at most four) at `t`, in node order; the
+/// entries past `nodes.len()` are 0.
+fn lagrange_weights(nodes: &[i64], t: f64) -> [f64; 4] {
+    let mut w = [0.0; 4];
+    for (wj, &xj) in w.iter_mut().zip(nodes) {
+        *wj = nodes
+            .iter()
+            .filter(|&&xm| xm != xj)
+            .map(|&xm| (t - xm as f64) / (xj - xm) as f64)
+            .product();
+    }
+    w
 }
 
 /// Camera 2's pixel found at a fractional frame.
@@ -57,25 +57,25 @@ pub struct Interpolated {
     pub velocity_px_per_frame: Option<[f64; 2]>,
 }
 
-/// Derivative of the Lagrange weights of `nodes` at `t`.
-fn lagrange_slopes(nodes: &[i64], t: f64) -> Vec<f64> {
-    nodes
-        .iter()
-        .map(|&xj| {
-            nodes
-                .iter()
-                .filter(|&&xk| xk != xj)
-                .map(|&xk| {
-                    let rest: f64 = nodes
-                        .iter()
-                        .filter(|&&xm| xm != xj && xm != xk)
-                        .map(|&xm| (t - xm as f64) / (xj - xm) as f64)
-                        .product();
-                    rest / (xj - xk) as f64
-                })
-                .sum()
-        })
-        .collect()
+/// Derivative of the Lagrange weights of `nodes` (at most four) at `t`, in
+/// node order; the entries past `nodes.len()` are 0.
+fn lagrange_slopes(nodes: &[i64], t: f64) -> [f64; 4] {
+    let mut w = [0.0; 4];
+    for (wj, &xj) in w.iter_mut().zip(nodes) {
+        *wj = nodes
+            .iter()
+            .filter(|&&xk| xk != xj)
+            .map(|&xk| {
+                let rest: f64 = nodes
+                    .iter()
+                    .filter(|&&xm| xm != xj && xm != xk)
+                    .map(|&xm| (t - xm as f64) / (xj - xm) as f64)
+                    .product();
+                rest / (xj - xk) as f64
+            })
+            .sum();
+    }
+    w
 }
 
 /// Weighted sum of the pixels at frames `g0 + nodes`.
@@ -160,8 +160,10 @@ pub struct InterpPairing<R1, R2> {
     log2: PixelLogReader<R2>,
     /// `sync2 - sync1`, frames.
     delta: f64,
-    /// Camera-2 frames around the current instant, with "used by a pair".
-    window: VecDeque<(PixelObs, bool)>,
+    /// Camera-2 frames around the current instant.
+    window: VecDeque<PixelObs>,
+    /// Whether each frame of `window` was used by a pair.
+    used: VecDeque<bool>,
     log2_done: bool,
     counts: PairCounts,
 }
@@ -175,6 +177,7 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
             log2,
             delta: sync2 - sync1,
             window: VecDeque::new(),
+            used: VecDeque::new(),
             log2_done: false,
             counts: PairCounts::default(),
         }
@@ -184,7 +187,8 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
         match self.log2.next_obs()? {
             Some(o) => {
                 self.counts.seen2 += 1;
-                self.window.push_back((o, false));
+                self.window.push_back(o);
+                self.used.push_back(false);
             }
             None => self.log2_done = true,
         }
@@ -192,8 +196,9 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
     }
 
     fn evict_before(&mut self, frame: i64) {
-        while self.window.front().is_some_and(|(o, _)| o.frame < frame) {
-            if let Some((_, used)) = self.window.pop_front() {
+        while self.window.front().is_some_and(|o| o.frame < frame) {
+            self.window.pop_front();
+            if let Some(used) = self.used.pop_front() {
                 self.counts.only2 += usize::from(!used);
             }
         }
@@ -219,18 +224,17 @@ impl<R1: BufRead, R2: BufRead> InterpPairing<R1, R2> {
             // pile up.
             loop {
                 self.evict_before(g0.saturating_add(NODES[0]));
-                if self.log2_done || self.window.back().is_some_and(|(o, _)| o.frame > last_node) {
+                if self.log2_done || self.window.back().is_some_and(|o| o.frame > last_node) {
                     break;
                 }
                 self.read2()?;
             }
-            let obs: Vec<PixelObs> = self.window.iter().map(|(o, _)| *o).collect();
-            let Some(found) = interpolate_obs(&obs, g) else {
+            let Some(found) = interpolate_obs(self.window.make_contiguous(), g) else {
                 self.counts.only1 += 1;
                 continue;
             };
             let kind = found.kind;
-            for (o, used) in self.window.iter_mut() {
+            for (o, used) in self.window.iter().zip(self.used.iter_mut()) {
                 *used |= o.frame == g0 || (kind != PairKind::Exact && o.frame == g0 + 1);
             }
             return Ok(Some(Pair {
