@@ -145,6 +145,8 @@ pub mod error;
 pub mod limits;
 pub mod param_specs;
 pub mod params;
+pub mod posterior;
+pub mod priors;
 pub mod rankine;
 pub mod special;
 pub mod tabulated;
@@ -163,6 +165,8 @@ pub use config::{
 pub use cubic::{CubicPressure, WithCubicPressure};
 pub use error::{ParamError, WindError};
 pub use params::{ParamSlot, ParamSpec, ParametersConfig, UpdraftMode};
+pub use posterior::Posterior;
+pub use priors::{ParamPrior, PriorShape, Priors};
 pub use rankine::RankineVortex;
 pub use thesis::{RadialStation, ThesisVortex};
 pub use translating::{Translating, Translation};

@@ -7,9 +7,10 @@
 //! The bounds come from the simulator: its fan duct is 1.83 m across, so no
 //! core or annulus lies beyond 0.9 m; Table 2.1's peak speeds are 6.9-9.7
 //! m/s; its flow rate `Q` (7.6 m^3/s for Vane 5) spread over the duct is a
-//! mean updraft of about 3 m/s, and an annulus may run twice that (the
-//! updraft's flux is also checked against `flow_rate_m3ps` when the file
-//! gives it). Vr scales beyond 3 would make the radial flow faster than the
+//! mean updraft of about 3 m/s, but a narrow annulus carries that flux far
+//! faster, so the speed's range is a generous cap ([`MAX_UPDRAFT_MPS`]) and
+//! the physical limit is the flux itself (at most `flow_rate_m3ps`, a
+//! constraint of [`super::priors`]). Vr scales beyond 3 would make the radial flow faster than the
 //! swirl. Left to callers: reading and setting the values
 //! ([`VortexConfig::param`], [`VortexConfig::set_param`]) and choosing which
 //! to free ([`crate::fit`]).
@@ -18,6 +19,11 @@ use super::config::VortexConfig;
 use super::error::ParamError;
 use super::thesis::TABLE_3_1;
 use super::ModelKind;
+
+/// Largest updraft speed of the physical range, m/s: twice the largest
+/// peak swirl of Table 2.1 (9.7 m/s). A cap, not a measurement; the flux
+/// limit of [`super::priors`] is what bounds a real updraft.
+pub const MAX_UPDRAFT_MPS: f64 = 20.0;
 
 /// Which value a parameter is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -116,8 +122,8 @@ pub fn param_specs(stations: usize) -> Vec<ParamSpec> {
             ParamSlot::UpdraftSpeed,
             "m/s",
             "peak speed of the annular updraft",
-            -6.0,
-            6.0,
+            -MAX_UPDRAFT_MPS,
+            MAX_UPDRAFT_MPS,
         ),
         spec(
             "updraft_radius_m",

@@ -14,7 +14,7 @@
 //! | `decay_exponent` | `b` of Eq. 3.3, `Vtheta = 1.2 Vmax (r/rc)^-b` outside | 0.9 | 0.3..1.5 |
 //! | `floor_layer_m` | depth of a near-floor layer where Vtheta falls to 0, `1 - exp(-z/d)` | 0 (none) | 0..0.30 |
 //! | `vr_scale_J` | multiplier of Table 3.1 station J's Vr (sign included) | 1 | -3..3 |
-//! | `updraft_mps` | peak speed of the annular updraft | 0 | -6..6 |
+//! | `updraft_mps` | peak speed of the annular updraft | 0 | -20..20 (and its flux <= Q, [`super::priors`]) |
 //! | `updraft_radius_m` | radius of the annulus' peak | 0.40 | 0..0.90 |
 //! | `updraft_width_m` | Gaussian half-width of the annulus | 0.20 | 0.05..0.90 |
 //! | `updraft_depth_m` | near-floor depth over which it rises from 0 | 0.05 | 0.01..0.50 |

@@ -233,6 +233,12 @@ pub struct VortexConfig {
     /// The unmeasured parts of the wind ([`crate::wind::params`]).
     #[serde(default)]
     pub parameters: ParametersConfig,
+    /// `[priors]`, as written ([`VortexConfig::priors`] reads it).
+    #[serde(default)]
+    pub priors: Option<toml::Table>,
+    /// `[posterior]`, as written ([`VortexConfig::posterior`] reads it).
+    #[serde(default)]
+    pub posterior: Option<toml::Table>,
     /// Where a fitted file came from (data, objective, free parameters,
     /// tool version); informational, shown in run headers.
     #[serde(default)]
@@ -267,6 +273,8 @@ impl VortexConfig {
             baker_sterling: None,
             translation: None,
             parameters: ParametersConfig::default(),
+            priors: None,
+            posterior: None,
             provenance: None,
             origin: Origin {
                 built_in: Some("built in code"),

@@ -159,7 +159,10 @@ impl VortexConfig {
         if let Some(t) = &self.translation {
             Translation::new(t.start_m, t.velocity_mps)?;
         }
-        self.check_parameters()
+        self.check_parameters()?;
+        self.priors()?;
+        self.posterior()?;
+        Ok(())
     }
 
     pub(super) fn thesis_stations(&self) -> Result<Vec<RadialStation>, ParamError> {
@@ -189,6 +192,13 @@ impl VortexConfig {
     /// the file: the key itself, else (for a default) the nearest enclosing
     /// table that was written, else (0, 0).
     fn locate(&self, key: &str) -> (usize, usize) {
+        // A posterior's draws are located row by row; every other array
+        // value at its key.
+        if key.starts_with("posterior.draws[") {
+            if let Some(&at) = self.origin.locations.get(key) {
+                return at;
+            }
+        }
         let mut key = key.split('[').next().unwrap_or(key);
         loop {
             if let Some(&at) = self.origin.locations.get(key) {
@@ -229,8 +239,18 @@ fn collect_keys(
         let start = key.span().start.min(value.span().start);
         out.entry(name.clone())
             .or_insert_with(|| line_col(text, start));
-        if let DeValue::Table(inner) = value.get_ref() {
-            collect_keys(inner, &name, text, out);
+        match value.get_ref() {
+            DeValue::Table(inner) => collect_keys(inner, &name, text, out),
+            DeValue::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    out.entry(format!("{name}[{i}]"))
+                        .or_insert_with(|| line_col(text, item.span().start));
+                    if let DeValue::Table(inner) = item.get_ref() {
+                        collect_keys(inner, &format!("{name}[{i}]"), text, out);
+                    }
+                }
+            }
+            _ => {}
         }
     }
 }
