@@ -191,7 +191,8 @@ impl InputFault for crate::sim::SimError {
             | E::StepLimit { .. }
             | E::TooManyMembers { .. }
             | E::Diverged { .. }
-            | E::StepTooSmall { .. } => true,
+            | E::StepTooSmall { .. }
+            | E::Member { .. } => true,
             E::AllMembersFailed { first, .. } => first.is_input_fault(),
             E::BadSample { .. } => false,
         }

@@ -25,7 +25,7 @@ use crate::compare::SimulatedPath;
 use crate::equilibrium::{solve_hang, HangSetup};
 use crate::flight::pressure::PressureForce;
 use crate::flight::{Air, Flight, FlightModel};
-use crate::object::{ObjectKind, ObjectSpec};
+use crate::object::ObjectKind;
 use crate::wind::{ParamSlot, PressureModel, VortexConfig};
 
 /// Residual given to each observation of an item whose model failed.
@@ -253,7 +253,7 @@ impl Problem {
                 quad: SphereQuadrature::default(),
             }
         } else {
-            cached_pressure(&f.object, wind.as_ref(), &f.vortex)
+            crate::flight::predictive::cached_pressure(&f.object, wind.as_ref(), &f.vortex)
         };
         let flight =
             Flight::from_parts(f.object, wind.as_ref(), &model, pressure, self.drag.clone())
@@ -299,39 +299,4 @@ impl Problem {
             landed_s: None,
         }
     }
-}
-
-/// The pressure force of `object` in `wind`, for a pressure that no free
-/// parameter changes: built once per object and vortex file and kept.
-fn cached_pressure(
-    object: &ObjectSpec,
-    wind: &dyn crate::wind::WindField,
-    vortex: &VortexConfig,
-) -> PressureForce {
-    use std::sync::Mutex;
-    type Key = (u64, u64, String);
-    static KEPT: Mutex<Vec<(Key, PressureForce)>> = Mutex::new(Vec::new());
-    let key: Key = (
-        object.diameter_m.to_bits(),
-        object.length_m.unwrap_or(0.0).to_bits(),
-        format!(
-            "{:?}|{:?}|{}|{}|{}|{}",
-            vortex.pressure,
-            vortex.model,
-            vortex.core_radius_m,
-            vortex.v_theta_max_mps,
-            vortex.parameters.decay_exponent,
-            vortex.air_density_kgpm3
-        ),
-    );
-    let mut kept = KEPT.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some((_, f)) = kept.iter().find(|(k, _)| *k == key) {
-        return f.clone();
-    }
-    let f = PressureForce::for_object(object, wind, true);
-    if kept.len() >= 16 {
-        kept.remove(0);
-    }
-    kept.push((key, f.clone()));
-    f
 }

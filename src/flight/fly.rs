@@ -97,17 +97,40 @@ impl<'a> Flight<'a> {
         pressure: PressureForce,
         drag: FastDragCurve,
     ) -> Result<Self, SimError> {
+        Self::from_parts_scaled(
+            object,
+            wind,
+            model,
+            pressure,
+            drag,
+            model.cd_scale,
+            model.tabulate_wind,
+        )
+    }
+
+    /// As [`Flight::from_parts`] with the coefficient multiplier and the
+    /// choice of tabulating the wind given here instead of by `model` (a
+    /// posterior draw carries its own `cd_scale`).
+    pub fn from_parts_scaled(
+        object: ObjectSpec,
+        wind: &'a dyn WindField,
+        model: &'a FlightModel,
+        pressure: PressureForce,
+        drag: FastDragCurve,
+        cd_scale: f64,
+        tabulate_wind: bool,
+    ) -> Result<Self, SimError> {
         model.run.validate()?;
         if let Some(t) = &model.turbulence {
             t.validate()?;
         }
-        if !(model.cd_scale.is_finite() && model.cd_scale > 0.0) {
+        if !(cd_scale.is_finite() && cd_scale > 0.0) {
             return Err(SimError::Config {
                 what: "cd_scale (finite, > 0)",
-                value: model.cd_scale,
+                value: cd_scale,
             });
         }
-        let fast = if model.tabulate_wind {
+        let fast = if tabulate_wind {
             TabulatedWind::new(wind)
         } else {
             None
@@ -118,8 +141,8 @@ impl<'a> Flight<'a> {
             model,
             pressure,
             fast,
-            drag: drag.scaled(model.cd_scale),
-            coefficients: model.coefficients.scaled(model.cd_scale),
+            drag: drag.scaled(cd_scale),
+            coefficients: model.coefficients.scaled(cd_scale),
         })
     }
 

@@ -17,6 +17,7 @@
 
 pub mod cylinder;
 pub mod fly;
+pub mod predictive;
 pub mod pressure;
 pub mod sphere;
 

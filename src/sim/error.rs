@@ -76,6 +76,15 @@ pub enum SimError {
         /// What is wrong with it.
         what: &'static str,
     },
+    /// A member whose own set-up failed (e.g. a posterior draw whose
+    /// vortex does not build).
+    #[error("member {index}: {why}")]
+    Member {
+        /// Member index.
+        index: usize,
+        /// What went wrong.
+        why: String,
+    },
     /// Every member of an ensemble failed.
     #[error("all {n} ensemble members failed; first (member {index}): {first}")]
     AllMembersFailed {

@@ -192,7 +192,11 @@ impl VortexConfig {
         let converged = match table.get("converged") {
             None => false,
             Some(v) => v.as_bool().ok_or_else(|| {
-                ParamError::new("posterior.converged", v.to_string(), "must be true or false")
+                ParamError::new(
+                    "posterior.converged",
+                    v.to_string(),
+                    "must be true or false",
+                )
             })?,
         };
         let sampler = match table.get("sampler") {
@@ -283,8 +287,14 @@ mod tests {
     fn names_that_do_not_match_are_refused_at_their_line() {
         for (bad, line) in [
             ("parameters = [\"updraft\"]\ndraws = [[1.0]]", 0),
-            ("parameters = [\"cd_scale\", \"cd_scale\"]\ndraws = [[1.0, 1.0]]", 0),
-            ("parameters = [\"cd_scale\"]\ndraws = [\n  [1.0],\n  [1.0, 2.0],\n]", 3),
+            (
+                "parameters = [\"cd_scale\", \"cd_scale\"]\ndraws = [[1.0, 1.0]]",
+                0,
+            ),
+            (
+                "parameters = [\"cd_scale\"]\ndraws = [\n  [1.0],\n  [1.0, 2.0],\n]",
+                3,
+            ),
             ("parameters = [\"cd_scale\"]\ndraws = [[99.0]]", 0),
             ("parameters = [\"cd_scale\"]\ndraws = [[1.0]]\nextra = 1", 0),
         ] {

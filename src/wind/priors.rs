@@ -201,7 +201,8 @@ pub fn continuity_break(vortex: &VortexConfig) -> Option<String> {
             "vertical.source is not \"continuity\", so the field is not divergence-free (set priors.continuity = false to allow it)".into(),
         );
     }
-    if vortex.parameters.updraft_mode == UpdraftMode::Replace && vortex.parameters.updraft_mps != 0.0
+    if vortex.parameters.updraft_mode == UpdraftMode::Replace
+        && vortex.parameters.updraft_mps != 0.0
     {
         return Some(
             "parameters.updraft_mode = \"replace\" drops the updraft's radial feed, so the field is not divergence-free (set priors.continuity = false to allow it)".into(),
@@ -311,7 +312,9 @@ fn read_entry(key: &str, value: &toml::Value, spec: ParamSpec) -> Result<ParamPr
                 .collect()
         });
         match nums {
-            Some(n) if n.len() == 2 && v.as_array().map(Vec::len) == Some(2) => Ok(Some([n[0], n[1]])),
+            Some(n) if n.len() == 2 && v.as_array().map(Vec::len) == Some(2) => {
+                Ok(Some([n[0], n[1]]))
+            }
             _ => Err(ParamError::new(
                 at(&format!(".{k}")),
                 v.to_string(),
