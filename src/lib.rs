@@ -76,6 +76,7 @@
 #![deny(missing_docs)]
 
 pub mod aero;
+pub mod bayes;
 pub mod compare;
 pub mod detect;
 pub mod equilibrium;

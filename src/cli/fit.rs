@@ -10,10 +10,12 @@
 
 use super::exit::usage;
 use super::fit_inputs::{build_problem, check_numbers, read_inputs};
-use super::fit_output::{header_lines, print_summary, write_vortices};
+use super::fit_output::{header_lines, print_basins, print_summary, write_vortices};
 use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
 use anyhow::Result;
 use clap::ValueEnum;
+use debristrack::fit::density::Noise;
+use debristrack::fit::sample::SampleOptions;
 use debristrack::fit::write::{csv, json, markdown};
 use debristrack::fit::{run_fit, FitOptions, FitRequest};
 use debristrack::io::Output;
@@ -22,7 +24,7 @@ use std::path::PathBuf;
 
 /// Most starts of one fit: each is a whole Levenberg-Marquardt run, so
 /// the run time grows with it.
-pub const MAX_STARTS: usize = 200;
+pub const MAX_STARTS: usize = 1000;
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -34,6 +36,20 @@ pub enum FitFormat {
     /// JSON: everything.
     Json,
 }
+
+/// The likelihood's noise model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NoiseArg {
+    /// Sigmas times a common unknown scale, integrated out.
+    Scaled,
+    /// Sigmas as given.
+    Fixed,
+}
+
+/// Most posterior draws kept.
+pub const MAX_POSTERIOR_DRAWS: usize = 100_000;
+/// Most steps of the posterior chain.
+pub const MAX_STEPS: usize = 1_000_000;
 
 /// Cross-validation scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -109,10 +125,34 @@ pub struct Args {
     pub vortices: HangVortexArgs,
     #[command(flatten)]
     pub forces: ForceArgs,
-    /// Number of starts (the file's values, then random points inside the
-    /// bounds), at most 200.
+    /// Number of starts (the file's values, then quasi-random points over
+    /// the priors that keep their constraints), run in parallel and grouped
+    /// into basins, at most 1000.
     #[arg(long, default_value_t = debristrack::fit::solve::DEFAULT_STARTS)]
     pub starts: usize,
+    /// Launches without measurements to predict per basin (and from the
+    /// posterior): a TOML of [[launch]] entries, each with a case file
+    /// (e.g. samples/thesis/launches.toml, the study's Tests 3-6).
+    #[arg(long, value_name = "FILE.toml")]
+    pub predict_launch: Option<PathBuf>,
+    /// Sample the posterior and keep N draws (an affine-invariant ensemble
+    /// sampler started from the basins); with --write-vortex they go into
+    /// the fitted file's [posterior], for `compare/simulate/report
+    /// --predictive`.
+    #[arg(long, value_name = "N")]
+    pub posterior: Option<usize>,
+    /// Steps of the posterior chain, burn-in (the first 30 %) included.
+    #[arg(long, default_value_t = debristrack::fit::sample::DEFAULT_STEPS)]
+    pub steps: usize,
+    /// Walkers of the posterior sampler (default: 4 per free parameter, at
+    /// least 16; even).
+    #[arg(long, default_value_t = 0)]
+    pub walkers: usize,
+    /// The likelihood's noise: `scaled` integrates a common unknown scale
+    /// on the sigmas out (the data say how well the model can fit), `fixed`
+    /// takes the sigmas as exact.
+    #[arg(long, value_enum, default_value_t = NoiseArg::Scaled)]
+    pub noise: NoiseArg,
     /// Seed of the random starts.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -153,16 +193,38 @@ pub fn run(a: Args) -> Result<()> {
             starts: a.starts,
             seed: a.seed,
         },
+        noise: match a.noise {
+            NoiseArg::Scaled => Noise::Scaled,
+            NoiseArg::Fixed => Noise::Fixed,
+        },
+        launches: inputs.launches,
+        posterior: a.posterior.map(|draws| SampleOptions {
+            draws,
+            walkers: a.walkers,
+            steps: a.steps,
+            seed: a.seed,
+            noise: match a.noise {
+                NoiseArg::Scaled => Noise::Scaled,
+                NoiseArg::Fixed => Noise::Fixed,
+            },
+        }),
     })?;
     let header = header_lines(&a, &report, &inputs.data);
     print_summary(&report);
+    print_basins(&report);
     let text = match a.format {
         FitFormat::Md => markdown(&report, &header),
         FitFormat::Csv => csv(&report).map_err(usage)?,
         FitFormat::Json => json(&report, &header),
     };
     if let Some(dest) = &a.write_vortex {
-        write_vortices(dest, &report, &inputs.data, &inputs.plan)?;
+        write_vortices(
+            dest,
+            &report,
+            &inputs.data,
+            &inputs.fitted_files,
+            &inputs.plan,
+        )?;
     }
     let mut out = Output::create(a.output.as_deref())?;
     out.writer().write_all(text.as_bytes())?;

@@ -9,7 +9,7 @@
 //! the plan once their names are known.
 
 use super::exit::usage;
-use super::fit::{Args, MAX_STARTS};
+use super::fit::{Args, MAX_POSTERIOR_DRAWS, MAX_STARTS, MAX_STEPS};
 use anyhow::{Context, Result};
 use debristrack::aero::drag_fast::FastDragCurve;
 use debristrack::equilibrium::rows::check_hang_geometry;
@@ -33,6 +33,10 @@ pub struct FitInputs {
     pub data: Vec<String>,
     /// The inputs and the main output, already checked.
     pub plan: PathPlan,
+    /// The fitted experiment files (their hashes go into the provenance).
+    pub fitted_files: Vec<std::path::PathBuf>,
+    /// Launches to predict (--predict-launch).
+    pub launches: Vec<debristrack::fit::launch::Launch>,
 }
 
 /// Refuse sigmas that are not positive and a number of starts outside
@@ -51,6 +55,25 @@ pub fn check_numbers(a: &Args) -> Result<()> {
             )));
         }
     }
+    if let Some(n) = a.posterior {
+        if n == 0 || n > MAX_POSTERIOR_DRAWS {
+            return Err(usage(format!(
+                "--posterior must be 1..={MAX_POSTERIOR_DRAWS} draws, not {n}"
+            )));
+        }
+        if a.steps < 10 || a.steps > MAX_STEPS {
+            return Err(usage(format!(
+                "--steps must be 10..={MAX_STEPS}, not {}",
+                a.steps
+            )));
+        }
+    }
+    if a.walkers % 2 == 1 || a.walkers > 10_000 {
+        return Err(usage(format!(
+            "--walkers must be even and at most 10000 (0: the default), not {}",
+            a.walkers
+        )));
+    }
     if a.starts == 0 || a.starts > MAX_STARTS {
         return Err(usage(format!(
             "--starts must be 1..={MAX_STARTS} (each start is a whole fit), not {}",
@@ -68,6 +91,7 @@ pub fn read_inputs(a: &Args) -> Result<FitInputs> {
     let plan = plan_paths(a, batch.as_ref().and_then(|(_, b)| b.as_ref().ok()))?;
     let mut items: Vec<Item> = Vec::new();
     let mut data = Vec::new();
+    let mut fitted_files = Vec::new();
     if let Some((path, batch)) = batch {
         let vortex = VortexConfig::read_source(&a.vortex)?;
         let batch = batch?;
@@ -82,6 +106,7 @@ pub fn read_inputs(a: &Args) -> Result<FitInputs> {
                     .map_or(String::new(), |v| format!(", final velocity {v} m/s"))
             ));
         }
+        fitted_files.extend(batch.experiments.iter().map(|e| e.file.clone()));
         items.extend(load_flights(&batch, &vortex)?);
     }
     for t in &a.hang {
@@ -98,11 +123,20 @@ pub fn read_inputs(a: &Args) -> Result<FitInputs> {
             "no data: give --batch FILE.toml (flights) and/or --hang TABLE.csv",
         ));
     }
+    let launches = match &a.predict_launch {
+        Some(p) => {
+            data.push(format!("launches predicted (no data) {}", p.display()));
+            debristrack::fit::launch::read_launches(p)?
+        }
+        None => Vec::new(),
+    };
     Ok(FitInputs {
         items,
         predict,
         data,
         plan,
+        fitted_files,
+        launches,
     })
 }
 
@@ -175,6 +209,7 @@ fn plan_paths(a: &Args, batch: Option<&Batch>) -> Result<PathPlan> {
     for t in a.hang.iter().chain(&a.predict) {
         plan.read(t);
     }
+    plan.read_opt(a.predict_launch.as_ref());
     a.vortices.add_inputs(&mut plan);
     a.forces.add_inputs(&mut plan);
     if let Some(w) = a.write_vortex.as_ref().filter(|w| !w.is_dir()) {

@@ -11,7 +11,7 @@ use super::fit::Args;
 use anyhow::{Context, Result};
 use debristrack::aero::DragCurve;
 use debristrack::fit::table::{mean_abs_percent, table_rows, TableRow};
-use debristrack::fit::vortex_out::{fitted_vortex_text, Provenance};
+use debristrack::fit::vortex_out::{fitted_vortex_text, PosteriorOut, Provenance};
 use debristrack::fit::{FitGroup, FitReport};
 use debristrack::io::CalibrationSource;
 use debristrack::io::{Output, PathPlan};
@@ -46,9 +46,20 @@ pub fn header_lines(a: &Args, report: &FitReport, data: &[String]) -> Vec<String
             .join(", ")
     ));
     h.push(format!(
-        "solver: Levenberg-Marquardt (levenberg-marquardt crate), bounds by a sine transform, {} starts (the file's values, then seeded random points, seed {}), forward-difference Jacobian",
+        "solver: Levenberg-Marquardt (levenberg-marquardt crate), bounds by a sine transform, {} starts in parallel (the file's values, then scrambled-Sobol quasi-random points over the priors that keep their constraints, seed {}), forward-difference Jacobian; converged starts grouped into basins",
         report.options.starts, report.options.seed
     ));
+    for f in &p.free {
+        h.push(format!("prior: {}", f.prior.describe()));
+    }
+    if let Some(c) = &p.constraints {
+        h.extend(
+            c.describe_constraints()
+                .into_iter()
+                .map(|l| format!("prior {l}")),
+        );
+    }
+    h.push(format!("likelihood: {}", report.noise.describe()));
     h.push(format!(
         "force model: sphere drag {}; {}; {}; flights: adaptive Dormand-Prince, 3 s limit, exact wind",
         p.drag.describe(),
@@ -108,6 +119,21 @@ pub fn print_summary(report: &FitReport) {
     }
 }
 
+/// On stderr, per group: the basins, the launch predictions with their
+/// disagreement warnings, and the posterior's diagnostics.
+pub fn print_basins(report: &FitReport) {
+    use debristrack::fit::basin_text::{basin_lines, launch_lines, posterior_lines};
+    for g in &report.groups {
+        for l in basin_lines(report, g)
+            .into_iter()
+            .chain(posterior_lines(report, g))
+            .chain(launch_lines(report, g))
+        {
+            errln!("{l}");
+        }
+    }
+}
+
 /// The fitted (not predicted) rows of group `g`.
 fn fitted_rows<'a>(rows: &'a [TableRow], g: &FitGroup) -> Vec<&'a TableRow> {
     rows.iter()
@@ -127,8 +153,16 @@ pub fn write_vortices(
     dest: &Path,
     report: &FitReport,
     data: &[String],
+    fitted_files: &[PathBuf],
     plan: &PathPlan,
 ) -> Result<()> {
+    use debristrack::fit::basin_text::{basin_lines, posterior_lines};
+    let mut hashes = Vec::new();
+    for f in fitted_files {
+        let bytes = debristrack::io::bounded::read_text(f)
+            .with_context(|| format!("reading {}", f.display()))?;
+        hashes.push(blake3::hash(bytes.as_bytes()).to_hex().to_string());
+    }
     let several = report.groups.len() > 1;
     let rows = table_rows(report);
     let mut files: Vec<(PathBuf, String)> = Vec::new();
@@ -172,7 +206,35 @@ pub fn write_vortices(
                 None => vec!["not run".into()],
             },
             warnings: g.result.warnings.clone(),
+            extra: vec![
+                ("fitted_data_blake3".into(), hashes.clone()),
+                (
+                    "starts".into(),
+                    vec![format!(
+                        "{} starts (the file's values, then scrambled Sobol points over the priors), seed {}",
+                        report.options.starts, report.options.seed
+                    )],
+                ),
+                ("basins".into(), basin_lines(report, g)),
+                (
+                    "priors".into(),
+                    report.problem.free.iter().map(|f| f.prior.describe()).collect(),
+                ),
+                ("sampler".into(), posterior_lines(report, g)),
+            ],
         };
+        let posterior = g.posterior.as_ref().map(|p| PosteriorOut {
+            parameters: report
+                .problem
+                .free
+                .iter()
+                .map(|f| f.spec.name.clone())
+                .collect(),
+            draws: p.draws.clone(),
+            converged: p.diagnostics.converged,
+            sampler: p.describe(),
+            notes: posterior_lines(report, g),
+        });
         let out_text = fitted_vortex_text(
             src,
             &text,
@@ -181,6 +243,7 @@ pub fn write_vortices(
             &g.result.params,
             &g.result.std_errors,
             &prov,
+            posterior.as_ref(),
         )?;
         let path = if several || dest.is_dir() {
             dest.join(format!("{stem}-fitted.toml"))

@@ -111,11 +111,17 @@ pub fn free_params(
                 return Err(FitError::VmaxInHang);
             }
             if !out.iter().any(|f| f.spec.name == spec.name) {
-                out.push(FreeParam {
-                    min: spec.min,
-                    max: spec.max,
-                    spec,
-                });
+                let priors = item.vortex().priors().map_err(|e| FitError::Param {
+                    name: name.clone(),
+                    reason: format!("has no valid prior: {e}"),
+                })?;
+                let Some(prior) = priors.for_slot(spec.slot) else {
+                    return Err(FitError::Param {
+                        name: name.clone(),
+                        reason: "has no prior in this vortex".into(),
+                    });
+                };
+                out.push(FreeParam::new(prior.clone()));
             }
         }
     }
@@ -132,6 +138,16 @@ pub fn free_params(
                 name: name.clone(),
                 min: *lo,
                 max: *hi,
+            });
+        }
+        let (plo, phi) = f.prior.support();
+        if *lo < plo || *hi > phi {
+            return Err(FitError::Param {
+                name: name.clone(),
+                reason: format!(
+                    "--bound {lo}:{hi} reaches outside its prior's support {plo}..{phi}; --bound only narrows (widen the prior in the vortex file's [priors], within the physical range {}..{})",
+                    f.spec.min, f.spec.max
+                ),
             });
         }
         f.min = *lo;

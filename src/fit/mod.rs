@@ -9,8 +9,12 @@
 //!   [`problem::Item`]s.
 //! * [`problem`] holds the items, free parameters and weights; [`predict`]
 //!   predicts every observation for a parameter vector.
-//! * [`solve`] runs Levenberg-Marquardt from several starts and computes
-//!   the uncertainty.
+//! * [`solve`] runs Levenberg-Marquardt from many quasi-random starts over
+//!   the priors (in parallel) and computes the uncertainty; [`explore`]
+//!   groups the converged starts into basins with their Laplace evidence
+//!   ([`density`] is the posterior density they and the sampler use).
+//! * [`launch`] predicts launches without data per basin; [`sample`] draws
+//!   the posterior with an ensemble sampler started from the basins.
 //! * [`cross`] does leave-one-out: each held-out item is predicted by a fit
 //!   made without it.
 //! * [`table`] gathers the residual table; [`write`](mod@write) renders Markdown, CSV
@@ -21,11 +25,16 @@
 //! [`recommended_free`]) and where to write.
 
 use crate::value_text::show_value;
+pub mod basin_text;
 pub mod cross;
 pub mod data;
+pub mod density;
+pub mod explore;
+pub mod launch;
 pub mod predict;
 pub mod problem;
 pub mod run;
+pub mod sample;
 pub mod solve;
 pub mod synthetic;
 pub mod table;
@@ -186,6 +195,24 @@ pub enum FitError {
     /// The vortex.
     #[error(transparent)]
     Wind(#[from] crate::wind::WindError),
+    /// A launches file without launches.
+    #[error("{path}: no [[launch]] entries; a launches file needs at least one")]
+    NoLaunches {
+        /// File.
+        path: PathBuf,
+    },
+    /// Launch predictions asked of a fit without flights.
+    #[error("--predict-launch needs flights to fit (--batch): hanging tables give no vortex to fly launches in")]
+    LaunchWithoutFlights,
+    /// The sampler could not run.
+    #[error("posterior sampler: {why}")]
+    Sampler {
+        /// Why.
+        why: String,
+    },
+    /// A prediction's flight.
+    #[error(transparent)]
+    Sim(#[from] crate::sim::SimError),
     /// The fitted vortex file could not be written back as it was meant.
     #[error("{path}: the fitted file does not read back as written ({why})")]
     Rewrite {
@@ -204,7 +231,8 @@ impl crate::error::InputFault for FitError {
         match self {
             FitError::Compare(e) => crate::error::InputFault::is_input_fault(e),
             FitError::HangRows(e) => e.is_usage(),
-            FitError::Rewrite { .. } => false,
+            FitError::Rewrite { .. } | FitError::Sampler { .. } => false,
+            FitError::Sim(e) => crate::error::InputFault::is_input_fault(e),
             _ => true,
         }
     }

@@ -12,7 +12,7 @@ use crate::compare::Experiment;
 use crate::equilibrium::table::HangRow;
 use crate::object::{ObjectSpec, StartSpec};
 use crate::sim::{Integrator, RunConfig, SampleMode};
-use crate::wind::{ParamSpec, VortexConfig};
+use crate::wind::{ParamPrior, ParamSpec, PriorShape, Priors, VortexConfig};
 
 pub use super::predict::{ItemEval, Obs, ObsKind, FAILED_RESIDUAL};
 pub use super::weights::{
@@ -20,15 +20,74 @@ pub use super::weights::{
     DEFAULT_SIGMA_HANG_RADIUS_M, DEFAULT_SIGMA_POSITION_M,
 };
 
-/// A parameter the fit estimates, with its bounds.
+/// A parameter the fit estimates, with its prior and bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FreeParam {
-    /// Name, meaning, unit and default bounds.
+    /// Name, meaning, unit and physical range.
     pub spec: ParamSpec,
-    /// Lower bound used.
+    /// Its prior (the vortex file's `[priors]` entry, or the default).
+    pub prior: ParamPrior,
+    /// Lower bound used: the prior's support, narrowed by `--bound`.
     pub min: f64,
     /// Upper bound used.
     pub max: f64,
+}
+
+impl FreeParam {
+    /// A free parameter with `prior` over its whole support.
+    pub fn new(prior: ParamPrior) -> Self {
+        let (min, max) = prior.support();
+        FreeParam {
+            spec: prior.spec.clone(),
+            prior,
+            min,
+            max,
+        }
+    }
+
+    /// Log prior density at `x`, normalised over the bounds used (a
+    /// uniform is `1 / (max - min)`, a normal is truncated to them); `-inf`
+    /// outside them.
+    pub fn log_prior(&self, x: f64) -> f64 {
+        if !(x.is_finite() && x >= self.min && x <= self.max) {
+            return f64::NEG_INFINITY;
+        }
+        match self.prior.shape {
+            PriorShape::Uniform { .. } => -(self.max - self.min).ln(),
+            PriorShape::Normal { mean, sd } => {
+                let cdf = |v: f64| 0.5 * (1.0 + libm::erf((v - mean) / (sd * 2f64.sqrt())));
+                let mass = (cdf(self.max) - cdf(self.min)).max(f64::MIN_POSITIVE);
+                let z = (x - mean) / sd;
+                -0.5 * z * z - (sd * (2.0 * std::f64::consts::PI).sqrt()).ln() - mass.ln()
+            }
+        }
+    }
+
+    /// The curvature the prior adds to `-log posterior` in the Laplace
+    /// approximation: `1/sd^2` for a normal; for a uniform, that of a
+    /// normal with the uniform's variance, `12 / (max - min)^2`, so that a
+    /// direction the data leave flat is bounded by the prior (its Gaussian
+    /// then integrates to `sqrt(2 pi / 12) = 0.72` of the uniform's mass
+    /// instead of growing without bound).
+    pub fn prior_curvature(&self) -> f64 {
+        match self.prior.shape {
+            PriorShape::Uniform { .. } => 12.0 / ((self.max - self.min) * (self.max - self.min)),
+            PriorShape::Normal { sd, .. } => 1.0 / (sd * sd),
+        }
+    }
+
+    /// The point at `u` in `[0, 1]` of the range starts are spread over
+    /// (the bounds, or a normal's mean ± 3 sd inside them).
+    pub fn spread(&self, u: f64) -> f64 {
+        let (lo, hi) = match self.prior.shape {
+            PriorShape::Uniform { .. } => (self.min, self.max),
+            PriorShape::Normal { mean, sd } => (
+                (mean - 3.0 * sd).max(self.min),
+                (mean + 3.0 * sd).min(self.max),
+            ),
+        };
+        lo + (hi - lo) * u.clamp(0.0, 1.0)
+    }
 }
 
 /// A measured flight.
@@ -109,12 +168,16 @@ pub struct Problem {
     pub pressure_force: bool,
     /// Suspension height of the hanging rows, m.
     pub suspension_height_m: f64,
+    /// The constraints a fitted wind must keep (the first item's vortex
+    /// file's `[priors]`; its per-parameter priors are in [`FreeParam`]).
+    pub constraints: Option<Priors>,
 }
 
 impl Problem {
     /// A problem with the default force model (standard drag curve, shipped
     /// cylinder coefficients, pressure force, adaptive integrator, 3 s limit).
     pub fn new(items: Vec<Item>, free: Vec<FreeParam>) -> Self {
+        let constraints = items.first().and_then(|i| i.vortex().priors().ok());
         Problem {
             items,
             free,
@@ -129,7 +192,47 @@ impl Problem {
             coefficients: CylinderCoefficients::builtin(),
             pressure_force: true,
             suspension_height_m: crate::equilibrium::DEFAULT_SUSPENSION_HEIGHT_M,
+            constraints,
         }
+    }
+
+    /// Why parameters `p` break a constraint (flux limit, continuity) of
+    /// items `subset`'s vortices, or `None`.
+    pub fn violation(&self, subset: &[usize], p: &[f64]) -> Option<String> {
+        let c = self.constraints.as_ref()?;
+        subset.iter().find_map(|&i| {
+            let v = self.vortex_at(self.items.get(i)?.vortex(), p);
+            c.violation(&v)
+        })
+    }
+
+    /// How far parameters `p` put the updraft's flux over the flow rate, as
+    /// a share of the flow rate (0 inside the limit, or with it off): the
+    /// solver's penalty.
+    pub fn flux_excess(&self, subset: &[usize], p: &[f64]) -> f64 {
+        let Some(c) = self.constraints.as_ref().filter(|c| c.flux_limit) else {
+            return 0.0;
+        };
+        let _ = c;
+        subset
+            .iter()
+            .filter_map(|&i| {
+                let v = self.vortex_at(self.items.get(i)?.vortex(), p);
+                let q = v.parameters.flow_rate_m3ps?;
+                let flux = v.updraft()?.peak_flux_m3ps().abs();
+                Some((flux / q - 1.0).max(0.0))
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The log prior of `p` (sum over the free parameters), `-inf` outside
+    /// the bounds or when a constraint is broken.
+    pub fn log_prior(&self, subset: &[usize], p: &[f64]) -> f64 {
+        let lp: f64 = self.free.iter().zip(p).map(|(f, &x)| f.log_prior(x)).sum();
+        if lp == f64::NEG_INFINITY || self.violation(subset, p).is_some() {
+            return f64::NEG_INFINITY;
+        }
+        lp
     }
 
     /// The starting values for items `subset`: each free parameter as the

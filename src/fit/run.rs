@@ -7,7 +7,13 @@
 //! ([`super::vortex_out`]).
 
 use super::cross::{leave_one_out, HeldOut};
+use super::density::Noise;
+use super::explore::{find_basins, Basin};
+use super::launch::{
+    disagreements, predict_from_draws, predict_launches, Launch, LaunchPrediction,
+};
 use super::problem::{Item, ItemEval, Problem};
+use super::sample::{sample_posterior, PosteriorRun, SampleOptions};
 use super::solve::{fit, FitOptions, FitResult};
 use super::FitError;
 use crate::equilibrium::rows::SWIRL_MATCH_TOL;
@@ -26,6 +32,12 @@ pub struct FitRequest {
     pub predict: Vec<Item>,
     /// Solver options.
     pub options: FitOptions,
+    /// The likelihood's noise model (basins' evidence, sampler).
+    pub noise: Noise,
+    /// Launches without data to predict per basin (and from the posterior).
+    pub launches: Vec<Launch>,
+    /// Sample the posterior, when given.
+    pub posterior: Option<SampleOptions>,
 }
 
 /// One group's fit.
@@ -48,6 +60,16 @@ pub struct FitGroup {
     /// Predicted items (indices into [`FitReport::predicted`]) and their
     /// observations before and with the estimate.
     pub predictions: Vec<(usize, ItemEval, ItemEval)>,
+    /// The distinct minima, best first.
+    pub basins: Vec<Basin>,
+    /// Each basin's predictions of the launches.
+    pub launch_predictions: Vec<LaunchPrediction>,
+    /// Launches on which basins of comparable evidence disagree.
+    pub launch_warnings: Vec<String>,
+    /// The posterior, when sampled.
+    pub posterior: Option<PosteriorRun>,
+    /// The posterior's predictions of the launches (basin index 0).
+    pub posterior_launches: Vec<LaunchPrediction>,
 }
 
 /// A finished run.
@@ -63,6 +85,10 @@ pub struct FitReport {
     pub cross_validated: bool,
     /// Solver options.
     pub options: FitOptions,
+    /// The launches predicted.
+    pub launches: Vec<Launch>,
+    /// The noise model.
+    pub noise: Noise,
 }
 
 /// Whether two items' swirl ratios (None: a flight) put them in one group.
@@ -105,6 +131,21 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
     }
     let mut out = Vec::with_capacity(groups.len());
     for (label, swirl, items) in groups {
+        if let Some(why) = problem
+            .constraints
+            .as_ref()
+            .filter(|c| c.continuity)
+            .and_then(|_| {
+                items
+                    .iter()
+                    .find_map(|&i| crate::wind::priors::continuity_break(problem.items[i].vortex()))
+            })
+        {
+            return Err(FitError::Param {
+                name: "priors.continuity".into(),
+                reason: why,
+            });
+        }
         let mut result = fit(problem, &items, &req.options, None)?;
         if let Some(&first) = items.first() {
             let fitted = problem.vortex_at(problem.items[first].vortex(), &result.params);
@@ -128,6 +169,26 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
         } else {
             None
         };
+        let basins = find_basins(problem, &items, &result, req.noise);
+        let has_flights = items
+            .iter()
+            .any(|&i| matches!(problem.items[i], Item::Flight(_)));
+        let launch_predictions = if req.launches.is_empty() || !has_flights {
+            Vec::new()
+        } else {
+            predict_launches(problem, &items, &basins, &req.launches, req.options.seed)?
+        };
+        let launch_warnings = disagreements(&basins, &req.launches, &launch_predictions);
+        let posterior = match &req.posterior {
+            Some(o) => Some(sample_posterior(problem, &items, &basins, o)?),
+            None => None,
+        };
+        let posterior_launches = match &posterior {
+            Some(p) if !req.launches.is_empty() && has_flights => {
+                predict_from_draws(problem, &items, &p.draws, &req.launches, req.options.seed)?
+            }
+            _ => Vec::new(),
+        };
         out.push(FitGroup {
             label,
             swirl,
@@ -137,6 +198,11 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
             after,
             held_out,
             predictions: Vec::new(),
+            basins,
+            launch_predictions,
+            launch_warnings,
+            posterior,
+            posterior_launches,
         });
     }
     // Predictions: evaluate each held-back item in a copy of the problem.
@@ -178,5 +244,7 @@ pub fn run_fit(req: FitRequest) -> Result<FitReport, FitError> {
         predicted: req.predict,
         cross_validated: req.cross_validate,
         options: req.options,
+        launches: req.launches,
+        noise: req.noise,
     })
 }

@@ -8,8 +8,15 @@
 //! * **Jacobian** by forward differences in `p` with a step of
 //!   [`FD_STEP_OF_RANGE`] of the bound range (pointed inward at a bound),
 //!   columns computed in parallel; the chain rule gives it in `u`.
-//! * **Starts**: the vortex file's values, then `starts - 1` points drawn
-//!   uniformly inside the bounds (seeded); the lowest cost wins.
+//! * **Priors and constraints** ([`crate::wind::priors`]): the bounds are
+//!   each prior's support narrowed by `--bound`; a normal prior adds the
+//!   residual `s (x - mean) / sd` (`s` the residuals' spread at the start,
+//!   so it weighs as under the scaled likelihood of [`super::density`]);
+//!   the flux limit adds a penalty residual that is zero inside it.
+//! * **Starts**: the vortex file's values, then `starts - 1` quasi-random
+//!   points over the bounds that keep the constraints, all run in parallel
+//!   (rayon); the lowest cost wins, and [`super::explore`] groups the
+//!   converged points into basins.
 //! * **Standard errors**: `Cov = s^2 (J^T J)^-1` at the solution (`J` in
 //!   `p`), `s^2 = SSR / (m - n)`, so they scale with the residuals' own
 //!   spread whatever the sigmas. A parameter within [`ON_BOUND_OF_RANGE`]
@@ -24,7 +31,6 @@
 
 use super::problem::Problem;
 use super::FitError;
-use crate::rng::Rng;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned, SymmetricEigen};
 
@@ -39,10 +45,18 @@ pub const ILL_CONDITIONED: f64 = 1e8;
 pub const HIGH_CORRELATION: f64 = 0.995;
 /// Residual evaluations per start, per (free parameter + 1).
 pub const PATIENCE: usize = 30;
-/// Default number of starts.
-pub const DEFAULT_STARTS: usize = 4;
+/// Default number of starts: enough quasi-random points to find the
+/// distinct minima of a 5-7 parameter wind (docs/design.md §15).
+pub const DEFAULT_STARTS: usize = 64;
 /// Starts are drawn this far inside the bounds (fraction of the range).
 const START_MARGIN_OF_RANGE: f64 = 0.05;
+/// Quasi-random points tried per start wanted (points that break a
+/// constraint are skipped).
+pub const START_TRIES: usize = 8;
+/// Weight of the solver's penalty residual per unit of flux excess (flux
+/// over the flow rate, as a share of it): 1 % over costs as much as a
+/// residual of [`FLUX_PENALTY`] / 100 sigmas.
+pub const FLUX_PENALTY: f64 = 300.0;
 
 /// How to fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,26 +135,14 @@ pub fn fit(
     }
     let initial = clamp_inside(problem, from.unwrap_or(&problem.initial(subset)));
     let initial_cost = cost_of(&problem.residuals(subset, &initial));
-    let mut rng = Rng::seed_from(opts.seed);
-    let mut starts = Vec::new();
-    for k in 0..opts.starts.max(1) {
-        let from = if k == 0 {
-            initial.clone()
-        } else {
-            problem
-                .free
-                .iter()
-                .map(|f| {
-                    let span = f.max - f.min;
-                    f.min
-                        + span
-                            * (START_MARGIN_OF_RANGE
-                                + (1.0 - 2.0 * START_MARGIN_OF_RANGE) * rng.uniform())
-                })
-                .collect()
-        };
-        starts.push(run_start(problem, subset, from));
-    }
+    let froms = start_points(problem, subset, initial.clone(), opts)?;
+    let starts: Vec<StartReport> = {
+        use rayon::prelude::*;
+        froms
+            .into_par_iter()
+            .map(|from| run_start(problem, subset, from))
+            .collect()
+    };
     let best = starts
         .iter()
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
@@ -169,6 +171,49 @@ pub fn fit(
         warnings,
         starts,
     })
+}
+
+/// The starts of a fit: `initial` (the vortex file's values), then
+/// `opts.starts - 1` quasi-random points (a scrambled low-discrepancy
+/// sequence, [`crate::bayes::quasi_random_points`]) spread over each free
+/// parameter's bounds ([`super::FreeParam::spread`]), skipping points that
+/// break a constraint of the priors (at most [`START_TRIES`] times the
+/// starts are tried).
+pub fn start_points(
+    problem: &Problem,
+    subset: &[usize],
+    initial: Vec<f64>,
+    opts: &FitOptions,
+) -> Result<Vec<Vec<f64>>, FitError> {
+    let want = opts.starts.max(1);
+    let mut out = vec![initial];
+    if want == 1 {
+        return Ok(out);
+    }
+    let n = problem.free.len();
+    let tries = (want - 1) * START_TRIES;
+    let points =
+        crate::bayes::quasi_random_points(tries, n, opts.seed).map_err(|e| FitError::Param {
+            name: "starts".into(),
+            reason: e.to_string(),
+        })?;
+    for u in points {
+        if out.len() >= want {
+            break;
+        }
+        let p: Vec<f64> = problem
+            .free
+            .iter()
+            .zip(&u)
+            .map(|(f, &x)| {
+                f.spread(START_MARGIN_OF_RANGE + (1.0 - 2.0 * START_MARGIN_OF_RANGE) * x)
+            })
+            .collect();
+        if problem.violation(subset, &p).is_none() {
+            out.push(p);
+        }
+    }
+    Ok(out)
 }
 
 /// `sum r^2`.
@@ -201,12 +246,17 @@ fn run_start(problem: &Problem, subset: &[usize], from: Vec<f64>) -> StartReport
                 .asin()
         })
         .collect();
+    let m = problem.count_obs(subset).max(1) as f64;
+    let prior_scale = (cost_of(&problem.residuals(subset, &from)) / m)
+        .sqrt()
+        .max(1.0);
     let mut lm = Bounded {
         problem,
         subset,
         u: DVector::from_vec(u),
         p: from.clone(),
         r: DVector::zeros(0),
+        prior_scale,
     };
     lm.set_params(&lm.u.clone());
     let solver = LevenbergMarquardt::new()
@@ -216,8 +266,8 @@ fn run_start(problem: &Problem, subset: &[usize], from: Vec<f64>) -> StartReport
     let (done, report) = solver.minimize(lm);
     StartReport {
         from,
+        cost: cost_of(&problem.residuals(subset, &done.p)),
         to: done.p.clone(),
-        cost: cost_of(done.r.as_slice()),
         termination: format!("{:?}", report.termination),
     }
 }
@@ -229,6 +279,9 @@ struct Bounded<'a> {
     u: DVector<f64>,
     p: Vec<f64>,
     r: DVector<f64>,
+    /// The residuals' spread at the start, which scales the normal priors'
+    /// residuals (module docs).
+    prior_scale: f64,
 }
 
 impl LeastSquaresProblem<f64, Dyn, Dyn> for Bounded<'_> {
@@ -245,7 +298,12 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Bounded<'_> {
             .zip(u.iter())
             .map(|(f, &ui)| f.min + (f.max - f.min) * 0.5 * (1.0 + ui.sin()))
             .collect();
-        self.r = DVector::from_vec(self.problem.residuals(self.subset, &self.p));
+        self.r = DVector::from_vec(solver_residuals(
+            self.problem,
+            self.subset,
+            &self.p,
+            self.prior_scale,
+        ));
     }
 
     fn params(&self) -> DVector<f64> {
@@ -257,7 +315,13 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Bounded<'_> {
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let mut j = jacobian(self.problem, self.subset, &self.p, self.r.as_slice());
+        let scale = self.prior_scale;
+        let mut j = jacobian_of(
+            &|q: &[f64]| solver_residuals(self.problem, self.subset, q, scale),
+            self.problem,
+            &self.p,
+            self.r.as_slice(),
+        );
         for (c, f) in self.problem.free.iter().enumerate() {
             let dp_du = 0.5 * (f.max - f.min) * self.u[c].cos();
             j.column_mut(c).scale_mut(dp_du);
@@ -266,51 +330,54 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Bounded<'_> {
     }
 }
 
-/// Forward-difference Jacobian of the residuals in `p` (columns in parallel).
-pub fn jacobian(problem: &Problem, subset: &[usize], p: &[f64], r0: &[f64]) -> DMatrix<f64> {
-    let n = p.len();
-    let column = |c: usize| -> Vec<f64> {
-        let f = &problem.free[c];
-        let mut h = FD_STEP_OF_RANGE * (f.max - f.min);
-        if p[c] + h > f.max {
-            h = -h;
+/// The residuals the solver minimises: the data's, then one per normal
+/// prior (`(x - mean) / sd` times `scale`, the residuals' spread, so that it
+/// weighs as the prior does against a likelihood of that spread), then the
+/// flux-limit penalty ([`FLUX_PENALTY`] times the excess).
+pub fn solver_residuals(problem: &Problem, subset: &[usize], p: &[f64], scale: f64) -> Vec<f64> {
+    let mut r = problem.residuals(subset, p);
+    for (f, &x) in problem.free.iter().zip(p) {
+        if let crate::wind::PriorShape::Normal { mean, sd } = f.prior.shape {
+            r.push(scale * (x - mean) / sd);
         }
-        let mut q = p.to_vec();
-        q[c] += h;
-        let r1 = problem.residuals(subset, &q);
-        r1.iter().zip(r0).map(|(a, b)| (a - b) / h).collect()
-    };
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |t| t.get())
-        .min(n)
-        .max(1);
-    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); n];
-    if threads == 1 {
-        for (c, col) in cols.iter_mut().enumerate() {
-            *col = column(c);
-        }
-    } else {
-        std::thread::scope(|s| {
-            let handles: Vec<_> = (0..threads)
-                .map(|t| {
-                    let column = &column;
-                    s.spawn(move || {
-                        (t..n)
-                            .step_by(threads)
-                            .map(|c| (c, column(c)))
-                            .collect::<Vec<_>>()
-                    })
-                })
-                .collect();
-            for h in handles {
-                if let Ok(done) = h.join() {
-                    for (c, col) in done {
-                        cols[c] = col;
-                    }
-                }
-            }
-        });
     }
+    if problem.constraints.as_ref().is_some_and(|c| c.flux_limit) {
+        r.push(FLUX_PENALTY * problem.flux_excess(subset, p));
+    }
+    r
+}
+
+/// Forward-difference Jacobian of the data residuals in `p`.
+pub fn jacobian(problem: &Problem, subset: &[usize], p: &[f64], r0: &[f64]) -> DMatrix<f64> {
+    jacobian_of(&|q: &[f64]| problem.residuals(subset, q), problem, p, r0)
+}
+
+/// Forward-difference Jacobian of `residuals` at `p` (`r0` its value
+/// there), with the step of [`FD_STEP_OF_RANGE`] of each bound range
+/// pointed inward at a bound; columns in parallel (rayon, so fits run in
+/// parallel without oversubscribing the cores).
+fn jacobian_of(
+    residuals: &(dyn Fn(&[f64]) -> Vec<f64> + Sync),
+    problem: &Problem,
+    p: &[f64],
+    r0: &[f64],
+) -> DMatrix<f64> {
+    use rayon::prelude::*;
+    let n = p.len();
+    let cols: Vec<Vec<f64>> = (0..n)
+        .into_par_iter()
+        .map(|c| {
+            let f = &problem.free[c];
+            let mut h = FD_STEP_OF_RANGE * (f.max - f.min);
+            if p[c] + h > f.max {
+                h = -h;
+            }
+            let mut q = p.to_vec();
+            q[c] += h;
+            let r1 = residuals(&q);
+            r1.iter().zip(r0).map(|(a, b)| (a - b) / h).collect()
+        })
+        .collect();
     let m = r0.len();
     DMatrix::from_fn(m, n, |i, c| cols[c].get(i).copied().unwrap_or(0.0))
 }

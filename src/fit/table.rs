@@ -138,3 +138,20 @@ pub fn mean_abs_percent(
         .collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
+
+/// Mean |% difference| of the radial location over the frames of items
+/// `subset`'s flights under parameters `p` (None without flights): the
+/// figure each basin quotes (in-sample when `subset` was fitted).
+pub fn mean_abs_percent_of(
+    problem: &super::problem::Problem,
+    subset: &[usize],
+    p: &[f64],
+) -> Option<f64> {
+    let v: Vec<f64> = subset
+        .iter()
+        .flat_map(|&i| problem.eval_item(i, p).radial)
+        .map(|(_, measured, predicted)| pct(predicted, measured).abs())
+        .filter(|x| x.is_finite())
+        .collect();
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}

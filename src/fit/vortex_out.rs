@@ -28,6 +28,25 @@ pub struct Provenance {
     pub in_sample: Vec<String>,
     /// Warnings of the fit.
     pub warnings: Vec<String>,
+    /// Further provenance lists (starts, basins, priors, sampler, the
+    /// fitted files' blake3 hashes), key and lines.
+    pub extra: Vec<(String, Vec<String>)>,
+}
+
+/// The `[posterior]` table to write: parameter names, draws, whether the
+/// sampler called its chain converged, the sampler, notes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PosteriorOut {
+    /// Parameter names.
+    pub parameters: Vec<String>,
+    /// Draws.
+    pub draws: Vec<Vec<f64>>,
+    /// Converged.
+    pub converged: bool,
+    /// The sampler, one line.
+    pub sampler: String,
+    /// Diagnostics and basins, one line each.
+    pub notes: Vec<String>,
 }
 
 fn toml_str(s: &str) -> String {
@@ -51,6 +70,7 @@ pub fn fitted_vortex_text(
     params: &[f64],
     std_errors: &[Option<f64>],
     prov: &Provenance,
+    posterior: Option<&PosteriorOut>,
 ) -> Result<String, FitError> {
     let fitted = problem.vortex_at(base, params);
     let mut out = String::new();
@@ -73,7 +93,8 @@ pub fn fitted_vortex_text(
                 .next()
                 .unwrap_or("")
                 .trim();
-            skipping = name == "parameters" || name == "provenance";
+            let table = name.split('.').next().unwrap_or("").trim();
+            skipping = matches!(table, "parameters" | "provenance" | "priors" | "posterior");
             if skipping {
                 continue;
             }
@@ -104,9 +125,61 @@ pub fn fitted_vortex_text(
         out.push('\n');
     }
     write_parameters(&mut out, &fitted, problem, params, std_errors);
+    write_priors(&mut out, problem);
+    if let Some(post) = posterior {
+        write_posterior(&mut out, post);
+    }
     write_provenance(&mut out, problem, prov);
     check_read_back(path, &out, &fitted, &problem.free)?;
     Ok(out)
+}
+
+/// `[priors]`: the constraints and the prior of every free parameter, as
+/// the fit used them (narrowed by `--bound`).
+fn write_priors(out: &mut String, problem: &Problem) {
+    out.push_str(
+        "\n[priors]                    # the priors the fit used (debristrack::wind::priors)\n",
+    );
+    if let Some(c) = &problem.constraints {
+        let _ = writeln!(out, "flux_limit = {}", c.flux_limit);
+        let _ = writeln!(out, "continuity = {}", c.continuity);
+    }
+    for f in &problem.free {
+        let shape = match f.prior.shape {
+            crate::wind::PriorShape::Uniform { .. } => format!("uniform = [{}, {}]", f.min, f.max),
+            crate::wind::PriorShape::Normal { mean, sd } => format!("normal = [{mean}, {sd}]"),
+        };
+        let (lo, hi) = f.prior.support();
+        let source = if (f.min, f.max) == (lo, hi) {
+            f.prior.source.clone()
+        } else {
+            format!(
+                "{}; narrowed by --bound to {}..{}",
+                f.prior.source, f.min, f.max
+            )
+        };
+        let _ = writeln!(
+            out,
+            "{} = {{ {shape}, source = {} }}",
+            f.spec.name,
+            toml_str(&source)
+        );
+    }
+}
+
+/// `[posterior]`: the draws, one per line.
+fn write_posterior(out: &mut String, post: &PosteriorOut) {
+    out.push_str("\n[posterior]                 # posterior draws of the free parameters (debristrack::wind::posterior)\n");
+    let _ = writeln!(out, "parameters = {}", toml_list(&post.parameters));
+    let _ = writeln!(out, "converged = {}", post.converged);
+    let _ = writeln!(out, "sampler = {}", toml_str(&post.sampler));
+    let _ = writeln!(out, "notes = {}", toml_list(&post.notes));
+    out.push_str("draws = [\n");
+    for d in &post.draws {
+        let v: Vec<String> = d.iter().map(|x| format!("{x}")).collect();
+        let _ = writeln!(out, "  [{}],", v.join(", "));
+    }
+    out.push_str("]\n");
 }
 
 fn write_parameters(
@@ -224,6 +297,9 @@ fn write_provenance(out: &mut String, problem: &Problem, prov: &Provenance) {
         toml_list(&prov.cross_validation)
     );
     let _ = writeln!(out, "warnings = {}", toml_list(&prov.warnings));
+    for (key, lines) in &prov.extra {
+        let _ = writeln!(out, "{key} = {}", toml_list(lines));
+    }
 }
 
 fn check_read_back(

@@ -1,0 +1,371 @@
+//! Predictions for launches that have no measurements: a launches file
+//! (`fit --predict-launch FILE.toml`) and, per basin of a fit, each
+//! launch's landing time and landing radial location with a Laplace band
+//! (docs/design.md §15).
+//!
+//! ```toml
+//! title = "Tests 3-6"          # optional
+//! [[launch]]
+//! name = "Test 3"              # optional: default the case's name
+//! case = "test3.toml"          # object and start (relative to this file)
+//! ```
+//!
+//! * **Point**: the flight at the basin's best point.
+//! * **Band**: [`LAPLACE_DRAWS`] parameter vectors drawn from the basin's
+//!   Laplace Gaussian, kept inside the bounds and constraints, flown
+//!   ([`crate::flight::predictive`]); the 5 % and 95 % quantiles of the
+//!   landing time and of the radial location at landing. A basin without
+//!   a covariance has the point alone.
+//! * **Disagreement**: two basins of comparable evidence
+//!   ([`super::explore::COMPARABLE_LOG_EVIDENCE`]) whose medians differ by
+//!   more than the wider of their half-bands, in landing time or landing
+//!   radial location, disagree on that launch: the data cannot say which
+//!   prediction holds ([`disagreements`]).
+//!
+//! Left to callers: printing ([`super::write`]) and the posterior's own
+//! predictive bands ([`super::sample`]).
+
+use super::explore::{comparable, Basin};
+use super::problem::{Item, Problem};
+use super::FitError;
+use crate::flight::predictive::{run_predictive, PredictiveRequest};
+use crate::flight::{Air, FlightModel};
+use crate::io::batch::resolve_path;
+use crate::io::case_toml::read_case;
+use crate::io::toml_error::{parse_toml_file, read_toml_text};
+use crate::object::{ObjectSpec, StartSpec};
+use crate::rng::Rng;
+use crate::sim::EnsembleSummary;
+use crate::wind::VortexConfig;
+use serde::Deserialize;
+use std::path::Path;
+
+/// Parameter vectors drawn per basin for its band.
+pub const LAPLACE_DRAWS: usize = 24;
+/// Time step of the predicted flights' output grid, s.
+pub const PREDICTION_STEP_S: f64 = 0.01;
+/// Basins predicted: the most probable ones (by Laplace mass, then cost).
+pub const MAX_PREDICTED_BASINS: usize = 4;
+/// Draws tried per draw kept (draws outside the bounds or constraints are
+/// dropped).
+const DRAW_TRIES: usize = 20;
+
+/// One launch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Launch {
+    /// Display name.
+    pub name: String,
+    /// The object.
+    pub object: ObjectSpec,
+    /// Its start, at rest.
+    pub start: StartSpec,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LaunchFile {
+    #[serde(default)]
+    #[allow(dead_code)]
+    title: Option<String>,
+    #[serde(default)]
+    launch: Vec<LaunchEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LaunchEntry {
+    name: Option<String>,
+    case: std::path::PathBuf,
+}
+
+/// Read a launches file (module docs).
+pub fn read_launches(path: &Path) -> Result<Vec<Launch>, FitError> {
+    let text = read_toml_text(path).map_err(crate::io::batch::BatchError::from)?;
+    let f: LaunchFile = parse_toml_file(path, &text).map_err(crate::io::batch::BatchError::from)?;
+    if f.launch.is_empty() {
+        return Err(FitError::NoLaunches {
+            path: path.to_path_buf(),
+        });
+    }
+    let base = path.parent().unwrap_or(Path::new(""));
+    f.launch
+        .into_iter()
+        .map(|e| {
+            let case = read_case(&resolve_path(base, &e.case))?;
+            Ok(Launch {
+                name: e
+                    .name
+                    .or(case.name)
+                    .unwrap_or_else(|| e.case.display().to_string()),
+                object: case.object,
+                start: case.start,
+            })
+        })
+        .collect()
+}
+
+/// What one basin predicts for one launch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaunchPrediction {
+    /// Index into the launches.
+    pub launch: usize,
+    /// Index into the basins.
+    pub basin: usize,
+    /// Landing time at the basin's best point, s (None: not landed within
+    /// the time limit).
+    pub landing_s: Option<f64>,
+    /// Radial location at landing (or at the limit), m.
+    pub landing_r_m: f64,
+    /// 5, 50, 95 % of the landing time over the band's draws, s.
+    pub landing_s_band: Option<[f64; 3]>,
+    /// 5, 50, 95 % of the radial location at landing, m.
+    pub landing_r_band: Option<[f64; 3]>,
+    /// Draws flown for the band.
+    pub draws: usize,
+}
+
+/// The flight model of `problem` (its integrator, drag, coefficients,
+/// pressure force), for flying vortices that are not in its items.
+pub fn flight_model(problem: &Problem) -> FlightModel {
+    FlightModel {
+        air: Air::default(),
+        run: problem.run,
+        drag: Box::new(problem.drag.clone()),
+        coefficients: problem.coefficients.clone(),
+        pressure_force: problem.pressure_force,
+        turbulence: None,
+        tabulate_wind: false,
+        cd_scale: 1.0,
+    }
+}
+
+/// The output grid of a prediction: 0 to the time limit.
+pub fn prediction_times(problem: &Problem) -> Vec<f64> {
+    let n = (problem.run.t_max_s / PREDICTION_STEP_S).ceil() as usize;
+    (0..=n).map(|k| k as f64 * PREDICTION_STEP_S).collect()
+}
+
+/// Landing time (the first grid time by which `q` of the members have
+/// landed) and radial location at the end, from an ensemble summary.
+pub fn landing_quantiles(band: &EnsembleSummary) -> ([f64; 3], [f64; 3]) {
+    let n = band.members.max(1) as f64;
+    let at = |q: f64| {
+        band.landed
+            .iter()
+            .position(|&l| l as f64 >= q * n)
+            .map_or(f64::NAN, |k| band.times[k])
+    };
+    let last = band.quantiles.last().map(|q| q[0]).unwrap_or([f64::NAN; 5]);
+    ([at(0.05), at(0.5), at(0.95)], [last[0], last[2], last[4]])
+}
+
+/// The base vortex the launches fly in: the first fitted flight's.
+fn base_vortex<'a>(problem: &'a Problem, subset: &[usize]) -> Option<&'a VortexConfig> {
+    subset.iter().find_map(|&i| match problem.items.get(i)? {
+        Item::Flight(f) => Some(&f.vortex),
+        Item::Hang(_) => None,
+    })
+}
+
+/// Draws from the basin's Laplace Gaussian inside the bounds and
+/// constraints (at most [`LAPLACE_DRAWS`]; none without a covariance).
+fn laplace_draws(problem: &Problem, subset: &[usize], basin: &Basin, seed: u64) -> Vec<Vec<f64>> {
+    let Some(cov) = &basin.covariance else {
+        return Vec::new();
+    };
+    let n = basin.params.len();
+    let Some(chol) = nalgebra::Cholesky::new(cov.clone()) else {
+        return Vec::new();
+    };
+    let l = chol.l();
+    let mut rng = Rng::seed_from(seed);
+    let mut out = Vec::new();
+    for _ in 0..LAPLACE_DRAWS * DRAW_TRIES {
+        if out.len() >= LAPLACE_DRAWS {
+            break;
+        }
+        let z = nalgebra::DVector::from_fn(n, |_, _| rng.normal());
+        let d = &l * z;
+        let p: Vec<f64> = (0..n).map(|k| basin.params[k] + d[k]).collect();
+        if problem.log_prior(subset, &p).is_finite() {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// Indices of the `k` most probable basins: by Laplace evidence, then
+/// (those without) by cost.
+pub fn most_probable(basins: &[Basin], k: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..basins.len()).collect();
+    order.sort_by(|&a, &b| {
+        let za = basins[a].log_evidence.unwrap_or(f64::NEG_INFINITY);
+        let zb = basins[b].log_evidence.unwrap_or(f64::NEG_INFINITY);
+        zb.total_cmp(&za)
+            .then(basins[a].cost.total_cmp(&basins[b].cost))
+    });
+    order.truncate(k);
+    order
+}
+
+/// The most probable basins' predictions for every launch.
+pub fn predict_launches(
+    problem: &Problem,
+    subset: &[usize],
+    basins: &[Basin],
+    launches: &[Launch],
+    seed: u64,
+) -> Result<Vec<LaunchPrediction>, FitError> {
+    let Some(base) = base_vortex(problem, subset) else {
+        return Err(FitError::LaunchWithoutFlights);
+    };
+    let model = flight_model(problem);
+    let times = prediction_times(problem);
+    let mut out = Vec::new();
+    for b in most_probable(basins, MAX_PREDICTED_BASINS) {
+        let basin = &basins[b];
+        let point = vec![problem.vortex_at(base, &basin.params)];
+        let draws: Vec<VortexConfig> = laplace_draws(problem, subset, basin, seed ^ b as u64)
+            .iter()
+            .map(|p| problem.vortex_at(base, p))
+            .collect();
+        for (k, launch) in launches.iter().enumerate() {
+            let req = PredictiveRequest {
+                object: launch.object,
+                start: launch.start,
+                vortices: &point,
+                model: &model,
+                times: &times,
+                seed,
+            };
+            let flown = run_predictive(&req, false)?;
+            let (t, r) = landing_quantiles(&flown);
+            let landed = flown.landed.last().is_some_and(|&l| l > 0);
+            let (ts, rs) = if draws.is_empty() {
+                (None, None)
+            } else {
+                let band = run_predictive(
+                    &PredictiveRequest {
+                        vortices: &draws,
+                        ..req
+                    },
+                    false,
+                )?;
+                let (ts, rs) = landing_quantiles(&band);
+                (Some(ts), Some(rs))
+            };
+            out.push(LaunchPrediction {
+                launch: k,
+                basin: b,
+                landing_s: landed.then_some(t[1]),
+                landing_r_m: r[1],
+                landing_s_band: ts,
+                landing_r_band: rs,
+                draws: draws.len(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The launches' predictions from parameter vectors `draws` (a
+/// posterior): the band over the draws, its median as the point (basin
+/// index 0).
+pub fn predict_from_draws(
+    problem: &Problem,
+    subset: &[usize],
+    draws: &[Vec<f64>],
+    launches: &[Launch],
+    seed: u64,
+) -> Result<Vec<LaunchPrediction>, FitError> {
+    let Some(base) = base_vortex(problem, subset) else {
+        return Err(FitError::LaunchWithoutFlights);
+    };
+    if draws.is_empty() {
+        return Ok(Vec::new());
+    }
+    let model = flight_model(problem);
+    let times = prediction_times(problem);
+    let vortices: Vec<VortexConfig> = draws.iter().map(|p| problem.vortex_at(base, p)).collect();
+    let mut out = Vec::new();
+    for (k, launch) in launches.iter().enumerate() {
+        let band = run_predictive(
+            &PredictiveRequest {
+                object: launch.object,
+                start: launch.start,
+                vortices: &vortices,
+                model: &model,
+                times: &times,
+                seed,
+            },
+            false,
+        )?;
+        let (t, r) = landing_quantiles(&band);
+        out.push(LaunchPrediction {
+            launch: k,
+            basin: 0,
+            landing_s: t[1].is_finite().then_some(t[1]),
+            landing_r_m: r[1],
+            landing_s_band: Some(t),
+            landing_r_band: Some(r),
+            draws: vortices.len(),
+        });
+    }
+    Ok(out)
+}
+
+/// Warnings for launches on which basins of comparable evidence disagree
+/// (module docs), one line each, naming the launch.
+pub fn disagreements(
+    basins: &[Basin],
+    launches: &[Launch],
+    preds: &[LaunchPrediction],
+) -> Vec<String> {
+    let close = comparable(basins);
+    let mut out = Vec::new();
+    for (k, launch) in launches.iter().enumerate() {
+        let of = |b: usize| preds.iter().find(|p| p.launch == k && p.basin == b);
+        for (x, &a) in close.iter().enumerate() {
+            for &b in &close[x + 1..] {
+                let (Some(pa), Some(pb)) = (of(a), of(b)) else {
+                    continue;
+                };
+                for (what, unit, scale, ba, bb) in [
+                    (
+                        "landing time",
+                        "s",
+                        1.0,
+                        pa.landing_s_band,
+                        pb.landing_s_band,
+                    ),
+                    (
+                        "radial location at landing",
+                        "mm",
+                        1e3,
+                        pa.landing_r_band,
+                        pb.landing_r_band,
+                    ),
+                ] {
+                    let (Some(ba), Some(bb)) = (ba, bb) else {
+                        continue;
+                    };
+                    let half = |q: [f64; 3]| 0.5 * (q[2] - q[0]);
+                    let gap = (ba[1] - bb[1]).abs();
+                    if gap.is_finite() && gap > half(ba).max(half(bb)) {
+                        out.push(format!(
+                            "warning: {}: basins {} and {} (comparable evidence) disagree on its {what}: {:.3} vs {:.3} {unit} (90 % bands ±{:.3}, ±{:.3}); the data cannot tell which holds",
+                            launch.name,
+                            a + 1,
+                            b + 1,
+                            ba[1] * scale,
+                            bb[1] * scale,
+                            half(ba) * scale,
+                            half(bb) * scale
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,214 @@
+//! Posterior sampling of a fit's free parameters: an affine-invariant
+//! ensemble sampler ([`crate::bayes::run_stretch`], the stretch move of
+//! Goodman & Weare 2010 as in emcee) on the density of [`super::density`],
+//! started from the basins ([`super::explore`]), with its convergence
+//! diagnostics (docs/design.md §15).
+//!
+//! * **Start.** The walkers are split among the basins in proportion to
+//!   their Laplace mass (every basin with evidence gets at least two), each
+//!   drawn from its basin's Laplace Gaussian shrunk by [`START_SHRINK`]
+//!   and kept inside the prior's support; basins without evidence start
+//!   walkers only when no basin has one.
+//! * **Run.** [`SampleOptions::steps`] steps of [`SampleOptions::walkers`]
+//!   walkers; the first [`BURN_SHARE`] are burn-in. The draws written are
+//!   spread evenly over the kept steps.
+//! * **Diagnostics** ([`crate::bayes::diagnose_chain`]): integrated
+//!   autocorrelation time and effective sample size per parameter, split
+//!   R-hat, acceptance; the chain is called converged only when they pass,
+//!   and every output says when it is not.
+//!
+//! The stretch move mixes between well separated basins slowly, so the
+//! basins' shares are those of their Laplace masses at the start; the
+//! chain then corrects them only as far as it moves. Left to callers:
+//! writing the draws ([`super::vortex_out`]).
+
+use super::density::{Density, Noise};
+use super::explore::Basin;
+use super::problem::Problem;
+use super::FitError;
+use crate::bayes::{diagnose_chain, run_stretch, Diagnostics, SamplerOptions};
+
+/// Share of the steps dropped as burn-in.
+pub const BURN_SHARE: f64 = 0.3;
+/// Walkers start in their basin's Laplace Gaussian with its covariance
+/// times this (a tight ball that the ensemble widens).
+pub const START_SHRINK: f64 = 0.25;
+/// Default walkers per free parameter (at least [`MIN_WALKERS`]).
+pub const WALKERS_PER_PARAM: usize = 4;
+/// Fewest walkers.
+pub const MIN_WALKERS: usize = 16;
+/// Default steps of the chain.
+pub const DEFAULT_STEPS: usize = 600;
+/// Draws tried per walker start.
+const START_TRIES: usize = 200;
+
+/// How to sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleOptions {
+    /// Draws to keep.
+    pub draws: usize,
+    /// Walkers (0: [`WALKERS_PER_PARAM`] per free parameter, at least
+    /// [`MIN_WALKERS`], even).
+    pub walkers: usize,
+    /// Steps, burn-in included.
+    pub steps: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Likelihood noise model.
+    pub noise: Noise,
+}
+
+/// A finished posterior run.
+#[derive(Debug, Clone)]
+pub struct PosteriorRun {
+    /// The draws kept, one value per free parameter each.
+    pub draws: Vec<Vec<f64>>,
+    /// The chain's diagnostics.
+    pub diagnostics: Diagnostics,
+    /// Walkers.
+    pub walkers: usize,
+    /// Steps run.
+    pub steps: usize,
+    /// Steps dropped as burn-in.
+    pub burn: usize,
+    /// Walkers started in each basin.
+    pub started_in: Vec<usize>,
+}
+
+impl PosteriorRun {
+    /// One line: the sampler and its settings.
+    pub fn describe(&self) -> String {
+        format!(
+            "affine-invariant ensemble sampler (stretch move, a = 2), {} walkers, {} steps, first {} burn-in, {} draws kept; walkers started from the basins {:?}",
+            self.walkers,
+            self.steps,
+            self.burn,
+            self.draws.len(),
+            self.started_in
+        )
+    }
+}
+
+/// Walkers for `n` free parameters (`asked`, or the default), even.
+pub fn walker_count(n: usize, asked: usize) -> usize {
+    let w = if asked > 0 {
+        asked
+    } else {
+        (WALKERS_PER_PARAM * n).max(MIN_WALKERS)
+    };
+    (w.max(2 * n + 2) + 1) / 2 * 2
+}
+
+/// Sample the posterior of `problem`'s free parameters given `subset`.
+pub fn sample_posterior(
+    problem: &Problem,
+    subset: &[usize],
+    basins: &[Basin],
+    opts: &SampleOptions,
+) -> Result<PosteriorRun, FitError> {
+    let n = problem.free.len();
+    let walkers = walker_count(n, opts.walkers);
+    let density = Density {
+        problem,
+        subset,
+        noise: opts.noise,
+    };
+    let counts = split_walkers(basins, walkers);
+    let mut start = Vec::with_capacity(walkers);
+    let mut rng = crate::rng::Rng::seed_from(opts.seed);
+    for (b, &count) in counts.iter().enumerate() {
+        let basin = &basins[b];
+        let chol = basin
+            .covariance
+            .as_ref()
+            .and_then(|c| nalgebra::Cholesky::new(c * START_SHRINK))
+            .map(|c| c.l());
+        for _ in 0..count {
+            let mut placed = None;
+            for _ in 0..START_TRIES {
+                let p: Vec<f64> = match &chol {
+                    Some(l) => {
+                        let z = nalgebra::DVector::from_fn(n, |_, _| rng.normal());
+                        let d = l * z;
+                        (0..n).map(|k| basin.params[k] + d[k]).collect()
+                    }
+                    None => problem
+                        .free
+                        .iter()
+                        .zip(&basin.params)
+                        .map(|(f, &x)| x + 1e-3 * (f.max - f.min) * rng.normal())
+                        .collect(),
+                };
+                if problem.log_prior(subset, &p).is_finite() {
+                    placed = Some(p);
+                    break;
+                }
+            }
+            start.push(placed.unwrap_or_else(|| basin.params.clone()));
+        }
+    }
+    let chain = run_stretch(
+        |p: &[f64]| density.log_posterior(p),
+        &start,
+        &SamplerOptions {
+            walkers,
+            steps: opts.steps,
+            stretch: crate::bayes::stretch::DEFAULT_STRETCH,
+            seed: opts.seed,
+        },
+    )
+    .map_err(|e| FitError::Sampler { why: e.to_string() })?;
+    let burn = ((opts.steps as f64) * BURN_SHARE).round() as usize;
+    let names: Vec<&str> = problem.free.iter().map(|f| f.spec.name.as_str()).collect();
+    let diagnostics = diagnose_chain(&chain, burn, &names);
+    let kept = chain.flat_draws(burn, 1);
+    let draws = if kept.is_empty() {
+        Vec::new()
+    } else {
+        (0..opts.draws.min(kept.len()))
+            .map(|i| kept[i * kept.len() / opts.draws.min(kept.len())].clone())
+            .collect()
+    };
+    Ok(PosteriorRun {
+        draws,
+        diagnostics,
+        walkers,
+        steps: opts.steps,
+        burn,
+        started_in: counts,
+    })
+}
+
+/// Walkers per basin: in proportion to the Laplace masses, at least two in
+/// each basin with evidence; all in the best basin when none has one.
+fn split_walkers(basins: &[Basin], walkers: usize) -> Vec<usize> {
+    let mut counts = vec![0usize; basins.len()];
+    let masses: Vec<f64> = basins.iter().map(|b| b.mass.unwrap_or(0.0)).collect();
+    let total: f64 = masses.iter().sum();
+    if basins.is_empty() {
+        return counts;
+    }
+    if total <= 0.0 {
+        counts[0] = walkers;
+        return counts;
+    }
+    for (c, &m) in counts.iter_mut().zip(&masses) {
+        if m > 0.0 {
+            *c = ((m / total) * walkers as f64).floor().max(2.0) as usize;
+        }
+    }
+    // Trim or fill at the best basin so that the counts add up.
+    let sum: usize = counts.iter().sum();
+    let best = masses
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map_or(0, |(i, _)| i);
+    if sum > walkers {
+        let over = sum - walkers;
+        counts[best] = counts[best].saturating_sub(over).max(2);
+    } else {
+        counts[best] += walkers - sum;
+    }
+    counts
+}
