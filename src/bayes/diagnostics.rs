@@ -7,15 +7,16 @@
 //! centred series (the biased estimator, as emcee's FFT gives), averaged
 //! over walkers; `tau(M) = 1 + 2 sum_{t=1..M} rho(t)`, taken at Sokal's
 //! automatic window, the smallest `M` with `M >= c tau(M)`, `c` =
-//! [`SOKAL_C`]. The sums are direct and stop at the window, which costs
-//! `walkers x steps x M` products per parameter: for 64 walkers, 5,000 steps
-//! and a window of 150 (tau 30) that is 0.05 s per parameter on one core,
-//! and the window is capped at [`WINDOW_CAP_FRACTION`] of the kept steps
-//! (at most 0.2 s per parameter for 5,000 steps, measured in the opt-level-3
-//! test build), so no FFT crate is needed. The cap loses nothing: a window
-//! that reaches it means `tau > steps / TAU_LENGTHS`, a chain too short by
-//! the criterion below whatever the exact tau; such a tau is flagged as a
-//! lower bound ([`AutocorrTime::capped`]).
+//! [`SOKAL_C`]. The sums are direct and stop at the window, and the window
+//! is capped at [`WINDOW_CAP_FRACTION`] of the kept steps. The cap loses
+//! nothing: a window that reaches it means `tau > steps / TAU_LENGTHS`, a
+//! chain too short by the criterion below whatever the exact tau; such a
+//! tau is flagged as a lower bound ([`AutocorrTime::capped`]). Measured at
+//! the fit's size (64 walkers, 5,000 steps, 8 parameters; opt-level-3 test
+//! build, 2 shared cores, `report_autocorr_cost` in `bayes/tests.rs`):
+//! 0.25-0.3 s for tau 27 (window 136) and 0.5-0.6 s with every window at its cap
+//! of 500, small beside the 320,000 model evaluations of such a chain, so
+//! no FFT crate is needed.
 //!
 //! **Effective sample size** per parameter: `walkers x kept steps / tau`.
 //!
@@ -49,15 +50,13 @@ pub const TAU_LENGTHS: f64 = 50.0;
 pub const WINDOW_CAP_FRACTION: f64 = SOKAL_C / TAU_LENGTHS;
 
 /// Largest split-R-hat taken as mixed. With walkers as chains, a converged
-/// chain of `n` kept steps gives `R ≈ 1 + tau / n`, about 1.02 at
-/// [`TAU_LENGTHS`]; 1.05 leaves room for noise and still flags walkers in
-/// separate modes, which give far larger values. (Vehtari et al. 2021 ask
-/// 1.01 of rank-normalised R-hat over independent chains.)
+/// chain of `n` kept steps gives `R ≈ 1 + tau / n`, 1.02 at [`TAU_LENGTHS`];
+/// 1.05 leaves room for noise and still flags walkers in separate modes
+/// (Vehtari et al. 2021 ask 1.01 of rank-normalised R over true chains).
 pub const RHAT_MAX: f64 = 1.05;
 
 /// Smallest sane acceptance fraction: below it walkers are stuck (emcee's
-/// rule of thumb is 0.2-0.5; the stretch move in 8 dimensions on a curved
-/// posterior may legitimately sit near 0.2).
+/// rule of thumb is 0.2-0.5; 8 curved dimensions may sit near 0.2).
 pub const ACCEPTANCE_MIN: f64 = 0.1;
 
 /// Largest sane acceptance fraction: above it the posterior is nearly flat
@@ -102,14 +101,7 @@ pub fn estimate_autocorr_time(series: &[Vec<f64>]) -> AutocorrTime {
     for m in 1..=cap {
         let rho = centred
             .iter()
-            .map(|(c, c0)| {
-                c[..n - m]
-                    .iter()
-                    .zip(&c[m..])
-                    .map(|(a, b)| a * b)
-                    .sum::<f64>()
-                    / c0
-            })
+            .map(|(c, c0)| sum_products(&c[..n - m], &c[m..]) / c0)
             .sum::<f64>()
             / walkers;
         tau += 2.0 * rho;
@@ -126,6 +118,25 @@ pub fn estimate_autocorr_time(series: &[Vec<f64>]) -> AutocorrTime {
         window: cap,
         capped: true,
     }
+}
+
+/// `sum a_i b_i` over the shorter length, in four interleaved partial sums
+/// (which the compiler vectorises; a single running sum it may not reorder).
+fn sum_products(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// Split-R-hat of one parameter from one series per walker (cut to the
@@ -212,15 +223,19 @@ pub fn diagnose_chain(chain: &Chain, burn: usize, names: &[&str]) -> Diagnostics
                 name(k)
             ));
         } else if kept > 0 && (kept as f64) < TAU_LENGTHS * ac.tau {
+            let (most, least) = if ac.capped {
+                ("at most ", "at least ")
+            } else {
+                ("", "")
+            };
             reasons.push(format!(
-                "chain of {kept} steps is {:.1} autocorrelation times of {} (tau {}{:.1}); {TAU_LENGTHS} are needed",
+                "chain of {kept} steps is {most}{:.1} autocorrelation times of {} (tau {least}{:.1}); {TAU_LENGTHS} are needed",
                 kept as f64 / ac.tau,
                 name(k),
-                if ac.capped { "at least " } else { "" },
                 ac.tau
             ));
         }
-        if kept > 0 && !(*rhat <= RHAT_MAX) {
+        if kept > 0 && (rhat.is_nan() || *rhat > RHAT_MAX) {
             reasons.push(format!(
                 "split-R-hat of {} is {rhat:.3} (at most {RHAT_MAX} needed): walkers disagree, some may be stuck in another mode",
                 name(k)
@@ -301,7 +316,7 @@ mod tests {
 
     #[test]
     fn ar1_tau_matches_theory() {
-        for (phi, seed) in [(0.5, 1), (0.9, 2), (0.95, 3)] {
+        for (phi, seed) in [(0.0, 4), (0.5, 1), (0.9, 2), (0.95, 3)] {
             let want = (1.0 + phi) / (1.0 - phi);
             let got = estimate_autocorr_time(&ar1_series(32, 10_000, phi, seed, |_| 0.0));
             assert!(!got.capped);
@@ -309,9 +324,6 @@ mod tests {
             let rel = (got.tau - want).abs() / want;
             assert!(rel < 0.15, "phi {phi}: tau {} vs {want}", got.tau);
         }
-        // White noise: tau 1.
-        let got = estimate_autocorr_time(&ar1_series(32, 5_000, 0.0, 4, |_| 0.0));
-        assert!((got.tau - 1.0).abs() < 0.15, "{}", got.tau);
     }
 
     #[test]
@@ -365,11 +377,8 @@ mod tests {
         let chain = chain_of(&ar1_series(32, 400, 0.95, 9, |_| 0.0), 0.4);
         let d = diagnose_chain(&chain, 0, &["vr_scale_1"]);
         assert!(!d.converged);
-        let r = d
-            .reasons
-            .iter()
-            .find(|r| r.contains("autocorrelation times of vr_scale_1"))
-            .expect("a tau reason");
+        let tau_reason = |r: &&String| r.contains("autocorrelation times of vr_scale_1");
+        let r = d.reasons.iter().find(tau_reason).expect("a tau reason");
         assert!(r.starts_with("chain of 400 steps is "), "{r}");
         assert!(r.ends_with("50 are needed"), "{r}");
     }
@@ -380,39 +389,11 @@ mod tests {
         let d = diagnose_chain(&chain_of(&stuck, 0.02), 0, &[]);
         assert!(!d.converged);
         assert!(d.rhat[0] > 1.1);
-        assert!(d
-            .reasons
-            .iter()
-            .any(|r| r.contains("split-R-hat of parameter 0")));
+        let rhat_reason = |r: &String| r.contains("split-R-hat of parameter 0");
+        assert!(d.reasons.iter().any(rhat_reason));
         assert!(d.reasons.iter().any(|r| r.contains("acceptance 0.020")));
         let d = diagnose_chain(&chain_of(&stuck, 0.4), 2_000, &[]);
         assert!(!d.converged && d.kept_steps == 0);
         assert!(d.reasons[0].contains("leaves none"), "{:?}", d.reasons);
-    }
-
-    /// Cost of the direct sums at the size the fit runs (64 walkers, 5,000
-    /// steps, 8 parameters, tau 30 and a capped tau). Run with
-    /// `cargo test --lib bayes::diagnostics -- --ignored --nocapture`.
-    #[test]
-    #[ignore = "timing report, not a check"]
-    fn report_autocorr_cost() {
-        for phi in [0.935, 0.999] {
-            let series = ar1_series(64, 5_000, phi, 11, |_| 0.0);
-            let t0 = std::time::Instant::now();
-            let ac = estimate_autocorr_time(&series);
-            let one = t0.elapsed();
-            let chain = chain_of(&series, 0.3);
-            let eight = Chain {
-                dim: 8,
-                positions: chain.positions.iter().flat_map(|&v| [v; 8]).collect(),
-                ..chain
-            };
-            let t0 = std::time::Instant::now();
-            let d = diagnose_chain(&eight, 0, &[]);
-            println!(
-                "phi {phi}: tau {:.1} window {} capped {}: one parameter {:?}, diagnose 8 parameters {:?} (tau {:.1})",
-                ac.tau, ac.window, ac.capped, one, t0.elapsed(), d.tau[7]
-            );
-        }
     }
 }

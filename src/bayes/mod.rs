@@ -28,6 +28,8 @@ pub mod laplace;
 pub mod quasi;
 pub mod start;
 pub mod stretch;
+#[cfg(test)]
+mod tests;
 
 pub use basins::{cluster_minima, Basin, Clustering, DEFAULT_BASIN_RADIUS};
 pub use chain::Chain;

@@ -190,7 +190,7 @@ pub fn check_start_ensemble(start: &[Vec<f64>], walkers: usize) -> Result<usize,
             expected: walkers,
         });
     }
-    if walkers % 2 != 0 || walkers < 2 * dim {
+    if !walkers.is_multiple_of(2) || walkers < 2 * dim {
         return Err(BayesError::BadWalkerCount { walkers, dim });
     }
     for (w, x) in start.iter().enumerate() {

@@ -197,39 +197,9 @@ fn mix_seed(seed: u64, index: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bayes::diagnostics::{diagnose_chain, estimate_autocorr_time};
+    use crate::bayes::diagnostics::diagnose_chain;
     use crate::bayes::start::{start_ball, BallCentre};
     use nalgebra::DMatrix;
-
-    /// Mean of `g` over the kept draws and its Monte Carlo standard error
-    /// `sd(g) / sqrt(ESS_g)`, with `ESS_g = walkers x kept / tau_g` from
-    /// `g`'s own walker series.
-    fn mean_and_error(chain: &Chain, burn: usize, g: impl Fn(&[f64]) -> f64) -> (f64, f64) {
-        let series: Vec<Vec<f64>> = (0..chain.walkers)
-            .map(|w| {
-                (burn..chain.steps)
-                    .map(|s| g(chain.position(s, w)))
-                    .collect()
-            })
-            .collect();
-        let flat = series.concat();
-        let n = flat.len() as f64;
-        let mean = flat.iter().sum::<f64>() / n;
-        let sd = (flat.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        let tau = estimate_autocorr_time(&series).tau;
-        (mean, sd / (n / tau).sqrt())
-    }
-
-    /// Asserts `E[g] = want` within 4 Monte Carlo standard errors.
-    fn assert_moment(chain: &Chain, burn: usize, what: &str, want: f64, g: impl Fn(&[f64]) -> f64) {
-        let (mean, se) = mean_and_error(chain, burn, g);
-        assert!(
-            (mean - want).abs() < 4.0 * se,
-            "{what}: {mean} vs {want} (se {se})"
-        );
-        // The error bars must be tight enough for the check to mean something.
-        assert!(se < 0.05 * want.abs().max(1.0), "{what}: se {se}");
-    }
 
     /// `n` walkers in a small ball around `mean`.
     fn small_ball(
@@ -245,121 +215,6 @@ mod tests {
             count: n,
         };
         start_ball(&[centre], seed, inside).unwrap()
-    }
-
-    #[test]
-    fn correlated_gaussian_moments_are_recovered() {
-        // Means (1, -2), sds (1, 3), correlation 0.8: covariance [[1, 2.4], [2.4, 9]].
-        let det = 9.0 - 2.4 * 2.4;
-        let log_p = |p: &[f64]| {
-            let (dx, dy) = (p[0] - 1.0, p[1] + 2.0);
-            -0.5 * (9.0 * dx * dx - 4.8 * dx * dy + dy * dy) / det
-        };
-        let start = small_ball(vec![0.0, 0.0], 32, 1, &|_| true);
-        let chain = run_stretch(log_p, &start, &SamplerOptions::new(32, 4_000, 42)).unwrap();
-        let burn = 1_000;
-        let d = diagnose_chain(&chain, burn, &["x", "y"]);
-        assert!(d.converged, "{:?}", d.reasons);
-        assert!(
-            d.rhat.iter().all(|r| (r - 1.0).abs() < 0.02),
-            "{:?}",
-            d.rhat
-        );
-        assert!(d.ess.iter().all(|&e| e > 1_000.0), "{:?}", d.ess);
-        assert_moment(&chain, burn, "E x", 1.0, |p| p[0]);
-        assert_moment(&chain, burn, "E y", -2.0, |p| p[1]);
-        assert_moment(&chain, burn, "Var x", 1.0, |p| (p[0] - 1.0).powi(2));
-        assert_moment(&chain, burn, "Var y", 9.0, |p| (p[1] + 2.0).powi(2));
-        assert_moment(&chain, burn, "Cov xy", 2.4, |p| (p[0] - 1.0) * (p[1] + 2.0));
-        // Goodman & Weare's stretch in 2D accepts roughly half the proposals.
-        assert!(
-            (0.3..0.8).contains(&chain.acceptance()),
-            "{}",
-            chain.acceptance()
-        );
-    }
-
-    #[test]
-    fn banana_moments_are_recovered() {
-        // x ~ N(0, a^2), y | x ~ N(b (x^2 - a^2), 1): E y = 0, Var y = 1 + 2 b^2 a^4.
-        let (a, b) = (1.0, 1.0);
-        let log_p = |p: &[f64]| {
-            let r = p[1] - b * (p[0] * p[0] - a * a);
-            -p[0] * p[0] / (2.0 * a * a) - 0.5 * r * r
-        };
-        let start = small_ball(vec![0.0, 0.0], 32, 2, &|_| true);
-        let chain = run_stretch(log_p, &start, &SamplerOptions::new(32, 8_000, 7)).unwrap();
-        let burn = 2_000;
-        let d = diagnose_chain(&chain, burn, &["x", "y"]);
-        assert!(d.converged, "{:?}", d.reasons);
-        assert_moment(&chain, burn, "E x", 0.0, |p| p[0]);
-        assert_moment(&chain, burn, "E y", 0.0, |p| p[1]);
-        assert_moment(&chain, burn, "Var x", a * a, |p| p[0] * p[0]);
-        assert_moment(&chain, burn, "Var y", 1.0 + 2.0 * b * b * a.powi(4), |p| {
-            p[1] * p[1]
-        });
-    }
-
-    #[test]
-    fn minus_infinity_outside_a_box_is_never_entered() {
-        // Peak at the box corner (1, 1), so half the proposals point outside.
-        let inside = |p: &[f64]| p.iter().all(|v| (0.0..=1.0).contains(v));
-        let log_p = |p: &[f64]| {
-            if inside(p) {
-                -((p[0] - 1.0).powi(2) + (p[1] - 1.0).powi(2)) / (2.0 * 0.09)
-            } else {
-                f64::NEG_INFINITY
-            }
-        };
-        let start = small_ball(vec![0.5, 0.5], 16, 3, &inside);
-        let chain = run_stretch(log_p, &start, &SamplerOptions::new(16, 2_000, 5)).unwrap();
-        assert!(chain.positions.iter().all(|v| (0.0..=1.0).contains(v)));
-        assert!(chain.log_prob.iter().all(|v| v.is_finite()));
-        assert_eq!(chain.invalid_proposals, 0);
-        assert!(chain.acceptance() > 0.1 && chain.acceptance() < 0.9);
-        // The walkers did move toward the corner.
-        let (mx, _) = mean_and_error(&chain, 500, |p| p[0]);
-        assert!(mx > 0.7, "{mx}");
-    }
-
-    #[test]
-    fn walkers_in_separate_modes_are_flagged() {
-        // Two unit Gaussians 10 apart: a stretch move can only reach a
-        // partner's mode by landing next to the partner, which it never does.
-        let log_p = |p: &[f64]| {
-            let l1 = -0.5 * ((p[0] + 5.0).powi(2) + p[1] * p[1]);
-            let l2 = -0.5 * ((p[0] - 5.0).powi(2) + p[1] * p[1]);
-            l1.max(l2) + (1.0 + (-(l1 - l2).abs()).exp()).ln()
-        };
-        let cov = DMatrix::identity(2, 2) * 0.1;
-        let centres = [
-            BallCentre {
-                mean: vec![-5.0, 0.0],
-                covariance: cov.clone(),
-                count: 16,
-            },
-            BallCentre {
-                mean: vec![5.0, 0.0],
-                covariance: cov,
-                count: 16,
-            },
-        ];
-        let start = start_ball(&centres, 4, &|_| true).unwrap();
-        let chain = run_stretch(log_p, &start, &SamplerOptions::new(32, 3_000, 9)).unwrap();
-        let d = diagnose_chain(&chain, 500, &["x", "y"]);
-        assert!(d.rhat[0] > 1.1, "{:?}", d.rhat);
-        assert!(!d.converged);
-        assert!(
-            d.reasons.iter().any(|r| r.contains("split-R-hat of x")),
-            "{:?}",
-            d.reasons
-        );
-        // Each mode kept its 16 walkers.
-        let last = chain.steps - 1;
-        let left = (0..32)
-            .filter(|&w| chain.position(last, w)[0] < 0.0)
-            .count();
-        assert_eq!(left, 16);
     }
 
     #[test]
@@ -418,14 +273,14 @@ mod tests {
             Err(BayesError::BadStretch(1.0))
         );
         let outside = |p: &[f64]| {
-            if p[0] > 0.05 {
+            if p[0] > 5.0 {
                 f64::NEG_INFINITY
             } else {
                 log_p(p)
             }
         };
         let mut start = start;
-        start[3][0] = 0.1;
+        start[3][0] = 10.0;
         assert_eq!(
             run_stretch(outside, &start, &opts),
             Err(BayesError::StartOutsideSupport {

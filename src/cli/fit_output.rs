@@ -190,6 +190,18 @@ pub fn write_vortices(
         };
         let src = src.as_path();
         let mine = fitted_rows(&rows, g);
+        let posterior_out = g.posterior.as_ref().map(|p| PosteriorOut {
+            parameters: report
+                .problem
+                .free
+                .iter()
+                .map(|f| f.spec.name.clone())
+                .collect(),
+            draws: p.draws.clone(),
+            converged: p.diagnostics.converged,
+            sampler: p.describe(),
+            notes: posterior_lines(report, g),
+        });
         let prov = Provenance {
             data: data.to_vec(),
             objective: format!(
@@ -222,19 +234,8 @@ pub fn write_vortices(
                 ),
                 ("sampler".into(), posterior_lines(report, g)),
             ],
+            posterior: posterior_out,
         };
-        let posterior = g.posterior.as_ref().map(|p| PosteriorOut {
-            parameters: report
-                .problem
-                .free
-                .iter()
-                .map(|f| f.spec.name.clone())
-                .collect(),
-            draws: p.draws.clone(),
-            converged: p.diagnostics.converged,
-            sampler: p.describe(),
-            notes: posterior_lines(report, g),
-        });
         let out_text = fitted_vortex_text(
             src,
             &text,
@@ -243,7 +244,6 @@ pub fn write_vortices(
             &g.result.params,
             &g.result.std_errors,
             &prov,
-            posterior.as_ref(),
         )?;
         let path = if several || dest.is_dir() {
             dest.join(format!("{stem}-fitted.toml"))

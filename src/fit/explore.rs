@@ -7,8 +7,8 @@
 //!   coordinates scaled by each bound range, within
 //!   [`BASIN_RADIUS_OF_RANGE`]: a start joins the basin of the nearest
 //!   better point if it is that close, else founds its own.
-//! * **Evidence** (Laplace): `ln Z ≈ ln p(d | θ*) + ln p(θ*) + n/2 ln 2π
-//!   - 1/2 ln det H`, `H` the Gauss-Newton Hessian of `-ln posterior`
+//! * **Evidence** (Laplace): `ln Z ≈ ln p(d | θ*) + ln p(θ*) + n/2 ln 2π -
+//!   1/2 ln det H`, `H` the Gauss-Newton Hessian of `-ln posterior`
 //!   ([`super::density`]) at the basin's best point, so a basin gains for
 //!   fitting well and loses for being narrow. Its share of the posterior
 //!   mass is `Z_b / Σ Z`. A basin on a bound or a constraint, or whose `H`

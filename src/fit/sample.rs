@@ -26,7 +26,10 @@ use super::density::{Density, Noise};
 use super::explore::Basin;
 use super::problem::Problem;
 use super::FitError;
-use crate::bayes::{diagnose_chain, run_stretch, Diagnostics, SamplerOptions};
+use crate::bayes::{
+    diagnose_chain, run_stretch, start_ball, BallCentre, Diagnostics, SamplerOptions,
+};
+use nalgebra::DMatrix;
 
 /// Share of the steps dropped as burn-in.
 pub const BURN_SHARE: f64 = 0.3;
@@ -39,8 +42,6 @@ pub const WALKERS_PER_PARAM: usize = 4;
 pub const MIN_WALKERS: usize = 16;
 /// Default steps of the chain.
 pub const DEFAULT_STEPS: usize = 600;
-/// Draws tried per walker start.
-const START_TRIES: usize = 200;
 
 /// How to sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,7 +97,7 @@ pub fn walker_count(n: usize, asked: usize) -> usize {
     } else {
         (WALKERS_PER_PARAM * n).max(MIN_WALKERS)
     };
-    (w.max(2 * n + 2) + 1) / 2 * 2
+    w.max(2 * n + 2).div_ceil(2) * 2
 }
 
 /// Sample the posterior of `problem`'s free parameters given `subset`.
@@ -114,39 +115,31 @@ pub fn sample_posterior(
         noise: opts.noise,
     };
     let counts = split_walkers(basins, walkers);
-    let mut start = Vec::with_capacity(walkers);
-    let mut rng = crate::rng::Rng::seed_from(opts.seed);
-    for (b, &count) in counts.iter().enumerate() {
-        let basin = &basins[b];
-        let chol = basin
-            .covariance
-            .as_ref()
-            .and_then(|c| nalgebra::Cholesky::new(c * START_SHRINK))
-            .map(|c| c.l());
-        for _ in 0..count {
-            let mut placed = None;
-            for _ in 0..START_TRIES {
-                let p: Vec<f64> = match &chol {
-                    Some(l) => {
-                        let z = nalgebra::DVector::from_fn(n, |_, _| rng.normal());
-                        let d = l * z;
-                        (0..n).map(|k| basin.params[k] + d[k]).collect()
-                    }
-                    None => problem
-                        .free
-                        .iter()
-                        .zip(&basin.params)
-                        .map(|(f, &x)| x + 1e-3 * (f.max - f.min) * rng.normal())
-                        .collect(),
-                };
-                if problem.log_prior(subset, &p).is_finite() {
-                    placed = Some(p);
-                    break;
-                }
-            }
-            start.push(placed.unwrap_or_else(|| basin.params.clone()));
-        }
-    }
+    let centres: Vec<BallCentre> = basins
+        .iter()
+        .zip(&counts)
+        .filter(|(_, &c)| c > 0)
+        .map(|(basin, &count)| BallCentre {
+            mean: basin.params.clone(),
+            covariance: basin.covariance.as_ref().map_or_else(
+                || {
+                    DMatrix::from_fn(n, n, |i, k| {
+                        if i == k {
+                            let f = &problem.free[i];
+                            (1e-3 * (f.max - f.min)).powi(2)
+                        } else {
+                            0.0
+                        }
+                    })
+                },
+                |c| c * START_SHRINK,
+            ),
+            count,
+        })
+        .collect();
+    let accept = |p: &[f64]| problem.log_prior(subset, p).is_finite();
+    let start = start_ball(&centres, opts.seed, &accept)
+        .map_err(|e| FitError::Sampler { why: e.to_string() })?;
     let chain = run_stretch(
         |p: &[f64]| density.log_posterior(p),
         &start,
@@ -194,7 +187,7 @@ fn split_walkers(basins: &[Basin], walkers: usize) -> Vec<usize> {
     }
     for (c, &m) in counts.iter_mut().zip(&masses) {
         if m > 0.0 {
-            *c = ((m / total) * walkers as f64).floor().max(2.0) as usize;
+            *c = (((m / total) * walkers as f64 / 2.0).floor() as usize).max(1) * 2;
         }
     }
     // Trim or fill at the best basin so that the counts add up.
@@ -207,6 +200,17 @@ fn split_walkers(basins: &[Basin], walkers: usize) -> Vec<usize> {
     if sum > walkers {
         let over = sum - walkers;
         counts[best] = counts[best].saturating_sub(over).max(2);
+        let now: usize = counts.iter().sum();
+        if now > walkers {
+            // Too many basins for the walkers: keep the most massive ones.
+            let mut order: Vec<usize> = (0..counts.len()).collect();
+            order.sort_by(|&a, &b| masses[b].total_cmp(&masses[a]));
+            let mut left = walkers;
+            for &i in &order {
+                counts[i] = counts[i].min(left);
+                left -= counts[i];
+            }
+        }
     } else {
         counts[best] += walkers - sum;
     }

@@ -31,6 +31,8 @@ pub struct Provenance {
     /// Further provenance lists (starts, basins, priors, sampler, the
     /// fitted files' blake3 hashes), key and lines.
     pub extra: Vec<(String, Vec<String>)>,
+    /// The posterior to write as `[posterior]`, if sampled.
+    pub posterior: Option<PosteriorOut>,
 }
 
 /// The `[posterior]` table to write: parameter names, draws, whether the
@@ -70,7 +72,6 @@ pub fn fitted_vortex_text(
     params: &[f64],
     std_errors: &[Option<f64>],
     prov: &Provenance,
-    posterior: Option<&PosteriorOut>,
 ) -> Result<String, FitError> {
     let fitted = problem.vortex_at(base, params);
     let mut out = String::new();
@@ -126,7 +127,7 @@ pub fn fitted_vortex_text(
     }
     write_parameters(&mut out, &fitted, problem, params, std_errors);
     write_priors(&mut out, problem);
-    if let Some(post) = posterior {
+    if let Some(post) = &prov.posterior {
         write_posterior(&mut out, post);
     }
     write_provenance(&mut out, problem, prov);
