@@ -4,12 +4,14 @@ use super::exit::usage;
 use super::model_args::{
     case_from_args, vortex_from_args, EnsembleArgs, FlightArgs, ModelArgs, ObjectArgs, StartArgs,
 };
+use super::predictive_args::{plan_from_args, PredictiveArgs};
 use super::simulate::model_from_args;
 use anyhow::Result;
 use clap::ValueEnum;
 use debristrack::compare::format::{csv, json, markdown};
 use debristrack::compare::{
-    run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, StartChoice,
+    run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, PosteriorRequest, RunExtras,
+    StartChoice,
 };
 use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
@@ -88,16 +90,34 @@ fn parse_final(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The model flags of one comparison (shared by every experiment of a
+/// `report`).
+#[derive(Debug, Clone, Copy)]
+pub struct RunFlags<'a> {
+    /// Start overrides.
+    pub start: &'a StartArgs,
+    /// Vortex and force models.
+    pub model: &'a ModelArgs,
+    /// Turbulence and ensemble.
+    pub ensemble: &'a EnsembleArgs,
+    /// Posterior draws.
+    pub predictive: &'a PredictiveArgs,
+}
+
 /// Fly and compare one experiment with the shared flags.
 pub fn build_run(
     name: &str,
     exp_path: &Path,
     object: &ObjectArgs,
-    start: &StartArgs,
-    model: &ModelArgs,
-    ens: &EnsembleArgs,
+    flags: RunFlags,
     finals: MeasuredFinals,
 ) -> Result<CompareRun> {
+    let RunFlags {
+        start,
+        model,
+        ensemble: ens,
+        predictive,
+    } = flags;
     let case = case_from_args(object, start, false)?;
     let given = (start.r0.is_some() && start.h0.is_some()) || object.case.is_some();
     let choice = if given {
@@ -107,6 +127,7 @@ pub fn build_run(
     };
     let vortex = vortex_from_args(model)?;
     let wind = vortex.build()?;
+    let plan = plan_from_args(predictive, &vortex)?;
     // The mean-wind flight has no turbulence; the ensemble has.
     let mut fm = model_from_args(model, ens, SampleMode::EveryStep, &vortex)?;
     let turbulence = fm.turbulence.take();
@@ -126,8 +147,19 @@ pub fn build_run(
         _ => None,
     };
     let name = case.name.clone().unwrap_or_else(|| name.to_string());
+    let extras = RunExtras {
+        ensemble,
+        predictive: plan.as_ref().map(|p| PosteriorRequest {
+            vortices: &p.vortices,
+            model: &tm,
+            seed: ens.seed,
+            converged: p.converged,
+            median_as_numerical: p.median_as_numerical,
+        }),
+        vortex: Some(&vortex),
+    };
     Ok(run_comparison(
-        &name, exp_path, &flight, choice, finals, ensemble, progress,
+        &name, exp_path, &flight, choice, finals, extras, progress,
     )?)
 }
 
@@ -152,9 +184,7 @@ pub fn run(a: Args) -> Result<()> {
         &name,
         &a.experiment,
         &a.flight.object,
-        &a.flight.start,
-        &a.flight.model,
-        &a.flight.ensemble,
+        a.flight.run_flags(),
         MeasuredFinals {
             time_s: a.final_time,
             velocity_mps: a.final_velocity,

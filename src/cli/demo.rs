@@ -240,9 +240,7 @@ fn compare_experiments(
             name,
             &exp,
             &f.flight.object,
-            &f.flight.start,
-            &f.flight.model,
-            &f.flight.ensemble,
+            f.flight.run_flags(),
             finals_of(&exp),
         )?;
         let mut run = run;
@@ -256,7 +254,8 @@ fn compare_experiments(
         write_text(&path, &markdown(&run))?;
         let c = &run.comparison;
         lines.push(format!(
-            "{name}: mean |% diff| {:.1} % (study {}), final time {:.3} s vs {:.3} s {} ({:+.1} %){} -> {}",
+            "{name} ({}): mean |% diff| {:.1} % (study {}), final time {:.3} s vs {:.3} s {} ({:+.1} %){} -> {}",
+            run.fit_role.map_or("-", |r| r.label()),
             c.mean_abs_percent,
             c.thesis_mean_abs_percent
                 .map_or("-".into(), |t| format!("{t:.1} %")),

@@ -53,6 +53,7 @@ pub mod hang;
 pub mod import;
 pub mod model_args;
 pub mod pixel_args;
+pub mod predictive_args;
 pub mod process;
 pub mod process_stages;
 pub mod report;

@@ -315,8 +315,8 @@ pub struct EnsembleArgs {
     pub turbulence_time: Option<InsideOutside>,
 }
 
-/// Every flag of a simulated flight: object, start, models and ensemble
-/// (shared by `simulate`, `compare` and `report`).
+/// Every flag of a simulated flight: object, start, models, ensemble and
+/// posterior predictive draws (shared by `simulate`, `compare` and `report`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct FlightArgs {
     #[command(flatten)]
@@ -327,6 +327,20 @@ pub struct FlightArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub ensemble: EnsembleArgs,
+    #[command(flatten)]
+    pub predictive: super::predictive_args::PredictiveArgs,
+}
+
+impl FlightArgs {
+    /// The flags every experiment of a comparison shares.
+    pub fn run_flags(&self) -> super::compare::RunFlags<'_> {
+        super::compare::RunFlags {
+            start: &self.start,
+            model: &self.model,
+            ensemble: &self.ensemble,
+            predictive: &self.predictive,
+        }
+    }
 }
 
 /// The case from the flags (or the case file), with start overrides.

@@ -315,9 +315,7 @@ pub fn build_comparison(case: &Path, track: &Path) -> Result<CompareRun> {
         "experiment",
         track,
         &f.flight.object,
-        &f.flight.start,
-        &f.flight.model,
-        &f.flight.ensemble,
+        f.flight.run_flags(),
         debristrack::compare::MeasuredFinals::default(),
     )
 }

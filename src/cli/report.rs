@@ -170,9 +170,10 @@ pub fn run(a: Args) -> Result<()> {
                 &stem(&job.file),
                 &job.file,
                 &job.object,
-                &a.flight.start,
-                model,
-                &a.flight.ensemble,
+                super::compare::RunFlags {
+                    model,
+                    ..a.flight.run_flags()
+                },
                 job.finals,
             )
             .with_context(|| format!("experiment {}", job.file.display()))?;

@@ -14,7 +14,7 @@
 //! comparison is the caller's ([`super::table`]).
 
 use super::CompareError;
-use crate::io::CsvReader;
+use crate::io::{CsvError, CsvReader};
 use crate::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -110,7 +110,32 @@ fn keep_known<T>(v: Vec<T>, known: impl Fn(&T) -> bool) -> Option<Vec<T>> {
 
 /// Read an experiment file (track or bare series).
 pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
-    let probe = CsvReader::open(path, &["time_s"], true)?;
+    parse_experiment(path, &read_experiment_bytes(path)?)
+}
+
+/// The bytes of `path`, read once through [`crate::io::bounded`] (so a pipe
+/// works and an endless source stops at the limit); parse them with
+/// [`parse_experiment`], hash them for [`super::fit_role`].
+pub fn read_experiment_bytes(path: &Path) -> Result<Vec<u8>, CompareError> {
+    use std::io::Read;
+    let mut reader = crate::io::bounded::open(path).map_err(|source| CsvError::Open {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut bytes = Vec::new();
+    reader
+        .read_to_end(&mut bytes)
+        .map_err(|source| CsvError::Read {
+            path: path.to_path_buf(),
+            line: bytes.iter().filter(|b| **b == b'\n').count() + 1,
+            source,
+        })?;
+    Ok(bytes)
+}
+
+/// An experiment from the bytes of the file `path` (named in errors).
+pub fn parse_experiment(path: &Path, bytes: &[u8]) -> Result<Experiment, CompareError> {
+    let probe = CsvReader::from_reader(path, bytes, &["time_s"], true)?;
     let has = |c: &str| probe.column(c).is_some();
     let track = has("x_m") && has("y_m") && has("z_m");
     let radial_col = ["radial_location_m", "experimental_radial_location_m"]
@@ -131,7 +156,7 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, CompareError> {
             why: "neither a track (x_m, y_m, z_m) nor a series (radial_location_m or experimental_radial_location_m)".into(),
         });
     }
-    let mut r = CsvReader::open(path, &required, true)?;
+    let mut r = CsvReader::from_reader(path, bytes, &required, true)?;
     let idx: Vec<usize> = required.iter().map(|c| r.column(c).unwrap_or(0)).collect();
     let ti = r.column("thesis_numerical_radial_location_m");
     let sri = sigma_radial_col.and_then(|(c, scale)| r.column(c).map(|i| (i, scale)));

@@ -16,6 +16,7 @@
 use crate::value_text::show_value;
 pub mod experiment;
 pub mod format;
+pub mod role;
 pub mod run;
 pub mod table;
 
@@ -24,11 +25,15 @@ use crate::sim::SimError;
 use std::path::PathBuf;
 use thiserror::Error;
 
-pub use experiment::{read_experiment, Experiment};
-pub use run::{run_comparison, CompareRun, EnsembleRequest, StartChoice};
+pub use experiment::{parse_experiment, read_experiment, read_experiment_bytes, Experiment};
+pub use role::{fit_role, FitRole, FITTED_DATA_KEY};
+pub use run::{
+    run_comparison, CompareRun, EnsembleRequest, PosteriorRequest, PredictiveBand, RunExtras,
+    StartChoice,
+};
 pub use table::{
-    compare, Comparison, ComparisonRow, FinalFigure, MeasuredFinals, SigmaAgreement, SimulatedPath,
-    AGREEMENT_SIGMAS,
+    compare, compare_bands, Bands, Comparison, ComparisonRow, FinalFigure, MeasuredFinals,
+    SigmaAgreement, SimulatedPath, AGREEMENT_SIGMAS,
 };
 
 /// Why a comparison cannot be made.

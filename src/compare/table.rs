@@ -89,6 +89,8 @@ pub struct ComparisonRow {
     pub thesis_percent: Option<f64>,
     /// Ensemble 5/25/50/75/95 % radial locations, m.
     pub band_m: Option<[f64; 5]>,
+    /// Posterior predictive 5/25/50/75/95 % radial locations, m.
+    pub predictive_m: Option<[f64; 5]>,
     /// Standard uncertainty of the experimental radial location, m, when
     /// the experiment has one for this row.
     pub sigma_m: Option<f64>,
@@ -163,6 +165,12 @@ pub struct Comparison {
     pub thesis_mean_abs_percent: Option<f64>,
     /// Share of experimental points inside the 5-95 % band.
     pub band_coverage: Option<f64>,
+    /// Share of experimental points inside the posterior predictive
+    /// 5-95 % band.
+    pub predictive_coverage: Option<f64>,
+    /// The rows' numerical values are the posterior predictive median
+    /// (not the flight with the file's point values).
+    pub numerical_is_predictive_median: bool,
     /// Rows with a measurement sigma, and how many of them have the
     /// simulation within [`AGREEMENT_SIGMAS`] of the measurement (`None`
     /// when no row has a sigma).
@@ -183,6 +191,19 @@ fn pct(numerical: f64, experimental: f64) -> f64 {
     100.0 * (numerical - experimental) / experimental
 }
 
+/// The bands a comparison is set against, each run on the experimental
+/// times (quantity 0 the radial location).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Bands<'a> {
+    /// The turbulent ensemble.
+    pub ensemble: Option<&'a EnsembleSummary>,
+    /// The posterior predictive ensemble.
+    pub predictive: Option<&'a EnsembleSummary>,
+    /// Take each row's numerical value from the predictive median instead
+    /// of the simulated path (which still gives the final rows).
+    pub median_as_numerical: bool,
+}
+
 /// Compare `exp` with `sim`; `band` is an ensemble run on the experimental
 /// times (its quantity 0 is the radial location); `finals` are the measured
 /// landing figures when the experiment has them.
@@ -192,6 +213,34 @@ pub fn compare(
     band: Option<&EnsembleSummary>,
     finals: MeasuredFinals,
 ) -> Result<Comparison, CompareError> {
+    let bands = Bands {
+        ensemble: band,
+        ..Bands::default()
+    };
+    compare_bands(exp, sim, bands, finals)
+}
+
+/// The share of `rows` whose experimental value lies inside the 5-95 %
+/// levels that `levels` gives them.
+fn coverage(rows: &[ComparisonRow], levels: impl Fn(&ComparisonRow) -> Option<[f64; 5]>) -> f64 {
+    let inside = rows
+        .iter()
+        .filter(|r| levels(r).is_some_and(|b| r.experimental_m >= b[0] && r.experimental_m <= b[4]))
+        .count();
+    inside as f64 / rows.len().max(1) as f64
+}
+
+/// As [`compare`], with every band of `bands`.
+pub fn compare_bands(
+    exp: &Experiment,
+    sim: &SimulatedPath,
+    bands: Bands,
+    finals: MeasuredFinals,
+) -> Result<Comparison, CompareError> {
+    let band = bands.ensemble;
+    let level =
+        |b: Option<&EnsembleSummary>, k: usize| b.and_then(|b| b.quantiles.get(k).map(|q| q[0]));
+    let median = bands.predictive.filter(|_| bands.median_as_numerical);
     if sim.landed && sim.end_s() <= exp.times_s[0] {
         return Err(CompareError::NeverFlies { t_s: sim.end_s() });
     }
@@ -199,13 +248,21 @@ pub fn compare(
     let mut beyond = 0;
     let impact = sim.positions_m.last().copied().filter(|_| sim.landed);
     for (k, &t) in exp.times_s.iter().enumerate() {
-        let landed = impact.is_some() && t > sim.end_s();
+        let mut landed = impact.is_some() && t > sim.end_s();
         let Some(p) = sim.position_at(t).or(impact) else {
             beyond += 1;
             continue;
         };
         let e = exp.radial_m[k];
-        let n = p.norm();
+        let predictive_m = level(bands.predictive, k);
+        let n = match (median, predictive_m) {
+            (Some(m), Some(q)) => {
+                // Most members are on the floor (and held there).
+                landed = m.landed.get(k).is_some_and(|l| 2 * l > m.members);
+                q[2]
+            }
+            _ => p.norm(),
+        };
         let thesis_m = exp
             .thesis_m
             .as_ref()
@@ -219,7 +276,8 @@ pub fn compare(
             percent: pct(n, e),
             thesis_m,
             thesis_percent: thesis_m.map(|v| pct(v, e)),
-            band_m: band.and_then(|b| b.quantiles.get(k).map(|q| q[0])),
+            band_m: level(band, k),
+            predictive_m,
             sigma_m,
             within_sigmas: sigma_m.map(|s| (n - e).abs() <= AGREEMENT_SIGMAS * s),
             simulated_landed: landed,
@@ -237,16 +295,10 @@ pub fn compare(
     let thesis: Vec<f64> = rows.iter().filter_map(|r| r.thesis_percent).collect();
     let thesis_mean_abs_percent = (!thesis.is_empty())
         .then(|| thesis.iter().map(|p| p.abs()).sum::<f64>() / thesis.len() as f64);
-    let band_coverage = band.map(|_| {
-        let inside = rows
-            .iter()
-            .filter(|r| {
-                r.band_m
-                    .is_some_and(|b| r.experimental_m >= b[0] && r.experimental_m <= b[4])
-            })
-            .count();
-        inside as f64 / m
-    });
+    let band_coverage = band.map(|_| coverage(&rows, |r| r.band_m));
+    let predictive_coverage = bands
+        .predictive
+        .map(|_| coverage(&rows, |r| r.predictive_m));
     let sigma_agreement = rows
         .iter()
         .any(|r| r.within_sigmas.is_some())
@@ -268,7 +320,7 @@ pub fn compare(
         Some(v) => Some(FinalFigure::new(v, sim_speed, true)),
         None => exp
             .final_velocity_mps()
-            .map(|v| FinalFigure::new(v, sim_speed, false)),
+            .and_then(|v| frame_speed(exp, sim, impact).map(|s| FinalFigure::new(v, s, false))),
     };
     let c = Comparison {
         rows,
@@ -281,10 +333,32 @@ pub fn compare(
         rms_m,
         thesis_mean_abs_percent,
         band_coverage,
+        predictive_coverage,
+        numerical_is_predictive_median: median.is_some(),
         sigma_agreement,
     };
     check_finite(&c)?;
     Ok(c)
+}
+
+/// The simulated speed over the experiment's last two frame times, as
+/// [`Experiment::final_velocity_mps`] measures it: the distance between the
+/// simulated positions there over their time difference (the change of
+/// radial location for a bare series); `None` when the simulation does not
+/// reach them.
+fn frame_speed(exp: &Experiment, sim: &SimulatedPath, impact: Option<Vec3>) -> Option<f64> {
+    let n = exp.times_s.len();
+    let (t0, t1) = (
+        *exp.times_s.get(n.checked_sub(2)?)?,
+        *exp.times_s.get(n - 1)?,
+    );
+    let at = |t: f64| sim.position_at(t).or(impact);
+    let (p0, p1) = (at(t0)?, at(t1)?);
+    let d = match exp.positions_m {
+        Some(_) => (p1 - p0).norm(),
+        None => (p1.norm() - p0.norm()).abs(),
+    };
+    Some(d / (t1 - t0))
 }
 
 /// Every figure of `c` finite, else [`CompareError::NotFinite`] naming the
@@ -330,116 +404,4 @@ fn check_finite(c: &Comparison) -> Result<(), CompareError> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use approx::assert_relative_eq;
-
-    #[test]
-    fn hermite_is_exact_for_cubics_and_rows_hold_the_impact_point() {
-        // x(t) = t^3 - t: Hermite with exact velocities is exact.
-        let mut sim = SimulatedPath::default();
-        for k in 0..=10 {
-            let t = f64::from(k) * 0.1;
-            sim.times_s.push(t);
-            sim.positions_m
-                .push(Vec3::new(1.0 + t * t * t - t, 0.0, 0.5));
-            sim.velocities_mps
-                .push(Vec3::new(3.0 * t * t - 1.0, 0.0, 0.0));
-        }
-        sim.landed = true;
-        let p = sim.position_at(0.537).unwrap();
-        assert_relative_eq!(p[0], 1.0 + 0.537f64.powi(3) - 0.537, epsilon = 1e-12);
-        let exp = Experiment {
-            source: "e.csv".into(),
-            times_s: vec![0.0, 0.5, 1.0, 1.2],
-            radial_m: vec![1.1, 1.0, 1.2, 1.3],
-            positions_m: None,
-            thesis_m: Some(vec![1.1, 1.05, f64::NAN, 1.2]),
-            sigma_radial_m: None,
-            sigma_xyz_m: None,
-        };
-        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
-        assert_eq!(c.rows.len(), 4);
-        assert_eq!(c.rows_after_landing, 1);
-        assert_eq!(c.rows_beyond_simulation, 0);
-        assert_eq!(c.rows[2].thesis_m, None);
-        assert!(!c.rows[2].simulated_landed && c.rows[3].simulated_landed);
-        // After landing the simulation stays at its impact point x(1) = 1.
-        assert_relative_eq!(
-            c.rows[3].numerical_m,
-            (1.0f64 + 0.25).sqrt(),
-            epsilon = 1e-12
-        );
-        assert_relative_eq!(
-            c.rows[3].percent,
-            pct((1.25f64).sqrt(), 1.3),
-            epsilon = 1e-12
-        );
-        // A simulation cut by its time limit compares nothing after its end.
-        sim.landed = false;
-        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
-        assert_eq!(
-            (c.rows.len(), c.rows_after_landing, c.rows_beyond_simulation),
-            (3, 0, 1)
-        );
-        assert_relative_eq!(c.final_time.numerical, 1.0);
-        assert_relative_eq!(c.final_time.experimental, 1.2);
-        assert!(!c.final_time.measured);
-        // Measured finals replace the figures read off the frames.
-        let finals = MeasuredFinals {
-            time_s: Some(1.25),
-            velocity_mps: Some(2.0),
-        };
-        let m = compare(&exp, &sim, None, finals).unwrap();
-        assert_relative_eq!(m.final_time.experimental, 1.25);
-        assert_relative_eq!(m.final_time.percent, 100.0 * (1.0 - 1.25) / 1.25);
-        let v = m.final_velocity.unwrap();
-        assert!(m.final_time.measured && v.measured);
-        assert_relative_eq!(v.experimental, 2.0);
-        assert_eq!(m.rows, c.rows);
-        let r1 = &c.rows[1];
-        assert_relative_eq!(
-            r1.percent,
-            100.0 * (r1.numerical_m - 1.0) / 1.0,
-            epsilon = 1e-12
-        );
-    }
-
-    #[test]
-    fn rows_with_a_sigma_say_whether_the_simulation_is_within_two() {
-        // The simulation sits at radial location 1.0 m throughout.
-        let mut sim = SimulatedPath::default();
-        for k in 0..=10 {
-            sim.times_s.push(f64::from(k) * 0.1);
-            sim.positions_m.push(Vec3::new(0.6, 0.0, 0.8));
-            sim.velocities_mps.push(Vec3::zeros());
-        }
-        let exp = Experiment {
-            source: "e.csv".into(),
-            times_s: vec![0.0, 0.1, 0.2, 0.3],
-            radial_m: vec![1.01, 1.03, 0.99, 1.2],
-            positions_m: None,
-            thesis_m: None,
-            // 0.01 off with 2 sigma 0.012 (in); 0.03 off with 2 sigma 0.02
-            // (out); no sigma; 0.2 off with 2 sigma 0.4 (in).
-            sigma_radial_m: Some(vec![0.006, 0.01, f64::NAN, 0.2]),
-            sigma_xyz_m: None,
-        };
-        let c = compare(&exp, &sim, None, MeasuredFinals::default()).unwrap();
-        let within: Vec<Option<bool>> = c.rows.iter().map(|r| r.within_sigmas).collect();
-        assert_eq!(within, [Some(true), Some(false), None, Some(true)]);
-        assert_eq!(c.rows[2].sigma_m, None);
-        assert_relative_eq!(c.rows[3].sigma_m.unwrap(), 0.2);
-        assert_eq!(
-            c.sigma_agreement,
-            Some(SigmaAgreement { within: 2, rows: 3 })
-        );
-        let bare = Experiment {
-            sigma_radial_m: None,
-            ..exp
-        };
-        let c = compare(&bare, &sim, None, MeasuredFinals::default()).unwrap();
-        assert_eq!(c.sigma_agreement, None);
-        assert!(c.rows.iter().all(|r| r.within_sigmas.is_none()));
-    }
-}
+mod tests;
