@@ -216,14 +216,18 @@ pub fn run(a: Args) -> Result<()> {
     for it in &items {
         let c = &it.comparison;
         errln!(
-            "report: {}: {} rows, mean |% diff| {:.1} %, max {:.1} %, RMS {:.4} m{}",
+            "report: {} ({}): {} rows, mean |% diff| {:.1} %, max {:.1} %, RMS {:.4} m{}",
             it.name,
+            it.fit_role.map_or("-", |r| r.label()),
             c.rows.len(),
             c.mean_abs_percent,
             c.max_abs_percent,
             c.rms_m,
             c.band_coverage.map_or(String::new(), |b| format!(
                 ", {:.0} % inside the 5-95 % band",
+                b * 100.0
+            )) + &c.predictive_coverage.map_or(String::new(), |b| format!(
+                ", {:.0} % inside the posterior predictive 5-95 % band",
                 b * 100.0
             )) + &c.sigma_agreement.map_or(String::new(), |a| format!(
                 ", {} of {} rows within 2σ of the measurement",

@@ -6,11 +6,13 @@ use super::model_args::{
     case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
     FlightArgs, ModelArgs,
 };
+use super::predictive_args::plan_from_args;
 use anyhow::Result;
+use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::{write_track_header, write_track_row, Output, PathPlan, TrackRow};
-use debristrack::sim::{check_ensemble_size, RunConfig, SampleMode};
+use debristrack::sim::{check_ensemble_size, EnsembleSummary, RunConfig, SampleMode};
 use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -26,7 +28,11 @@ use std::path::PathBuf;
 ///
 /// With --ensemble N, N members fly through seeded turbulence and the CSV
 /// holds per-time quantiles (5/25/50/75/95 %) of radial location, radius and
-/// height, at --sample-rate (default 30 Hz).
+/// height, at --sample-rate (default 30 Hz). With --predictive N, N draws of
+/// the vortex's [posterior] are flown (turbulence on top when --ensemble or
+/// --turbulence asks for it) and the CSV holds the same quantiles of them.
+/// A vortex with a [posterior] is still flown once at its point values
+/// unless --predictive is given.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples (the study's Test 1 sphere):\n  debristrack simulate --object sphere --diameter 25.4mm --mass 0.19g --r0 305mm --h0 279.5mm\n  debristrack simulate --case samples/thesis/test1.toml --integrator thesis --sample-rate 30\n  debristrack simulate --case samples/thesis/test1.toml --ensemble 1000 --seed 7 -o band.csv"
@@ -75,6 +81,29 @@ pub fn model_from_args(
     })
 }
 
+/// The per-time quantile bands of an ensemble (turbulent or posterior
+/// predictive) as CSV, up to the time every member is on the floor.
+fn write_band_csv(w: &mut dyn std::io::Write, summary: &EnsembleSummary) -> std::io::Result<()> {
+    writeln!(
+        w,
+        "time_s,members_landed,radial_location_p05_m,radial_location_p25_m,radial_location_p50_m,radial_location_p75_m,radial_location_p95_m,radius_p05_m,radius_p25_m,radius_p50_m,radius_p75_m,radius_p95_m,height_p05_m,height_p25_m,height_p50_m,height_p75_m,height_p95_m"
+    )?;
+    for (k, t) in summary.times.iter().enumerate() {
+        let q = &summary.quantiles[k];
+        write!(w, "{t:.6},{}", summary.landed[k])?;
+        for quantity in q {
+            for v in quantity {
+                write!(w, ",{v:.5}")?;
+            }
+        }
+        writeln!(w)?;
+        if summary.landed[k] == summary.members {
+            break; // every member is on the floor from here on
+        }
+    }
+    Ok(())
+}
+
 /// Run `simulate`.
 pub fn run(a: Args) -> Result<()> {
     let case = case_from_args(&a.flight.object, &a.flight.start, true)?;
@@ -96,6 +125,10 @@ pub fn run(a: Args) -> Result<()> {
     };
     let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample, &vortex)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
+    let plan = match a.flight.predictive.predictive {
+        Some(_) => plan_from_args(&a.flight.predictive, &vortex)?,
+        None => None,
+    };
     if !a.quiet {
         errln!(
             "simulate: {}",
@@ -112,6 +145,39 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     let mut out = Output::create(a.output.as_deref())?;
+    let hz = match sample {
+        SampleMode::Rate(hz) => hz,
+        SampleMode::EveryStep => 30.0,
+    };
+    let times: Vec<f64> = (0..)
+        .map(|k| k as f64 / hz)
+        .take_while(|t| *t <= model.run.t_max_s + 1e-12)
+        .collect();
+    let progress = std::io::stderr().is_terminal() && !a.quiet;
+    if let Some(p) = plan {
+        let req = PredictiveRequest {
+            object: case.object,
+            start: case.start,
+            vortices: &p.vortices,
+            model: &model,
+            times: &times,
+            seed: a.flight.ensemble.seed,
+        };
+        let summary = run_predictive(&req, progress)?;
+        write_band_csv(out.writer(), &summary)?;
+        out.finish()?;
+        if !a.quiet {
+            errln!(
+                "  posterior predictive: {} draws of the vortex's [posterior]{} ({} failed), seed {}{}",
+                summary.members,
+                if model.turbulence.is_some() { " with turbulence on top" } else { "" },
+                summary.failed,
+                a.flight.ensemble.seed,
+                if p.converged { "" } else { "; NOT converged" }
+            );
+        }
+        return Ok(());
+    }
     match a.flight.ensemble.ensemble {
         None => {
             write_track_header(out.writer(), false)?;
@@ -149,36 +215,10 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
         Some(n) => {
-            let hz = match sample {
-                SampleMode::Rate(hz) => hz,
-                SampleMode::EveryStep => 30.0,
-            };
-            let times: Vec<f64> = (0..)
-                .map(|k| k as f64 / hz)
-                .take_while(|t| *t <= model.run.t_max_s + 1e-12)
-                .collect();
-            let progress = std::io::stderr().is_terminal() && !a.quiet;
             let start = case.start;
             let summary =
                 flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
-            let w = out.writer();
-            writeln!(
-                w,
-                "time_s,members_landed,radial_location_p05_m,radial_location_p25_m,radial_location_p50_m,radial_location_p75_m,radial_location_p95_m,radius_p05_m,radius_p25_m,radius_p50_m,radius_p75_m,radius_p95_m,height_p05_m,height_p25_m,height_p50_m,height_p75_m,height_p95_m"
-            )?;
-            for (k, t) in summary.times.iter().enumerate() {
-                let q = &summary.quantiles[k];
-                write!(w, "{t:.6},{}", summary.landed[k])?;
-                for quantity in q {
-                    for v in quantity {
-                        write!(w, ",{v:.5}")?;
-                    }
-                }
-                writeln!(w)?;
-                if summary.landed[k] == summary.members {
-                    break; // every member is on the floor from here on
-                }
-            }
+            write_band_csv(out.writer(), &summary)?;
             out.finish()?;
             if !a.quiet {
                 errln!(

@@ -57,9 +57,14 @@ pub fn markdown(run: &CompareRun) -> String {
     let thesis = c.rows.iter().any(|r| r.thesis_m.is_some());
     let band = c.rows.iter().any(|r| r.band_m.is_some());
     let sigma = c.sigma_agreement.is_some();
-    let mut s = format!(
-        "## {}\n\n| time (s) | {} |",
-        run.name,
+    let mut s = format!("## {}\n\n", run.name);
+    for l in run.headlines() {
+        let _ = writeln!(s, "{l}.\n");
+    }
+    let predictive = c.rows.iter().any(|r| r.predictive_m.is_some());
+    let _ = write!(
+        s,
+        "| time (s) | {} |",
         if sigma {
             "experimental ± 1σ (m)"
         } else {
@@ -69,15 +74,22 @@ pub fn markdown(run: &CompareRun) -> String {
     if thesis {
         s.push_str(" thesis numerical (m) | thesis % diff |");
     }
-    s.push_str(" debristrack (m) | % diff |");
+    let _ = write!(s, " {} | % diff |", numerical_heading(c));
     if sigma {
         let _ = write!(s, " within {AGREEMENT_SIGMAS}σ |");
     }
     if band {
         s.push_str(" 5-95 % band (m) |");
     }
+    if predictive {
+        s.push_str(" posterior predictive 5-95 % (m) |");
+    }
     s.push('\n');
-    let cols = 4 + if thesis { 2 } else { 0 } + usize::from(band) + usize::from(sigma);
+    let cols = 4
+        + if thesis { 2 } else { 0 }
+        + usize::from(band)
+        + usize::from(sigma)
+        + usize::from(predictive);
     s.push_str(&"|---".repeat(cols));
     s.push_str("|\n");
     for r in &c.rows {
@@ -108,6 +120,14 @@ pub fn markdown(run: &CompareRun) -> String {
                 None => s.push_str(" - |"),
             }
         }
+        if predictive {
+            match r.predictive_m {
+                Some(b) => {
+                    let _ = write!(s, " {:.3} - {:.3} |", b[0], b[4]);
+                }
+                None => s.push_str(" - |"),
+            }
+        }
         s.push('\n');
     }
     let f = &c.final_time;
@@ -123,7 +143,7 @@ pub fn markdown(run: &CompareRun) -> String {
         let _ = writeln!(
             s,
             "| {} | {:.3} | {:.3} | {:+.1} |",
-            final_label("velocity (m/s)", v),
+            velocity_label("velocity (m/s)", v),
             v.experimental,
             v.numerical,
             v.percent
@@ -161,10 +181,16 @@ pub fn markdown(run: &CompareRun) -> String {
             cov * 100.0
         );
     }
+    if let Some(p) = describe_predictive_coverage(run) {
+        let _ = writeln!(s, "{p}");
+    }
     if let Some(a) = describe_agreement(c) {
         let _ = writeln!(s, "{a}");
     }
-    s.push_str("\n% diff = 100 (numerical - experimental) / experimental. Final time: experiment's last observed frame; simulation's ground impact (or time limit). Final velocity: distance between the last two frames times the frame rate.");
+    let _ = write!(
+        s,
+        "\n% diff = 100 (numerical - experimental) / experimental. {FINALS_NOTE}"
+    );
     if sigma {
         let _ = write!(s, " {SIGMA_NOTE}");
     }
@@ -199,6 +225,10 @@ struct CompareCsvRow {
     experimental_sigma_radial_location_m: Option<Option<Fixed<7>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     within_2_sigma: Option<Option<u8>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    predictive_m: Option<[Option<Fixed<6>>; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    inside_predictive_5_95: Option<Option<u8>>,
 }
 
 /// One CSV row per experimental time.
@@ -232,6 +262,15 @@ pub fn csv(run: &CompareRun) -> String {
     if sigma {
         columns.extend(["experimental_sigma_radial_location_m", "within_2_sigma"]);
     }
+    let predictive = c.rows.iter().any(|r| r.predictive_m.is_some());
+    if predictive {
+        columns.extend([
+            "predictive_5_m",
+            "predictive_50_m",
+            "predictive_95_m",
+            "inside_predictive_5_95",
+        ]);
+    }
     let rows = c.rows.iter().map(|r| CompareCsvRow {
         time_s: Fixed(r.time_s),
         experimental_radial_location_m: Fixed(r.experimental_m),
@@ -243,6 +282,14 @@ pub fn csv(run: &CompareRun) -> String {
         band_m: band.then(|| r.band_m.map_or([None; 5], |b| b.map(|v| Some(Fixed(v))))),
         experimental_sigma_radial_location_m: sigma.then(|| r.sigma_m.map(Fixed)),
         within_2_sigma: sigma.then(|| r.within_sigmas.map(u8::from)),
+        predictive_m: predictive.then(|| {
+            r.predictive_m
+                .map_or([None; 3], |b| [b[0], b[2], b[4]].map(|v| Some(Fixed(v))))
+        }),
+        inside_predictive_5_95: predictive.then(|| {
+            r.predictive_m
+                .map(|b| u8::from(r.experimental_m >= b[0] && r.experimental_m <= b[4]))
+        }),
     });
     let mut out = Vec::new();
     // Writing to memory cannot fail, and every field is ASCII.
@@ -267,6 +314,7 @@ pub fn json(run: &CompareRun) -> String {
                 "band_m": r.band_m,
                 "experimental_sigma_radial_location_m": r.sigma_m,
                 "within_2_sigma": r.within_sigmas,
+                "predictive_m": r.predictive_m,
                 "simulated_landed": r.simulated_landed,
             })
         })
@@ -282,6 +330,12 @@ pub fn json(run: &CompareRun) -> String {
         "rms_error_m": c.rms_m,
         "thesis_mean_abs_percent_difference": c.thesis_mean_abs_percent,
         "band_coverage": c.band_coverage,
+        "predictive_coverage": c.predictive_coverage,
+        "predictive_draws": run.predictive.as_ref().map(|p| p.draws),
+        "predictive_converged": run.predictive.as_ref().map(|p| p.converged),
+        "numerical_is_predictive_median": c.numerical_is_predictive_median,
+        "fit_role": run.fit_role.map(|r| r.label()),
+        "headlines": run.headlines(),
         "rows_with_sigma": c.sigma_agreement.map(|a| a.rows),
         "rows_within_2_sigma": c.sigma_agreement.map(|a| a.within),
         "sigma_note": c.sigma_agreement.map(|_| SIGMA_NOTE),
@@ -291,6 +345,44 @@ pub fn json(run: &CompareRun) -> String {
         "models": run.models,
     });
     serde_json::to_string_pretty(&v).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}")) + "\n"
+}
+
+/// The final velocity's row label: a measured landing speed is set beside
+/// the simulated impact speed; a speed read off the last two frames beside
+/// the simulated speed over the same two frame times.
+pub fn velocity_label(what: &str, f: &super::FinalFigure) -> String {
+    if f.measured {
+        format!("{what}, measured (simulated: impact speed)")
+    } else {
+        format!("{what}, from the last two frames (simulated: over the same two frame times)")
+    }
+}
+
+/// What the final rows compare, for notes.
+pub const FINALS_NOTE: &str = "Final time: experiment's last observed frame (or the measured landing); simulation's ground impact (or time limit). Final velocity from the frames: the distance between the positions at the last two frame times over their time difference, for the experiment and the simulation alike; a measured landing speed is set beside the simulated impact speed.";
+
+/// The share of experimental points inside the posterior predictive band,
+/// as a sentence.
+pub fn describe_predictive_coverage(run: &CompareRun) -> Option<String> {
+    let (cov, p) = (
+        run.comparison.predictive_coverage?,
+        run.predictive.as_ref()?,
+    );
+    Some(format!(
+        "{:.0} % of the experimental points lie inside the posterior predictive 5-95 % band ({} draws).",
+        cov * 100.0,
+        p.draws
+    ))
+}
+
+/// The numerical column's heading: the simulation, or the posterior
+/// predictive median.
+pub fn numerical_heading(c: &Comparison) -> &'static str {
+    if c.numerical_is_predictive_median {
+        "debristrack predictive median (m)"
+    } else {
+        "debristrack (m)"
+    }
 }
 
 /// A final figure's row label, saying whether the experimental value was

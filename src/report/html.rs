@@ -93,7 +93,12 @@ fn summary(items: &[ReportItem], slugs: &[String]) -> String {
 
 fn cards(it: &ReportItem) -> String {
     let c = &it.comparison;
-    let mut v = vec![
+    let mut v: Vec<(String, String)> = it
+        .fit_role
+        .iter()
+        .map(|r| (r.label().to_string(), "figures of this flight".to_string()))
+        .collect();
+    v.extend([
         (
             format!("{:.1} %", c.mean_abs_percent),
             "mean |% diff|".to_string(),
@@ -103,7 +108,7 @@ fn cards(it: &ReportItem) -> String {
             "max |% diff|".to_string(),
         ),
         (format!("{:.4} m", c.rms_m), "RMS error".to_string()),
-    ];
+    ]);
     if let Some(t) = c.thesis_mean_abs_percent {
         v.push((
             format!("{t:.1} %"),
@@ -120,6 +125,15 @@ fn cards(it: &ReportItem) -> String {
         v.push((
             format!("{:.0} %", b * 100.0),
             "experiment inside the 5-95 % band".into(),
+        ));
+    }
+    if let (Some(b), Some(p)) = (c.predictive_coverage, &it.predictive) {
+        v.push((
+            format!("{:.0} %", b * 100.0),
+            format!(
+                "experiment inside the posterior predictive 5-95 % band ({} draws)",
+                p.draws
+            ),
         ));
     }
     v.push((
@@ -151,7 +165,7 @@ fn list(title: &str, lines: &[String]) -> String {
 fn final_row(label: &str, f: &FinalFigure) -> String {
     format!(
         "<tr class=\"final\"><td>{}</td>{}{}{}</tr>\n",
-        escape(&crate::compare::format::final_label(label, f)),
+        escape(label),
         num(f.experimental, 3),
         num(f.numerical, 3),
         pct(Some(f.percent))
@@ -233,9 +247,13 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
         s.push_str("</tr>\n");
     }
     s.push_str("</tbody></table>\n<table class=\"finals\"><thead><tr><th></th><th>experimental</th><th>debristrack</th><th>% diff</th></tr></thead><tbody>\n");
-    s.push_str(&final_row("final time (s)", &c.final_time));
+    use crate::compare::format::{final_label, velocity_label};
+    s.push_str(&final_row(
+        &final_label("final time (s)", &c.final_time),
+        &c.final_time,
+    ));
     if let Some(v) = &c.final_velocity {
-        s.push_str(&final_row("final velocity (m/s)", v));
+        s.push_str(&final_row(&velocity_label("final velocity (m/s)", v), v));
     }
     s.push_str("</tbody></table>\n");
     if c.rows_after_landing > 0 {
@@ -307,6 +325,9 @@ pub fn page(
             escape(slug),
             escape(&it.name)
         );
+        for l in it.headlines() {
+            let _ = writeln!(s, "<p class=\"meta headline\">{}.</p>", escape(&l));
+        }
         s.push_str(&cards(it));
         s.push_str("<h3>Inputs and model choices</h3>\n<div class=\"cols\">");
         s.push_str(&list("Inputs", &it.inputs));
@@ -319,7 +340,7 @@ pub fn page(
         s.push_str(&comparison(it, slug));
         s.push_str("</section>\n");
     }
-    s.push_str("<footer><p class=\"note\">% diff = 100 (numerical &minus; experimental) / experimental. Radial location = distance from the vortex origin on the floor. The simulation starts at rest and is interpolated at the experimental times. Final time: the experiment's last observed frame; the simulation's ground impact (or its time limit). Final velocity: experimental = distance between the last two frames times the frame rate. The ensemble band is the per-time spread of seeded turbulent runs (docs/design.md §11).</p></footer>\n");
+    let _ = writeln!(s, "<footer><p class=\"note\">% diff = 100 (numerical &minus; experimental) / experimental. Radial location = distance from the vortex origin on the floor. The simulation starts at rest and is interpolated at the experimental times. {} The ensemble band is the per-time spread of seeded turbulent runs (docs/design.md §11); the posterior predictive band, of flights through draws of the vortex's [posterior].</p></footer>", escape(crate::compare::format::FINALS_NOTE));
     let _ = write!(s, "<script>{MEASURE}</script>\n</body></html>\n");
     s
 }

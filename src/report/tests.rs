@@ -93,6 +93,8 @@ pub(super) fn item(name: &str, with_band: bool) -> ReportItem {
         simulated,
         comparison,
         band,
+        predictive: None,
+        fit_role: None,
         core_radius_m: 0.4,
         inputs: vec!["experiment: e.csv".into(), "debristrack test".into()],
         models: vec![
@@ -136,7 +138,7 @@ fn flown() -> ReportItem {
         &flight,
         StartChoice::FirstPoint,
         MeasuredFinals::default(),
-        None,
+        crate::compare::RunExtras::default(),
         false,
     )
     .expect("run")

@@ -48,6 +48,8 @@ pub const START_COLOUR: RGBColor = RGBColor(44, 160, 44);
 pub const GUIDE_COLOUR: RGBColor = RGBColor(150, 150, 150);
 /// Floor shadows and drop lines of the 3D view.
 pub const SHADOW_COLOUR: RGBColor = RGBColor(90, 90, 90);
+/// The posterior predictive band.
+pub const PREDICTIVE_COLOUR: RGBColor = RGBColor(148, 103, 189);
 /// Opacity of the 5-95 % band.
 pub const BAND_OUTER_ALPHA: f64 = 0.18;
 /// Opacity of the 25-75 % band (drawn over the outer band).

@@ -7,7 +7,7 @@ use super::bars::{bar_ends, bar_note, draw_vertical_bars, radial_bars};
 use super::{
     band_polygon, chart2d, dense_path, draw_experiment, draw_simulation, emptiest_corner, finite,
     legend, plot_err, span, svg, Chart2d, Figure, BAND_INNER_ALPHA, BAND_OUTER_ALPHA, PLOT_SIZE,
-    POINT_SIZE, SIMULATION_COLOUR, THESIS_COLOUR,
+    POINT_SIZE, PREDICTIVE_COLOUR, SIMULATION_COLOUR, THESIS_COLOUR,
 };
 use crate::report::csv::{band_times, BAND_CSV, COMPARISON_CSV, EXPERIMENT_CSV, SIMULATION_CSV};
 use crate::report::{ReportError, ReportItem};
@@ -63,6 +63,45 @@ pub(crate) fn draw_bands(
     Ok(())
 }
 
+/// Draw the posterior predictive 5-95 % band of the radial location.
+fn draw_predictive(chart: &mut Chart2d<'_, '_>, item: &ReportItem) -> Result<(), ReportError> {
+    let Some(p) = &item.predictive else {
+        return Ok(());
+    };
+    let t0 = item.experiment.times_s.first().copied().unwrap_or(0.0);
+    let times: Vec<f64> = p.summary.times.iter().map(|t| t + t0).collect();
+    let level =
+        |j: usize| -> Vec<f64> { p.summary.quantiles.iter().map(|k| k[RADIAL][j]).collect() };
+    let fill = PREDICTIVE_COLOUR.mix(BAND_OUTER_ALPHA);
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            band_polygon(&times, &level(0), &level(4)),
+            fill.filled(),
+        )))
+        .map_err(plot_err(WHAT))?
+        .label(PREDICTIVE_LEGEND)
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], fill.filled()));
+    Ok(())
+}
+
+/// The legend of the posterior predictive band.
+pub const PREDICTIVE_LEGEND: &str = "posterior predictive 5-95 %";
+
+/// The predictive band's points (for the plot's range).
+fn predictive_points(item: &ReportItem) -> Vec<(f64, f64)> {
+    let Some(p) = &item.predictive else {
+        return Vec::new();
+    };
+    let t0 = item.experiment.times_s.first().copied().unwrap_or(0.0);
+    finite(
+        p.summary
+            .times
+            .iter()
+            .zip(&p.summary.quantiles)
+            .flat_map(|(t, q)| [(t + t0, q[RADIAL][0]), (t + t0, q[RADIAL][4])]),
+    )
+}
+
 /// Every band level of quantity `q` as (time, value) points.
 pub(crate) fn band_points(item: &ReportItem, q: usize) -> Vec<(f64, f64)> {
     let Some(b) = &item.band else {
@@ -83,6 +122,17 @@ pub(crate) fn time_span(item: &ReportItem) -> (f64, f64) {
     let s = &item.simulated.times_s;
     let (lo, hi) = span(e.iter().chain(s.iter()).copied(), None);
     (lo.max(e.first().copied().unwrap_or(0.0).min(0.0)), hi)
+}
+
+/// The caption's sentence on the posterior predictive band.
+fn predictive_note(item: &ReportItem) -> String {
+    item.predictive.as_ref().map_or(String::new(), |p| {
+        format!(
+            " Shaded ({PREDICTIVE_LEGEND}): flights through {} draws of the vortex's [posterior]{}.",
+            p.draws,
+            if p.converged { "" } else { " (NOT converged)" }
+        )
+    })
 }
 
 /// The radial-location plot.
@@ -112,11 +162,13 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
     let mut all: Vec<(f64, f64)> = band_points(item, RADIAL);
     all.extend(exp.iter().chain(&sim).chain(&thesis));
     all.extend(bar_ends(&bars));
+    all.extend(predictive_points(item));
     let y = span(all.iter().map(|p| p.1), Some(0.0));
     let x = time_span(item);
     let corner = emptiest_corner(&all, x, y);
     let svg = svg(WHAT, PLOT_SIZE, |root| {
         let mut chart = chart2d(root, WHAT, x, y, "time (s)", "radial location (m)")?;
+        draw_predictive(&mut chart, item)?;
         draw_bands(&mut chart, item, RADIAL, WHAT)?;
         draw_simulation(&mut chart, sim, WHAT)?;
         if !thesis.is_empty() {
@@ -148,7 +200,7 @@ pub fn figure(item: &ReportItem, slug: &str) -> Result<Figure, ReportError> {
         id: format!("{slug}-radial"),
         title: "Radial location against time".into(),
         svg,
-        caption: format!("Distance from the vortex origin on the floor, sqrt(r² + z²), the quantity of the study's Tables 4.1-4.6. Points: experiment; line: simulation (interpolated between integrator steps); shaded: the turbulent ensemble's 5-95 % (light) and 25-75 % (dark) bands.{}", bar_note(!bars.is_empty())),
+        caption: format!("Distance from the vortex origin on the floor, sqrt(r² + z²), the quantity of the study's Tables 4.1-4.6. Points: experiment; line: simulation (interpolated between integrator steps); shaded: the turbulent ensemble's 5-95 % (light) and 25-75 % (dark) bands.{}{}", predictive_note(item), bar_note(!bars.is_empty())),
         data,
     })
 }

@@ -27,6 +27,9 @@ pub use write::{summary_csv, summary_html, summary_json, summary_markdown};
 pub struct SummaryRow {
     /// The experiment's name.
     pub name: String,
+    /// Whether its figures are in-sample or predicted for the vortex's fit
+    /// ([`crate::compare::FitRole::label`]; `-` when not known).
+    pub fit_role: String,
     /// Compared rows (every experimental time within the simulation).
     pub rows: usize,
     /// Rows after the simulated landing (compared with the impact point).
@@ -55,6 +58,11 @@ pub struct SummaryRow {
     pub band_coverage: Option<f64>,
     /// Members of the ensemble behind the band.
     pub ensemble_members: Option<usize>,
+    /// Share of experimental points inside the posterior predictive
+    /// 5-95 % band (0..1).
+    pub predictive_coverage: Option<f64>,
+    /// Posterior draws behind that band.
+    pub predictive_draws: Option<usize>,
 }
 
 impl From<&ReportItem> for SummaryRow {
@@ -63,6 +71,7 @@ impl From<&ReportItem> for SummaryRow {
         let v = c.final_velocity.as_ref();
         SummaryRow {
             name: it.name.clone(),
+            fit_role: it.fit_role.map_or("-", |r| r.label()).to_string(),
             rows: c.rows.len(),
             rows_after_landing: c.rows_after_landing,
             mean_abs_percent_difference: c.mean_abs_percent,
@@ -77,6 +86,8 @@ impl From<&ReportItem> for SummaryRow {
             final_velocity_percent_difference: v.map(|v| v.percent),
             band_coverage: c.band_coverage,
             ensemble_members: it.band.as_ref().map(|b| b.members),
+            predictive_coverage: c.predictive_coverage,
+            predictive_draws: it.predictive.as_ref().map(|p| p.draws),
         }
     }
 }
@@ -167,6 +178,15 @@ pub const SUMMARY_COLUMNS: &[Column] = &[
         csv: Format::Plain,
         shown: Some(Format::Plain),
         value: |r| Cell::Text(&r.name),
+    },
+    Column {
+        key: "fit_role",
+        header: "figures",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: Some(Format::Plain),
+        value: |r| Cell::Text(&r.fit_role),
     },
     Column {
         key: "rows",
@@ -293,6 +313,24 @@ pub const SUMMARY_COLUMNS: &[Column] = &[
         csv: Format::Plain,
         shown: None,
         value: |r| Cell::Count(r.ensemble_members),
+    },
+    Column {
+        key: "predictive_coverage",
+        header: "inside posterior predictive 5-95 %",
+        unit: None,
+        group: None,
+        csv: Format::Fixed(4),
+        shown: Some(Format::Percent(0)),
+        value: |r| Cell::Real(r.predictive_coverage),
+    },
+    Column {
+        key: "predictive_draws",
+        header: "posterior draws",
+        unit: None,
+        group: None,
+        csv: Format::Plain,
+        shown: None,
+        value: |r| Cell::Count(r.predictive_draws),
     },
 ];
 

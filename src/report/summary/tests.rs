@@ -15,12 +15,12 @@ fn reference_csv(items: &[ReportItem]) -> String {
             s.to_string()
         }
     };
-    let mut t = String::from("name,rows,rows_after_landing,mean_abs_percent_difference,max_abs_percent_difference,rms_error_m,thesis_mean_abs_percent_difference,final_time_experimental_s,final_time_numerical_s,final_time_percent_difference,final_velocity_experimental_mps,final_velocity_numerical_mps,final_velocity_percent_difference,band_coverage,ensemble_members\n");
+    let mut t = String::from("name,fit_role,rows,rows_after_landing,mean_abs_percent_difference,max_abs_percent_difference,rms_error_m,thesis_mean_abs_percent_difference,final_time_experimental_s,final_time_numerical_s,final_time_percent_difference,final_velocity_experimental_mps,final_velocity_numerical_mps,final_velocity_percent_difference,band_coverage,ensemble_members,predictive_coverage,predictive_draws\n");
     for it in items {
         let c = &it.comparison;
         let v = c.final_velocity.as_ref();
         t += &format!(
-            "{},{},{},{:.4},{:.4},{:.6},{},{:.6},{:.6},{:.4},{},{},{},{},{}\n",
+            "{},-,{},{},{:.4},{:.4},{:.6},{},{:.6},{:.6},{:.4},{},{},{},{},{},,\n",
             text(&it.name),
             c.rows.len(),
             c.rows_after_landing,
@@ -47,12 +47,12 @@ fn reference_csv(items: &[ReportItem]) -> String {
 fn reference_markdown(items: &[ReportItem]) -> String {
     let opt = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| format!("{v:.d$}"));
     let pct = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:+.1}"));
-    let mut s = String::from("| experiment | rows | mean abs % diff | max abs % diff | RMS error (m) | study's mean abs % diff | final time exp / sim (s) | % diff | final velocity exp / sim (m/s) | % diff | inside 5-95 % band |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut s = String::from("| experiment | figures | rows | mean abs % diff | max abs % diff | RMS error (m) | study's mean abs % diff | final time exp / sim (s) | % diff | final velocity exp / sim (m/s) | % diff | inside 5-95 % band | inside posterior predictive 5-95 % |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for it in items {
         let c = &it.comparison;
         let v = c.final_velocity.as_ref();
         s += &format!(
-            "| {} | {} | {:.1} | {:.1} | {:.4} | {} | {:.3} / {:.3} | {:+.1} | {} / {} | {} | {} |\n",
+            "| {} | - | {} | {:.1} | {:.1} | {:.4} | {} | {:.3} / {:.3} | {:+.1} | {} / {} | {} | {} | - |\n",
             it.name.replace('|', "\\|").replace(['\n', '\r'], " "),
             c.rows.len(),
             c.mean_abs_percent,
@@ -72,7 +72,7 @@ fn reference_markdown(items: &[ReportItem]) -> String {
 }
 
 /// The HTML table's head as it was kept by hand.
-const REFERENCE_HTML_HEAD: &str = "<table id=\"summary-table\"><thead><tr><th rowspan=\"2\">experiment</th><th rowspan=\"2\">rows</th><th colspan=\"3\">radial location</th><th rowspan=\"2\">study's mean |% diff|</th><th colspan=\"3\">final time (s)</th><th colspan=\"3\">final velocity (m/s)</th><th rowspan=\"2\">inside 5-95 % band</th></tr><tr><th>mean |% diff|</th><th>max |% diff|</th><th>RMS error (m)</th><th>exp.</th><th>sim.</th><th>% diff</th><th>exp.</th><th>sim.</th><th>% diff</th></tr></thead><tbody>\n";
+const REFERENCE_HTML_HEAD: &str = "<table id=\"summary-table\"><thead><tr><th rowspan=\"2\">experiment</th><th rowspan=\"2\">figures</th><th rowspan=\"2\">rows</th><th colspan=\"3\">radial location</th><th rowspan=\"2\">study's mean |% diff|</th><th colspan=\"3\">final time (s)</th><th colspan=\"3\">final velocity (m/s)</th><th rowspan=\"2\">inside 5-95 % band</th><th rowspan=\"2\">inside posterior predictive 5-95 %</th></tr><tr><th>mean |% diff|</th><th>max |% diff|</th><th>RMS error (m)</th><th>exp.</th><th>sim.</th><th>% diff</th><th>exp.</th><th>sim.</th><th>% diff</th></tr></thead><tbody>\n";
 
 fn items() -> Vec<ReportItem> {
     let mut b = item("Test \"1\", the <first> | & co", true);
