@@ -28,7 +28,7 @@ fn thesis_tests_print_three_columns_and_final_rows() {
             "thesis numerical (m)",
             "debristrack (m)",
             "| time (s), from the frames |",
-            "| velocity (m/s), from the frames |",
+            "| velocity (m/s), from the last two frames (simulated: over the same two frame times) |",
             "Mean |% diff|",
             "Models:",
             "integrator:",

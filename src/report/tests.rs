@@ -167,8 +167,8 @@ fn markdown_has_summary_rows_finals_and_links() {
     let items = vec![item("Test A", true), item("Test B", false)];
     let md = markdown_report("My title", &items, &slugs(&items));
     assert!(md.starts_with("# My title\n"));
-    assert!(md.contains("| Test A | 5 |"), "{md}");
-    assert!(md.contains("| Test B | 5 |"));
+    assert!(md.contains("| Test A | - | 5 |"), "{md}");
+    assert!(md.contains("| Test B | - | 5 |"));
     assert!(
         md.contains("(landed)"),
         "the row after landing is marked: {md}"
@@ -271,7 +271,7 @@ fn every_csv_is_written_with_its_header() {
     assert!(summary
         .lines()
         .nth(1)
-        .is_some_and(|l| l.starts_with("Test 1,5,1,")));
+        .is_some_and(|l| l.starts_with("Test 1,-,5,1,")));
     assert!(read(MARKDOWN_FILE).contains("## Summary"));
 }
 

@@ -97,12 +97,12 @@ fn html_has_the_grouped_head_and_escaped_linked_names() {
     let html = summary_html(&rows, &slugs, escape);
     assert!(html.starts_with(REFERENCE_HTML_HEAD), "{html}");
     assert!(html.contains(
-        "<tr><td><a href=\"#x\">Test &quot;1&quot;, the &lt;first&gt; | &amp; co</a></td>"
+        "<tr><td><a href=\"#x\">Test &quot;1&quot;, the &lt;first&gt; | &amp; co</a></td><td>-</td>"
     ));
     let body: Vec<&str> = html.lines().filter(|l| l.starts_with("<tr><td>")).collect();
     assert_eq!(body.len(), 3);
     for l in body {
-        assert_eq!(l.matches("<td class=\"num\">").count(), 12, "{l}");
+        assert_eq!(l.matches("<td class=\"num\">").count(), 13, "{l}");
     }
 }
 

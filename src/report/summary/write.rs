@@ -126,6 +126,9 @@ pub fn summary_html(rows: &[SummaryRow], slugs: &[String], escape: fn(&str) -> S
         s.push_str("<tr>");
         for c in &cols {
             match (c.value)(r) {
+                Cell::Text(t) if c.key != "name" => {
+                    let _ = write!(s, "<td>{}</td>", escape(t));
+                }
                 Cell::Text(t) => {
                     let _ = write!(
                         s,
