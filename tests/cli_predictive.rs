@@ -272,7 +272,7 @@ fn report_draws_the_predictive_band_and_labels_its_figures() {
     let html = fs::read_to_string(out.join("index.html")).unwrap();
     assert!(html.contains("posterior predictive 5-95 %"), "legend");
     assert!(
-        html.contains("40 draws of the vortex's [posterior]"),
+        html.contains("flights through 40 draws of the vortex"),
         "caption"
     );
     assert!(html.contains(">in-sample<"), "card / summary label");
