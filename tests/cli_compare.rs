@@ -251,7 +251,10 @@ fn measured_finals_replace_the_last_frame() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let s = text(&o.stdout);
     assert!(s.contains("| time (s), measured | 0.433 |"), "{s}");
-    assert!(s.contains("| velocity (m/s), measured (simulated: impact speed) | 4.839 |"), "{s}");
+    assert!(
+        s.contains("| velocity (m/s), measured (simulated: impact speed) | 4.839 |"),
+        "{s}"
+    );
     assert!(s.contains("final time measured, 0.433 s"), "{s}");
     // Without them the figures are read off the frames (last frame 0.399 s).
     let s = text(&args(&[]).stdout);
