@@ -28,7 +28,7 @@ fn thesis_tests_print_three_columns_and_final_rows() {
             "thesis numerical (m)",
             "debristrack (m)",
             "| time (s), from the frames |",
-            "| velocity (m/s), from the frames |",
+            "| velocity (m/s), from the last two frames (simulated: over the same two frame times) |",
             "Mean |% diff|",
             "Models:",
             "integrator:",
@@ -251,7 +251,10 @@ fn measured_finals_replace_the_last_frame() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let s = text(&o.stdout);
     assert!(s.contains("| time (s), measured | 0.433 |"), "{s}");
-    assert!(s.contains("| velocity (m/s), measured | 4.839 |"), "{s}");
+    assert!(
+        s.contains("| velocity (m/s), measured (simulated: impact speed) | 4.839 |"),
+        "{s}"
+    );
     assert!(s.contains("final time measured, 0.433 s"), "{s}");
     // Without them the figures are read off the frames (last frame 0.399 s).
     let s = text(&args(&[]).stdout);
