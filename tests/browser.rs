@@ -17,7 +17,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 /// Viewport of the headless browser, px.
-const VIEWPORT: (u32, u32) = (1280, 2400);
+const VIEWPORT: (u32, u32) = (1280, 4000);
 /// Longest a single Chromium run may take.
 const BROWSER_TIMEOUT: Duration = Duration::from_secs(60);
 /// Share of the screenshot's pixels that must be non-white.
