@@ -26,6 +26,10 @@ pub struct Chain {
     /// Proposals whose log probability was NaN or `+inf` (rejected like
     /// `-inf`, but counted: a model that returns them has a fault).
     pub invalid_proposals: usize,
+    /// Mode-jumping proposals made ([`super::jump`]; 0 without jumps).
+    pub jump_proposals: usize,
+    /// Of those, accepted.
+    pub jumps_accepted: usize,
 }
 
 impl Chain {
@@ -51,14 +55,19 @@ impl Chain {
             .unwrap_or(f64::NAN)
     }
 
-    /// Fraction of proposals accepted (0 for an empty chain).
+    /// Fraction of stretch proposals accepted (0 for an empty chain).
     pub fn acceptance(&self) -> f64 {
-        let proposals = self.steps * self.walkers;
+        let proposals = (self.steps * self.walkers).saturating_sub(self.jump_proposals);
         if proposals == 0 {
             0.0
         } else {
             self.accepted as f64 / proposals as f64
         }
+    }
+
+    /// Fraction of mode-jumping proposals accepted (None without jumps).
+    pub fn jump_acceptance(&self) -> Option<f64> {
+        (self.jump_proposals > 0).then(|| self.jumps_accepted as f64 / self.jump_proposals as f64)
     }
 
     /// Draws after the first `burn` steps, every `thin`-th step (a `thin` of
@@ -112,6 +121,8 @@ mod tests {
             log_prob,
             accepted: 6,
             invalid_proposals: 0,
+            jump_proposals: 0,
+            jumps_accepted: 0,
         }
     }
 

@@ -311,6 +311,8 @@ mod tests {
             log_prob: vec![0.0; steps * walkers],
             accepted: (accepted_fraction * (steps * walkers) as f64) as usize,
             invalid_proposals: 0,
+            jump_proposals: 0,
+            jumps_accepted: 0,
         }
     }
 

@@ -13,6 +13,7 @@
 //! | Laplace evidence and covariance at a mode | [`laplace`] |
 //! | walkers drawn around modes, the start-ensemble checks | [`start`] |
 //! | the stretch-move ensemble sampler (Goodman & Weare 2010, emcee) | [`stretch`] |
+//! | a mode-jumping independence move from a mixture over the modes | [`jump`] |
 //! | the stored chain | [`chain`] |
 //! | autocorrelation time (Sokal window), split-R-hat, ESS, verdict | [`diagnostics`] |
 //!
@@ -24,6 +25,7 @@
 pub mod basins;
 pub mod chain;
 pub mod diagnostics;
+pub mod jump;
 pub mod laplace;
 pub mod quasi;
 pub mod start;
@@ -36,10 +38,11 @@ pub use chain::Chain;
 pub use diagnostics::{
     compute_split_rhat, diagnose_chain, estimate_autocorr_time, AutocorrTime, Diagnostics,
 };
+pub use jump::JumpProposal;
 pub use laplace::{laplace_covariance, laplace_log_evidence};
 pub use quasi::quasi_random_points;
 pub use start::{start_ball, BallCentre};
-pub use stretch::{run_stretch, SamplerOptions};
+pub use stretch::{run_sampler, run_stretch, SamplerOptions};
 
 use thiserror::Error;
 

@@ -31,6 +31,7 @@
 //! caller's ([`crate::bayes::start`], [`crate::bayes::diagnostics`]).
 
 use super::chain::Chain;
+use super::jump::JumpProposal;
 use super::start::check_start_ensemble;
 use super::BayesError;
 use crate::rng::Rng;
@@ -51,6 +52,9 @@ pub struct SamplerOptions {
     pub stretch: f64,
     /// Seed of every walker's random stream.
     pub seed: u64,
+    /// A mode-jumping sweep ([`super::jump`]) after every this many stretch
+    /// steps (0: none; needs a proposal in [`run_sampler`]).
+    pub jump_every: usize,
 }
 
 impl SamplerOptions {
@@ -61,6 +65,7 @@ impl SamplerOptions {
             steps,
             stretch: DEFAULT_STRETCH,
             seed,
+            jump_every: 0,
         }
     }
 }
@@ -73,6 +78,21 @@ pub fn run_stretch<F>(
     log_prob: F,
     start: &[Vec<f64>],
     opts: &SamplerOptions,
+) -> Result<Chain, BayesError>
+where
+    F: Fn(&[f64]) -> f64 + Sync,
+{
+    run_sampler(log_prob, start, opts, None)
+}
+
+/// [`run_stretch`], with a mode-jumping sweep of every walker from `jumps`
+/// after every `opts.jump_every` steps (none when `jumps` is None or
+/// `jump_every` is 0). A jump sweep is stored as a step of its own.
+pub fn run_sampler<F>(
+    log_prob: F,
+    start: &[Vec<f64>],
+    opts: &SamplerOptions,
+    jumps: Option<&JumpProposal>,
 ) -> Result<Chain, BayesError>
 where
     F: Fn(&[f64]) -> f64 + Sync,
@@ -102,12 +122,29 @@ where
         log_prob: Vec::with_capacity(opts.steps * walkers),
         accepted: 0,
         invalid_proposals: 0,
+        jump_proposals: 0,
+        jumps_accepted: 0,
     };
+    let jumps = jumps.filter(|j| opts.jump_every > 0 && j.dim() == dim);
     let stretch = Stretch {
         a: opts.stretch,
         dim,
     };
-    for _ in 0..opts.steps {
+    for step in 0..opts.steps {
+        if let Some(q) = jumps.filter(|_| step % (opts.jump_every + 1) == opts.jump_every) {
+            let (accepted, invalid) = pos
+                .par_chunks_mut(dim)
+                .zip(lp.par_iter_mut())
+                .zip(rngs.par_iter_mut())
+                .map(|((x, lpx), rng)| q.update_walker(&log_prob, x, lpx, rng))
+                .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+            chain.jump_proposals += walkers;
+            chain.jumps_accepted += accepted;
+            chain.invalid_proposals += invalid;
+            chain.positions.extend_from_slice(&pos);
+            chain.log_prob.extend_from_slice(&lp);
+            continue;
+        }
         for moving in 0..2 {
             let (pos_a, pos_b) = pos.split_at_mut(half * dim);
             let (lp_a, lp_b) = lp.split_at_mut(half);

@@ -204,6 +204,8 @@ fn report_autocorr_cost() {
             log_prob: vec![0.0; walkers * steps],
             accepted: walkers * steps / 3,
             invalid_proposals: 0,
+            jump_proposals: 0,
+            jumps_accepted: 0,
         };
         let t0 = std::time::Instant::now();
         let d = diagnose_chain(&eight, 0, &[]);
@@ -229,4 +231,52 @@ fn ar1_series(walkers: usize, n: usize, phi: f64, seed: u64) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
+}
+
+/// Two well separated 2D Gaussian modes holding 70 % and 30 % of the mass:
+/// with walkers started in the light mode alone the stretch move keeps
+/// them there (R-hat is fine but the weight is wrong), while mode-jumping
+/// sweeps from an even mixture over both modes recover the 70/30 split
+/// within its Monte Carlo error and let the diagnostics pass.
+#[test]
+fn jumps_recover_the_weights_of_separated_modes() {
+    use super::jump::JumpProposal;
+    use super::stretch::run_sampler;
+    let centre = [[-4.0, 0.0], [4.0, 1.0]];
+    let weight = [0.7f64, 0.3];
+    let log_p = |p: &[f64]| {
+        let terms: Vec<f64> = (0..2)
+            .map(|m| {
+                let d0 = p[0] - centre[m][0];
+                let d1 = p[1] - centre[m][1];
+                weight[m].ln() - 0.5 * (d0 * d0 + d1 * d1) / 0.25
+            })
+            .collect();
+        let top = terms[0].max(terms[1]);
+        top + terms.iter().map(|t| (t - top).exp()).sum::<f64>().ln()
+    };
+    let start = small_ball(centre[1].to_vec(), 16, 4, &|_| true);
+    let cov = DMatrix::identity(2, 2) * 0.25;
+    let q = JumpProposal::new(&[
+        (0.5, centre[0].to_vec(), cov.clone()),
+        (0.5, centre[1].to_vec(), cov),
+    ])
+    .unwrap();
+    let opts = SamplerOptions {
+        jump_every: 1,
+        ..SamplerOptions::new(16, 3000, 9)
+    };
+    let stuck = run_stretch(log_p, &start, &opts).unwrap();
+    let (light_share, _) = mean_and_error(&stuck, 500, |p| f64::from(p[0] > 0.0));
+    assert!(
+        light_share > 0.99,
+        "stretch alone left the light mode: {light_share}"
+    );
+    let chain = run_sampler(log_p, &start, &opts, Some(&q)).unwrap();
+    assert!(chain.jump_acceptance().unwrap() > 0.3);
+    assert_moment(&chain, 500, "share in the heavy mode", 0.7, |p| {
+        f64::from(p[0] < 0.0)
+    });
+    let d = diagnose_chain(&chain, 500, &["x", "y"]);
+    assert!(d.rhat.iter().all(|r| *r < 1.05), "{:?}", d.rhat);
 }

@@ -17,17 +17,23 @@
 //!   R-hat, acceptance; the chain is called converged only when they pass,
 //!   and every output says when it is not.
 //!
-//! The stretch move mixes between well separated basins slowly, so the
-//! basins' shares are those of their Laplace masses at the start; the
-//! chain then corrects them only as far as it moves. Left to callers:
-//! writing the draws ([`super::vortex_out`]).
+//! * **Jumps.** The stretch move mixes between well separated basins
+//!   slowly, so every other step is a mode-jumping sweep
+//!   ([`crate::bayes::jump`]): each walker proposes a point from a mixture
+//!   of the basins' Laplace Gaussians (weights their Laplace masses,
+//!   floored) and accepts it by independence Metropolis-Hastings, which
+//!   keeps the posterior exact; the basins' shares in the draws are then
+//!   the posterior's, not the Laplace masses'.
+//!
+//! Left to callers: writing the draws ([`super::vortex_out`]).
 
 use super::density::{Density, Noise};
 use super::explore::Basin;
 use super::problem::Problem;
 use super::FitError;
 use crate::bayes::{
-    diagnose_chain, run_stretch, start_ball, BallCentre, Diagnostics, SamplerOptions,
+    diagnose_chain, jump::mixture_from_draws, run_sampler, start_ball, BallCentre, Diagnostics,
+    JumpProposal, SamplerOptions,
 };
 use nalgebra::DMatrix;
 
@@ -41,7 +47,9 @@ pub const WALKERS_PER_PARAM: usize = 4;
 /// Fewest walkers.
 pub const MIN_WALKERS: usize = 16;
 /// Default steps of the chain.
-pub const DEFAULT_STEPS: usize = 600;
+pub const DEFAULT_STEPS: usize = 1800;
+/// Stretch steps between two mode-jumping sweeps ([`crate::bayes::jump`]).
+pub const JUMP_EVERY: usize = 1;
 
 /// How to sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,18 +82,36 @@ pub struct PosteriorRun {
     pub burn: usize,
     /// Walkers started in each basin.
     pub started_in: Vec<usize>,
+    /// Basins in the mode-jumping mixture.
+    pub jump_basins: usize,
+    /// Of those, refitted to the burn-in's draws.
+    pub refitted_basins: usize,
+    /// Acceptance of the mode-jumping sweeps (None: no basin had a
+    /// covariance, so no jumps).
+    pub jump_acceptance: Option<f64>,
 }
 
 impl PosteriorRun {
     /// One line: the sampler and its settings.
     pub fn describe(&self) -> String {
         format!(
-            "affine-invariant ensemble sampler (stretch move, a = 2), {} walkers, {} steps, first {} burn-in, {} draws kept; walkers started from the basins {:?}",
+            "affine-invariant ensemble sampler (stretch move, a = 2), {} walkers, {} steps, first {} burn-in, {} draws kept; walkers started from the basins {:?}; {}",
             self.walkers,
             self.steps,
             self.burn,
             self.draws.len(),
-            self.started_in
+            self.started_in,
+            match self.jump_acceptance {
+                Some(a) => format!(
+                    "every {} steps a mode-jumping sweep (independence Metropolis-Hastings) from a mixture over {} basins (the Laplace Gaussians in burn-in, then {} of them refitted to the burn-in's draws; widened x{}), {:.0} % of the kept chain's jumps accepted",
+                    JUMP_EVERY + 1,
+                    self.jump_basins,
+                    self.refitted_basins,
+                    crate::bayes::jump::JUMP_WIDEN,
+                    100.0 * a
+                ),
+                None => "no mode-jumping sweeps (no basin has a covariance)".into(),
+            }
         )
     }
 }
@@ -140,21 +166,67 @@ pub fn sample_posterior(
     let accept = |p: &[f64]| problem.log_prior(subset, p).is_finite();
     let start = start_ball(&centres, opts.seed, &accept)
         .map_err(|e| FitError::Sampler { why: e.to_string() })?;
-    let chain = run_stretch(
-        |p: &[f64]| density.log_posterior(p),
-        &start,
-        &SamplerOptions {
-            walkers,
-            steps: opts.steps,
-            stretch: crate::bayes::stretch::DEFAULT_STRETCH,
-            seed: opts.seed,
-        },
-    )
-    .map_err(|e| FitError::Sampler { why: e.to_string() })?;
+    let parts: Vec<(f64, Vec<f64>, DMatrix<f64>)> = basins
+        .iter()
+        .filter_map(|b| {
+            let c = b.covariance.as_ref()?;
+            Some((b.mass.unwrap_or(0.0), b.params.clone(), c.clone()))
+        })
+        .collect();
+    let jumps = if parts.is_empty() {
+        None
+    } else {
+        Some(JumpProposal::new(&parts).map_err(|e| FitError::Sampler { why: e.to_string() })?)
+    };
     let burn = ((opts.steps as f64) * BURN_SHARE).round() as usize;
+    let sampler = |start: &[Vec<f64>], steps: usize, seed: u64, q: Option<&JumpProposal>| {
+        run_sampler(
+            |p: &[f64]| density.log_posterior(p),
+            start,
+            &SamplerOptions {
+                walkers,
+                steps,
+                stretch: crate::bayes::stretch::DEFAULT_STRETCH,
+                seed,
+                jump_every: JUMP_EVERY,
+            },
+            q,
+        )
+        .map_err(|e| FitError::Sampler { why: e.to_string() })
+    };
+    // Burn-in with the Laplace mixture, then the kept chain with a mixture
+    // fitted to the burn-in's second half (fixed from there on, so the kept
+    // chain is a plain Markov chain).
+    let (chain, jumps, refitted) = if burn > 0 && burn < opts.steps {
+        let warm = sampler(&start, burn, opts.seed, jumps.as_ref())?;
+        let centres: Vec<Vec<f64>> = parts.iter().map(|p| p.1.clone()).collect();
+        let fitted = mixture_from_draws(&warm.flat_draws(burn / 2, 1), &centres);
+        let refitted = fitted.iter().filter(|f| f.is_some()).count();
+        // Fitted components where the burn-in went; the Laplace ones, at
+        // their (floored) mass, where it did not.
+        let merged: Vec<_> = fitted
+            .into_iter()
+            .zip(&parts)
+            .map(|(f, p)| f.unwrap_or_else(|| (0.0, p.1.clone(), p.2.clone())))
+            .collect();
+        let q = if refitted == 0 {
+            jumps
+        } else {
+            JumpProposal::new(&merged).ok().or(jumps)
+        };
+        let last: Vec<Vec<f64>> = (0..walkers)
+            .map(|w| warm.position(burn - 1, w).to_vec())
+            .collect();
+        let chain = sampler(&last, opts.steps - burn, opts.seed ^ 0x5eed, q.as_ref())?;
+        (chain, q, refitted)
+    } else {
+        let chain = sampler(&start, opts.steps, opts.seed, jumps.as_ref())?;
+        (chain, jumps, 0)
+    };
+    let kept_from = if burn < opts.steps { 0 } else { burn };
     let names: Vec<&str> = problem.free.iter().map(|f| f.spec.name.as_str()).collect();
-    let diagnostics = diagnose_chain(&chain, burn, &names);
-    let kept = chain.flat_draws(burn, 1);
+    let diagnostics = diagnose_chain(&chain, kept_from, &names);
+    let kept = chain.flat_draws(kept_from, 1);
     let draws = if kept.is_empty() {
         Vec::new()
     } else {
@@ -169,6 +241,9 @@ pub fn sample_posterior(
         steps: opts.steps,
         burn,
         started_in: counts,
+        jump_basins: if jumps.is_some() { parts.len() } else { 0 },
+        refitted_basins: refitted,
+        jump_acceptance: chain.jump_acceptance(),
     })
 }
 
