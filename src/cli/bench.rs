@@ -24,6 +24,9 @@ pub enum Which {
     Detect(DetectArgs),
     /// A 4-parameter vortex fit to two flights with leave-one-out.
     Fit(super::bench_fit::FitBenchArgs),
+    /// Known-truth check of the posterior predictive bands (coverage over
+    /// synthetic truths) and the calibration's speed figures.
+    Predict(super::bench_predict::PredictBenchArgs),
     /// `process EXPERIMENT.toml` beside the separate commands it replaces.
     Process(super::bench_process::ProcessBenchArgs),
     /// Object logs from frames encoded to H.264 and MJPEG video, against the frames'.
@@ -332,6 +335,7 @@ pub fn run(a: Args) -> Result<()> {
         Which::Sim(s) => super::bench_sim::run(&s),
         Which::Detect(d) => detect(&d),
         Which::Fit(f) => super::bench_fit::run(&f),
+        Which::Predict(p) => super::bench_predict::run(&p),
         Which::Process(p) => super::bench_process::run(&p),
         Which::Video(v) => super::bench_video::run(&v),
         Which::Sync(s) => super::bench_sync::run(&s),

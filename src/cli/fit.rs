@@ -184,6 +184,10 @@ pub fn run(a: Args) -> Result<()> {
     check_numbers(&a)?;
     let inputs = read_inputs(&a)?;
     let problem = build_problem(&a, inputs.items, &inputs.predict)?;
+    let noise = match a.noise {
+        NoiseArg::Scaled => Noise::Scaled,
+        NoiseArg::Fixed => Noise::Fixed,
+    };
     let report = run_fit(FitRequest {
         problem,
         per_swirl: a.per_swirl,
@@ -193,20 +197,14 @@ pub fn run(a: Args) -> Result<()> {
             starts: a.starts,
             seed: a.seed,
         },
-        noise: match a.noise {
-            NoiseArg::Scaled => Noise::Scaled,
-            NoiseArg::Fixed => Noise::Fixed,
-        },
+        noise,
         launches: inputs.launches,
         posterior: a.posterior.map(|draws| SampleOptions {
             draws,
             walkers: a.walkers,
             steps: a.steps,
             seed: a.seed,
-            noise: match a.noise {
-                NoiseArg::Scaled => Noise::Scaled,
-                NoiseArg::Fixed => Noise::Fixed,
-            },
+            noise,
         }),
     })?;
     let header = header_lines(&a, &report, &inputs.data);

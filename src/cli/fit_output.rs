@@ -85,24 +85,14 @@ pub fn print_summary(report: &FitReport) {
     let rows = table_rows(report);
     for g in &report.groups {
         let r = &g.result;
-        let est: Vec<String> = report
-            .problem
-            .free
-            .iter()
-            .enumerate()
-            .map(|(k, f)| {
-                format!(
-                    "{} = {:.4}{}",
-                    f.spec.name,
-                    r.params[k],
-                    r.std_errors[k].map_or(" (no std error)".into(), |e| format!(" +- {e:.4}"))
-                )
-            })
-            .collect();
         errln!(
             "fit [{}]: {}; cost {:.3} -> {:.3}",
             g.label,
-            est.join(", "),
+            debristrack::fit::basin_text::describe_estimates(
+                &report.problem.free,
+                &r.params,
+                &r.std_errors
+            ),
             r.initial_cost,
             r.cost
         );

@@ -32,6 +32,7 @@ pub mod out;
 pub mod bench;
 pub mod bench_fit;
 pub mod bench_lens;
+pub mod bench_predict;
 pub mod bench_process;
 pub mod bench_sim;
 pub mod bench_sync;

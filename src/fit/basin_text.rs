@@ -30,22 +30,29 @@ pub fn basin_lines(report: &FitReport, g: &FitGroup) -> Vec<String> {
     out
 }
 
-/// One basin in a line.
-fn describe_basin(report: &FitReport, b: usize, basin: &Basin, comparable: bool) -> String {
-    let params: Vec<String> = report
-        .problem
-        .free
-        .iter()
-        .enumerate()
-        .map(|(k, f)| {
+/// Estimates in a line: `name = value ± se, ...` (no std error said so).
+pub fn describe_estimates(
+    free: &[crate::fit::FreeParam],
+    params: &[f64],
+    std_errors: &[Option<f64>],
+) -> String {
+    free.iter()
+        .zip(params)
+        .zip(std_errors)
+        .map(|((f, v), e)| {
             format!(
-                "{} = {:.4}{}",
+                "{} = {v:.4}{}",
                 f.spec.name,
-                basin.params[k],
-                basin.std_errors[k].map_or(String::new(), |e| format!(" ± {e:.4}"))
+                e.map_or(" (no std error)".into(), |e| format!(" ± {e:.4}"))
             )
         })
-        .collect();
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// One basin in a line.
+fn describe_basin(report: &FitReport, b: usize, basin: &Basin, comparable: bool) -> String {
+    let params = describe_estimates(&report.problem.free, &basin.params, &basin.std_errors);
     format!(
         "basin {}: log evidence {}{}, cost {:.2}, in-sample mean |% diff| {}, {} start(s){}; {}{}",
         b + 1,
@@ -63,7 +70,7 @@ fn describe_basin(report: &FitReport, b: usize, basin: &Basin, comparable: bool)
         } else {
             ""
         },
-        params.join(", "),
+        params,
         if basin.notes.is_empty() {
             String::new()
         } else {

@@ -159,12 +159,55 @@ pub fn landing_quantiles(band: &EnsembleSummary) -> ([f64; 3], [f64; 3]) {
     ([at(0.05), at(0.5), at(0.95)], [last[0], last[2], last[4]])
 }
 
-/// The base vortex the launches fly in: the first fitted flight's.
-fn base_vortex<'a>(problem: &'a Problem, subset: &[usize]) -> Option<&'a VortexConfig> {
-    subset.iter().find_map(|&i| match problem.items.get(i)? {
-        Item::Flight(f) => Some(&f.vortex),
-        Item::Hang(_) => None,
-    })
+/// What every launch prediction of a problem flies with: the base vortex
+/// (the first fitted flight's, the free parameters set per draw), the
+/// flight model and the output grid.
+pub struct LaunchSetting<'a> {
+    /// The base vortex.
+    pub base: &'a VortexConfig,
+    /// The flight model ([`flight_model`]).
+    pub model: FlightModel,
+    /// The output grid ([`prediction_times`]).
+    pub times: Vec<f64>,
+}
+
+impl<'a> LaunchSetting<'a> {
+    /// The setting of `problem`'s items `subset` (an error without a
+    /// flight among them).
+    pub fn of(problem: &'a Problem, subset: &[usize]) -> Result<Self, FitError> {
+        let base = subset
+            .iter()
+            .find_map(|&i| match problem.items.get(i)? {
+                Item::Flight(f) => Some(&f.vortex),
+                Item::Hang(_) => None,
+            })
+            .ok_or(FitError::LaunchWithoutFlights)?;
+        Ok(LaunchSetting {
+            base,
+            model: flight_model(problem),
+            times: prediction_times(problem),
+        })
+    }
+
+    /// `launch` flown in each of `vortices`, summarised on the grid.
+    pub fn fly(
+        &self,
+        launch: &Launch,
+        vortices: &[VortexConfig],
+        seed: u64,
+    ) -> Result<EnsembleSummary, FitError> {
+        Ok(run_predictive(
+            &PredictiveRequest {
+                object: launch.object,
+                start: launch.start,
+                vortices,
+                model: &self.model,
+                times: &self.times,
+                seed,
+            },
+            false,
+        )?)
+    }
 }
 
 /// Draws from the basin's Laplace Gaussian inside the bounds and
@@ -216,42 +259,23 @@ pub fn predict_launches(
     launches: &[Launch],
     seed: u64,
 ) -> Result<Vec<LaunchPrediction>, FitError> {
-    let Some(base) = base_vortex(problem, subset) else {
-        return Err(FitError::LaunchWithoutFlights);
-    };
-    let model = flight_model(problem);
-    let times = prediction_times(problem);
+    let setting = LaunchSetting::of(problem, subset)?;
     let mut out = Vec::new();
     for b in most_probable(basins, MAX_PREDICTED_BASINS) {
         let basin = &basins[b];
-        let point = vec![problem.vortex_at(base, &basin.params)];
+        let point = vec![problem.vortex_at(setting.base, &basin.params)];
         let draws: Vec<VortexConfig> = laplace_draws(problem, subset, basin, seed ^ b as u64)
             .iter()
-            .map(|p| problem.vortex_at(base, p))
+            .map(|p| problem.vortex_at(setting.base, p))
             .collect();
         for (k, launch) in launches.iter().enumerate() {
-            let req = PredictiveRequest {
-                object: launch.object,
-                start: launch.start,
-                vortices: &point,
-                model: &model,
-                times: &times,
-                seed,
-            };
-            let flown = run_predictive(&req, false)?;
+            let flown = setting.fly(launch, &point, seed)?;
             let (t, r) = landing_quantiles(&flown);
             let landed = flown.landed.last().is_some_and(|&l| l > 0);
             let (ts, rs) = if draws.is_empty() {
                 (None, None)
             } else {
-                let band = run_predictive(
-                    &PredictiveRequest {
-                        vortices: &draws,
-                        ..req
-                    },
-                    false,
-                )?;
-                let (ts, rs) = landing_quantiles(&band);
+                let (ts, rs) = landing_quantiles(&setting.fly(launch, &draws, seed)?);
                 (Some(ts), Some(rs))
             };
             out.push(LaunchPrediction {
@@ -278,28 +302,17 @@ pub fn predict_from_draws(
     launches: &[Launch],
     seed: u64,
 ) -> Result<Vec<LaunchPrediction>, FitError> {
-    let Some(base) = base_vortex(problem, subset) else {
-        return Err(FitError::LaunchWithoutFlights);
-    };
+    let setting = LaunchSetting::of(problem, subset)?;
     if draws.is_empty() {
         return Ok(Vec::new());
     }
-    let model = flight_model(problem);
-    let times = prediction_times(problem);
-    let vortices: Vec<VortexConfig> = draws.iter().map(|p| problem.vortex_at(base, p)).collect();
+    let vortices: Vec<VortexConfig> = draws
+        .iter()
+        .map(|p| problem.vortex_at(setting.base, p))
+        .collect();
     let mut out = Vec::new();
     for (k, launch) in launches.iter().enumerate() {
-        let band = run_predictive(
-            &PredictiveRequest {
-                object: launch.object,
-                start: launch.start,
-                vortices: &vortices,
-                model: &model,
-                times: &times,
-                seed,
-            },
-            false,
-        )?;
+        let band = setting.fly(launch, &vortices, seed)?;
         let (t, r) = landing_quantiles(&band);
         out.push(LaunchPrediction {
             launch: k,

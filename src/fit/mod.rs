@@ -38,6 +38,7 @@ pub mod sample;
 pub mod solve;
 pub mod synthetic;
 pub mod table;
+pub mod truth_check;
 pub mod vortex_out;
 pub mod weights;
 pub mod write;

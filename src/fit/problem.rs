@@ -49,18 +49,7 @@ impl FreeParam {
     /// uniform is `1 / (max - min)`, a normal is truncated to them); `-inf`
     /// outside them.
     pub fn log_prior(&self, x: f64) -> f64 {
-        if !(x.is_finite() && x >= self.min && x <= self.max) {
-            return f64::NEG_INFINITY;
-        }
-        match self.prior.shape {
-            PriorShape::Uniform { .. } => -(self.max - self.min).ln(),
-            PriorShape::Normal { mean, sd } => {
-                let cdf = |v: f64| 0.5 * (1.0 + libm::erf((v - mean) / (sd * 2f64.sqrt())));
-                let mass = (cdf(self.max) - cdf(self.min)).max(f64::MIN_POSITIVE);
-                let z = (x - mean) / sd;
-                -0.5 * z * z - (sd * (2.0 * std::f64::consts::PI).sqrt()).ln() - mass.ln()
-            }
-        }
+        self.prior.log_density_within(x, self.min, self.max)
     }
 
     /// The curvature the prior adds to `-log posterior` in the Laplace
@@ -79,14 +68,7 @@ impl FreeParam {
     /// The point at `u` in `[0, 1]` of the range starts are spread over
     /// (the bounds, or a normal's mean ± 3 sd inside them).
     pub fn spread(&self, u: f64) -> f64 {
-        let (lo, hi) = match self.prior.shape {
-            PriorShape::Uniform { .. } => (self.min, self.max),
-            PriorShape::Normal { mean, sd } => (
-                (mean - 3.0 * sd).max(self.min),
-                (mean + 3.0 * sd).min(self.max),
-            ),
-        };
-        lo + (hi - lo) * u.clamp(0.0, 1.0)
+        self.prior.spread_within(u, self.min, self.max)
     }
 }
 
@@ -210,10 +192,9 @@ impl Problem {
     /// a share of the flow rate (0 inside the limit, or with it off): the
     /// solver's penalty.
     pub fn flux_excess(&self, subset: &[usize], p: &[f64]) -> f64 {
-        let Some(c) = self.constraints.as_ref().filter(|c| c.flux_limit) else {
+        if !self.constraints.as_ref().is_some_and(|c| c.flux_limit) {
             return 0.0;
-        };
-        let _ = c;
+        }
         subset
             .iter()
             .filter_map(|&i| {

@@ -93,11 +93,18 @@ impl ParamPrior {
     /// `-inf` outside the support.
     pub fn log_density(&self, x: f64) -> f64 {
         let (lo, hi) = self.support();
+        self.log_density_within(x, lo, hi)
+    }
+
+    /// Log density at `x` of the prior restricted to `[lo, hi]` (e.g. the
+    /// support narrowed by `--bound`), normalised there: a uniform is
+    /// `1 / (hi - lo)`, a normal is truncated to it; `-inf` outside.
+    pub fn log_density_within(&self, x: f64, lo: f64, hi: f64) -> f64 {
         if !(x.is_finite() && x >= lo && x <= hi) {
             return f64::NEG_INFINITY;
         }
         match self.shape {
-            PriorShape::Uniform { lo, hi } => -(hi - lo).ln(),
+            PriorShape::Uniform { .. } => -(hi - lo).ln(),
             PriorShape::Normal { mean, sd } => {
                 let z = (x - mean) / sd;
                 let cdf = |v: f64| 0.5 * (1.0 + libm::erf((v - mean) / (sd * 2f64.sqrt())));
@@ -111,12 +118,18 @@ impl ParamPrior {
     /// (quasi-random starts: linear in the support for both shapes; a
     /// normal's starts cover mean ± 3 sd inside the physical range).
     pub fn spread(&self, u: f64) -> f64 {
+        let (lo, hi) = self.support();
+        self.spread_within(u, lo, hi)
+    }
+
+    /// [`Self::spread`] inside `[lo, hi]`: the whole interval for a
+    /// uniform, a normal's mean ± 3 sd clipped to it.
+    pub fn spread_within(&self, u: f64, lo: f64, hi: f64) -> f64 {
         let (lo, hi) = match self.shape {
-            PriorShape::Uniform { lo, hi } => (lo, hi),
-            PriorShape::Normal { mean, sd } => (
-                (mean - 3.0 * sd).max(self.spec.min),
-                (mean + 3.0 * sd).min(self.spec.max),
-            ),
+            PriorShape::Uniform { .. } => (lo, hi),
+            PriorShape::Normal { mean, sd } => {
+                ((mean - 3.0 * sd).max(lo), (mean + 3.0 * sd).min(hi))
+            }
         };
         lo + (hi - lo) * u.clamp(0.0, 1.0)
     }
