@@ -26,7 +26,10 @@ fn thesis_tests_print_three_columns_and_final_rows() {
         for needle in [
             "experimental (m)",
             "thesis numerical (m)",
-            "debristrack (m)",
+            // The shipped default carries a [posterior]: its median is the
+            // numerical column, and the header says so.
+            "debristrack predictive median (m)",
+            "numerical: posterior predictive median of 200 draws",
             "| time (s), from the frames |",
             "| velocity (m/s), from the last two frames (simulated: over the same two frame times) |",
             "Mean |% diff|",

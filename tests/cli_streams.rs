@@ -55,8 +55,9 @@ fn printing_commands() -> Vec<Vec<String>> {
             "report --experiment samples/thesis/test1.csv --case samples/thesis/test1.toml --force --out {}",
             out.display()
         )),
-        words("bench sim"),
-        words("bench fit"),
+        // Small runs: the streams are under test, not the figures.
+        words("bench sim --repeats 10 --members 200"),
+        words("bench fit --repeats 1 --starts 4"),
     ]
 }
 

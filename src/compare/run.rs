@@ -196,6 +196,12 @@ pub fn run_comparison(
         simulated.push(&s);
     })?;
     simulated.landed = outcome.end.landed();
+    // Said before any ensemble flies (its members would fail on it too).
+    if simulated.landed && simulated.end_s() <= experiment.times_s[0] {
+        return Err(CompareError::NeverFlies {
+            t_s: simulated.end_s(),
+        });
+    }
     let band = match ensemble {
         None => None,
         Some(req) => {

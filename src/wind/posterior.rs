@@ -256,6 +256,19 @@ impl VortexConfig {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_shipped_default_carries_a_converged_posterior() {
+        let file = crate::io::builtin::find_builtin("vortex-vane5-fitted").unwrap();
+        let v = crate::wind::VortexConfig::parse_builtin(file).unwrap();
+        let p = v.posterior().unwrap().expect("a [posterior]");
+        assert!(p.converged);
+        assert!(p.draws.len() >= 1000, "{} draws", p.draws.len());
+        assert_eq!(
+            v.posterior_vortices(200).unwrap().map(|d| d.len()),
+            Some(200)
+        );
+    }
     use super::*;
 
     fn with_posterior(text: &str) -> Result<VortexConfig, crate::wind::WindError> {
