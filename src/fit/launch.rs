@@ -17,9 +17,9 @@
 //!   landing time and of the radial location at landing. A basin without
 //!   a covariance has the point alone.
 //! * **Disagreement**: two basins of comparable evidence
-//!   ([`super::explore::COMPARABLE_LOG_EVIDENCE`]) whose medians differ by
-//!   more than the wider of their half-bands, in landing time or landing
-//!   radial location, disagree on that launch: the data cannot say which
+//!   ([`super::explore::COMPARABLE_LOG_EVIDENCE`]) where one's median
+//!   landing time or landing radial location lies outside the other's
+//!   5-95 % band disagree on that launch: the data cannot say which
 //!   prediction holds ([`disagreements`]).
 //!
 //! Left to callers: printing ([`super::write`]) and the posterior's own
@@ -362,18 +362,27 @@ pub fn disagreements(
                     let (Some(ba), Some(bb)) = (ba, bb) else {
                         continue;
                     };
-                    let half = |q: [f64; 3]| 0.5 * (q[2] - q[0]);
-                    let gap = (ba[1] - bb[1]).abs();
-                    if gap.is_finite() && gap > half(ba).max(half(bb)) {
+                    // One basin's median outside the other's 5-95 % band.
+                    let outside = |v: f64, q: [f64; 3]| v < q[0] || v > q[2];
+                    let (inner, outer, band) = if outside(bb[1], ba) {
+                        (b, a, ba)
+                    } else if outside(ba[1], bb) {
+                        (a, b, bb)
+                    } else {
+                        continue;
+                    };
+                    let median = if inner == b { bb[1] } else { ba[1] };
+                    if median.is_finite() {
                         out.push(format!(
-                            "warning: {}: basins {} and {} (comparable evidence) disagree on its {what}: {:.3} vs {:.3} {unit} (90 % bands ±{:.3}, ±{:.3}); the data cannot tell which holds",
+                            "warning: {}: basins {} and {} (comparable evidence) disagree on its {what}: basin {}'s median {:.3} {unit} lies outside basin {}'s 90 % band {:.3}..{:.3} {unit}; the data cannot tell which holds",
                             launch.name,
                             a + 1,
                             b + 1,
-                            ba[1] * scale,
-                            bb[1] * scale,
-                            half(ba) * scale,
-                            half(bb) * scale
+                            inner + 1,
+                            median * scale,
+                            outer + 1,
+                            band[0] * scale,
+                            band[2] * scale
                         ));
                     }
                 }
@@ -381,4 +390,61 @@ pub fn disagreements(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::synthetic::test_sphere;
+
+    fn basin(log_evidence: f64) -> Basin {
+        Basin {
+            params: vec![0.0],
+            cost: 1.0,
+            starts: 1,
+            in_sample_pct: None,
+            log_posterior: 0.0,
+            log_evidence: Some(log_evidence),
+            mass: None,
+            covariance: None,
+            std_errors: vec![None],
+            notes: Vec::new(),
+        }
+    }
+
+    fn prediction(launch: usize, basin: usize, r: [f64; 3]) -> LaunchPrediction {
+        LaunchPrediction {
+            launch,
+            basin,
+            landing_s: Some(0.3),
+            landing_r_m: r[1],
+            landing_s_band: Some([0.29, 0.3, 0.31]),
+            landing_r_band: Some(r),
+            draws: 24,
+        }
+    }
+
+    #[test]
+    fn a_median_outside_the_other_band_is_a_named_disagreement() {
+        let o = test_sphere().unwrap();
+        let launch = |name: &str| Launch {
+            name: name.into(),
+            object: o,
+            start: StartSpec::new(&o, 0.3, 0.15, 0.0).unwrap(),
+        };
+        let launches = [launch("near"), launch("apart")];
+        // Basin 3 is not comparable (ln 20 = 3.0 below the best, and more).
+        let basins = [basin(-10.0), basin(-11.0), basin(-20.0)];
+        let preds = [
+            prediction(0, 0, [0.30, 0.35, 0.40]),
+            prediction(0, 1, [0.32, 0.38, 0.44]),
+            prediction(1, 0, [0.30, 0.35, 0.40]),
+            prediction(1, 1, [0.40, 0.60, 0.80]),
+            prediction(1, 2, [0.90, 1.00, 1.10]),
+        ];
+        let w = disagreements(&basins, &launches, &preds);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("apart") && w[0].contains("basins 1 and 2"), "{}", w[0]);
+        assert!(w[0].contains("basin 2's median 600.000 mm"), "{}", w[0]);
+    }
 }
