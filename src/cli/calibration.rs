@@ -6,7 +6,7 @@ use super::exit::usage;
 use anyhow::Result;
 use clap::Subcommand;
 use debristrack::io::builtin::{BuiltinFile, BUILTIN_FILES};
-use debristrack::io::{Output, OutputDir, OutputError, PathPlan};
+use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
 use std::path::PathBuf;
 
 /// List or write out the calibration files built into the binary.
@@ -89,14 +89,11 @@ fn export_builtins(a: &ExportArgs) -> Result<()> {
             )));
         }
     }
-    let guard = OutputDir::open(&a.dir)?;
+    let guard = OutputDir::open(&a.dir, OutputKind::Calibration)?;
     for f in BUILTIN_FILES {
         let path = target(f);
         if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|source| OutputError::Create {
-                path: parent.to_path_buf(),
-                source,
-            })?;
+            create_dirs(parent)?;
         }
         let mut o = Output::create(Some(&path))?;
         o.writer().write_all(f.text.as_bytes())?;

@@ -3,7 +3,7 @@
 use super::exit::usage;
 use super::track::{Args as TrackArgs, TrackRun};
 use anyhow::{Context, Result};
-use debristrack::io::{read_track_points, Output, OutputDir, PathPlan};
+use debristrack::io::{create_dirs, read_track_points, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
 use debristrack::track::TrackSummary;
 use debristrack::validate::check_hanging;
@@ -66,7 +66,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     let dir = samples.join("rendered");
     let exp = read_experiment(&dir.join("experiment.toml"))?;
     let work = out.join("images");
-    std::fs::create_dir_all(&work).with_context(|| format!("cannot create {}", work.display()))?;
+    create_dirs(&work)?;
     let file = |name: &str, n: usize| work.join(format!("{name}{n}.csv"));
     let mut syncs = [SyncReading {
         frame: 0.0,
@@ -338,7 +338,7 @@ pub fn run(a: Args) -> Result<()> {
     plan.read_tree(&a.samples).write_dir(&a.out);
     plan.check()?;
     // Outputs stay only if the whole demo succeeds.
-    let guard = OutputDir::open(&a.out)?;
+    let guard = OutputDir::open(&a.out, OutputKind::Demo)?;
     let mut lines = vec![format!(
         "debristrack {} demo: samples from {}, outputs in {}",
         env!("CARGO_PKG_VERSION"),

@@ -8,7 +8,7 @@ use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
     ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
-use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
+use debristrack::io::{write_pixel_log, Output, OutputDir, OutputKind, PathPlan, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -250,7 +250,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     // both are written: a failure leaves neither.
     let overlays = match &a.overlays {
         Some(dir) => {
-            let o = OutputDir::open(dir)?;
+            let o = OutputDir::open(dir, OutputKind::Overlays)?;
             write_overlays(o.path(), &frames, &run.hits)?;
             Some(o)
         }

@@ -8,7 +8,7 @@ use anyhow::Result;
 use clap::{Subcommand, ValueEnum};
 use debristrack::interchange::dltdv8::{read_track_rows, write_xypts, write_xyzpts, HeaderStyle};
 use debristrack::io::pixel_convention::PixelConvention;
-use debristrack::io::{Output, OutputDir, PathPlan, PixelLogReader, PixelObs};
+use debristrack::io::{Output, OutputDir, OutputKind, PathPlan, PixelLogReader, PixelObs};
 use std::path::{Path, PathBuf};
 
 /// Write debristrack's files in another tool's layout.
@@ -120,7 +120,7 @@ fn export_dltdv8(a: &Dltdv8Args) -> Result<()> {
         )),
         None => None,
     };
-    let guard = OutputDir::open(&a.out)?;
+    let guard = OutputDir::open(&a.out, OutputKind::Export)?;
     if let Some(rows) = &rows {
         let mut o1 = Output::create(Some(&xyz))?;
         let mut o2 = Output::create(Some(&res))?;

@@ -5,7 +5,7 @@ use super::pixel_args::{convention_comment, PixelConventionArgs};
 use anyhow::Result;
 use clap::Subcommand;
 use debristrack::interchange::{argus, dltdv8, FramePoint, WideTrack};
-use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
+use debristrack::io::{write_pixel_log, Output, OutputDir, OutputKind, PathPlan, PixelObs};
 use std::path::{Path, PathBuf};
 
 /// Read another digitising tool's 2D points into DIR/log1.csv and
@@ -97,7 +97,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     plan.check()?;
     let track = read()?;
-    let guard = OutputDir::open(&common.out)?;
+    let guard = OutputDir::open(&common.out, OutputKind::Import)?;
     let c = common.pixels.pixel_convention;
     for (path, points) in logs.iter().zip([&track.camera1, &track.camera2]) {
         write_log(path, points, convention_comment(c))?;

@@ -9,7 +9,7 @@ use super::process_stages::{
 };
 use anyhow::Result;
 use debristrack::detect::frames::FrameSource;
-use debristrack::io::{Output, OutputDir, PathPlan};
+use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::process::{
     hash_file, hash_frames, read_experiment, Experiment, GridSource, StageKey, STAGE_MANIFEST,
     SYNC_MASK_MARGIN_PX,
@@ -256,12 +256,9 @@ pub fn run(a: Args) -> Result<()> {
     // The rig and the case are checked before any stage runs.
     debristrack::io::read_rig(&exp.rig)?;
     debristrack::io::case_toml::read_case(&exp.case)?;
-    let dir = OutputDir::open(&out)?;
+    let dir = OutputDir::open(&out, OutputKind::Process)?;
     for sub in OUT_FOLDERS {
-        let sub = out.join(sub);
-        std::fs::create_dir_all(&sub).map_err(|e| {
-            anyhow::Error::new(e).context(format!("cannot create {}", sub.display()))
-        })?;
+        create_dirs(&out.join(sub))?;
     }
     let st = run_stages(&exp, &sources, &out)?;
     let mut o = Output::create(Some(&out.join(STAGE_MANIFEST)))?;

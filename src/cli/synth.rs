@@ -3,7 +3,7 @@
 use super::exit::usage;
 use anyhow::Result;
 use clap::ValueEnum;
-use debristrack::io::{read_rig, OutputDir, PathPlan};
+use debristrack::io::{read_rig, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{
     check_render_size, default_sync_roi, write_rendered, FrameFormat, RenderError, RenderSpec,
@@ -286,7 +286,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let scene = generate_scene(&spec)?;
     // Every file goes into a folder that is kept only if all are written.
-    let out = OutputDir::open(&a.out)?;
+    let out = OutputDir::open(&a.out, OutputKind::Synth)?;
     write_scene(out.path(), &spec, &scene)?;
     if let Some(r) = render {
         let format = match a.frames_format {

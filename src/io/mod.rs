@@ -10,8 +10,10 @@
 //! place only when the whole output is written (special files and links are
 //! handled there). Every command states what it reads and writes in a
 //! [`paths::PathPlan`], checked before any work; output folders are
-//! [`output_dir::OutputDir`]s, marked by a manifest; [`cleanup`] removes
-//! temporaries when a signal stops the run.
+//! [`output_dir::OutputDir`]s, marked by a [`manifest`] that names the
+//! command that wrote them; [`cleanup`] removes what a run created when a
+//! signal stops it; [`fd_path`] tells paths that name open descriptors
+//! (`/dev/stdout`), which are streams.
 //!
 //! What the columns mean is documented in [`crate`]'s Conventions; what the
 //! numbers are checked against (lattices, geometry) is left to the stages.
@@ -26,7 +28,9 @@ pub mod csv_error;
 #[cfg(test)]
 mod csv_tests;
 pub mod csv_write;
+pub mod fd_path;
 pub mod grid_csv;
+pub mod manifest;
 pub mod output;
 pub mod output_dir;
 pub mod paths;
@@ -40,7 +44,7 @@ pub use builtin::{parse_source, CalibrationSource};
 pub use csv::{CsvError, CsvReader};
 pub use grid_csv::{read_grid_dots, write_grid_dots, write_grid_dots_in};
 pub use output::{Output, OutputError};
-pub use output_dir::OutputDir;
+pub use output_dir::{create_dirs, OutputDir, OutputKind};
 pub use paths::PathPlan;
 pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
 pub use rig_file::{read_rig, read_rig_source, RigFileError};

@@ -9,17 +9,21 @@
 //! |---|---|
 //! | absent | temporary beside it (mode 0644), renamed into place |
 //! | regular file | temporary beside it, given the file's own mode, renamed over it |
-//! | symbolic link | followed (up to [`MAX_SYMLINK_HOPS`]); the file it names is written as above, the link stays |
+//! | an open descriptor (`/dev/stdout`, `/dev/fd/N`, `/proc/self/fd/N`, see [`super::fd_path`]) | a stream, as `-`: written to the descriptor in place (`>>` appends) |
+//! | symbolic link | followed (up to [`MAX_SYMLINK_HOPS`]); the file it names is written as above, the link stays; but inside an output folder a link is refused ([`OutputError::LinkInOutputDir`]), never written through |
 //! | directory | refused ([`OutputError::IsDirectory`], exit 2) |
 //! | anything else (`/dev/null`, `/dev/full`, a FIFO, a socket) | opened and written directly: never replaced, renamed or removed |
 //!
 //! A write error (a full disk, `/dev/full`) is [`OutputError::Commit`], a
-//! system fault (exit 1). Temporaries are registered with
-//! [`super::cleanup`], so a run stopped by SIGINT/SIGTERM removes them too.
-//! Which paths a command may write at all (never an input, never twice) is
-//! [`super::paths`]; whole output folders are [`super::output_dir`].
+//! system fault (exit 1). Making the temporary and renaming it into place
+//! are changes recorded with [`super::cleanup`], so a run stopped by
+//! SIGINT/SIGTERM removes the temporary, and a new file inside an output
+//! folder too. Which paths a command may write at all (never an input,
+//! never twice) is [`super::paths`]; whole output folders are
+//! [`super::output_dir`].
 
-use super::cleanup::{register, Registered};
+use super::cleanup::{change_files, Registered, Removal};
+use super::fd_path::{descriptor_number, duplicate};
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -59,6 +63,20 @@ pub enum OutputError {
     /// The output path is a directory.
     #[error("output {path} is a directory; give a file name")]
     IsDirectory {
+        /// The path.
+        path: PathBuf,
+    },
+    /// A symbolic link inside an output folder, on the way to an output.
+    #[error("output {path}: {link} is a symbolic link inside the output folder; refusing to write through it (remove the link)")]
+    LinkInOutputDir {
+        /// The output.
+        path: PathBuf,
+        /// The link.
+        link: PathBuf,
+    },
+    /// A path naming a descriptor this process does not have open.
+    #[error("output {path} names a descriptor that is not open")]
+    ClosedDescriptor {
         /// The path.
         path: PathBuf,
     },
@@ -105,6 +123,8 @@ impl OutputError {
                 | OutputError::InputInOutputDir { .. }
                 | OutputError::IsDirectory { .. }
                 | OutputError::SymlinkLoop { .. }
+                | OutputError::LinkInOutputDir { .. }
+                | OutputError::ClosedDescriptor { .. }
                 | OutputError::NotOurs { .. }
         )
     }
@@ -153,22 +173,32 @@ pub enum Target {
     Regular(PathBuf, fs::Permissions),
     /// A device, FIFO or socket: written in place.
     Special(PathBuf),
+    /// An open descriptor of this process (the path as given, and the
+    /// descriptor): a stream.
+    Stream(PathBuf, i32),
 }
 
 impl Target {
     /// The path written.
     pub fn path(&self) -> &Path {
         match self {
-            Target::Absent(p) | Target::Regular(p, _) | Target::Special(p) => p,
+            Target::Absent(p)
+            | Target::Regular(p, _)
+            | Target::Special(p)
+            | Target::Stream(p, _) => p,
         }
     }
 }
 
 /// Follow `path`'s symbolic links and say what it is; a directory is an
-/// error.
+/// error. A hop that names an open descriptor ends the chain: the
+/// descriptor is the target, never the file behind it.
 pub fn resolve_target(path: &Path) -> Result<Target, OutputError> {
     let mut p = path.to_path_buf();
     for _ in 0..=MAX_SYMLINK_HOPS {
+        if let Some(fd) = descriptor_number(&p) {
+            return Ok(Target::Stream(path.to_path_buf(), fd));
+        }
         let meta = match fs::symlink_metadata(&p) {
             Ok(m) => m,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Absent(p)),
@@ -229,7 +259,22 @@ impl Output {
         let Some(path) = path else {
             return Ok(Output::Stdout(BufWriter::new(std::io::stdout())));
         };
+        super::output_dir::refuse_links_inside(path)?;
         let (target, mode) = match resolve_target(path)? {
+            Target::Stream(_, 1) => return Ok(Output::Stdout(BufWriter::new(std::io::stdout()))),
+            Target::Stream(p, fd) => {
+                let file = match duplicate(fd) {
+                    Some(f) => f.map_err(|source| OutputError::Create {
+                        path: p.clone(),
+                        source,
+                    })?,
+                    None => return Err(OutputError::ClosedDescriptor { path: p }),
+                };
+                return Ok(Output::Special {
+                    file: BufWriter::new(file),
+                    target: p,
+                });
+            }
             Target::Special(p) => {
                 let file = fs::OpenOptions::new()
                     .write(true)
@@ -250,15 +295,22 @@ impl Output {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
         };
-        let temp = tempfile::Builder::new()
-            .prefix(".debristrack-")
-            .suffix(".part")
-            .tempfile_in(dir)
-            .map_err(|source| OutputError::Create {
-                path: target.clone(),
-                source,
-            })?;
-        let registered = register(temp.path());
+        let is_new = mode.is_none();
+        let (temp, registered) = change_files(|c| {
+            if is_new {
+                c.record_output(&target, Removal::File);
+            }
+            let temp = tempfile::Builder::new()
+                .prefix(".debristrack-")
+                .suffix(".part")
+                .tempfile_in(dir)?;
+            let registered = c.record_temp(temp.path(), Removal::File);
+            Ok((temp, registered))
+        })
+        .map_err(|source| OutputError::Create {
+            path: target.clone(),
+            source,
+        })?;
         Ok(Output::File {
             temp: BufWriter::new(temp),
             target,
@@ -295,8 +347,8 @@ impl Output {
                     .into_inner()
                     .map_err(|e| commit(&target)(e.into_error()))?;
                 set_mode(temp.as_file(), mode).map_err(commit(&target))?;
-                temp.persist(&target)
-                    .map_err(|e| commit(&target)(e.error))?;
+                change_files(|_| temp.persist(&target).map(drop).map_err(|e| e.error))
+                    .map_err(commit(&target))?;
                 drop(registered);
                 Ok(())
             }

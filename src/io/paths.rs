@@ -11,7 +11,8 @@
 //!
 //! Paths are compared after following symbolic links and `.`/`..` parts, so
 //! `./a.csv`, `dir/../a.csv` and a link to `a.csv` are all `a.csv`. An
-//! output that is a special file (`/dev/null`, a FIFO) is written in place
+//! output that is a special file (`/dev/null`, a FIFO) or an open descriptor
+//! (`/dev/stdout`, `/dev/fd/N`) is written in place
 //! (see [`super::output`]) and never destroys anything, so it may repeat or
 //! alias an input. No thesis equation; which files a command reads is the
 //! command's to say.
@@ -113,7 +114,7 @@ impl PathPlan {
         let mut written: Vec<(PathBuf, &PathBuf)> = Vec::new();
         for out in &self.outputs {
             let target = resolve_target(out)?;
-            if matches!(target, Target::Special(_)) {
+            if matches!(target, Target::Special(_) | Target::Stream(..)) {
                 continue;
             }
             let real = real_path(out);

@@ -17,11 +17,15 @@
 //! `SLUG` is the experiment's name made file-safe. The folder is written
 //! under a temporary name beside the target and renamed into place, so a
 //! failed run (or a signal) leaves nothing half-written. The folder gets a
-//! manifest (`.debristrack-manifest`, see [`crate::io::output_dir`]) listing
-//! what it wrote. An existing report is replaced only when asked (`force`),
-//! and only if it has that manifest (or is empty): a folder debristrack did
-//! not write is never replaced. Files in an earlier report that its manifest
-//! does not list (the user's notes) are moved into the new one.
+//! manifest (`.debristrack-manifest`, see [`crate::io::manifest`]) of kind
+//! `report` listing what it wrote. An existing report is replaced only when
+//! asked (`force`), and only if its manifest says it is a report (or it is
+//! empty): a folder debristrack did not write, or that another command
+//! wrote (a calibration export, a synth scene, a process folder), is never
+//! replaced. Files in an earlier report that its manifest does not list
+//! (the user's notes) are moved into the new one, and its folders that hold
+//! no listed file (the user's own, empty or not) are kept. The swap is one
+//! change for [`crate::io::cleanup`]: a signal comes before it or after it.
 
 mod csv;
 mod html;
@@ -31,8 +35,9 @@ pub mod summary;
 #[cfg(test)]
 mod tests;
 
-use crate::io::cleanup::register;
-use crate::io::output_dir::{list_files, read_manifest, write_manifest, MANIFEST_FILE};
+use crate::io::cleanup::{change_files, Removal};
+use crate::io::manifest::{write_manifest, Manifest, OutputKind, MANIFEST_FILE};
+use crate::io::output_dir::{list_dirs, list_files};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -90,6 +95,22 @@ pub enum ReportError {
         /// The folder.
         path: PathBuf,
     },
+    /// The output folder holds what another command wrote.
+    #[error("{path}: is {what} (its {MANIFEST_FILE} says so), not a report; refusing to replace it, even with --force")]
+    OtherKind {
+        /// The folder.
+        path: PathBuf,
+        /// What wrote it.
+        what: String,
+    },
+    /// The output folder's parent does not exist.
+    #[error("{path}: its parent folder {parent} does not exist; create it first or choose another --out")]
+    NoParent {
+        /// The folder.
+        path: PathBuf,
+        /// The missing parent.
+        parent: PathBuf,
+    },
     /// Nothing to report.
     #[error("a report needs at least one experiment")]
     NoItems,
@@ -122,6 +143,8 @@ impl ReportError {
             ReportError::OutputIsFile { .. }
                 | ReportError::Exists { .. }
                 | ReportError::NotAReport { .. }
+                | ReportError::OtherKind { .. }
+                | ReportError::NoParent { .. }
                 | ReportError::NoItems
         ) || matches!(self, ReportError::Output(e) if e.is_usage())
     }
@@ -134,13 +157,30 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
     }
 }
 
-/// Check that `dir` may be written: not a file; absent, or (with `force`)
-/// an earlier report or an empty folder. Call it before the expensive work;
-/// [`write_report`] checks again.
+/// The folder a report folder is made in.
+fn parent_of(dir: &Path) -> PathBuf {
+    match dir.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Check that `dir` may be written: its parent exists; it is not a file;
+/// absent, or (with `force`) an earlier report or an empty folder. Call it
+/// before the expensive work; [`write_report`] checks again.
 pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), ReportError> {
     let meta = match std::fs::symlink_metadata(dir) {
         Ok(m) => m,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let parent = parent_of(dir);
+            if !parent.is_dir() {
+                return Err(ReportError::NoParent {
+                    path: dir.to_path_buf(),
+                    parent,
+                });
+            }
+            return Ok(());
+        }
         Err(e) => return Err(io_err(dir)(e)),
     };
     if !meta.is_dir() {
@@ -157,19 +197,28 @@ pub fn check_output_dir(dir: &Path, force: bool) -> Result<(), ReportError> {
         .map_err(io_err(dir))?
         .next()
         .is_none();
-    if !empty && read_manifest(dir).is_none() {
-        return Err(ReportError::NotAReport {
+    match Manifest::read(dir) {
+        None if !empty => Err(ReportError::NotAReport {
             path: dir.to_path_buf(),
-        });
+        }),
+        Some(m) if !m.is_kind(OutputKind::Report) => Err(ReportError::OtherKind {
+            path: dir.to_path_buf(),
+            what: m.describe(),
+        }),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
-/// Move the files of an earlier report folder `old` that its manifest does
-/// not list (the user's own notes) into the new report `dir`, unless the
-/// new report has a file of that name.
-fn keep_unlisted_files(old: &Path, dir: &Path) {
-    let listed = read_manifest(old).unwrap_or_default();
+/// Move what the user keeps in an earlier report folder `old` into the new
+/// report `dir`: the files its manifest does not list (unless the new report
+/// has a file of that name), and the folders that hold no listed file.
+fn keep_user_entries(old: &Path, dir: &Path) {
+    let listed = Manifest::read(old).map(|m| m.files).unwrap_or_default();
+    for rel in list_dirs(old).unwrap_or_default() {
+        if !listed.iter().any(|f| f.starts_with(&rel)) {
+            let _ = std::fs::create_dir_all(dir.join(rel));
+        }
+    }
     let Ok(files) = list_files(old) else {
         return;
     };
@@ -279,16 +328,16 @@ pub fn write_report(
     }
     check_output_dir(dir, force)?;
     let rendered = render(title, items)?;
-    let parent = match dir.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = tempfile::Builder::new()
-        .prefix(".debristrack-report-")
-        .suffix(".part")
-        .tempdir_in(&parent)
-        .map_err(io_err(&parent))?;
-    let _registered = register(tmp.path());
+    let parent = parent_of(dir);
+    let (tmp, registered) = change_files(|c| {
+        let tmp = tempfile::Builder::new()
+            .prefix(".debristrack-report-")
+            .suffix(".part")
+            .tempdir_in(&parent)?;
+        let r = c.record_temp(tmp.path(), Removal::Tree);
+        Ok((tmp, r))
+    })
+    .map_err(io_err(&parent))?;
     let mut written = Vec::with_capacity(rendered.files.len());
     for (rel, text) in &rendered.files {
         let path = tmp.path().join(rel);
@@ -298,35 +347,40 @@ pub fn write_report(
         std::fs::write(&path, text).map_err(io_err(&path))?;
         written.push(rel.clone());
     }
-    write_manifest(tmp.path(), &written)?;
-    // Move an earlier report aside, put the new one in place, then drop the
-    // old one: at every moment `dir` is either the old report or the new.
-    let old = if dir.exists() {
-        let aside = tempfile::Builder::new()
-            .prefix(".debristrack-old-report-")
-            .tempdir_in(&parent)
-            .map_err(io_err(&parent))?;
-        let target = aside.path().join("old");
-        std::fs::rename(dir, &target).map_err(io_err(dir))?;
-        Some(aside)
-    } else {
-        None
-    };
-    let new_dir = tmp.keep();
-    if let Err(e) = std::fs::rename(&new_dir, dir) {
-        if let Some(aside) = &old {
-            // Put the old report back; the new one is dropped.
-            let _ = std::fs::rename(aside.path().join("old"), dir);
-        }
-        let _ = std::fs::remove_dir_all(&new_dir);
-        return Err(io_err(dir)(e));
-    }
-    if let Some(aside) = &old {
-        keep_unlisted_files(&aside.path().join("old"), dir);
-    }
-    drop(old); // removes the earlier report
+    write_manifest(tmp.path(), OutputKind::Report, &written)?;
+    change_files(|c| swap_into_place(tmp.path(), dir, &parent, c)).map_err(io_err(dir))?;
+    let _moved = tmp.keep(); // now `dir`: nothing to remove
+    drop(registered);
     Ok(ReportFiles {
         dir: dir.to_path_buf(),
         files: written,
     })
+}
+
+/// Put the finished report `new` in place at `dir`: move an earlier report
+/// aside, move the new one in, keep the user's entries, drop the old one. At
+/// every moment `dir` is the old report or the new, and a signal comes
+/// before or after the whole swap.
+fn swap_into_place(
+    new: &Path,
+    dir: &Path,
+    parent: &Path,
+    c: &mut crate::io::cleanup::Changes<'_>,
+) -> std::io::Result<()> {
+    if !dir.exists() {
+        c.record_output(dir, Removal::Tree);
+        return std::fs::rename(new, dir);
+    }
+    let aside = tempfile::Builder::new()
+        .prefix(".debristrack-old-report-")
+        .tempdir_in(parent)?;
+    let old = aside.path().join("old");
+    std::fs::rename(dir, &old)?;
+    if let Err(e) = std::fs::rename(new, dir) {
+        // Put the old report back; the new one is dropped with `new`.
+        let _ = std::fs::rename(&old, dir);
+        return Err(e);
+    }
+    keep_user_entries(&old, dir);
+    Ok(()) // `aside` drops the earlier report
 }

@@ -11,15 +11,7 @@ use thiserror::Error;
 /// A scene that could not be written.
 #[derive(Debug, Error)]
 pub enum SceneWriteError {
-    /// The folder could not be made.
-    #[error("cannot create folder {path}")]
-    Folder {
-        /// Folder.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// A file could not be prepared or committed.
+    /// A file or folder could not be prepared or committed.
     #[error(transparent)]
     Output(#[from] OutputError),
     /// A write failed.
@@ -146,10 +138,7 @@ fn scene_toml(dir: &Path, spec: &SceneSpec, scene: &Scene) -> String {
 
 /// Write every file of the scene into `dir` (created if needed).
 pub fn write_scene(dir: &Path, spec: &SceneSpec, scene: &Scene) -> Result<(), SceneWriteError> {
-    std::fs::create_dir_all(dir).map_err(|source| SceneWriteError::Folder {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    crate::io::create_dirs(dir)?;
     write_file(dir, "rig.toml", |o| {
         o.writer().write_all(spec.rig.to_toml_string().as_bytes())
     })?;

@@ -89,15 +89,7 @@ pub enum RenderError {
         /// [`MAX_IMAGE_PIXELS`].
         max_pixels: u64,
     },
-    /// A folder could not be made.
-    #[error("cannot create folder {path}")]
-    Folder {
-        /// Folder.
-        path: std::path::PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
-    /// A file could not be prepared or committed.
+    /// A file or folder could not be prepared or committed.
     #[error(transparent)]
     Output(#[from] crate::io::OutputError),
     /// A write failed.

@@ -116,10 +116,7 @@ fn write_image(path: &Path, img: &GrayImage, format: FrameFormat) -> Result<(), 
 }
 
 fn make_dir(path: &Path) -> Result<(), RenderError> {
-    std::fs::create_dir_all(path).map_err(|source| RenderError::Folder {
-        path: path.to_path_buf(),
-        source,
-    })
+    Ok(crate::io::create_dirs(path)?)
 }
 
 fn dots_csv(dots: &[RenderedDot]) -> String {
