@@ -169,6 +169,31 @@ impl InputFault for crate::io::OutputError {
     }
 }
 
+/// A render or scene writer wraps an output fault transparently (so the
+/// chain shows only the fault's own cause): its verdict is the fault's.
+impl InputFault for crate::synth::render::RenderError {
+    fn is_input_fault(&self) -> bool {
+        use crate::synth::render::RenderError;
+        match self {
+            RenderError::Range { .. } | RenderError::TooLarge { .. } => true,
+            RenderError::Output(e) => e.is_usage(),
+            _ => false,
+        }
+    }
+}
+
+impl InputFault for crate::synth::write::SceneWriteError {
+    fn is_input_fault(&self) -> bool {
+        matches!(self, crate::synth::write::SceneWriteError::Output(e) if e.is_usage())
+    }
+}
+
+impl InputFault for crate::process::HashError {
+    fn is_input_fault(&self) -> bool {
+        crate::process::HashError::is_input_fault(self)
+    }
+}
+
 impl InputFault for crate::equilibrium::rows::HangRowsError {
     fn is_input_fault(&self) -> bool {
         self.is_usage()
@@ -249,6 +274,9 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         crate::track::TrackError,
         crate::track::refine_sync::RefineSyncError,
         crate::equilibrium::rows::HangRowsError,
+        crate::process::HashError,
+        crate::synth::render::RenderError,
+        crate::synth::write::SceneWriteError,
         crate::fit::FitError,
         crate::interchange::InterchangeError,
     );

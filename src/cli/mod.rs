@@ -112,6 +112,26 @@ fn describe_error(e: &anyhow::Error) -> String {
     debristrack::error::describe_chain(e.as_ref())
 }
 
+/// Print clap's help, version or usage error and say the exit code: 2 for
+/// a usage error; for --help and --version 0, or 1 when standard output
+/// cannot take them (`> /dev/full`; a closed pipe is still success).
+fn print_parse_outcome(e: &clap::Error) -> u8 {
+    use std::io::Write;
+    if e.use_stderr() {
+        let _ = e.print();
+        return 2;
+    }
+    let written = e.print().and_then(|()| std::io::stdout().flush());
+    match written {
+        Ok(()) => 0,
+        Err(w) if w.kind() == std::io::ErrorKind::BrokenPipe => 0,
+        Err(w) => {
+            errln!("error: cannot write to standard output: {w}");
+            1
+        }
+    }
+}
+
 /// Parse, run, and map the outcome to an exit code.
 pub fn main() -> ExitCode {
     // A run stopped by SIGINT/SIGTERM removes its unfinished outputs; without
@@ -119,12 +139,7 @@ pub fn main() -> ExitCode {
     let _ = debristrack::io::cleanup::install_signal_cleanup();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            // --help and --version print and succeed; usage errors exit 2.
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return ExitCode::from(code);
-        }
+        Err(e) => return ExitCode::from(print_parse_outcome(&e)),
     };
     let result = match cli.command {
         Command::Demo(a) => demo::run(a),

@@ -154,9 +154,16 @@ fn row_place(table: &Option<PathBuf>, line: usize) -> String {
 }
 
 impl HangRowsError {
-    /// Whether the fault is in the input (a usage error, exit code 2).
+    /// Whether the fault is in the input (a usage error, exit code 2): all
+    /// but a vortex folder that exists and still cannot be listed.
     pub fn is_usage(&self) -> bool {
-        !matches!(self, HangRowsError::ListVortexDir { .. })
+        use std::io::ErrorKind::{NotADirectory, NotFound};
+        match self {
+            HangRowsError::ListVortexDir { source, .. } => {
+                matches!(source.kind(), NotFound | NotADirectory)
+            }
+            _ => true,
+        }
     }
 }
 

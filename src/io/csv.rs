@@ -21,6 +21,7 @@ use std::io::{BufReader, Chain, Read};
 use std::path::{Path, PathBuf};
 
 use super::bounded::BoundedRead;
+use super::first_line::FirstLine;
 
 pub use super::csv_error::{CsvError, KIND_FRAME, KIND_NUMBER};
 
@@ -73,7 +74,7 @@ pub fn line_past_end(text: &str) -> usize {
     text.lines().count() + 1
 }
 
-type Source<R> = csv::Reader<Chain<R, &'static [u8]>>;
+type Source<R> = csv::Reader<Chain<FirstLine<R>, &'static [u8]>>;
 
 /// A streaming CSV reader over any byte source (named `path` in errors).
 pub struct CsvReader<R> {
@@ -136,7 +137,7 @@ impl<R: Read> CsvReader<R> {
             .flexible(true)
             .comment(Some(b'#'))
             .terminator(csv::Terminator::Any(b'\n'))
-            .from_reader(reader.chain(FINAL_NEWLINE));
+            .from_reader(FirstLine::new(reader).chain(FINAL_NEWLINE));
         let mut r = CsvReader {
             path: path.to_path_buf(),
             inner,
@@ -158,6 +159,12 @@ impl<R: Read> CsvReader<R> {
             r.used = vec![true; r.names.len()];
         }
         Ok(r)
+    }
+
+    /// The file's first line, comment or not (read in the same pass as the
+    /// rows: see [`super::first_line`]).
+    pub fn first_line(&self) -> String {
+        self.inner.get_ref().get_ref().0.first_line()
     }
 
     /// Whether the file has a header line at all.

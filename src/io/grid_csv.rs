@@ -11,7 +11,6 @@ use super::output::Output;
 use super::pixel_convention::{convention_comment, declared_convention, PixelConvention};
 use crate::gridmap::GridDot;
 use serde::{Deserialize, Serialize};
-use std::io::BufRead;
 use std::io::Read;
 use std::path::Path;
 
@@ -49,33 +48,22 @@ struct DotOut {
 /// Read a grid-dot file, in `corner` whatever convention it declares.
 pub fn read_grid_dots(path: &Path) -> Result<Vec<GridDot>, CsvError> {
     let r = CsvReader::open(path, &GRID_COLUMNS, false)?;
+    let convention = declared_in(&r)?.unwrap_or(PixelConvention::Corner);
     let mut dots = collect_grid_dots(r)?;
-    let convention = read_declared_convention(path)?;
     for d in &mut dots {
         [d.u_px, d.v_px] = convention.to_corner([d.u_px, d.v_px]);
     }
     Ok(dots)
 }
 
-/// The pixel convention `path`'s first line declares (`corner` when none).
-pub fn read_declared_convention(path: &Path) -> Result<PixelConvention, CsvError> {
-    Ok(read_declared(path)?.unwrap_or(PixelConvention::Corner))
-}
-
-/// The pixel convention `path`'s first line declares, if any.
-pub fn read_declared(path: &Path) -> Result<Option<PixelConvention>, CsvError> {
-    let mut first = String::new();
-    super::bounded::open(path)
-        .and_then(|mut r| r.read_line(&mut first))
-        .map_err(|source| CsvError::Open {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    match declared_convention(&first) {
+/// The pixel convention the first line of `r`'s file declares, if any
+/// (read in the same pass as the rows).
+pub fn declared_in<R: std::io::Read>(r: &CsvReader<R>) -> Result<Option<PixelConvention>, CsvError> {
+    match declared_convention(&r.first_line()) {
         None => Ok(None),
         Some(Ok(c)) => Ok(Some(c)),
         Some(Err(text)) => Err(CsvError::Convention {
-            path: path.to_path_buf(),
+            path: r.path().to_path_buf(),
             text,
         }),
     }

@@ -29,6 +29,7 @@ pub mod csv_error;
 mod csv_tests;
 pub mod csv_write;
 pub mod fd_path;
+pub mod first_line;
 pub mod grid_csv;
 pub mod manifest;
 pub mod output;

@@ -74,6 +74,12 @@ pub enum OutputError {
         /// The link.
         link: PathBuf,
     },
+    /// A part of the output's path that should be a folder is a file.
+    #[error("output {path}: a part of its path is a file, not a folder")]
+    ParentNotFolder {
+        /// The output.
+        path: PathBuf,
+    },
     /// A path naming a descriptor this process does not have open.
     #[error("output {path} names a descriptor that is not open")]
     ClosedDescriptor {
@@ -125,6 +131,7 @@ impl OutputError {
                 | OutputError::SymlinkLoop { .. }
                 | OutputError::LinkInOutputDir { .. }
                 | OutputError::ClosedDescriptor { .. }
+                | OutputError::ParentNotFolder { .. }
                 | OutputError::NotOurs { .. }
         )
     }
@@ -202,6 +209,11 @@ pub fn resolve_target(path: &Path) -> Result<Target, OutputError> {
         let meta = match fs::symlink_metadata(&p) {
             Ok(m) => m,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Target::Absent(p)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotADirectory => {
+                return Err(OutputError::ParentNotFolder {
+                    path: path.to_path_buf(),
+                })
+            }
             Err(source) => return Err(OutputError::Create { path: p, source }),
         };
         let kind = meta.file_type();

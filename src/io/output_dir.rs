@@ -76,7 +76,10 @@ impl OutputDir {
         }
         let before = list_files(dir).map_err(create)?;
         match Manifest::read(dir) {
-            Some(m) => m.check_kind(dir, kind)?,
+            Some(m) => {
+                m.check_kind(dir, kind)?;
+                refuse_listed_links(dir, &m)?;
+            }
             None if !before.is_empty() => {
                 return Err(OutputError::NotOurs {
                     dir: dir.to_path_buf(),
@@ -138,6 +141,21 @@ impl Drop for OutputDir {
             let _ = change_files(|_| fs::remove_dir_all(&self.dir));
         }
     }
+}
+
+/// Refuse a folder where a file its manifest lists is now a symbolic link
+/// (someone put it there): caught before anything is written.
+fn refuse_listed_links(dir: &Path, m: &Manifest) -> Result<(), OutputError> {
+    for f in &m.files {
+        let p = dir.join(f);
+        if fs::symlink_metadata(&p).is_ok_and(|md| md.file_type().is_symlink()) {
+            return Err(OutputError::LinkInOutputDir {
+                path: p.clone(),
+                link: p,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Refuse `path` when, inside an open output folder, any part of it below

@@ -111,6 +111,16 @@ impl PathPlan {
             self.inputs.iter().map(|p| (real_path(p), p)).collect();
         let input_dirs: Vec<(PathBuf, &PathBuf)> =
             self.input_dirs.iter().map(|p| (real_path(p), p)).collect();
+        // A folder that is a file (or `/dev/null`) is refused first, before
+        // the outputs inside it are looked at.
+        for dir in &self.output_dirs {
+            if dir.exists() && !dir.is_dir() {
+                return Err(OutputError::NotOurs {
+                    dir: dir.clone(),
+                    why: "exists and is not a folder".into(),
+                });
+            }
+        }
         let mut written: Vec<(PathBuf, &PathBuf)> = Vec::new();
         for out in &self.outputs {
             let target = resolve_target(out)?;
@@ -139,12 +149,6 @@ impl PathPlan {
             written.push((real, out));
         }
         for dir in &self.output_dirs {
-            if dir.exists() && !dir.is_dir() {
-                return Err(OutputError::NotOurs {
-                    dir: dir.clone(),
-                    why: "exists and is not a folder".into(),
-                });
-            }
             let real = real_path(dir);
             let held = inputs
                 .iter()

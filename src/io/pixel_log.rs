@@ -85,8 +85,8 @@ impl PixelLogReader<BufReader<BoundedRead<File>>> {
     /// Open a pixel log, check its header, and read the pixel convention
     /// its first line declares (`corner` when none).
     pub fn open(path: &Path) -> Result<Self, CsvError> {
-        let declared = super::grid_csv::read_declared(path)?;
         let mut csv = CsvReader::open_unchecked(path)?;
+        let declared = super::grid_csv::declared_in(&csv)?;
         csv.check_columns(&LOG_COLUMNS, &[SIGMA_COLUMN], false)?;
         let mut r = Self::new(csv);
         r.declared = declared;

@@ -59,6 +59,16 @@ pub struct HashError {
     pub source: std::io::Error,
 }
 
+impl HashError {
+    /// True when the file is missing (or a part of its path is a file): the
+    /// experiment file named it, so the input is at fault (exit 2); any other
+    /// read failure is the system's (exit 1).
+    pub fn is_input_fault(&self) -> bool {
+        use std::io::ErrorKind::{NotADirectory, NotFound};
+        matches!(self.source.kind(), NotFound | NotADirectory)
+    }
+}
+
 /// Every stage's record, by stage name.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
