@@ -103,7 +103,11 @@ fn point_01_force_refuses_calibration_folder() {
     writeln!(f, "# my edits").unwrap();
     let before = snapshot(d.path());
     expect_2(&report_force(&cal), &["calibration export", "not a report"]);
-    assert_eq!(snapshot(d.path()), before, "the calibration folder is untouched");
+    assert_eq!(
+        snapshot(d.path()),
+        before,
+        "the calibration folder is untouched"
+    );
     // A synth scene is refused the same way, and so by the other writers.
     let scene = d.path().join("scene");
     expect_0(&run(&["synth", "--out", &s(&scene)]));
@@ -126,13 +130,20 @@ fn point_01_a_replaced_report_keeps_user_made_folders() {
     fs::create_dir(rep.join("notes")).unwrap();
     fs::write(rep.join("notes/todo.txt"), "check the fall").unwrap();
     expect_0(&report_force(&rep));
-    assert!(rep.join("my-empty/deeper").is_dir(), "an empty folder survives");
+    assert!(
+        rep.join("my-empty/deeper").is_dir(),
+        "an empty folder survives"
+    );
     assert_eq!(
         fs::read_to_string(rep.join("notes/todo.txt")).unwrap(),
         "check the fall"
     );
     assert!(rep.join("index.html").is_file());
-    assert!(part_files(d.path()).is_empty(), "{:?}", part_files(d.path()));
+    assert!(
+        part_files(d.path()).is_empty(),
+        "{:?}",
+        part_files(d.path())
+    );
 }
 
 #[test]
@@ -163,7 +174,10 @@ fn point_01_a_failed_process_rerun_keeps_user_made_folders() {
     let before = snapshot(&out);
     let o = run(&["process", &s(&toml)]);
     expect_2(&o, &["grid1.png"]);
-    assert!(out.join("mine/empty").is_dir(), "the user's folder survives");
+    assert!(
+        out.join("mine/empty").is_dir(),
+        "the user's folder survives"
+    );
     assert_eq!(snapshot(&out), before);
     // A report --force onto the process folder is refused.
     expect_2(&report_force(&out), &["process output folder"]);
@@ -215,7 +229,11 @@ fn point_03_a_link_inside_an_output_folder_is_never_written_through() {
     let before = snapshot(d.path());
     let o = run(&["synth", "--out", &s(&scene), "--seed", "2"]);
     expect_2(&o, &["truth.csv", "symbolic link"]);
-    assert_eq!(snapshot(d.path()), before, "refused before anything is written");
+    assert_eq!(
+        snapshot(d.path()),
+        before,
+        "refused before anything is written"
+    );
     // A linked folder inside is never written through either.
     let elsewhere = d.path().join("elsewhere");
     fs::create_dir(&elsewhere).unwrap();
@@ -267,8 +285,16 @@ fn point_06_ctrl_c_removes_exactly_what_the_run_created() {
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{e}");
     assert!(e.contains("interrupted"), "{e}");
-    assert!(!fresh.exists(), "{:?}", fs::read_dir(&fresh).map(|i| i.count()));
-    assert!(part_files(d.path()).is_empty(), "{:?}", part_files(d.path()));
+    assert!(
+        !fresh.exists(),
+        "{:?}",
+        fs::read_dir(&fresh).map(|i| i.count())
+    );
+    assert!(
+        part_files(d.path()).is_empty(),
+        "{:?}",
+        part_files(d.path())
+    );
     // An earlier scene: the interrupted run's new files go, the earlier
     // ones and the user's own stay.
     let scene = d.path().join("scene");
@@ -281,9 +307,16 @@ fn point_06_ctrl_c_removes_exactly_what_the_run_created() {
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{e}");
     assert!(e.contains("interrupted"), "{e}");
-    assert_eq!(names(&scene), before, "only the run's new files are removed");
+    assert_eq!(
+        names(&scene),
+        before,
+        "only the run's new files are removed"
+    );
     assert!(scene.join("mine").is_dir() && !scene.join("frames1").exists());
-    assert_eq!(fs::read(scene.join(".debristrack-manifest")).unwrap(), manifest);
+    assert_eq!(
+        fs::read(scene.join(".debristrack-manifest")).unwrap(),
+        manifest
+    );
     assert!(part_files(&scene).is_empty(), "{:?}", part_files(&scene));
     // The interrupted folder is not refused afterwards.
     expect_0(&run(&["synth", "--out", &s(&scene)]));
@@ -318,7 +351,10 @@ fn point_10_pipes_are_read_once() {
         fs::read(root().join("samples/hanging/log1.csv")).unwrap(),
     );
     expect_0(&piped);
-    assert!(piped.stdout == from_files.stdout, "a piped log reads the same");
+    assert!(
+        piped.stdout == from_files.stdout,
+        "a piped log reads the same"
+    );
     // A declared convention on a piped log's first line is seen, not lost
     // to a second open.
     let mut centre = b"# pixel convention: opencv\n".to_vec();
@@ -362,7 +398,11 @@ fn point_10_pipes_are_read_once() {
 fn point_11_input_faults_exit_2_and_a_full_help_exits_1() {
     let d = tempfile::tempdir().unwrap();
     if let Ok(full) = fs::OpenOptions::new().write(true).open("/dev/full") {
-        let o = bin().arg("--help").stdout(Stdio::from(full)).output().unwrap();
+        let o = bin()
+            .arg("--help")
+            .stdout(Stdio::from(full))
+            .output()
+            .unwrap();
         assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     }
     let file = d.path().join("a-file");
@@ -403,7 +443,11 @@ fn point_11_input_faults_exit_2_and_a_full_help_exits_1() {
         let l = match line.split_once('=') {
             Some((k, v)) if ["rig", "case", "frames", "grid_image"].contains(&k.trim()) => {
                 let rel = v.split('"').nth(1).unwrap_or("");
-                let rel = if rel == "grid1.png" { "missing.png" } else { rel };
+                let rel = if rel == "grid1.png" {
+                    "missing.png"
+                } else {
+                    rel
+                };
                 format!("{k}= \"{}\"", s(&rendered.join(rel)))
             }
             _ => line.to_string(),

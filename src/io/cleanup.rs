@@ -3,7 +3,8 @@
 //! Every file-system change a run makes to its outputs (a temporary made, a
 //! folder created, a finished file renamed into place) goes through
 //! [`change_files`], which holds one lock for the change and records the
-//! path *before* making it. The SIGINT/SIGTERM handler that
+//! path *before* making it (or, for a name only known once it is made, a
+//! temporary's, in the same lock: the handler sees both or neither). The SIGINT/SIGTERM handler that
 //! [`install_signal_cleanup`] installs (called once by the binary) takes the
 //! same lock, sets [`is_interrupted`], and from then on keeps it: the run
 //! stops at its next change (a safe point, between two whole changes), and
@@ -24,8 +25,9 @@
 //! SIGKILL cannot be caught: a `.debristrack-*.part` left by it is safe to
 //! delete. No thesis equation.
 
+use super::paths::lexical_path;
 use std::io::Write;
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
@@ -143,22 +145,6 @@ pub fn change_files<T>(
     change(&mut Changes { reg: &mut reg })
 }
 
-/// `path` made absolute and `.`/`..` removed, links not followed.
-pub fn lexical_path(path: &Path) -> PathBuf {
-    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
-    let mut out = PathBuf::new();
-    for c in abs.components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir => {
-                out.pop();
-            }
-            other => out.push(other),
-        }
-    }
-    out
-}
-
 /// The innermost open output folder holding `path`.
 fn owner_of(dirs: &[(u64, PathBuf)], path: &Path) -> Option<u64> {
     let path = lexical_path(path);
@@ -228,11 +214,7 @@ pub fn remove_registered() {
 }
 
 fn remove_recorded(reg: &mut Registry) {
-    let all: Vec<(PathBuf, Removal)> = reg
-        .entries
-        .drain(..)
-        .map(|e| (e.path, e.removal))
-        .collect();
+    let all: Vec<(PathBuf, Removal)> = reg.entries.drain(..).map(|e| (e.path, e.removal)).collect();
     remove_paths(all.iter().rev());
 }
 
@@ -298,7 +280,10 @@ mod tests {
             std::fs::write(&g, "y")
         })
         .unwrap();
-        assert_eq!(enclosing_output_dir(&g), Some(lexical_path(dir.path())));
+        assert_eq!(
+            enclosing_output_dir(&g),
+            Some(super::super::paths::lexical_path(dir.path()))
+        );
         open.remove_created();
         assert!(!g.exists() && !sub.exists() && f.exists());
         assert_eq!(enclosing_output_dir(&g), None);

@@ -56,7 +56,8 @@ mod tests {
 
     #[test]
     fn the_first_line_is_kept_across_reads() {
-        let mut r = FirstLine::new(&b"# pixels: centre\r\nframe,u_px\n1,2\n"[..]);
+        let text = b"# pixel convention: opencv\r\nframe,u_px\n1,2\n";
+        let mut r = FirstLine::new(&text[..]);
         let mut buf = [0u8; 5];
         let mut all = Vec::new();
         loop {
@@ -66,7 +67,7 @@ mod tests {
             }
             all.extend_from_slice(&buf[..n]);
         }
-        assert_eq!(r.first_line(), "# pixels: centre");
-        assert_eq!(all.len(), 32);
+        assert_eq!(r.first_line(), "# pixel convention: opencv");
+        assert_eq!(all, text);
     }
 }

@@ -58,7 +58,9 @@ pub fn read_grid_dots(path: &Path) -> Result<Vec<GridDot>, CsvError> {
 
 /// The pixel convention the first line of `r`'s file declares, if any
 /// (read in the same pass as the rows).
-pub fn declared_in<R: std::io::Read>(r: &CsvReader<R>) -> Result<Option<PixelConvention>, CsvError> {
+pub fn declared_in<R: std::io::Read>(
+    r: &CsvReader<R>,
+) -> Result<Option<PixelConvention>, CsvError> {
     match declared_convention(&r.first_line()) {
         None => Ok(None),
         Some(Ok(c)) => Ok(Some(c)),

@@ -22,10 +22,11 @@
 //! The report writer ([`crate::report::write_report`]) uses the same
 //! manifest to decide what `--force` may replace. No thesis equation.
 
-use super::cleanup::{change_files, lexical_path, OpenDir, Registered, Removal};
-use super::manifest::{write_manifest, Manifest, MANIFEST_FILE};
+use super::cleanup::{change_files, OpenDir, Registered, Removal};
 pub use super::manifest::OutputKind;
+use super::manifest::{write_manifest, Manifest, MANIFEST_FILE};
 use super::output::OutputError;
+use super::paths::lexical_path;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -58,9 +59,11 @@ impl OutputDir {
         match fs::symlink_metadata(dir) {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 created = Some(
+                    // Made and recorded under one lock: a signal sees both
+                    // or neither (and no token drops inside the change).
                     change_files(|c| {
-                        let r = c.record_temp(dir, Removal::Tree);
-                        fs::create_dir_all(dir).map(|()| r)
+                        fs::create_dir_all(dir)?;
+                        Ok(c.record_temp(dir, Removal::Tree))
                     })
                     .map_err(create)?,
                 );
@@ -315,7 +318,10 @@ mod tests {
         std::os::unix::fs::symlink(root.path(), dir.join("sub")).unwrap();
         for p in ["truth.csv", "sub/x.csv"] {
             let e = super::super::Output::create(Some(&o.path().join(p))).err();
-            assert!(matches!(e, Some(OutputError::LinkInOutputDir { .. })), "{p}");
+            assert!(
+                matches!(e, Some(OutputError::LinkInOutputDir { .. })),
+                "{p}"
+            );
         }
         assert!(create_dirs(&o.path().join("sub/deeper")).is_err());
         assert_eq!(fs::read_to_string(&victim).unwrap(), "precious");

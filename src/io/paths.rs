@@ -197,6 +197,12 @@ pub fn real_path(path: &Path) -> PathBuf {
     normalise(&absolute)
 }
 
+/// `path` made absolute and `.`/`..` removed, links not followed (how an
+/// output folder's files are told from others, see [`super::cleanup`]).
+pub fn lexical_path(path: &Path) -> PathBuf {
+    normalise(&std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf()))
+}
+
 /// Remove `.` and `..` lexically.
 fn normalise(path: &Path) -> PathBuf {
     let mut out = PathBuf::new();
