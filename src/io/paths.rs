@@ -11,7 +11,8 @@
 //!
 //! Paths are compared after following symbolic links and `.`/`..` parts, so
 //! `./a.csv`, `dir/../a.csv` and a link to `a.csv` are all `a.csv`. An
-//! output that is a special file (`/dev/null`, a FIFO) is written in place
+//! output that is a special file (`/dev/null`, a FIFO) or an open descriptor
+//! (`/dev/stdout`, `/dev/fd/N`) is written in place
 //! (see [`super::output`]) and never destroys anything, so it may repeat or
 //! alias an input. No thesis equation; which files a command reads is the
 //! command's to say.
@@ -110,10 +111,20 @@ impl PathPlan {
             self.inputs.iter().map(|p| (real_path(p), p)).collect();
         let input_dirs: Vec<(PathBuf, &PathBuf)> =
             self.input_dirs.iter().map(|p| (real_path(p), p)).collect();
+        // A folder that is a file (or `/dev/null`) is refused first, before
+        // the outputs inside it are looked at.
+        for dir in &self.output_dirs {
+            if dir.exists() && !dir.is_dir() {
+                return Err(OutputError::NotOurs {
+                    dir: dir.clone(),
+                    why: "exists and is not a folder".into(),
+                });
+            }
+        }
         let mut written: Vec<(PathBuf, &PathBuf)> = Vec::new();
         for out in &self.outputs {
             let target = resolve_target(out)?;
-            if matches!(target, Target::Special(_)) {
+            if matches!(target, Target::Special(_) | Target::Stream(..)) {
                 continue;
             }
             let real = real_path(out);
@@ -138,12 +149,6 @@ impl PathPlan {
             written.push((real, out));
         }
         for dir in &self.output_dirs {
-            if dir.exists() && !dir.is_dir() {
-                return Err(OutputError::NotOurs {
-                    dir: dir.clone(),
-                    why: "exists and is not a folder".into(),
-                });
-            }
             let real = real_path(dir);
             let held = inputs
                 .iter()
@@ -190,6 +195,12 @@ pub fn real_path(path: &Path) -> PathBuf {
         }
     }
     normalise(&absolute)
+}
+
+/// `path` made absolute and `.`/`..` removed, links not followed (how an
+/// output folder's files are told from others, see [`super::cleanup`]).
+pub fn lexical_path(path: &Path) -> PathBuf {
+    normalise(&std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf()))
 }
 
 /// Remove `.` and `..` lexically.
