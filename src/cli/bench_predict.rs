@@ -78,10 +78,8 @@ pub fn run(a: &PredictBenchArgs) -> Result<()> {
             a.noise_mm
         )));
     }
-    if a.starts == 0 || a.steps < 10 || a.truths == 0 {
-        return Err(usage(
-            "--starts, --truths must be at least 1 and --steps at least 10",
-        ));
+    if a.starts == 0 || a.steps < 10 {
+        return Err(usage("--starts must be at least 1 and --steps at least 10"));
     }
     let problem = load_problem(a)?;
     let launches = distinct_launches(read_launches(&a.launches)?);

@@ -444,7 +444,11 @@ mod tests {
         ];
         let w = disagreements(&basins, &launches, &preds);
         assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("apart") && w[0].contains("basins 1 and 2"), "{}", w[0]);
+        assert!(
+            w[0].contains("apart") && w[0].contains("basins 1 and 2"),
+            "{}",
+            w[0]
+        );
         assert!(w[0].contains("basin 2's median 600.000 mm"), "{}", w[0]);
     }
 }
