@@ -142,8 +142,18 @@ input_fault_always!(
     crate::wind::WindError,
     crate::aero::AeroError,
     crate::detect::dots::DetectGridError,
-    crate::process::ExperimentError,
 );
+
+impl InputFault for crate::process::ExperimentError {
+    /// Every fault of the file is the input's; frames that cannot be
+    /// opened are judged by their cause.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::process::ExperimentError::Frames { source, .. } => source.is_input_fault(),
+            _ => true,
+        }
+    }
+}
 
 impl InputFault for crate::interchange::InterchangeError {
     fn is_input_fault(&self) -> bool {
@@ -188,6 +198,7 @@ impl InputFault for crate::sim::SimError {
             E::Config { .. }
             | E::StartBelowFloor { .. }
             | E::TooManySteps { .. }
+            | E::TooManyRows { .. }
             | E::StepLimit { .. }
             | E::TooManyMembers { .. }
             | E::Diverged { .. }
@@ -242,6 +253,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         return Some(v);
     }
     try_types!(
+        crate::process::ExperimentError,
         crate::detect::frames::FramesError,
         crate::io::OutputError,
         crate::sim::SimError,

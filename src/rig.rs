@@ -10,6 +10,7 @@
 
 use crate::value_text::show_value;
 use crate::Vec3;
+use crate::io::toml_error::{exact_three, exact_three_opt};
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -53,12 +54,13 @@ pub struct RigToml {
     /// Grid distance `l`, m.
     pub grid_distance_m: f64,
     /// Camera 1 in the vortex frame, m.
+    #[serde(deserialize_with = "exact_three")]
     pub camera1_in_vortex_m: [f64; 3],
     /// Camera 1 in the rig frame, m (default `[0, 0, 0]`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_three_opt")]
     pub camera1_rig_m: Option<[f64; 3]>,
     /// Camera 2 in the rig frame, m (default `[baseline_m, 0, 0]`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_three_opt")]
     pub camera2_rig_m: Option<[f64; 3]>,
 }
 
@@ -100,6 +102,17 @@ pub enum RigError {
         /// Their distance.
         distance_m: f64,
     },
+}
+
+impl RigError {
+    /// The key whose value is at fault, when one is.
+    pub fn key(&self) -> Option<&'static str> {
+        match self {
+            RigError::NotPositive { key, .. } | RigError::NotFinite { key, .. } => Some(key),
+            RigError::OutOfRange(r) => Some(r.what),
+            RigError::CameraBehindGrid { .. } | RigError::CamerasCoincide { .. } => None,
+        }
+    }
 }
 
 fn check_positive(key: &'static str, value: f64) -> Result<f64, RigError> {

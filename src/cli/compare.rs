@@ -13,6 +13,7 @@ use debristrack::compare::{
     run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, PosteriorRequest, RunExtras,
     StartChoice,
 };
+use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
 use debristrack::sim::SampleMode;
@@ -73,21 +74,33 @@ pub struct Args {
     /// Measured landing time on the experiment's clock, s, when it was
     /// recorded apart from the frames (the study's finals table; default:
     /// the last frame's time).
-    #[arg(long, value_name = "S", value_parser = parse_final)]
+    #[arg(long, value_name = "S", value_parser = parse_final_time)]
     pub final_time: Option<f64>,
     /// Measured landing speed, m/s (default: the speed between the last two
     /// points).
-    #[arg(long, value_name = "M/S", value_parser = parse_final)]
+    #[arg(long, value_name = "M/S", value_parser = parse_final_velocity)]
     pub final_velocity: Option<f64>,
 }
 
-/// A measured final figure: finite and positive.
-fn parse_final(s: &str) -> Result<f64, String> {
+/// A measured final figure: positive and at most `max` `unit`.
+fn parse_final(s: &str, max: f64, unit: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be a positive number, got {v}")),
+        Ok(v) if v > 0.0 && v <= max => Ok(v),
+        Ok(_) => Err(format!(
+            "{s} {unit} is out of range: must be positive and at most {max} {unit}"
+        )),
         Err(_) => Err(format!("not a number: {s:?}")),
     }
+}
+
+/// `--final-time`: up to [`MAX_TIME_S`].
+fn parse_final_time(s: &str) -> Result<f64, String> {
+    parse_final(s, MAX_TIME_S, "s")
+}
+
+/// `--final-velocity`: up to [`MAX_FINAL_VELOCITY_MPS`].
+fn parse_final_velocity(s: &str) -> Result<f64, String> {
+    parse_final(s, MAX_FINAL_VELOCITY_MPS, "m/s")
 }
 
 /// The model flags of one comparison (shared by every experiment of a

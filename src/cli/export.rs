@@ -6,7 +6,9 @@ use super::exit::usage;
 use super::pixel_args::LogConventionArgs;
 use anyhow::Result;
 use clap::{Subcommand, ValueEnum};
-use debristrack::interchange::dltdv8::{read_track_rows, write_xypts, write_xyzpts, HeaderStyle};
+use debristrack::interchange::dltdv8::{
+    read_track_rows, write_xypts, write_xyzpts, xypts_rows, HeaderStyle, DEFAULT_MAX_FRAMES,
+};
 use debristrack::io::pixel_convention::PixelConvention;
 use debristrack::io::{Output, OutputDir, PathPlan, PixelLogReader, PixelObs};
 use std::path::{Path, PathBuf};
@@ -63,6 +65,11 @@ pub struct Dltdv8Args {
     pub header_style: StyleArg,
     #[command(flatten)]
     pub pixels: LogConventionArgs,
+    /// Most frames written: DLTdv8 has a row per frame from 1 to the last,
+    /// so a frame number above this is refused (exit 2) before anything is
+    /// written.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FRAMES)]
+    pub max_frames: usize,
     /// Folder to write into: new, empty, or written earlier by debristrack.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -109,15 +116,20 @@ fn export_dltdv8(a: &Dltdv8Args) -> Result<()> {
         plan.write(Some(&xy));
     }
     plan.check()?;
-    let rows = a.track.as_deref().map(read_track_rows).transpose()?;
-    let pixel_logs = match logs {
-        Some((p1, p2)) => Some((
-            [p1, p2],
-            [
+    let rows = a
+        .track
+        .as_deref()
+        .map(|t| read_track_rows(t, a.max_frames))
+        .transpose()?;
+    let pixel_rows = match logs {
+        Some((p1, p2)) => {
+            let obs = [
                 read_log(p1, a.pixels.pixel_convention)?,
                 read_log(p2, a.pixels.pixel_convention)?,
-            ],
-        )),
+            ];
+            let logs = [(p1.as_path(), &obs[0][..]), (p2.as_path(), &obs[1][..])];
+            Some(xypts_rows(logs, PixelConvention::Corner, a.max_frames)?)
+        }
         None => None,
     };
     let guard = OutputDir::open(&a.out)?;
@@ -134,19 +146,13 @@ fn export_dltdv8(a: &Dltdv8Args) -> Result<()> {
             res.display()
         )?;
     }
-    if let Some((paths, obs)) = &pixel_logs {
+    if let Some(xy_rows) = &pixel_rows {
         let style = match a.header_style {
             StyleArg::Xy => HeaderStyle::Xy,
             StyleArg::Uv => HeaderStyle::Uv,
         };
         let mut o = Output::create(Some(&xy))?;
-        write_xypts(
-            o.writer(),
-            &a.name,
-            style,
-            [(paths[0].as_path(), &obs[0]), (paths[1].as_path(), &obs[1])],
-            PixelConvention::Corner,
-        )?;
+        write_xypts(o.writer(), &a.name, style, xy_rows)?;
         o.finish()?;
         outln!(
             "pixel logs ({} pixels) -> {}",

@@ -163,6 +163,17 @@ pub fn build_problem(a: &Args, items: Vec<Item>, predict: &[Item]) -> Result<Pro
     } else {
         a.free.iter().map(|s| s.trim().to_string()).collect()
     };
+    if let Some((i, dup)) = names
+        .iter()
+        .enumerate()
+        .find(|(i, n)| names[..*i].contains(n))
+    {
+        return Err(usage(format!(
+            "--free names `{dup}` twice (entries {} and {}): free each parameter once",
+            names.iter().position(|n| n == dup).map_or(0, |k| k + 1),
+            i + 1
+        )));
+    }
     let bounds = a
         .bound
         .iter()

@@ -248,10 +248,7 @@ pub fn run(a: Args) -> Result<()> {
     let t0 = Instant::now();
     let exp = read_experiment(path)?;
     let out = a.out.clone().unwrap_or_else(|| exp.output.clone());
-    let sources = [
-        FrameSource::open(&exp.cameras[0].frames, exp.cameras[0].first_frame)?,
-        FrameSource::open(&exp.cameras[1].frames, exp.cameras[1].first_frame)?,
-    ];
+    let sources = [exp.cameras[0].open_frames()?, exp.cameras[1].open_frames()?];
     plan_inputs(&exp, &sources, &out)?;
     // The rig and the case are checked before any stage runs.
     debristrack::io::read_rig(&exp.rig)?;
@@ -275,6 +272,12 @@ pub fn run(a: Args) -> Result<()> {
         exp.path.display(),
         out.display()
     )?;
+    if let Some(abs) = exp.outside_folder(&out) {
+        outln!(
+            "  output is outside the experiment file's folder: {}",
+            abs.display()
+        )?;
+    }
     for l in &st.lines {
         outln!("{}", describe_stage(l))?;
     }

@@ -12,7 +12,10 @@ use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::io::{write_track_header, write_track_row, Output, PathPlan, TrackRow};
-use debristrack::sim::{check_ensemble_size, EnsembleSummary, RunConfig, SampleMode};
+use debristrack::sim::{
+    check_ensemble_size, check_output_rows, EnsembleSummary, RunConfig, SampleMode,
+    DEFAULT_MAX_ROWS,
+};
 use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -43,6 +46,10 @@ pub struct Args {
     /// Output sample rate, Hz (default: every integrator step; 30 for ensembles).
     #[arg(long, value_name = "HZ")]
     pub sample_rate: Option<f64>,
+    /// Most output rows: sample rate x --t-max rows over this are refused
+    /// (exit 2) before the run starts.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_ROWS)]
+    pub max_rows: u64,
     /// Output CSV (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
@@ -124,6 +131,11 @@ pub fn run(a: Args) -> Result<()> {
         (None, None) => SampleMode::EveryStep,
     };
     let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample, &vortex)?;
+    let hz = match sample {
+        SampleMode::Rate(hz) => hz,
+        SampleMode::EveryStep => 30.0,
+    };
+    check_output_rows(model.run.sample_rows(hz), a.max_rows)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
     let plan = match a.flight.predictive.predictive {
         Some(_) => plan_from_args(&a.flight.predictive, &vortex)?,
@@ -145,10 +157,6 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     let mut out = Output::create(a.output.as_deref())?;
-    let hz = match sample {
-        SampleMode::Rate(hz) => hz,
-        SampleMode::EveryStep => 30.0,
-    };
     let times: Vec<f64> = (0..)
         .map(|k| k as f64 / hz)
         .take_while(|t| *t <= model.run.t_max_s + 1e-12)

@@ -13,7 +13,9 @@
 //! sigma is refused at its line and column. What the sigmas mean for the
 //! comparison is the caller's ([`super::table`]).
 
+use super::columns::{check_experiment_columns, Layout, POSITION_COLUMNS};
 use super::CompareError;
+use crate::io::track_csv::check_track_value;
 use crate::io::{CsvError, CsvReader};
 use crate::Vec3;
 use std::path::{Path, PathBuf};
@@ -26,6 +28,12 @@ pub const MIN_POINTS: usize = 2;
 pub const MIN_RADIAL_LOCATION_M: f64 = 0.5 * crate::object::MIN_SIZE_M;
 /// Largest experimental radial location, m (100 m, as the largest start).
 pub const MAX_RADIAL_LOCATION_M: f64 = crate::object::MAX_START_M;
+/// Largest magnitude of an experiment's time, s: the longest simulated
+/// flight ([`crate::sim::config::MAX_T_MAX_S`]), far beyond a laboratory trial.
+pub const MAX_TIME_S: f64 = crate::sim::config::MAX_T_MAX_S;
+/// Largest measured final velocity (`--final-velocity`), m/s: the
+/// simulator's own speed limit ([`crate::sim::MAX_SPEED_MPS`]).
+pub const MAX_FINAL_VELOCITY_MPS: f64 = crate::sim::MAX_SPEED_MPS;
 /// Columns of the radial location's standard uncertainty with their scale
 /// to metres, in order of preference.
 pub const SIGMA_RADIAL_COLUMNS: [(&str, f64); 2] = [
@@ -136,29 +144,25 @@ pub fn read_experiment_bytes(path: &Path) -> Result<Vec<u8>, CompareError> {
 /// An experiment from the bytes of the file `path` (named in errors).
 pub fn parse_experiment(path: &Path, bytes: &[u8]) -> Result<Experiment, CompareError> {
     let probe = CsvReader::from_reader(path, bytes, &["time_s"], true)?;
+    let layout = check_experiment_columns(path, probe.header_line(), probe.names())?;
     let has = |c: &str| probe.column(c).is_some();
-    let track = has("x_m") && has("y_m") && has("z_m");
-    let radial_col = ["radial_location_m", "experimental_radial_location_m"]
-        .into_iter()
-        .find(|c| has(c));
+    let track = layout == Layout::Track;
     let thesis_col = has("thesis_numerical_radial_location_m");
     let sigma_radial_col = SIGMA_RADIAL_COLUMNS.into_iter().find(|(c, _)| has(c));
     let sigma_xyz_cols = track && SIGMA_XYZ_COLUMNS.iter().all(|c| has(c));
     drop(probe);
     let mut required: Vec<&str> = vec!["time_s"];
-    if track {
-        required.extend(["x_m", "y_m", "z_m"]);
-    } else if let Some(c) = radial_col {
-        required.push(c);
-    } else {
-        return Err(CompareError::Shape {
-            path: path.to_path_buf(),
-            why: "neither a track (x_m, y_m, z_m) nor a series (radial_location_m or experimental_radial_location_m)".into(),
-        });
+    match layout {
+        Layout::Track => required.extend(POSITION_COLUMNS),
+        Layout::Series(c) => required.push(c),
     }
     let mut r = CsvReader::from_reader(path, bytes, &required, true)?;
     let idx: Vec<usize> = required.iter().map(|c| r.column(c).unwrap_or(0)).collect();
     let ti = r.column("thesis_numerical_radial_location_m");
+    let valued: Vec<(usize, &str)> = ["outside_grid", "pairing"]
+        .into_iter()
+        .filter_map(|c| r.column(c).map(|i| (i, c)))
+        .collect();
     let sri = sigma_radial_col.and_then(|(c, scale)| r.column(c).map(|i| (i, scale)));
     let sxi: Option<Vec<usize>> = sigma_xyz_cols.then(|| {
         SIGMA_XYZ_COLUMNS
@@ -184,6 +188,27 @@ pub fn parse_experiment(path: &Path, bytes: &[u8]) -> Result<Experiment, Compare
         let row = &r;
         let row_line = row.line();
         let t = row.f64(idx[0])?;
+        if t.abs() > MAX_TIME_S {
+            return Err(CompareError::Range {
+                path: path.to_path_buf(),
+                line: row_line,
+                unit: "s",
+                what: "time_s",
+                value: t,
+                min: -MAX_TIME_S,
+                max: MAX_TIME_S,
+            });
+        }
+        for &(i, name) in &valued {
+            check_track_value(name, row.field(i)).map_err(|expected| CompareError::Value {
+                path: path.to_path_buf(),
+                line: row_line,
+                column: i + 1,
+                name: name.to_string(),
+                text: row.field(i).to_string(),
+                expected,
+            })?;
+        }
         if let Some((prev, line)) = last {
             if t <= prev {
                 return Err(CompareError::Times {
@@ -208,6 +233,7 @@ pub fn parse_experiment(path: &Path, bytes: &[u8]) -> Result<Experiment, Compare
             return Err(CompareError::Range {
                 path: path.to_path_buf(),
                 line: row_line,
+                unit: "m",
                 what,
                 value: radial,
                 min: MIN_RADIAL_LOCATION_M,

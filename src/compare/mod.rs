@@ -14,6 +14,7 @@
 //! flying is [`crate::flight`]; rendering is the caller's.
 
 use crate::value_text::show_value;
+pub mod columns;
 pub mod experiment;
 pub mod format;
 pub mod role;
@@ -42,6 +43,37 @@ pub enum CompareError {
     /// A malformed file.
     #[error(transparent)]
     Csv(#[from] CsvError),
+    /// A header column that no experiment file has, or one that
+    /// contradicts another (both radial columns).
+    #[error("{path}:{line}:{column}: column `{name}`: {why}")]
+    Column {
+        /// File.
+        path: PathBuf,
+        /// 1-based line of the header.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column name.
+        name: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// A value a track column cannot hold (`outside_grid`, `pairing`).
+    #[error("{path}:{line}:{column}: column `{name}` = {text:?} is not one of {expected}")]
+    Value {
+        /// File.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The column name.
+        name: String,
+        /// The text found.
+        text: String,
+        /// The values accepted.
+        expected: &'static str,
+    },
     /// Neither a track nor a series.
     #[error("{path}: {why}")]
     Shape {
@@ -76,12 +108,14 @@ pub enum CompareError {
         points: usize,
     },
     /// A value outside its physical range.
-    #[error("{path}:{line}: {what} = {} m is out of range: must be in [{}, {}] m", show_value(*value), show_value(*min), show_value(*max))]
+    #[error("{path}:{line}: {what} = {} {unit} is out of range: must be in [{}, {}] {unit}", show_value(*value), show_value(*min), show_value(*max))]
     Range {
         /// File.
         path: PathBuf,
         /// 1-based line.
         line: usize,
+        /// Unit of the value and the range.
+        unit: &'static str,
         /// Which value.
         what: &'static str,
         /// Its value.

@@ -77,60 +77,86 @@ pub fn read_xypts(
     Ok(t)
 }
 
-/// A pixel log's rows as DLTdv8 rows: frame `f` (from 1) at index `f - 1`.
-fn rows_by_frame(
-    log: &[PixelObs],
-    log_path: &Path,
-    last: usize,
+/// Default most frames a DLTdv8 file is written with (`--max-frames`):
+/// DLTdv8 has a row for every frame from 1 to the last, so one late frame
+/// number makes a file of that many rows. A million rows (about 40 MB;
+/// 9 minutes at 1,000 fps) is far beyond a laboratory trial.
+pub const DEFAULT_MAX_FRAMES: usize = 1_000_000;
+
+/// Frame `frame` (line `line` of `path`) as a DLTdv8 row index: refused
+/// below 1 and above `max_frames`, before any row is allocated or written.
+fn check_frame(
+    path: &Path,
+    line: usize,
+    frame: i64,
+    max_frames: usize,
+) -> Result<usize, InterchangeError> {
+    let unwritable = |why: String| InterchangeError::Unwritable {
+        path: path.into(),
+        line,
+        why,
+    };
+    let k = usize::try_from(frame)
+        .ok()
+        .filter(|&k| k >= 1)
+        .ok_or_else(|| unwritable(format!("frame {frame}: DLTdv8's frames start at 1 (renumber the file)")))?;
+    if k > max_frames {
+        return Err(unwritable(format!(
+            "frame {frame} would make {frame} DLTdv8 rows (a row per frame from 1), more than the limit max_frames = {max_frames} (raise it with --max-frames, or renumber the frames)"
+        )));
+    }
+    Ok(k - 1)
+}
+
+/// Two pixel logs as DLTdv8 rows, checked and converted, ready to write.
+#[derive(Debug, Clone, PartialEq)]
+pub struct XyRows {
+    /// Per frame from 1: camera 1's and camera 2's point (`NaN` where none),
+    /// in MATLAB pixels.
+    pub rows: Vec<[f64; 4]>,
+}
+
+/// The two cameras' pixel logs (in convention `from`) as DLTdv8 rows: a
+/// row per frame from 1 to the last frame of either log. Every frame is
+/// checked ([`check_frame`], at most `max_frames`) before a row is made.
+pub fn xypts_rows(
+    logs: [(&Path, &[PixelObs]); 2],
     from: PixelConvention,
-) -> Result<Vec<[f64; 2]>, InterchangeError> {
-    let mut rows = vec![[f64::NAN; 2]; last];
-    for o in log {
-        let i = usize::try_from(o.frame - 1).map_err(|_| InterchangeError::Unwritable {
-            path: log_path.into(),
-            line: o.line,
-            why: format!(
-                "frame {}: DLTdv8's frames start at 1 (renumber the log)",
-                o.frame
-            ),
-        })?;
-        if let Some(r) = rows.get_mut(i) {
-            *r = from.convert([o.u_px, o.v_px], PixelConvention::Matlab);
+    max_frames: usize,
+) -> Result<XyRows, InterchangeError> {
+    let mut last = 0;
+    for (path, log) in logs {
+        for o in log {
+            last = last.max(check_frame(path, o.line, o.frame, max_frames)? + 1);
         }
     }
-    Ok(rows)
+    let mut rows = vec![[f64::NAN; 4]; last];
+    for (c, (path, log)) in logs.into_iter().enumerate() {
+        for o in log {
+            let i = check_frame(path, o.line, o.frame, max_frames)?;
+            let p = from.convert([o.u_px, o.v_px], PixelConvention::Matlab);
+            if let Some(r) = rows.get_mut(i) {
+                r[2 * c] = p[0];
+                r[2 * c + 1] = p[1];
+            }
+        }
+    }
+    Ok(XyRows { rows })
 }
 
-/// The last frame of a log, if it has rows.
-fn last_frame(log: &[PixelObs]) -> usize {
-    log.iter()
-        .map(|o| usize::try_from(o.frame).unwrap_or(0))
-        .max()
-        .unwrap_or(0)
-}
-
-/// Write an `xypts.csv` of track `name` from the two cameras' pixel logs
-/// (in convention `from`): a row per frame from 1 to the last frame of
-/// either log, `NaN` where a camera has no point.
+/// Write an `xypts.csv` of track `name` from rows made by [`xypts_rows`].
 pub fn write_xypts(
     w: &mut dyn Write,
     name: &str,
     style: HeaderStyle,
-    logs: [(&Path, &[PixelObs]); 2],
-    from: PixelConvention,
+    rows: &XyRows,
 ) -> Result<(), InterchangeError> {
-    let last = last_frame(logs[0].1).max(last_frame(logs[1].1));
-    let a = rows_by_frame(logs[0].1, logs[0].0, last, from)?;
-    let b = rows_by_frame(logs[1].1, logs[1].0, last, from)?;
     let [x, y] = style.axes();
     let columns: Vec<String> = (1..=2)
         .flat_map(|c| [format!("{name}_cam{c}_{x}"), format!("{name}_cam{c}_{y}")])
         .collect();
     let cols: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let rows = a
-        .iter()
-        .zip(&b)
-        .map(|(p, q)| [p[0], p[1], q[0], q[1]].map(Fixed::<DECIMALS>));
+    let rows = rows.rows.iter().map(|r| r.map(Fixed::<DECIMALS>));
     write_rows(w, &cols, rows).map_err(InterchangeError::Write)
 }
 
@@ -146,8 +172,9 @@ pub struct XyzRow {
 }
 
 /// The rows of a track CSV (`frame`, `x_m`, `y_m`, `z_m`, and `miss_mm`
-/// when present) as DLTdv8 rows: every row needs a frame of at least 1.
-pub fn read_track_rows(path: &Path) -> Result<Vec<XyzRow>, InterchangeError> {
+/// when present) as DLTdv8 rows: every row needs a frame from 1 to
+/// `max_frames` ([`check_frame`]).
+pub fn read_track_rows(path: &Path, max_frames: usize) -> Result<Vec<XyzRow>, InterchangeError> {
     let mut csv = CsvReader::open(path, &["frame", "x_m", "y_m", "z_m"], true)?;
     let idx = |n: &str| csv.column(n).unwrap_or(0);
     let (f, x, y, z) = (idx("frame"), idx("x_m"), idx("y_m"), idx("z_m"));
@@ -155,20 +182,19 @@ pub fn read_track_rows(path: &Path) -> Result<Vec<XyzRow>, InterchangeError> {
     let mut out = Vec::new();
     while csv.next_record()? {
         csv.check_field_count()?;
-        let frame = csv
-            .field(f)
-            .parse::<usize>()
-            .ok()
-            .filter(|&k| k >= 1)
-            .ok_or_else(|| InterchangeError::Unwritable {
+        let text = csv.field(f);
+        let frame = text
+            .parse::<i64>()
+            .map_err(|_| InterchangeError::Unwritable {
                 path: path.into(),
                 line: csv.line(),
                 why: format!(
-                    "column {} `frame` = {:?}: DLTdv8 rows are frames from 1",
-                    f + 1,
-                    csv.field(f)
+                    "column {} `frame` = {text:?}: DLTdv8 rows are frames from 1",
+                    f + 1
                 ),
-            })?;
+            })
+            .and_then(|k| check_frame(path, csv.line(), k, max_frames))?
+            + 1;
         let miss_m = match miss {
             Some(i) => csv.opt_f64(i)?.map_or(f64::NAN, |mm| mm / 1000.0),
             None => f64::NAN,
@@ -182,8 +208,9 @@ pub fn read_track_rows(path: &Path) -> Result<Vec<XyzRow>, InterchangeError> {
     Ok(out)
 }
 
-/// Write `xyzpts.csv` and `xyzres.csv` of track `name`: a row per frame
-/// from 1 to the last, `NaN` where the track has none.
+/// Write `xyzpts.csv` and `xyzres.csv` of track `name` from rows made by
+/// [`read_track_rows`] (frames checked there): a row per frame from 1 to
+/// the last, `NaN` where the track has none.
 pub fn write_xyzpts(
     xyz: &mut dyn Write,
     res: &mut dyn Write,
@@ -194,8 +221,10 @@ pub fn write_xyzpts(
     let mut pts = vec![[f64::NAN; 3]; last];
     let mut miss = vec![f64::NAN; last];
     for r in rows {
-        pts[r.frame - 1] = r.xyz_m;
-        miss[r.frame - 1] = r.miss_m;
+        if let Some(i) = r.frame.checked_sub(1) {
+            pts[i] = r.xyz_m;
+            miss[i] = r.miss_m;
+        }
     }
     let cols = [
         format!("{name}_X"),

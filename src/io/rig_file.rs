@@ -4,7 +4,9 @@
 pub use super::toml_error::line_col;
 use super::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
 use crate::rig::{Rig, RigError, RigToml};
-use std::path::{Path, PathBuf};
+use crate::error::Location;
+use std::collections::BTreeMap;
+use std::path::Path;
 use thiserror::Error;
 
 /// A rig file that cannot be used.
@@ -13,11 +15,12 @@ pub enum RigFileError {
     /// The file cannot be read, or its TOML does not deserialise.
     #[error(transparent)]
     File(#[from] TomlFileError),
-    /// A value out of range.
-    #[error("{path}")]
+    /// A value out of range, located at its key's value (or the file, for a
+    /// fault of two keys together).
+    #[error("{at}")]
     Invalid {
-        /// File.
-        path: PathBuf,
+        /// File, line and column.
+        at: Location,
         /// What is wrong.
         source: RigError,
     },
@@ -41,9 +44,24 @@ pub fn read_rig_source(source: &super::CalibrationSource) -> Result<Rig, RigFile
 pub fn parse_rig(path: &Path, text: &str) -> Result<Rig, RigFileError> {
     let t: RigToml = parse_toml_file(path, text)?;
     Rig::from_toml(&t).map_err(|source| RigFileError::Invalid {
-        path: path.to_path_buf(),
+        at: source
+            .key()
+            .map_or_else(|| Location::file(path), |k| locate_key(path, text, k)),
         source,
     })
+}
+
+/// Where the value of top-level `key` sits in TOML `text` (the file alone
+/// when it cannot be found).
+pub fn locate_key(path: &Path, text: &str, key: &str) -> Location {
+    let spans: Option<BTreeMap<String, toml::Spanned<toml::Value>>> = toml::from_str(text).ok();
+    match spans.as_ref().and_then(|m| m.get(key)) {
+        Some(v) => {
+            let (line, column) = line_col(text, v.span().start);
+            Location::new(path, line, column)
+        }
+        None => Location::file(path),
+    }
 }
 
 #[cfg(test)]
@@ -65,9 +83,11 @@ mod tests {
             .to_string()
             .contains("grid_distance_m"));
         let negative = good.replace("1.5", "-1.5");
-        assert!(matches!(
-            parse_rig(p, &negative),
-            Err(RigFileError::Invalid { .. })
-        ));
+        let e = parse_rig(p, &negative).unwrap_err();
+        assert!(matches!(e, RigFileError::Invalid { .. }));
+        assert!(e.to_string().starts_with("rig.toml:2:14"), "{e}");
+        let extra = good.replace("0.14]", "0.14, 9]");
+        let e = parse_rig(p, &extra).unwrap_err().to_string();
+        assert!(e.contains("rig.toml:4:"), "{e}");
     }
 }

@@ -87,6 +87,42 @@ pub fn line_col(text: &str, at: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// Deserialise exactly `N` numbers: serde's fixed arrays take the first
+/// `N` elements of a longer TOML array and drop the rest, so a vector key
+/// with an extra element would be read without a word.
+pub fn exact_numbers<'de, D: serde::Deserializer<'de>, const N: usize>(
+    d: D,
+) -> Result<[f64; N], D::Error> {
+    use serde::de::Error;
+    let v: Vec<f64> = serde::Deserialize::deserialize(d)?;
+    <[f64; N]>::try_from(v.as_slice())
+        .map_err(|_| D::Error::invalid_length(v.len(), &format!("exactly {N} numbers").as_str()))
+}
+
+/// [`exact_numbers`] of three (a position `[x, y, z]`).
+pub fn exact_three<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    exact_numbers(d)
+}
+
+/// [`exact_numbers`] of two (a plan-view vector `[x, y]`).
+pub fn exact_two<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    exact_numbers(d)
+}
+
+/// [`exact_numbers`] of four, of an optional key (with `#[serde(default)]`).
+pub fn exact_four_opt<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<[f64; 4]>, D::Error> {
+    exact_numbers(d).map(Some)
+}
+
+/// [`exact_three`] of an optional key (with `#[serde(default)]`).
+pub fn exact_three_opt<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<[f64; 3]>, D::Error> {
+    exact_numbers(d).map(Some)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -53,6 +53,29 @@ pub const STEREO_COLUMNS: [&str; 10] = [
     "sigma_radial_location_mm",
 ];
 
+/// The `outside_grid` values the writer writes.
+pub const OUTSIDE_GRID_VALUES: [&str; 2] = ["true", "false"];
+
+/// Whether `name` is a column of the track format ([`TRACK_COLUMNS`],
+/// [`STEREO_COLUMNS`]).
+pub fn is_track_column(name: &str) -> bool {
+    TRACK_COLUMNS.contains(&name) || STEREO_COLUMNS.contains(&name)
+}
+
+/// Check `text` in track column `name` against the values the writer
+/// writes there (`outside_grid`: true or false; `pairing`: a
+/// [`PairKind`] name); `Err` gives the values accepted. Other columns
+/// are numbers, checked where they are read.
+pub fn check_track_value(name: &str, text: &str) -> Result<(), &'static str> {
+    match name {
+        "outside_grid" if !OUTSIDE_GRID_VALUES.contains(&text) => Err("true, false"),
+        "pairing" if !PairKind::ALL.iter().any(|k| k.name() == text) => {
+            Err("exact, cubic, quadratic")
+        }
+        _ => Ok(()),
+    }
+}
+
 /// How a row's camera-2 pixel was found (the `pairing` column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PairKind {

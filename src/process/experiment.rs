@@ -9,6 +9,7 @@
 //! the caller's parsers (the command line's `U,V=D,H` and `X,Y,W,H` forms).
 //! No thesis equation.
 
+use crate::detect::frames::{FrameSource, FramesError};
 use crate::error::Location;
 use crate::io::toml_error::{line_col, parse_toml_file, read_toml_text, TomlFileError};
 use serde::Deserialize;
@@ -50,6 +51,28 @@ pub enum ExperimentError {
         at: Box<Location>,
         /// The value.
         value: String,
+    },
+    /// A camera's frames that cannot be opened (a missing folder, a video
+    /// ffmpeg cannot read).
+    #[error("{at}: [{camera}] frames")]
+    Frames {
+        /// Where `frames` sits.
+        at: Box<Location>,
+        /// `camera1` or `camera2`.
+        camera: &'static str,
+        /// Why they cannot be opened.
+        #[source]
+        source: Box<FramesError>,
+    },
+    /// `first_frame` on a folder of frames (numbered by their file names).
+    #[error("{at}: [{camera}] first_frame is for a video; the frames of folder {} are numbered by their file names", folder.display())]
+    FirstFrame {
+        /// Where `first_frame` sits.
+        at: Box<Location>,
+        /// `camera1` or `camera2`.
+        camera: &'static str,
+        /// The folder.
+        folder: PathBuf,
     },
     /// An exposure outside `(0, 1]` of a frame.
     #[error("{at}: [track] exposure = {}: must be the exposure's share of a frame, in (0, 1]", crate::value_text::show_value(*value))]
@@ -121,8 +144,12 @@ pub struct Camera {
     pub grid: GridSource,
     /// A folder of frames or a video file.
     pub frames: PathBuf,
+    /// Where `frames` sits in the file.
+    pub frames_at: Location,
     /// Frame number of a video's first frame (0 unless given).
     pub first_frame: i64,
+    /// Where `first_frame` sits, when given.
+    pub first_frame_at: Option<Location>,
     /// The sync light's region `X,Y,W,H` as written.
     pub sync_roi: Located,
     /// The object's search region `X,Y,W,H`, when given.
@@ -169,8 +196,8 @@ struct CameraToml {
     grid_image: Option<PathBuf>,
     grid_csv: Option<PathBuf>,
     anchor: Option<Spanned<String>>,
-    frames: PathBuf,
-    first_frame: Option<i64>,
+    frames: Spanned<PathBuf>,
+    first_frame: Option<Spanned<i64>>,
     sync_roi: Spanned<String>,
     object_roi: Option<Spanned<String>>,
 }
@@ -181,6 +208,56 @@ struct TrackToml {
     stride: Option<Spanned<u32>>,
     exposure: Option<Spanned<f64>>,
     sync: Option<Spanned<String>>,
+}
+
+impl Camera {
+    /// Open the camera's frames, a fault located at its `frames` (or
+    /// `first_frame`, which a folder refuses) in the experiment file.
+    pub fn open_frames(&self) -> Result<FrameSource, ExperimentError> {
+        let source =
+            FrameSource::open(&self.frames, self.first_frame).map_err(|e| ExperimentError::Frames {
+                at: Box::new(self.frames_at.clone()),
+                camera: self.name,
+                source: Box::new(e),
+            })?;
+        if let (Some(at), false) = (&self.first_frame_at, source.is_video()) {
+            return Err(ExperimentError::FirstFrame {
+                at: Box::new(at.clone()),
+                camera: self.name,
+                folder: self.frames.clone(),
+            });
+        }
+        Ok(source)
+    }
+}
+
+impl Experiment {
+    /// Where `output` (the output folder, relative paths taken from the
+    /// current folder) lies, when outside the experiment file's folder:
+    /// its absolute path with `.` and `..` resolved.
+    pub fn outside_folder(&self, output: &Path) -> Option<PathBuf> {
+        let base = self.path.parent().unwrap_or(Path::new(""));
+        let (out, base) = (resolve_lexically(output), resolve_lexically(base));
+        (!out.starts_with(&base)).then_some(out)
+    }
+}
+
+/// `path` made absolute against the current folder, `.` and `..` resolved
+/// by name (no link followed).
+fn resolve_lexically(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut out = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Reads and checks the experiment file at `path`.
@@ -232,8 +309,10 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
         Ok(Camera {
             name,
             grid,
-            frames: base.join(&v.frames),
-            first_frame: v.first_frame.unwrap_or(0),
+            frames: base.join(v.frames.get_ref()),
+            frames_at: at(v.frames.span()),
+            first_frame: v.first_frame.as_ref().map_or(0, |f| *f.get_ref()),
+            first_frame_at: v.first_frame.as_ref().map(|f| at(f.span())),
             sync_roi: located(&v.sync_roi),
             object_roi: v.object_roi.as_ref().map(located),
         })

@@ -16,6 +16,12 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
 /// every-step output is about 150 MB; a finer run needs a higher limit.
 pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
 
+/// Default most output rows of a run sampled at a rate (`--max-rows`):
+/// `floor(rate x t_max) + 1` rows are refused above it before the run
+/// starts. A million rows, like [`DEFAULT_MAX_STEPS`], is about 150 MB of
+/// CSV: 33 s at 30 kHz.
+pub const DEFAULT_MAX_ROWS: u64 = 1_000_000;
+
 /// Which samples a run hands to its sink.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SampleMode {
@@ -85,6 +91,12 @@ impl RunConfig {
         Ok(())
     }
 
+    /// The rows a run sampled at `hz` for `t_max_s` writes at most: the
+    /// samples `k / hz` up to `t_max_s`, and the impact sample.
+    pub fn sample_rows(&self, hz: f64) -> f64 {
+        (hz * self.t_max_s).floor() + 2.0
+    }
+
     /// The fewest steps the run can take: `t_max_s / dt` for a fixed step,
     /// `t_max_s / dt_max` for the adaptive integrator (rounded up).
     pub fn min_steps(&self) -> f64 {
@@ -94,4 +106,13 @@ impl RunConfig {
         };
         (self.t_max_s / dt).ceil()
     }
+}
+
+/// Refuse an output of `rows` rows (from [`RunConfig::sample_rows`]) over
+/// `max_rows`, before the run starts.
+pub fn check_output_rows(rows: f64, max_rows: u64) -> Result<(), SimError> {
+    if rows > max_rows as f64 {
+        return Err(SimError::TooManyRows { rows, max_rows });
+    }
+    Ok(())
 }

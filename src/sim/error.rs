@@ -22,6 +22,14 @@ pub enum SimError {
         /// The limit.
         max_steps: u64,
     },
+    /// A sampled output larger than allowed: sample rate x t_max rows.
+    #[error("sample rate x t_max makes {rows} output rows, more than the limit max_rows = {max_rows} (raise it with --max-rows, or use a lower --sample-rate or a shorter --t-max)")]
+    TooManyRows {
+        /// Rows the output would have.
+        rows: f64,
+        /// The limit.
+        max_rows: u64,
+    },
     /// A run that reached its step limit before its end (adaptive steps
     /// shrank, or were rejected, far more than expected).
     #[error("the run took {max_steps} integrator steps (the limit max_steps, raise it with --max-steps) and reached only t = {t_s} s (stiff or discontinuous force model?)")]

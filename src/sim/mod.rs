@@ -40,7 +40,7 @@ pub mod turbulence;
 #[cfg(test)]
 mod tests;
 
-pub use config::{RunConfig, SampleMode, DEFAULT_MAX_STEPS};
+pub use config::{check_output_rows, RunConfig, SampleMode, DEFAULT_MAX_ROWS, DEFAULT_MAX_STEPS};
 pub use dynamics::{Accel, Dynamics};
 pub use ensemble::{
     check_ensemble_size, member_seed, run_ensemble, run_ensemble_with, EnsembleOptions,

@@ -98,6 +98,11 @@ pub struct SceneSpec {
 /// Largest |camera-2 offset| a scene accepts, frames.
 pub const MAX_CAMERA2_OFFSET_FRAMES: f64 = 1.0;
 
+/// Most frames a camera of a scene has (path duration x the rig's frame
+/// rate): a hundred thousand, an hour of the study's 30 Hz, where each
+/// frame is a row of every log, and a rendered image with --render.
+pub const MAX_SCENE_FRAMES: f64 = 1e5;
+
 impl Default for SceneSpec {
     fn default() -> Self {
         SceneSpec {
@@ -167,6 +172,48 @@ pub enum SynthError {
     /// The object never appears in both cameras.
     #[error("the object is never in view of both cameras")]
     NeverSeen,
+    /// A scene of more frames than [`MAX_SCENE_FRAMES`].
+    #[error("the path lasts {duration_s} s: at the rig's {fps} Hz that is {frames} frames a camera, more than the limit {MAX_SCENE_FRAMES} (MAX_SCENE_FRAMES); lower frame_rate_hz")]
+    TooManyFrames {
+        /// The path's duration, s.
+        duration_s: f64,
+        /// The rig's frame rate, Hz.
+        fps: f64,
+        /// Frames the scene would have.
+        frames: f64,
+    },
+    /// A sync frame whose scene frames pass the largest frame number.
+    #[error("{what} = {value}: the scene's frames from it ({value} + {frames}) pass the largest frame number {}", i64::MAX)]
+    FrameNumber {
+        /// `sync1` or `sync2`.
+        what: &'static str,
+        /// Its value.
+        value: i64,
+        /// Frames after it the scene numbers (lead frames and the path).
+        frames: i64,
+    },
+}
+
+/// Camera frame number `sync + lead_frames + k`, checked: `None` past the
+/// range of a frame number.
+pub fn scene_frame(sync: i64, lead_frames: i64, k: i64) -> Option<i64> {
+    sync.checked_add(lead_frames)?.checked_add(k)
+}
+
+/// Check that both cameras' frames, up to `sync + lead_frames + frames`,
+/// have numbers.
+fn check_frame_numbers(spec: &SceneSpec, frames: i64) -> Result<(), SynthError> {
+    for (what, value) in [("sync1", spec.sync1), ("sync2", spec.sync2)] {
+        let ends = [0, frames].map(|k| scene_frame(value, spec.lead_frames, k));
+        if ends.contains(&None) {
+            return Err(SynthError::FrameNumber {
+                what,
+                value,
+                frames: spec.lead_frames.saturating_add(frames),
+            });
+        }
+    }
+    Ok(())
 }
 
 fn check(what: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), SynthError> {
@@ -291,13 +338,30 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         make_grid(spec, &cameras[1], &mut grid_rng),
     ];
     let fps = spec.rig.frame_rate_hz;
-    let frames = (spec.path.duration_s() * fps).floor() as i64;
+    let duration_s = spec.path.duration_s();
+    let frames_f = (duration_s * fps).floor();
+    if !(frames_f <= MAX_SCENE_FRAMES) {
+        return Err(SynthError::TooManyFrames {
+            duration_s,
+            fps,
+            frames: frames_f,
+        });
+    }
+    let frames = frames_f as i64;
+    check_frame_numbers(spec, frames)?;
     let mut logs: [Vec<PixelObs>; 2] = [Vec::new(), Vec::new()];
     let mut truth = Vec::new();
     for k in 0..=frames {
         let t = k as f64 / fps;
         let p = spec.path.position(t);
-        let frame1 = spec.sync1 + spec.lead_frames + k;
+        let frame_of = |sync: i64, what| {
+            scene_frame(sync, spec.lead_frames, k).ok_or(SynthError::FrameNumber {
+                what,
+                value: sync,
+                frames: spec.lead_frames.saturating_add(k),
+            })
+        };
+        let frame1 = frame_of(spec.sync1, "sync1")?;
         truth.push(TruthRow {
             time_s: t,
             frame: frame1,
@@ -317,9 +381,13 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
             if dropped || !cam.in_image(px, IMAGE_MARGIN_PX) {
                 continue;
             }
-            let sync = if c == 0 { spec.sync1 } else { spec.sync2 };
+            let frame = if c == 0 {
+                frame1
+            } else {
+                frame_of(spec.sync2, "sync2")?
+            };
             logs[c].push(PixelObs {
-                frame: sync + spec.lead_frames + k,
+                frame,
                 u_px: px[0] + spec.noise_px * noise[0],
                 v_px: px[1] + spec.noise_px * noise[1],
                 line: 0,

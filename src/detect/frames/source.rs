@@ -20,7 +20,7 @@ use rayon::prelude::*;
 use super::background::{build_median_background, median_of_images, sample_indices};
 use super::run::{check_roi, collect, detect_objects, judge_frame};
 use super::sync::brightness_trace;
-use super::video::{is_video_file, probe_video, VideoFrames, VideoInfo};
+use super::video::{check_frame_numbers, is_video_file, probe_video, VideoFrames, VideoInfo};
 use super::{list_frames, FrameFile, FramesError, MedianBackground, ObjectOptions, ObjectRun, Roi};
 
 /// Decoded video frames held per worker thread while the object is found
@@ -68,6 +68,7 @@ impl FrameSource {
                 });
             }
             let info = probe_video(path)?;
+            check_frame_numbers(&info, first_frame)?;
             return Ok(FrameSource::Video { info, first_frame });
         }
         Ok(FrameSource::Folder {

@@ -85,6 +85,35 @@ pub enum VideoError {
         /// Packets counted by ffprobe.
         packets: u64,
     },
+    /// Frame numbers from `first_frame` that pass the largest frame number.
+    #[error("video {}: its {frames} frames numbered from {first_frame} (--first-frame or first_frame) pass the largest frame number {}", path.display(), i64::MAX)]
+    FrameNumber {
+        /// The video.
+        path: PathBuf,
+        /// The first frame's number.
+        first_frame: i64,
+        /// Frames in the video.
+        frames: u64,
+    },
+}
+
+/// The number of decode index `index` of a video whose frames are
+/// numbered from `first_frame`; `None` past `i64::MAX`.
+pub fn frame_number(first_frame: i64, index: u64) -> Option<i64> {
+    first_frame.checked_add(i64::try_from(index).ok()?)
+}
+
+/// Check that every frame of `info`, numbered from `first_frame`, has a
+/// number (the last is `first_frame + frames - 1`).
+pub fn check_frame_numbers(info: &VideoInfo, first_frame: i64) -> Result<(), VideoError> {
+    match frame_number(first_frame, info.frames.saturating_sub(1)) {
+        Some(_) => Ok(()),
+        None => Err(VideoError::FrameNumber {
+            path: info.path.clone(),
+            first_frame,
+            frames: info.frames,
+        }),
+    }
 }
 
 /// Size and length of a video, from `ffprobe`.
@@ -271,9 +300,12 @@ impl VideoFrames {
     }
 
     /// The frame number of decode index `i`.
-    fn number(&self, i: u64) -> i64 {
-        self.first_frame
-            .saturating_add(i64::try_from(i).unwrap_or(i64::MAX))
+    fn number(&self, i: u64) -> Result<i64, VideoError> {
+        frame_number(self.first_frame, i).ok_or_else(|| VideoError::FrameNumber {
+            path: self.info.path.clone(),
+            first_frame: self.first_frame,
+            frames: i.saturating_add(1),
+        })
     }
 
     /// Waits for ffmpeg at the end of its output and checks its verdict and
@@ -350,7 +382,10 @@ impl Iterator for VideoFrames {
             Ok(Some(img)) => {
                 let frame = self.number(self.index);
                 self.index += 1;
-                Some(Ok((frame, img)))
+                if frame.is_err() {
+                    self.done = true;
+                }
+                Some(frame.map(|f| (f, img)))
             }
             Ok(None) => {
                 self.done = true;

@@ -6,7 +6,7 @@
 
 use super::{render_grid, FrameRenderer, RenderError, RenderSpec, RenderedDot, RenderedObject};
 use crate::io::Output;
-use crate::synth::{camera2_time_s, true_sync2, Scene, SceneSpec};
+use crate::synth::{camera2_time_s, scene_frame, true_sync2, Scene, SceneSpec};
 use image::codecs::jpeg::JpegEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, GrayImage, ImageEncoder};
@@ -304,16 +304,23 @@ pub fn write_rendered(
         } else {
             true_sync2(scene_spec)
         };
-        let start = sync + scene_spec.lead_frames;
-        let first = (sync - PRE_SYNC_FRAMES).max(0);
-        let last = (start + n_path - 1).max(first);
+        let frame_range = || RenderError::Range {
+            what: "sync frame",
+            value: sync as f64,
+            why: "the scene's frames from it pass the largest frame number",
+        };
+        let start = scene_frame(sync, scene_spec.lead_frames, 0).ok_or_else(frame_range)?;
+        let first = sync.saturating_sub(PRE_SYNC_FRAMES).max(0);
+        let last = scene_frame(start, n_path, -1)
+            .ok_or_else(frame_range)?
+            .max(first);
         let folder: PathBuf = dir.join(format!("frames{}", c + 1));
         make_dir(&folder)?;
         let renderer = FrameRenderer::new(cam, spec, spec.seed.wrapping_add(c as u64))?;
         let rows = (first..=last)
             .into_par_iter()
             .map(|f| {
-                let k = f - start;
+                let k = f.checked_sub(start).unwrap_or(-1);
                 let object = usize::try_from(k)
                     .ok()
                     .and_then(|i| scene.truth.get(i))

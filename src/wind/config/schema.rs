@@ -9,6 +9,7 @@ use crate::wind::cubic::EQ_3_18;
 use crate::wind::params::ParametersConfig;
 use crate::wind::thesis::{RadialStation, TABLE_3_1};
 use crate::wind::DEFAULT_AIR_DENSITY_KGPM3;
+use crate::io::toml_error::{exact_four_opt, exact_two};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -132,7 +133,7 @@ pub struct PressureConfig {
     #[serde(default)]
     pub model: PressureModel,
     /// Cubic coefficients `[a3, a2, a1, a0]` (Pa, r in m); default Eq. 3.18.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_four_opt")]
     pub cubic: Option<[f64; 4]>,
     /// Clamp radius override, m.
     #[serde(default)]
@@ -171,9 +172,10 @@ pub struct BakerSterlingConfig {
 #[serde(deny_unknown_fields)]
 pub struct TranslationConfig {
     /// Centre velocity over the floor `(vx, vy)`, m/s.
+    #[serde(deserialize_with = "exact_two")]
     pub velocity_mps: [f64; 2],
     /// Centre at `t = 0`, m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact_two")]
     pub start_m: [f64; 2],
 }
 
