@@ -142,6 +142,8 @@ input_fault_always!(
     crate::wind::WindError,
     crate::aero::AeroError,
     crate::detect::dots::DetectGridError,
+    crate::io::grid_csv::GridDotsError,
+    crate::io::pixel_log::PixelLogError,
 );
 
 impl InputFault for crate::process::ExperimentError {

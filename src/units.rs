@@ -31,12 +31,31 @@ pub enum UnitError {
     },
 }
 
-const LENGTH_UNITS: &[(&str, f64)] = &[("mm", 1e-3), ("cm", 1e-2), ("km", 1e3), ("m", 1.0)];
-const MASS_UNITS: &[(&str, f64)] = &[("mg", 1e-6), ("kg", 1.0), ("g", 1e-3)];
+/// Length suffixes with their power of ten to metres.
+const LENGTH_UNITS: &[(&str, i32)] = &[("mm", -3), ("cm", -2), ("km", 3), ("m", 0)];
+/// Mass suffixes with their power of ten to kilograms.
+const MASS_UNITS: &[(&str, i32)] = &[("mg", -6), ("kg", 0), ("g", -3)];
+
+/// The number `num` times `10^shift`, rounded once from the user's digits
+/// (the decimal point moved in the text), so that `46mm` is the double
+/// nearest 0.046 and messages show the user's digits rather than the noise
+/// of a multiplication (`0.045999999999999999`). `None` if `num` is not a
+/// plain decimal number.
+fn shift_decimal(num: &str, shift: i32) -> Option<f64> {
+    let (mantissa, exp) = match num.find(['e', 'E']) {
+        Some(i) => (&num[..i], num[i + 1..].parse::<i32>().ok()?),
+        None => (num, 0),
+    };
+    let plain = |c: char| c.is_ascii_digit() || matches!(c, '.' | '-' | '+');
+    if mantissa.is_empty() || !mantissa.chars().all(plain) {
+        return None;
+    }
+    format!("{mantissa}e{}", exp.checked_add(shift)?).parse().ok()
+}
 
 fn parse_with(
     text: &str,
-    units: &[(&str, f64)],
+    units: &[(&str, i32)],
     kind: &'static str,
     suffixes: &'static str,
 ) -> Result<f64, UnitError> {
@@ -46,10 +65,10 @@ fn parse_with(
         kind,
         suffixes,
     };
-    let (num, factor) = units
+    let (num, shift) = units
         .iter()
         .find_map(|(s, f)| t.strip_suffix(s).map(|n| (n.trim_end(), *f)))
-        .unwrap_or((t, 1.0));
+        .unwrap_or((t, 0));
     let value: f64 = num.parse().map_err(|_| malformed())?;
     if !value.is_finite() {
         return Err(UnitError::NotFinite {
@@ -57,7 +76,14 @@ fn parse_with(
             kind,
         });
     }
-    Ok(value * factor)
+    let scaled = shift_decimal(num, shift).unwrap_or(value * 10f64.powi(shift));
+    if !scaled.is_finite() {
+        return Err(UnitError::NotFinite {
+            text: text.to_string(),
+            kind,
+        });
+    }
+    Ok(scaled)
 }
 
 /// Parse a length: `25.4mm`, `2.5cm`, `1.5m`, or a bare number in metres.
@@ -74,6 +100,16 @@ pub fn parse_mass_kg(text: &str) -> Result<f64, UnitError> {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn suffixes_keep_the_users_digits() {
+        assert_eq!(parse_length_m("1001mm").unwrap().to_string(), "1.001");
+        assert_eq!(parse_length_m("46mm").unwrap().to_string(), "0.046");
+        assert_eq!(parse_mass_kg("0.1mg").unwrap().to_string(), "0.0000001");
+        assert_eq!(parse_length_m("2.5e2mm").unwrap(), 0.25);
+        assert_eq!(parse_length_m("-3cm").unwrap(), -0.03);
+        assert!(parse_length_m("1e308km").is_err());
+    }
 
     #[test]
     fn lengths_and_masses() {

@@ -118,7 +118,7 @@ fn point_07_frame_numbers_never_overflow() {
         assert_refused(&o, &[&flag[2..], "largest frame number"]);
         assert!(!p.join("s").exists());
     }
-    let o = run_in(p, &["synth", "--sync1", "-9223372036854775808", "--out", "s"]);
+    let o = run_in(p, &["synth", "--sync1=-9223372036854775808", "--out", "s"]);
     assert_refused(&o, &["sync1"]);
     if !have_ffmpeg() {
         return;

@@ -2,9 +2,10 @@
 
 use super::detect_args::{parse_anchor, Anchor};
 use super::exit::usage;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
 use debristrack::gridmap::GridDot;
+use debristrack::io::grid_csv::check_grid_dots;
 use debristrack::io::{write_grid_dots_in, Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::path::PathBuf;
@@ -71,8 +72,14 @@ pub fn run(a: Args) -> Result<()> {
         max_area_px: a.max_area,
         ..GridDetectOptions::default()
     };
-    let det = detect_grid(&img, &opts)?;
+    let det = detect_grid(&img, &opts).with_context(|| a.image.display().to_string())?;
     let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
+    check_grid_dots(&dots).map_err(|e| {
+        usage(format!(
+            "--spacing {} m and --anchor place the dots where a grid-dot file cannot hold them: {e}",
+            a.spacing
+        ))
+    })?;
     // Both outputs are written in full before either is put in place.
     let overlay = match &a.overlay {
         Some(p) => {

@@ -4,7 +4,10 @@
 use super::pixel_args::{convention_comment, PixelConventionArgs};
 use anyhow::Result;
 use clap::Subcommand;
-use debristrack::interchange::{argus, dltdv8, FramePoint, WideTrack};
+use debristrack::interchange::{
+    argus, dltdv8, join_numbers, FramePoint, WideTrack, DEFAULT_CAMERAS,
+};
+use debristrack::io::pixel_log::check_pixel_log;
 use debristrack::io::{write_pixel_log, Output, OutputDir, PathPlan, PixelObs};
 use std::path::{Path, PathBuf};
 
@@ -45,6 +48,10 @@ pub struct ImportArgs {
     /// Track (point) to read (default: the file's first).
     #[arg(long, value_name = "NAME")]
     pub track: Option<String>,
+    /// The file's two cameras to read, as camera 1 and camera 2 (a file
+    /// may have more; the message says which were read).
+    #[arg(long, value_name = "A,B", value_delimiter = ',', num_args = 2, default_values_t = DEFAULT_CAMERAS)]
+    pub cameras: Vec<u32>,
     #[command(flatten)]
     pub pixels: PixelConventionArgs,
     /// Folder to write log1.csv and log2.csv into: new, empty, or written
@@ -60,8 +67,20 @@ pub struct ArgusArgs {
     pub common: ImportArgs,
     /// Height of the cameras' images, px (Argus counts y up from the
     /// bottom edge; e.g. 720).
-    #[arg(long, value_name = "PX")]
+    #[arg(long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..=MAX_IMAGE_HEIGHT_PX))]
     pub image_height: u32,
+}
+
+/// Tallest image `import argus --image-height` takes, px: the pixel logs'
+/// coordinate limit ([`debristrack::io::grid_csv::MAX_PIXEL_COORD_PX`]).
+const MAX_IMAGE_HEIGHT_PX: i64 = debristrack::io::grid_csv::MAX_PIXEL_COORD_PX as i64;
+
+/// The two cameras of `--cameras`.
+fn chosen_cameras(c: &ImportArgs) -> Result<[u32; 2]> {
+    match c.cameras[..] {
+        [a, b] => Ok([a, b]),
+        _ => Err(super::exit::usage("--cameras takes two camera numbers A,B")),
+    }
 }
 
 /// Run `import`.
@@ -73,6 +92,7 @@ pub fn run(a: Args) -> Result<()> {
                 Ok(dltdv8::read_xypts(
                     &c.file,
                     c.track.as_deref(),
+                    chosen_cameras(c)?,
                     c.pixels.pixel_convention,
                 )?)
             }),
@@ -83,6 +103,7 @@ pub fn run(a: Args) -> Result<()> {
                 Ok(argus::read_points(
                     &g.common.file,
                     g.common.track.as_deref(),
+                    chosen_cameras(&g.common)?,
                     f64::from(g.image_height),
                     g.common.pixels.pixel_convention,
                 )?)
@@ -97,15 +118,35 @@ pub fn run(a: Args) -> Result<()> {
     }
     plan.check()?;
     let track = read()?;
+    for (k, (points, camera)) in [&track.camera1, &track.camera2]
+        .into_iter()
+        .zip(track.cameras)
+        .enumerate()
+    {
+        if points.is_empty() {
+            return Err(super::exit::usage(format!(
+                "{}: track {} has no digitised point in file camera {camera} (camera {}): a pixel log needs at least one (choose others with --cameras)",
+                common.file.display(),
+                track.track,
+                k + 1
+            )));
+        }
+        let obs: Vec<PixelObs> = points.iter().map(|&p| PixelObs::from(p)).collect();
+        check_pixel_log(&obs).map_err(|e| {
+            super::exit::usage(format!("{}: camera {camera}: {e}", common.file.display()))
+        })?;
+    }
     let guard = OutputDir::open(&common.out)?;
     let c = common.pixels.pixel_convention;
     for (path, points) in logs.iter().zip([&track.camera1, &track.camera2]) {
         write_log(path, points, convention_comment(c))?;
     }
     guard.commit()?;
+    let [c1, c2] = track.cameras;
     outln!(
-        "track {}: camera 1 {} frames, camera 2 {} frames ({} pixels) -> {}, {}",
+        "track {}: file cameras {c1} and {c2} read (of {}) as camera 1 ({} frames) and camera 2 ({} frames) ({} pixels) -> {}, {}",
         track.track,
+        join_numbers(&track.cameras_in_file),
         track.camera1.len(),
         track.camera2.len(),
         c,

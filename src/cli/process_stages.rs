@@ -6,7 +6,7 @@
 use super::detect_args::{parse_anchor, parse_region};
 use super::exit::usage;
 use super::track::{Args as TrackArgs, TrackRun};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
 use debristrack::detect::frames::{
@@ -122,7 +122,8 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone>
             anchor_grid_m: a.grid_m,
             ..GridDetectOptions::default()
         },
-    )?;
+    )
+    .with_context(|| image.display().to_string())?;
     let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
     let mut o = Output::create(Some(out))?;
     write_grid_dots(&mut o, &dots)?;

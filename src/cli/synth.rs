@@ -173,8 +173,8 @@ pub struct Args {
 /// The render settings of the arguments.
 pub fn render_spec_from_args(a: &Args) -> Result<RenderSpec> {
     let spec = RenderSpec {
-        dot_diameter_m: a.dot_diameter_mm * 1e-3,
-        object_diameter_m: a.object_diameter_mm * 1e-3,
+        dot_diameter_m: a.dot_diameter_mm / 1e3,
+        object_diameter_m: a.object_diameter_mm / 1e3,
         noise_sigma: a.render_noise,
         blur_sigma_px: a.render_blur,
         uneven_light: a.uneven_light,

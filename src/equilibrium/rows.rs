@@ -122,8 +122,10 @@ pub enum HangRowsError {
     },
     /// A string too long for the suspension height: hanging straight down,
     /// the object would be (partly) below the floor.
-    #[error("{}a string of {string_m} m with the object's lowest point {half_m} m below its centre reaches {} m below the floor from a suspension point {suspension_m} m up; the string plus half the object must be at most the suspension height (--suspension-height)", line_prefix(*line), show_value(((string_m + half_m - suspension_m) * 1e4).round() / 1e4))]
+    #[error("{}a string of {string_m} m with the object's lowest point {half_m} m below its centre reaches {} m below the floor from a suspension point {suspension_m} m up; the string plus half the object must be at most the suspension height (--suspension-height)", line_prefix(table, *line), show_value(((string_m + half_m - suspension_m) * 1e4).round() / 1e4))]
     StringTooLong {
+        /// The table the row is from, when known.
+        table: Option<PathBuf>,
         /// The row's line (0: a single case).
         line: usize,
         /// String length, m.
@@ -289,12 +291,13 @@ pub fn object_of(row: &HangRow) -> Result<ObjectSpec, ObjectError> {
     )
 }
 
-/// `line N: ` for a table row, nothing for a single case (line 0).
-fn line_prefix(line: usize) -> String {
-    if line == 0 {
-        String::new()
-    } else {
-        format!("line {line}: ")
+/// `TABLE:N: ` for a row of a known table, `line N: ` for a row of an
+/// unnamed one, nothing for a single case (line 0).
+fn line_prefix(table: &Option<PathBuf>, line: usize) -> String {
+    match (table, line) {
+        (_, 0) => String::new(),
+        (Some(p), _) => format!("{}: ", Location::new(p, line, 0)),
+        (None, _) => format!("line {line}: "),
     }
 }
 
@@ -311,6 +314,7 @@ pub fn check_hang_geometry(row: &HangRow, suspension_height_m: f64) -> Result<()
     let half_m = row.length_m.unwrap_or(row.diameter_m) / 2.0;
     if row.string_length_m + half_m > h {
         return Err(HangRowsError::StringTooLong {
+            table: None,
             line: row.line,
             string_m: row.string_length_m,
             half_m,
@@ -323,7 +327,18 @@ pub fn check_hang_geometry(row: &HangRow, suspension_height_m: f64) -> Result<()
 /// Solve every row of `cfg`.
 pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
     for row in &cfg.rows {
-        check_hang_geometry(row, cfg.suspension_height_m)?;
+        check_hang_geometry(row, cfg.suspension_height_m).map_err(|e| match e {
+            HangRowsError::StringTooLong { table: None, line, string_m, half_m, suspension_m } => {
+                HangRowsError::StringTooLong {
+                    table: cfg.table.clone(),
+                    line,
+                    string_m,
+                    half_m,
+                    suspension_m,
+                }
+            }
+            e => e,
+        })?;
     }
     let setup = HangSetup {
         suspension_height_m: cfg.suspension_height_m,

@@ -119,8 +119,8 @@ fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
     while let Some(h) = r.next_row::<HangIn>()? {
         let line = r.line();
         let get = |i: usize, v: Finite| positive(&path, line, idx[i], REQUIRED[i], v.0);
-        let drop_m = get(4, h.h_mm)? * 1e-3;
-        let string_length_m = get(5, h.string_length_mm)? * 1e-3;
+        let drop_m = get(4, h.h_mm)? / 1e3;
+        let string_length_m = get(5, h.string_length_mm)? / 1e3;
         if drop_m >= string_length_m {
             return Err(CsvError::Number {
                 path: path.clone(),
@@ -136,24 +136,24 @@ fn parse<R: Read>(mut r: CsvReader<R>) -> Result<Vec<HangRow>, CsvError> {
             });
         }
         let measured_r_m = match h.measured_r_mm {
-            Some(v) => positive(&path, line, measured_col, "measured_r_mm", v.0)? * 1e-3,
+            Some(v) => positive(&path, line, measured_col, "measured_r_mm", v.0)? / 1e3,
             None => (string_length_m.powi(2) - drop_m.powi(2)).sqrt(),
         };
         rows.push(HangRow {
             line,
-            diameter_m: get(0, h.diameter_mm)? * 1e-3,
+            diameter_m: get(0, h.diameter_mm)? / 1e3,
             length_m: h
                 .length_mm
                 .map(|v| positive(&path, line, length_col, "length_mm", v.0))
                 .transpose()?
-                .map(|v| v * 1e-3),
-            mass_kg: get(1, h.mass_g)? * 1e-3,
+                .map(|v| v / 1e3),
+            mass_kg: get(1, h.mass_g)? / 1e3,
             swirl_ratio: get(2, h.swirl_ratio)?,
             v_theta_max_mps: at_most_wind_speed(&path, line, idx[3], get(3, h.v_theta_max_mps)?)?,
             drop_m,
             string_length_m,
             measured_r_m,
-            thesis_r_m: h.thesis_calculated_r_mm.map(|v| v.0 * 1e-3),
+            thesis_r_m: h.thesis_calculated_r_mm.map(|v| v.0 / 1e3),
         });
     }
     if rows.is_empty() {

@@ -26,15 +26,16 @@ fn parse_column(name: &str) -> Option<(CameraColumn, String)> {
     CameraColumn::named(track, camera, axis, format!("{rest}_{partner}"))
 }
 
-/// Read track `track` (default: the first) of cameras 1 and 2 from an
+/// Read track `track` (default: the first) of cameras `cameras` from an
 /// Argus points file of images `height_px` tall, in convention `to`.
 pub fn read_points(
     path: &Path,
     track: Option<&str>,
+    cameras: [u32; 2],
     height_px: f64,
     to: PixelConvention,
 ) -> Result<WideTrack, InterchangeError> {
-    let mut t = read_wide(path, track, COLUMN_FORM, parse_column)?;
+    let mut t = read_wide(path, track, cameras, COLUMN_FORM, parse_column)?;
     for (_, p) in t.camera1.iter_mut().chain(t.camera2.iter_mut()) {
         *p = to.from_corner(argus_to_corner(*p, height_px));
     }
@@ -61,10 +62,10 @@ mod tests {
         let p = dir.path().join("a.csv");
         let text = "b_cam_1_x,b_cam_1_y,b_cam_2_x,b_cam_2_y\n10,470,NaN,NaN\n,,3.5,0.5\n";
         std::fs::write(&p, text).unwrap();
-        let t = read_points(&p, None, 480.0, PixelConvention::Corner).unwrap();
+        let t = read_points(&p, None, [1, 2], 480.0, PixelConvention::Corner).unwrap();
         assert_eq!(t.camera1, vec![(1, [10.0, 10.0])]);
         assert_eq!(t.camera2, vec![(2, [3.5, 479.5])]);
-        let o = read_points(&p, None, 480.0, PixelConvention::Opencv).unwrap();
+        let o = read_points(&p, None, [1, 2], 480.0, PixelConvention::Opencv).unwrap();
         assert_eq!(o.camera2, vec![(2, [3.0, 479.0])]);
     }
 }

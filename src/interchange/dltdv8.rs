@@ -16,6 +16,7 @@
 
 use super::{read_wide, CameraColumn, InterchangeError, WideTrack};
 use crate::io::csv_write::{write_rows, Fixed};
+use crate::io::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::pixel_convention::PixelConvention;
 use crate::io::{CsvReader, PixelObs};
 use std::io::Write;
@@ -63,14 +64,15 @@ fn parse_column(name: &str) -> Option<(CameraColumn, String)> {
     CameraColumn::named(track, camera, axis, format!("{rest}_{partner}"))
 }
 
-/// Read track `track` (default: the first) of cameras 1 and 2 from an
+/// Read track `track` (default: the first) of cameras `cameras` from an
 /// `xypts.csv`, its pixels converted from DLTdv8's to `to`.
 pub fn read_xypts(
     path: &Path,
     track: Option<&str>,
+    cameras: [u32; 2],
     to: PixelConvention,
 ) -> Result<WideTrack, InterchangeError> {
-    let mut t = read_wide(path, track, COLUMN_FORM, parse_column)?;
+    let mut t = read_wide(path, track, cameras, COLUMN_FORM, parse_column)?;
     for (_, p) in t.camera1.iter_mut().chain(t.camera2.iter_mut()) {
         *p = PixelConvention::Matlab.convert(*p, to);
     }
@@ -118,7 +120,8 @@ pub struct XyRows {
 
 /// The two cameras' pixel logs (in convention `from`) as DLTdv8 rows: a
 /// row per frame from 1 to the last frame of either log. Every frame is
-/// checked ([`check_frame`], at most `max_frames`) before a row is made.
+/// checked ([`check_frame`], at most `max_frames`) and every pixel (within
+/// the pixel logs' limit, as [`read_xypts`] checks) before a row is made.
 pub fn xypts_rows(
     logs: [(&Path, &[PixelObs]); 2],
     from: PixelConvention,
@@ -135,6 +138,17 @@ pub fn xypts_rows(
         for o in log {
             let i = check_frame(path, o.line, o.frame, max_frames)?;
             let p = from.convert([o.u_px, o.v_px], PixelConvention::Matlab);
+            if let Some(v) = p.iter().find(|v| !(v.abs() <= MAX_PIXEL_COORD_PX)) {
+                return Err(InterchangeError::Unwritable {
+                    path: path.into(),
+                    line: o.line,
+                    why: format!(
+                        "frame {}: pixel {} in DLTdv8's convention is beyond the limit of ±{MAX_PIXEL_COORD_PX} px its reader takes",
+                        o.frame,
+                        crate::value_text::show_value(*v)
+                    ),
+                });
+            }
             if let Some(r) = rows.get_mut(i) {
                 r[2 * c] = p[0];
                 r[2 * c + 1] = p[1];

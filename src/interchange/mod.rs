@@ -13,6 +13,7 @@
 pub mod argus;
 pub mod dltdv8;
 
+use crate::io::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::{CsvError, CsvReader};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -148,19 +149,30 @@ pub type FramePoint = (i64, [f64; 2]);
 pub struct WideTrack {
     /// The track's name.
     pub track: String,
+    /// The file's camera numbers read as camera 1 and camera 2.
+    pub cameras: [u32; 2],
+    /// Every camera number the track has in the file, increasing.
+    pub cameras_in_file: Vec<u32>,
     /// Camera 1's points, frames increasing.
     pub camera1: Vec<FramePoint>,
     /// Camera 2's points.
     pub camera2: Vec<FramePoint>,
 }
 
-/// Read track `track` (default: the first in the header) of cameras 1 and
-/// 2 from a wide file whose columns `parse_name` understands (it gives the
+/// The cameras read when none are chosen.
+pub const DEFAULT_CAMERAS: [u32; 2] = [1, 2];
+
+/// Read track `track` (default: the first in the header) of the file's
+/// cameras `cameras` (as camera 1 and camera 2; see [`DEFAULT_CAMERAS`])
+/// from a wide file whose columns `parse_name` understands (it gives the
 /// column and the name of its partner column, or `None`). Other tracks and
-/// cameras are ignored; every column must still parse and pair.
+/// cameras are not read (the result lists the track's cameras); every
+/// column must still parse and pair. Pixels beyond the pixel logs' limit
+/// ([`MAX_PIXEL_COORD_PX`]) are refused at their line and column.
 pub fn read_wide(
     path: &Path,
     track: Option<&str>,
+    cameras: [u32; 2],
     expected: &'static str,
     parse_name: fn(&str) -> Option<(CameraColumn, String)>,
 ) -> Result<WideTrack, InterchangeError> {
@@ -206,7 +218,23 @@ pub fn read_wide(
         cols.iter()
             .position(|c| c.track == chosen && c.camera == camera && c.axis == axis)
     };
-    let (Some(u1), Some(v1), Some(u2), Some(v2)) = (find(1, 0), find(1, 1), find(2, 0), find(2, 1))
+    let [c1, c2] = cameras;
+    let mut cameras_in_file: Vec<u32> = cols
+        .iter()
+        .filter(|c| c.track == chosen)
+        .map(|c| c.camera)
+        .collect();
+    cameras_in_file.sort_unstable();
+    cameras_in_file.dedup();
+    if c1 == c2 {
+        return Err(InterchangeError::Tracks {
+            path: path.into(),
+            line,
+            why: format!("cameras {c1},{c2}: choose two different cameras"),
+        });
+    }
+    let (Some(u1), Some(v1), Some(u2), Some(v2)) =
+        (find(c1, 0), find(c1, 1), find(c2, 0), find(c2, 1))
     else {
         let mut tracks: Vec<&str> = cols.iter().map(|c| c.track.as_str()).collect();
         tracks.dedup();
@@ -214,13 +242,16 @@ pub fn read_wide(
             path: path.into(),
             line,
             why: format!(
-                "track `{chosen}` needs cameras 1 and 2 (tracks in the file: {})",
+                "track `{chosen}` needs cameras {c1} and {c2} (its cameras: {}; tracks in the file: {})",
+                join_numbers(&cameras_in_file),
                 tracks.join(", ")
             ),
         });
     };
     let mut out = WideTrack {
         track: chosen,
+        cameras,
+        cameras_in_file,
         camera1: Vec::new(),
         camera2: Vec::new(),
     };
@@ -254,6 +285,14 @@ pub fn read_wide(
     Ok(out)
 }
 
+/// Numbers joined by `, ` (`none` when empty).
+pub fn join_numbers(v: &[u32]) -> String {
+    if v.is_empty() {
+        return "none".into();
+    }
+    v.iter().map(u32::to_string).collect::<Vec<_>>().join(", ")
+}
+
 /// Columns `iu`, `iv` of the current row: a point, `None` when neither is
 /// a number (`NaN` or empty), an error when only one is.
 fn read_pair(
@@ -268,7 +307,9 @@ fn read_pair(
         if t.is_empty() || t.eq_ignore_ascii_case("nan") {
             return Ok(None);
         }
-        csv.f64(i).map(Some).map_err(InterchangeError::from)
+        let v = csv.f64(i)?;
+        let name = names.get(i).map_or("", String::as_str);
+        Ok(Some(csv.check_magnitude(name, v, MAX_PIXEL_COORD_PX, "px")?))
     };
     match (value(iu)?, value(iv)?) {
         (Some(u), Some(v)) => Ok(Some([u, v])),

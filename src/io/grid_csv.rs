@@ -10,6 +10,7 @@ use super::csv_write::{write_rows, Fixed};
 use super::output::Output;
 use super::pixel_convention::{convention_comment, declared_convention, PixelConvention};
 use crate::gridmap::GridDot;
+use crate::value_text::show_value;
 use serde::{Deserialize, Serialize};
 use std::io::BufRead;
 use std::io::Read;
@@ -27,6 +28,65 @@ pub const MAX_PIXEL_COORD_PX: f64 = 1e6;
 /// Largest magnitude of a grid coordinate (`d_m`, `h_m`), m: a kilometre,
 /// far beyond any laboratory grid.
 pub const MAX_GRID_COORD_M: f64 = 1e3;
+
+/// Each column of the grid-dot format with its largest magnitude and unit:
+/// the one range check of its reader and its writers.
+pub const GRID_LIMITS: [(&str, f64, &str); 4] = [
+    ("d_m", MAX_GRID_COORD_M, "m"),
+    ("h_m", MAX_GRID_COORD_M, "m"),
+    ("u_px", MAX_PIXEL_COORD_PX, "px"),
+    ("v_px", MAX_PIXEL_COORD_PX, "px"),
+];
+
+/// Grid dots a grid-dot file cannot hold: what its reader would refuse.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GridDotsError {
+    /// No dots (the reader refuses a header-only file).
+    #[error("no grid dots: a grid-dot file needs at least one")]
+    Empty,
+    /// A coordinate beyond [`GRID_LIMITS`].
+    #[error("grid dot {index} has {column} = {} {unit}, beyond the grid-dot file's limit of ±{limit} {unit}", show_value(*value))]
+    Range {
+        /// 1-based index of the dot.
+        index: usize,
+        /// The column.
+        column: &'static str,
+        /// The value.
+        value: f64,
+        /// The limit.
+        limit: f64,
+        /// Its unit.
+        unit: &'static str,
+    },
+}
+
+/// A dot's values in [`GRID_LIMITS`] order.
+fn dot_values(d: &GridDot) -> [f64; 4] {
+    [d.d_m, d.h_m, d.u_px, d.v_px]
+}
+
+/// Check `dots` as the grid-dot reader will (at least one, every value
+/// within [`GRID_LIMITS`]): producers call it before writing, and the
+/// writer refuses what fails it.
+pub fn check_grid_dots(dots: &[GridDot]) -> Result<(), GridDotsError> {
+    if dots.is_empty() {
+        return Err(GridDotsError::Empty);
+    }
+    for (k, d) in dots.iter().enumerate() {
+        for ((column, limit, unit), value) in GRID_LIMITS.into_iter().zip(dot_values(d)) {
+            if !(value.abs() <= limit) {
+                return Err(GridDotsError::Range {
+                    index: k + 1,
+                    column,
+                    value,
+                    limit,
+                    unit,
+                });
+            }
+        }
+    }
+    Ok(())
+}
 
 /// One grid-dot row as read.
 #[derive(Deserialize)]
@@ -89,12 +149,16 @@ pub fn parse_grid_dots(path: &Path, reader: impl Read) -> Result<Vec<GridDot>, C
 fn collect_grid_dots<R: Read>(mut r: CsvReader<R>) -> Result<Vec<GridDot>, CsvError> {
     let mut dots = Vec::new();
     while let Some(d) = r.next_row::<DotIn>()? {
-        dots.push(GridDot {
-            d_m: r.check_magnitude("d_m", d.d_m.0, MAX_GRID_COORD_M, "m")?,
-            h_m: r.check_magnitude("h_m", d.h_m.0, MAX_GRID_COORD_M, "m")?,
-            u_px: r.check_magnitude("u_px", d.u_px.0, MAX_PIXEL_COORD_PX, "px")?,
-            v_px: r.check_magnitude("v_px", d.v_px.0, MAX_PIXEL_COORD_PX, "px")?,
-        });
+        let dot = GridDot {
+            d_m: d.d_m.0,
+            h_m: d.h_m.0,
+            u_px: d.u_px.0,
+            v_px: d.v_px.0,
+        };
+        for ((column, limit, unit), value) in GRID_LIMITS.into_iter().zip(dot_values(&dot)) {
+            r.check_magnitude(column, value, limit, unit)?;
+        }
+        dots.push(dot);
     }
     if dots.is_empty() {
         return Err(CsvError::NoRows {
@@ -116,6 +180,7 @@ pub fn write_grid_dots_in(
     dots: &[GridDot],
     convention: PixelConvention,
 ) -> std::io::Result<()> {
+    check_grid_dots(dots).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     out.writer()
         .write_all(convention_comment(convention).as_bytes())?;
     let rows = dots.iter().map(|d| {

@@ -25,6 +25,8 @@ pub mod csv;
 pub mod csv_error;
 #[cfg(test)]
 mod csv_tests;
+#[cfg(test)]
+mod format_props;
 pub mod csv_write;
 pub mod grid_csv;
 pub mod output;

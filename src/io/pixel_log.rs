@@ -19,6 +19,7 @@ use super::csv_write::{write_rows, Fixed};
 use super::grid_csv::MAX_PIXEL_COORD_PX;
 use super::output::Output;
 use super::pixel_convention::PixelConvention;
+use crate::value_text::show_value;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
 use std::io::{BufReader, Read};
@@ -43,6 +44,82 @@ pub struct PixelObs {
     pub line: usize,
     /// Standard uncertainty of `u_px` and `v_px` each, px (None: unknown).
     pub sigma_px: Option<f64>,
+}
+
+/// Observations a pixel log cannot hold: what its reader would refuse in
+/// a row.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PixelLogError {
+    /// A pixel coordinate beyond [`MAX_PIXEL_COORD_PX`].
+    #[error("observation {index} (frame {frame}) has {column} = {} px, beyond the pixel log's limit of ±{MAX_PIXEL_COORD_PX} px", show_value(*value))]
+    Range {
+        /// 1-based index.
+        index: usize,
+        /// Its frame.
+        frame: i64,
+        /// `u_px` or `v_px`.
+        column: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A sigma that is negative or not finite.
+    #[error("observation {index} (frame {frame}) has sigma_px = {}: must be a finite number >= 0", show_value(*value))]
+    Sigma {
+        /// 1-based index.
+        index: usize,
+        /// Its frame.
+        frame: i64,
+        /// The value.
+        value: f64,
+    },
+    /// Frames that do not increase strictly.
+    #[error("observation {index} has frame {frame} after frame {previous}: a log's frames increase strictly")]
+    FrameOrder {
+        /// 1-based index.
+        index: usize,
+        /// Its frame.
+        frame: i64,
+        /// The frame before.
+        previous: i64,
+    },
+}
+
+/// Check `obs` as the pixel-log reader checks each row (pixels within
+/// [`MAX_PIXEL_COORD_PX`], sigma finite and not negative, frames strictly
+/// increasing): producers call it before writing, and the writer refuses
+/// what fails it. (An empty log is the producer's to judge: the reader
+/// refuses it, a detector that found nothing writes it.)
+pub fn check_pixel_log(obs: &[PixelObs]) -> Result<(), PixelLogError> {
+    let mut previous: Option<i64> = None;
+    for (k, o) in obs.iter().enumerate() {
+        let index = k + 1;
+        for (column, value) in [("u_px", o.u_px), ("v_px", o.v_px)] {
+            if !(value.abs() <= MAX_PIXEL_COORD_PX) {
+                return Err(PixelLogError::Range {
+                    index,
+                    frame: o.frame,
+                    column,
+                    value,
+                });
+            }
+        }
+        if let Some(value) = o.sigma_px.filter(|s| !(s.is_finite() && *s >= 0.0)) {
+            return Err(PixelLogError::Sigma {
+                index,
+                frame: o.frame,
+                value,
+            });
+        }
+        if let Some(p) = previous.filter(|&p| o.frame <= p) {
+            return Err(PixelLogError::FrameOrder {
+                index,
+                frame: o.frame,
+                previous: p,
+            });
+        }
+        previous = Some(o.frame);
+    }
+    Ok(())
 }
 
 /// One pixel-log row as read.
@@ -202,6 +279,7 @@ impl<R: Read> PixelLogReader<R> {
 /// Write a pixel log with the contract header, plus the [`SIGMA_COLUMN`]
 /// last when any observation has a sigma (an unknown one is written empty).
 pub fn write_pixel_log(out: &mut Output, obs: &[PixelObs]) -> std::io::Result<()> {
+    check_pixel_log(obs).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
     if obs.iter().all(|o| o.sigma_px.is_none()) {
         let rows = obs.iter().map(|o| ObsOut {
             frame: o.frame,

@@ -31,6 +31,8 @@ pub mod score;
 pub mod write;
 
 use crate::gridmap::GridDot;
+use crate::io::grid_csv::{check_grid_dots, GridDotsError};
+use crate::io::pixel_log::{check_pixel_log, PixelLogError};
 use crate::io::PixelObs;
 use crate::rig::Rig;
 use crate::rng::Rng;
@@ -97,6 +99,14 @@ pub struct SceneSpec {
 
 /// Largest |camera-2 offset| a scene accepts, frames.
 pub const MAX_CAMERA2_OFFSET_FRAMES: f64 = 1.0;
+
+/// Largest standard deviation of the object's or the grid's pixel noise,
+/// px: a hundred pixels, far beyond any centroid's scatter.
+pub const MAX_NOISE_PX: f64 = 100.0;
+
+/// Largest magnitude of a radial distortion coefficient (`k1`, `k2`, in
+/// normalised image coordinates): real lenses stay well within 1.
+pub const MAX_DISTORTION: f64 = 1.0;
 
 /// Most frames a camera of a scene has (path duration x the rig's frame
 /// rate): a hundred thousand, an hour of the study's 30 Hz, where each
@@ -172,6 +182,25 @@ pub enum SynthError {
     /// The object never appears in both cameras.
     #[error("the object is never in view of both cameras")]
     NeverSeen,
+    /// A camera's grid dots that a grid-dot file cannot hold (none at all:
+    /// the grid raised out of view).
+    #[error("camera {camera}'s grid (grid_bottom_m = {} m)", show_value(*grid_bottom_m))]
+    GridDots {
+        /// 1 or 2.
+        camera: usize,
+        /// The grid's lowest row, m.
+        grid_bottom_m: f64,
+        /// What the grid-dot format refuses.
+        source: GridDotsError,
+    },
+    /// A camera's detections that a pixel log cannot hold.
+    #[error("camera {camera}'s pixel log")]
+    Log {
+        /// 1 or 2.
+        camera: usize,
+        /// What the pixel-log format refuses.
+        source: PixelLogError,
+    },
     /// A scene of more frames than [`MAX_SCENE_FRAMES`].
     #[error("the path lasts {duration_s} s: at the rig's {fps} Hz that is {frames} frames a camera, more than the limit {MAX_SCENE_FRAMES} (MAX_SCENE_FRAMES); lower frame_rate_hz")]
     TooManyFrames {
@@ -297,18 +326,22 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         spec.grid_spacing_m > 1e-3,
         "must be > 1 mm",
     )?;
-    check(
-        "noise_px",
-        spec.noise_px,
-        spec.noise_px >= 0.0,
-        "must be >= 0",
-    )?;
-    check(
-        "grid_noise_px",
-        spec.grid_noise_px,
-        spec.grid_noise_px >= 0.0,
-        "must be >= 0",
-    )?;
+    for (what, value) in [("noise_px", spec.noise_px), ("grid_noise_px", spec.grid_noise_px)] {
+        check(
+            what,
+            value,
+            (0.0..=MAX_NOISE_PX).contains(&value),
+            "must be in [0, 100] px (MAX_NOISE_PX)",
+        )?;
+    }
+    for (what, value) in [("k1", spec.k1), ("k2", spec.k2)] {
+        check(
+            what,
+            value,
+            value.abs() <= MAX_DISTORTION,
+            "must be in [-1, 1] (MAX_DISTORTION)",
+        )?;
+    }
     check(
         "grid_bottom_m",
         spec.grid_bottom_m,
@@ -337,6 +370,13 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         make_grid(spec, &cameras[0], &mut grid_rng),
         make_grid(spec, &cameras[1], &mut grid_rng),
     ];
+    for (c, g) in grids.iter().enumerate() {
+        check_grid_dots(g).map_err(|source| SynthError::GridDots {
+            camera: c + 1,
+            grid_bottom_m: spec.grid_bottom_m,
+            source,
+        })?;
+    }
     let fps = spec.rig.frame_rate_hz;
     let duration_s = spec.path.duration_s();
     let frames_f = (duration_s * fps).floor();
@@ -398,6 +438,12 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
     }
     if logs.iter().any(|l| l.is_empty()) {
         return Err(SynthError::NeverSeen);
+    }
+    for (c, l) in logs.iter().enumerate() {
+        check_pixel_log(l).map_err(|source| SynthError::Log {
+            camera: c + 1,
+            source,
+        })?;
     }
     Ok(Scene {
         cameras,
