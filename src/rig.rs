@@ -8,9 +8,9 @@
 //! `camera2_rig_m`). This module validates the values and converts between the
 //! rig and vortex frames; reading the TOML file is [`crate::io::read_rig`].
 
+use crate::io::toml_error::{exact_three, exact_three_opt};
 use crate::value_text::show_value;
 use crate::Vec3;
-use crate::io::toml_error::{exact_three, exact_three_opt};
 use serde::Deserialize;
 use thiserror::Error;
 

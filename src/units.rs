@@ -50,7 +50,9 @@ fn shift_decimal(num: &str, shift: i32) -> Option<f64> {
     if mantissa.is_empty() || !mantissa.chars().all(plain) {
         return None;
     }
-    format!("{mantissa}e{}", exp.checked_add(shift)?).parse().ok()
+    format!("{mantissa}e{}", exp.checked_add(shift)?)
+        .parse()
+        .ok()
 }
 
 fn parse_with(

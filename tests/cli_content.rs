@@ -44,11 +44,21 @@ fn point_08_producers_refuse_what_their_readers_reject() {
     let before = snapshot(p);
     // detect-grid: a spacing or an anchor that puts dots beyond a grid
     // file's range.
-    for (spacing, anchor) in [("1km", "484,269=1.270,0.508"), ("0.127", "484,269=1e6,0.508")] {
+    for (spacing, anchor) in [
+        ("1km", "484,269=1.270,0.508"),
+        ("0.127", "484,269=1e6,0.508"),
+    ] {
         let o = run_in(
             p,
             &[
-                "detect-grid", "--image", &grid, "--spacing", spacing, "--anchor", anchor, "-o",
+                "detect-grid",
+                "--image",
+                &grid,
+                "--spacing",
+                spacing,
+                "--anchor",
+                anchor,
+                "-o",
                 "g.csv",
             ],
         );
@@ -67,7 +77,14 @@ fn point_08_producers_refuse_what_their_readers_reject() {
     }
     let o = run_in(
         p,
-        &["synth", "--render", "--object-diameter-mm", "1e6", "--out", "s"],
+        &[
+            "synth",
+            "--render",
+            "--object-diameter-mm",
+            "1e6",
+            "--out",
+            "s",
+        ],
     );
     assert_refused(&o, &["object_diameter_m"]);
     // import: pixels beyond a pixel log's range, at their place; an image
@@ -88,7 +105,15 @@ fn point_08_producers_refuse_what_their_readers_reject() {
     .unwrap();
     let o = run_in(
         p,
-        &["import", "argus", "a.csv", "--image-height", "0", "--out", "logs"],
+        &[
+            "import",
+            "argus",
+            "a.csv",
+            "--image-height",
+            "0",
+            "--out",
+            "logs",
+        ],
     );
     assert_refused(&o, &["--image-height"]);
     fs::remove_file(p.join("x.csv")).unwrap();
@@ -101,11 +126,7 @@ fn point_09_no_content_is_silently_ignored() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
     // An extra element in a rig vector, at its place.
-    fs::write(
-        p.join("rig.toml"),
-        RIG.replace("0.14]", "0.14, \"junk\"]"),
-    )
-    .unwrap();
+    fs::write(p.join("rig.toml"), RIG.replace("0.14]", "0.14, \"junk\"]")).unwrap();
     let o = run_in(p, &["synth", "--rig", "rig.toml", "--out", "s"]);
     assert_refused(&o, &["rig.toml:4:"]);
     fs::write(p.join("rig.toml"), RIG.replace("0.14]", "0.14, 7]")).unwrap();
@@ -116,8 +137,14 @@ fn point_09_no_content_is_silently_ignored() {
     let case = repo("samples/thesis/test1.toml");
     let stereo = "time_s,x_m,y_m,z_m,outside_grid,pairing\n";
     for (csv, needles) in [
-        ("time_s,radial_location_m,junk\n0,0.3,1\n1,0.31,1\n", vec!["e.csv:1:", "junk"]),
-        ("time_s,x_m,y_m\n0,0.3,0.1\n1,0.31,0.1\n", vec!["e.csv:1:", "z_m"]),
+        (
+            "time_s,radial_location_m,junk\n0,0.3,1\n1,0.31,1\n",
+            vec!["e.csv:1:", "junk"],
+        ),
+        (
+            "time_s,x_m,y_m\n0,0.3,0.1\n1,0.31,0.1\n",
+            vec!["e.csv:1:", "z_m"],
+        ),
         (
             "time_s,radial_location_m,experimental_radial_location_m\n0,0.3,0.3\n1,0.31,0.31\n",
             vec!["e.csv:1:3", "experimental_radial_location_m"],
@@ -147,17 +174,36 @@ fn point_09_no_content_is_silently_ignored() {
     )
     .unwrap();
     let said = assert_ok(&run_in(p, &["import", "dltdv8", "x3.csv", "--out", "a"]));
-    assert!(said.contains("cameras 1 and 2") && said.contains("1, 2, 3"), "{said}");
+    assert!(
+        said.contains("cameras 1 and 2") && said.contains("1, 2, 3"),
+        "{said}"
+    );
     let said = assert_ok(&run_in(
         p,
-        &["import", "dltdv8", "x3.csv", "--cameras", "3,1", "--out", "b"],
+        &[
+            "import",
+            "dltdv8",
+            "x3.csv",
+            "--cameras",
+            "3,1",
+            "--out",
+            "b",
+        ],
     ));
     assert!(said.contains("cameras 3 and 1"), "{said}");
     let log1 = fs::read_to_string(p.join("b/log1.csv")).unwrap();
     assert!(log1.contains("29.5") || log1.contains("29.50"), "{log1}");
     let o = run_in(
         p,
-        &["import", "dltdv8", "x3.csv", "--cameras", "1,4", "--out", "c"],
+        &[
+            "import",
+            "dltdv8",
+            "x3.csv",
+            "--cameras",
+            "1,4",
+            "--out",
+            "c",
+        ],
     );
     assert_refused(&o, &["x3.csv:1", "cameras 1 and 4"]);
     // process: first_frame on a folder of frames, as detect-object refuses.
@@ -165,7 +211,10 @@ fn point_09_no_content_is_silently_ignored() {
     let t = fs::read_to_string(&exp).unwrap();
     fs::write(
         &exp,
-        t.replace("frames = \"frames1\"", "frames = \"frames1\"\nfirst_frame = 5"),
+        t.replace(
+            "frames = \"frames1\"",
+            "frames = \"frames1\"\nfirst_frame = 5",
+        ),
     )
     .unwrap();
     let o = run_in(p, &["process", "r/experiment.toml"]);
@@ -184,7 +233,13 @@ fn write_process_copy(dir: &Path) -> std::path::PathBuf {
             fs::copy(&f, to.join(sub).join(f.file_name().unwrap())).unwrap();
         }
     }
-    for f in ["experiment.toml", "rig.toml", "case.toml", "grid1.png", "grid2.png"] {
+    for f in [
+        "experiment.toml",
+        "rig.toml",
+        "case.toml",
+        "grid1.png",
+        "grid2.png",
+    ] {
         fs::copy(from.join(f), to.join(f)).unwrap();
     }
     to.join("experiment.toml")
@@ -209,8 +264,15 @@ fn point_12_messages_name_their_place() {
     let o = run_in(
         p,
         &[
-            "detect-grid", "--image", "blank.png", "--spacing", "0.127", "--anchor",
-            "10,10=0,0", "-o", "g.csv",
+            "detect-grid",
+            "--image",
+            "blank.png",
+            "--spacing",
+            "0.127",
+            "--anchor",
+            "10,10=0,0",
+            "-o",
+            "g.csv",
         ],
     );
     let e = text(&o.stderr);
@@ -238,21 +300,62 @@ fn point_12_messages_name_their_place() {
     fs::write(&exp, t.replace("frames = \"frames2\"", "frames = \"nope\"")).unwrap();
     let o = run_in(p, &["process", "r/experiment.toml"]);
     assert_refused(&o, &["r/experiment.toml:", "camera2", "nope"]);
-    // -o /dev/full names the output.
+    // -o /dev/full names the output, also when the write fails midway.
     if Path::new("/dev/full").exists() {
         let o = run_in(
             p,
-            &["simulate", "--case", &repo("samples/thesis/test1.toml"), "-o", "/dev/full"],
+            &[
+                "simulate",
+                "--case",
+                &repo("samples/thesis/test1.toml"),
+                "-o",
+                "/dev/full",
+            ],
         );
         let e = text(&o.stderr);
         assert!(e.contains("/dev/full") && !e.contains("panicked"), "{e}");
+        assert_ok(&run_in(p, &["synth", "--out", "scene"]));
+        let o = run_in(
+            p,
+            &[
+                "track",
+                "--rig",
+                "scene/rig.toml",
+                "--grid1",
+                "scene/grid1.csv",
+                "--grid2",
+                "scene/grid2.csv",
+                "--log1",
+                "scene/log1.csv",
+                "--log2",
+                "scene/log2.csv",
+                "--sync1",
+                "17",
+                "--sync2",
+                "42",
+                "-o",
+                "/dev/full",
+            ],
+        );
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        assert!(e.contains("cannot write /dev/full"), "{e}");
     }
     // Numbers as the user wrote them, not the noise of a unit conversion.
     let o = run_in(
         p,
         &[
-            "simulate", "--object", "sphere", "--diameter", "1001mm", "--mass", "1g", "--r0",
-            "0.3", "--h0", "0.3",
+            "simulate",
+            "--object",
+            "sphere",
+            "--diameter",
+            "1001mm",
+            "--mass",
+            "1g",
+            "--r0",
+            "0.3",
+            "--h0",
+            "0.3",
         ],
     );
     let e = text(&o.stderr);

@@ -31,16 +31,27 @@ fn sample(name: &str) -> String {
 fn point_04_dltdv8_export_refuses_huge_frame_span() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
-    for (frame, line) in [("9223372036854775807", 3), ("900000000", 3), ("100000000", 3)] {
+    for (frame, line) in [
+        ("9223372036854775807", 3),
+        ("900000000", 3),
+        ("100000000", 3),
+    ] {
         let track = format!("time_s,frame,x_m,y_m,z_m\n0,1,0.1,0.2,0.3\n1,{frame},0.1,0.2,0.3\n");
         fs::write(p.join("t.csv"), track).unwrap();
         let before = snapshot(p);
         let o = run_in(p, &["export", "dltdv8", "t.csv", "--out", "dlt"]);
-        assert_refused(&o, &[&format!("t.csv:{line}"), "--max-frames", "max_frames"]);
+        assert_refused(
+            &o,
+            &[&format!("t.csv:{line}"), "--max-frames", "max_frames"],
+        );
         assert_eq!(snapshot(p), before, "nothing written");
     }
     // The same for pixel logs, at the log's line.
-    fs::write(p.join("l1.csv"), "frame,u_px,v_px\n1,10,10\n5000000,11,11\n").unwrap();
+    fs::write(
+        p.join("l1.csv"),
+        "frame,u_px,v_px\n1,10,10\n5000000,11,11\n",
+    )
+    .unwrap();
     fs::write(p.join("l2.csv"), "frame,u_px,v_px\n1,10,10\n").unwrap();
     let before = snapshot(p);
     let o = run_in(
@@ -59,12 +70,28 @@ fn point_04_dltdv8_export_refuses_huge_frame_span() {
     .unwrap();
     let o = run_in(
         p,
-        &["export", "dltdv8", "t.csv", "--max-frames", "1000", "--out", "dlt"],
+        &[
+            "export",
+            "dltdv8",
+            "t.csv",
+            "--max-frames",
+            "1000",
+            "--out",
+            "dlt",
+        ],
     );
     assert_refused(&o, &["t.csv:3"]);
     let o = run_in(
         p,
-        &["export", "dltdv8", "t.csv", "--max-frames", "2000", "--out", "dlt"],
+        &[
+            "export",
+            "dltdv8",
+            "t.csv",
+            "--max-frames",
+            "2000",
+            "--out",
+            "dlt",
+        ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let rows = fs::read_to_string(p.join("dlt/xyzpts.csv")).unwrap();
@@ -93,7 +120,14 @@ fn point_05_simulate_refuses_too_many_output_rows() {
     let o = run_in(
         p,
         &[
-            "simulate", "--case", &case, "--sample-rate", "30", "--max-rows", "10", "-o",
+            "simulate",
+            "--case",
+            &case,
+            "--sample-rate",
+            "30",
+            "--max-rows",
+            "10",
+            "-o",
             "out.csv",
         ],
     );
@@ -118,8 +152,12 @@ fn point_07_frame_numbers_never_overflow() {
         assert_refused(&o, &[&flag[2..], "largest frame number"]);
         assert!(!p.join("s").exists());
     }
-    let o = run_in(p, &["synth", "--sync1=-9223372036854775808", "--out", "s"]);
-    assert_refused(&o, &["sync1"]);
+    // Near the end: the sync itself fits, the path's last frame would not.
+    let o = run_in(
+        p,
+        &["synth", "--sync2", "9223372036854775757", "--out", "s"],
+    );
+    assert_refused(&o, &["sync2", "largest frame number"]);
     if !have_ffmpeg() {
         return;
     }
@@ -135,7 +173,12 @@ fn point_07_frame_numbers_never_overflow() {
     let o = run_in(
         p,
         &[
-            "detect-object", "--frames", "v.avi", "--first-frame", "9223372036854775807", "-o",
+            "detect-object",
+            "--frames",
+            "v.avi",
+            "--first-frame",
+            "9223372036854775807",
+            "-o",
             "log.csv",
         ],
     );
@@ -172,11 +215,23 @@ fn point_13_compare_ranges_and_process_output_outside() {
     .unwrap();
     let o = run_in(p, &["compare", "--experiment", "e.csv", "--case", &case]);
     assert_refused(&o, &["e.csv:3", "time_s", "out of range"]);
-    fs::write(p.join("e.csv"), "time_s,radial_location_m\n0,0.3\n0.5,0.31\n").unwrap();
+    fs::write(
+        p.join("e.csv"),
+        "time_s,radial_location_m\n0,0.3\n0.5,0.31\n",
+    )
+    .unwrap();
     for (flag, unit) in [("--final-velocity", "m/s"), ("--final-time", "s")] {
         let o = run_in(
             p,
-            &["compare", "--experiment", "e.csv", "--case", &case, flag, "1e9"],
+            &[
+                "compare",
+                "--experiment",
+                "e.csv",
+                "--case",
+                &case,
+                flag,
+                "1e9",
+            ],
         );
         assert_refused(&o, &[flag, unit, "out of range"]);
     }
@@ -193,7 +248,8 @@ fn point_13_compare_ranges_and_process_output_outside() {
     let abs = std::path::absolute(p.join("a/x")).unwrap();
     assert!(abs.join("track.csv").is_file() || abs.is_dir(), "{out}");
     assert!(
-        out.contains("outside the experiment file's folder") && out.contains(&abs.display().to_string()),
+        out.contains("outside the experiment file's folder")
+            && out.contains(&abs.display().to_string()),
         "{out}"
     );
 }

@@ -8,12 +8,12 @@ use super::predictive_args::{plan_from_args, PredictiveArgs};
 use super::simulate::model_from_args;
 use anyhow::Result;
 use clap::ValueEnum;
+use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::compare::format::{csv, json, markdown};
 use debristrack::compare::{
     run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, PosteriorRequest, RunExtras,
     StartChoice,
 };
-use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
 use debristrack::sim::SampleMode;

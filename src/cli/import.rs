@@ -50,7 +50,7 @@ pub struct ImportArgs {
     pub track: Option<String>,
     /// The file's two cameras to read, as camera 1 and camera 2 (a file
     /// may have more; the message says which were read).
-    #[arg(long, value_name = "A,B", value_delimiter = ',', num_args = 2, default_values_t = DEFAULT_CAMERAS)]
+    #[arg(long, value_name = "A,B", value_delimiter = ',', default_values_t = DEFAULT_CAMERAS)]
     pub cameras: Vec<u32>,
     #[command(flatten)]
     pub pixels: PixelConventionArgs,

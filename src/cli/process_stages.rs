@@ -125,6 +125,12 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone>
     )
     .with_context(|| image.display().to_string())?;
     let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
+    debristrack::io::grid_csv::check_grid_dots(&dots).map_err(|e| {
+        usage(format!(
+            "{}: the anchor places the dots where a grid-dot file cannot hold them: {e}",
+            anchor.at
+        ))
+    })?;
     let mut o = Output::create(Some(out))?;
     write_grid_dots(&mut o, &dots)?;
     o.finish()?;

@@ -6,8 +6,9 @@ use super::model_args::{
     case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
     FlightArgs, ModelArgs,
 };
+use super::out::output_name;
 use super::predictive_args::plan_from_args;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
@@ -172,7 +173,7 @@ pub fn run(a: Args) -> Result<()> {
             seed: a.flight.ensemble.seed,
         };
         let summary = run_predictive(&req, progress)?;
-        write_band_csv(out.writer(), &summary)?;
+        write_band_csv(out.writer(), &summary).with_context(|| output_name(a.output.as_deref()))?;
         out.finish()?;
         if !a.quiet {
             errln!(
@@ -188,7 +189,8 @@ pub fn run(a: Args) -> Result<()> {
     }
     match a.flight.ensemble.ensemble {
         None => {
-            write_track_header(out.writer(), false)?;
+            write_track_header(out.writer(), false)
+                .with_context(|| output_name(a.output.as_deref()))?;
             let mut err: Option<std::io::Error> = None;
             let w = out.writer();
             let outcome = flight.fly(&case.start, a.flight.ensemble.seed, &mut |s| {
@@ -206,7 +208,7 @@ pub fn run(a: Args) -> Result<()> {
                 }
             })?;
             if let Some(e) = err {
-                return Err(e.into());
+                return Err(anyhow::Error::new(e).context(output_name(a.output.as_deref())));
             }
             out.finish()?;
             if !a.quiet {
@@ -226,7 +228,8 @@ pub fn run(a: Args) -> Result<()> {
             let start = case.start;
             let summary =
                 flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
-            write_band_csv(out.writer(), &summary)?;
+            write_band_csv(out.writer(), &summary)
+                .with_context(|| output_name(a.output.as_deref()))?;
             out.finish()?;
             if !a.quiet {
                 errln!(

@@ -1,6 +1,7 @@
 //! `debristrack track`: two pixel logs to one 3D track (docs/design.md §3).
 
 use super::exit::usage;
+use super::out::output_name;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
@@ -11,7 +12,9 @@ use debristrack::io::{
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
 use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
-use debristrack::track::{build_track, check_syncs, show_sync, TrackConfig, TrackSummary};
+use debristrack::track::{
+    build_track, check_syncs, show_sync, TrackConfig, TrackError, TrackSummary,
+};
 use debristrack::triangulate::Method;
 use std::path::{Path, PathBuf};
 
@@ -351,7 +354,13 @@ impl TrackRun {
             log2,
             &self.config,
             &mut |row| write_track_row(out.writer(), row),
-        )?;
+        )
+        .map_err(|e| match e {
+            TrackError::Write(w) => {
+                anyhow::Error::new(w).context(output_name(self.output.as_deref()))
+            }
+            e => anyhow::Error::new(e),
+        })?;
         out.finish()?;
         Ok(summary)
     }

@@ -328,15 +328,19 @@ pub fn check_hang_geometry(row: &HangRow, suspension_height_m: f64) -> Result<()
 pub fn solve_rows(cfg: &HangRowsConfig) -> Result<HangRun, HangRowsError> {
     for row in &cfg.rows {
         check_hang_geometry(row, cfg.suspension_height_m).map_err(|e| match e {
-            HangRowsError::StringTooLong { table: None, line, string_m, half_m, suspension_m } => {
-                HangRowsError::StringTooLong {
-                    table: cfg.table.clone(),
-                    line,
-                    string_m,
-                    half_m,
-                    suspension_m,
-                }
-            }
+            HangRowsError::StringTooLong {
+                table: None,
+                line,
+                string_m,
+                half_m,
+                suspension_m,
+            } => HangRowsError::StringTooLong {
+                table: cfg.table.clone(),
+                line,
+                string_m,
+                half_m,
+                suspension_m,
+            },
             e => e,
         })?;
     }

@@ -101,7 +101,11 @@ fn check_frame(
     let k = usize::try_from(frame)
         .ok()
         .filter(|&k| k >= 1)
-        .ok_or_else(|| unwritable(format!("frame {frame}: DLTdv8's frames start at 1 (renumber the file)")))?;
+        .ok_or_else(|| {
+            unwritable(format!(
+                "frame {frame}: DLTdv8's frames start at 1 (renumber the file)"
+            ))
+        })?;
     if k > max_frames {
         return Err(unwritable(format!(
             "frame {frame} would make {frame} DLTdv8 rows (a row per frame from 1), more than the limit max_frames = {max_frames} (raise it with --max-frames, or renumber the frames)"

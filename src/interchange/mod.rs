@@ -309,7 +309,12 @@ fn read_pair(
         }
         let v = csv.f64(i)?;
         let name = names.get(i).map_or("", String::as_str);
-        Ok(Some(csv.check_magnitude(name, v, MAX_PIXEL_COORD_PX, "px")?))
+        Ok(Some(csv.check_magnitude(
+            name,
+            v,
+            MAX_PIXEL_COORD_PX,
+            "px",
+        )?))
     };
     match (value(iu)?, value(iv)?) {
         (Some(u), Some(v)) => Ok(Some([u, v])),

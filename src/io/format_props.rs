@@ -39,9 +39,10 @@ fn written(
 
 /// Pixel observations at strictly increasing frames.
 fn observations() -> impl Strategy<Value = Vec<PixelObs>> {
-    let px = coordinate(MAX_PIXEL_COORD_PX);
-    let sigma = prop_oneof![3 => Just(None), 2 => (0.0..5.0f64).prop_map(Some), 1 => Just(Some(-1.0))];
-    proptest::collection::vec((1i64..50, px.clone(), px, sigma), 0..12).prop_map(|rows| {
+    let px = || coordinate(MAX_PIXEL_COORD_PX);
+    let sigma =
+        prop_oneof![3 => Just(None), 2 => (0.0..5.0f64).prop_map(Some), 1 => Just(Some(-1.0))];
+    proptest::collection::vec((1i64..50, px(), px(), sigma), 0..12).prop_map(|rows| {
         let mut frame = 0;
         rows.into_iter()
             .map(|(step, u_px, v_px, sigma_px)| {

@@ -25,9 +25,9 @@ pub mod csv;
 pub mod csv_error;
 #[cfg(test)]
 mod csv_tests;
+pub mod csv_write;
 #[cfg(test)]
 mod format_props;
-pub mod csv_write;
 pub mod grid_csv;
 pub mod output;
 pub mod output_dir;

@@ -3,8 +3,8 @@
 
 pub use super::toml_error::line_col;
 use super::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
-use crate::rig::{Rig, RigError, RigToml};
 use crate::error::Location;
+use crate::rig::{Rig, RigError, RigToml};
 use std::collections::BTreeMap;
 use std::path::Path;
 use thiserror::Error;

@@ -214,12 +214,13 @@ impl Camera {
     /// Open the camera's frames, a fault located at its `frames` (or
     /// `first_frame`, which a folder refuses) in the experiment file.
     pub fn open_frames(&self) -> Result<FrameSource, ExperimentError> {
-        let source =
-            FrameSource::open(&self.frames, self.first_frame).map_err(|e| ExperimentError::Frames {
+        let source = FrameSource::open(&self.frames, self.first_frame).map_err(|e| {
+            ExperimentError::Frames {
                 at: Box::new(self.frames_at.clone()),
                 camera: self.name,
                 source: Box::new(e),
-            })?;
+            }
+        })?;
         if let (Some(at), false) = (&self.first_frame_at, source.is_video()) {
             return Err(ExperimentError::FirstFrame {
                 at: Box::new(at.clone()),

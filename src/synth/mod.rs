@@ -326,7 +326,10 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         spec.grid_spacing_m > 1e-3,
         "must be > 1 mm",
     )?;
-    for (what, value) in [("noise_px", spec.noise_px), ("grid_noise_px", spec.grid_noise_px)] {
+    for (what, value) in [
+        ("noise_px", spec.noise_px),
+        ("grid_noise_px", spec.grid_noise_px),
+    ] {
         check(
             what,
             value,

@@ -166,6 +166,14 @@ pub enum TrackError {
     /// A sync uncertainty that is not a number of frames in range.
     #[error("sync-sigma {} is out of range: must be a number of frames from 0 to {}", show_value(*.0), show_value(MAX_SYNC_SIGMA_FRAMES))]
     SyncSigma(f64),
+    /// Camera-1 frames further apart than a frame number holds.
+    #[error("camera-1 frames {first} and {frame} are further apart than a frame number holds ({}): renumber the logs", i64::MAX)]
+    FrameSpan {
+        /// The first paired frame.
+        first: i64,
+        /// The frame that is too far from it.
+        frame: i64,
+    },
     /// The sink failed (e.g. the output could not be written).
     #[error("writing the track")]
     Write(#[from] std::io::Error),
@@ -195,12 +203,18 @@ pub fn build_track<R1: BufRead, R2: BufRead>(
     while let Some(pair) = pairing.next_pair()? {
         s.paired += 1;
         let k0 = *first_key.get_or_insert(pair.key);
-        let offset = pair.key - k0;
+        let offset = pair.key.checked_sub(k0).ok_or(TrackError::FrameSpan {
+            first: k0,
+            frame: pair.key,
+        })?;
         if offset % i64::from(cfg.stride) != 0 {
             s.skipped_by_stride += 1;
             continue;
         }
-        let gap_before = last_kept.is_some_and(|k| pair.key - k > i64::from(cfg.stride));
+        // Frames increase, so the step from the last kept one fits when the
+        // offset from the first does.
+        let gap_before =
+            last_kept.is_some_and(|k| pair.key.saturating_sub(k) > i64::from(cfg.stride));
         last_kept = Some(pair.key);
         let (point, stereo) = reconstruct(rig, grids, cfg, &pair, gap_before, [&path1, &path2])?;
         s.gaps += usize::from(gap_before);

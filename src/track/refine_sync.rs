@@ -127,7 +127,7 @@ pub fn collect_obs<R: BufRead>(mut log: PixelLogReader<R>) -> Result<Vec<PixelOb
 fn median_image_speed(obs: &[PixelObs]) -> Option<f64> {
     let mut steps: Vec<f64> = obs
         .windows(2)
-        .filter(|w| w[1].frame == w[0].frame + 1)
+        .filter(|w| w[0].frame.checked_add(1) == Some(w[1].frame))
         .map(|w| (w[1].u_px - w[0].u_px).hypot(w[1].v_px - w[0].v_px))
         .collect();
     median(&mut steps)

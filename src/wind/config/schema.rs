@@ -5,11 +5,11 @@
 //! [`crate::wind`]. Left to callers: range checks ([`super::validate`]) and
 //! building the field ([`super::build`]).
 
+use crate::io::toml_error::{exact_four_opt, exact_two};
 use crate::wind::cubic::EQ_3_18;
 use crate::wind::params::ParametersConfig;
 use crate::wind::thesis::{RadialStation, TABLE_3_1};
 use crate::wind::DEFAULT_AIR_DENSITY_KGPM3;
-use crate::io::toml_error::{exact_four_opt, exact_two};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
