@@ -61,7 +61,6 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     use super::process_stages::{
         region_at, run_grid, run_object, run_sync, run_track, TrackInputs,
     };
-    use debristrack::detect::frames::FrameSource;
     use debristrack::process::{read_experiment, GridSource, SyncReading};
     let dir = samples.join("rendered");
     let exp = read_experiment(&dir.join("experiment.toml"))?;
@@ -82,7 +81,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
             }
             GridSource::Csv(path) => grids[i] = path.clone(),
         }
-        let source = FrameSource::open(&cam.frames, cam.first_frame)?;
+        let source = cam.open_frames()?;
         let sync_roi = region_at(&cam.sync_roi)?;
         let object_roi = cam.object_roi.as_ref().map(region_at).transpose()?;
         let (sync, line) = run_sync(&source, sync_roi, exp.exposure, &file("sync", n))?;

@@ -142,7 +142,10 @@ pub fn xypts_rows(
         for o in log {
             let i = check_frame(path, o.line, o.frame, max_frames)?;
             let p = from.convert([o.u_px, o.v_px], PixelConvention::Matlab);
-            if let Some(v) = p.iter().find(|v| !(v.abs() <= MAX_PIXEL_COORD_PX)) {
+            if let Some(v) = p
+                .iter()
+                .find(|v| !(-MAX_PIXEL_COORD_PX..=MAX_PIXEL_COORD_PX).contains(*v))
+            {
                 return Err(InterchangeError::Unwritable {
                     path: path.into(),
                     line: o.line,

@@ -74,7 +74,7 @@ pub fn check_grid_dots(dots: &[GridDot]) -> Result<(), GridDotsError> {
     }
     for (k, d) in dots.iter().enumerate() {
         for ((column, limit, unit), value) in GRID_LIMITS.into_iter().zip(dot_values(d)) {
-            if !(value.abs() <= limit) {
+            if !(-limit..=limit).contains(&value) {
                 return Err(GridDotsError::Range {
                     index: k + 1,
                     column,

@@ -94,7 +94,7 @@ pub fn check_pixel_log(obs: &[PixelObs]) -> Result<(), PixelLogError> {
     for (k, o) in obs.iter().enumerate() {
         let index = k + 1;
         for (column, value) in [("u_px", o.u_px), ("v_px", o.v_px)] {
-            if !(value.abs() <= MAX_PIXEL_COORD_PX) {
+            if !(-MAX_PIXEL_COORD_PX..=MAX_PIXEL_COORD_PX).contains(&value) {
                 return Err(PixelLogError::Range {
                     index,
                     frame: o.frame,
