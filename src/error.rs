@@ -142,8 +142,20 @@ input_fault_always!(
     crate::wind::WindError,
     crate::aero::AeroError,
     crate::detect::dots::DetectGridError,
-    crate::process::ExperimentError,
+    crate::io::grid_csv::GridDotsError,
+    crate::io::pixel_log::PixelLogError,
 );
+
+impl InputFault for crate::process::ExperimentError {
+    /// Every fault of the file is the input's; frames that cannot be
+    /// opened are judged by their cause.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::process::ExperimentError::Frames { source, .. } => source.is_input_fault(),
+            _ => true,
+        }
+    }
+}
 
 impl InputFault for crate::interchange::InterchangeError {
     fn is_input_fault(&self) -> bool {
@@ -213,6 +225,7 @@ impl InputFault for crate::sim::SimError {
             E::Config { .. }
             | E::StartBelowFloor { .. }
             | E::TooManySteps { .. }
+            | E::TooManyRows { .. }
             | E::StepLimit { .. }
             | E::TooManyMembers { .. }
             | E::Diverged { .. }
@@ -267,6 +280,7 @@ pub fn is_input_fault(cause: &(dyn Error + 'static)) -> Option<bool> {
         return Some(v);
     }
     try_types!(
+        crate::process::ExperimentError,
         crate::detect::frames::FramesError,
         crate::io::OutputError,
         crate::sim::SimError,

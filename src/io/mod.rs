@@ -30,6 +30,8 @@ mod csv_tests;
 pub mod csv_write;
 pub mod fd_path;
 pub mod first_line;
+#[cfg(test)]
+mod format_props;
 pub mod grid_csv;
 pub mod manifest;
 pub mod output;

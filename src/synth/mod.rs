@@ -21,8 +21,8 @@
 //! project is measured on scenes made here. Writing the files is
 //! [`write::write_scene`].
 
-use crate::value_text::show_value;
 pub mod camera;
+pub mod checks;
 pub mod coverage;
 pub mod lens_check;
 pub mod path;
@@ -31,13 +31,18 @@ pub mod score;
 pub mod write;
 
 use crate::gridmap::GridDot;
+use crate::io::grid_csv::check_grid_dots;
+use crate::io::pixel_log::check_pixel_log;
 use crate::io::PixelObs;
 use crate::rig::Rig;
 use crate::rng::Rng;
 use crate::Vec3;
 use camera::PinholeCamera;
+use checks::check_scene_frames;
+pub use checks::{
+    check_spec, scene_frame, SynthError, MAX_DISTORTION, MAX_NOISE_PX, MAX_SCENE_FRAMES,
+};
 use path::PathSpec;
-use thiserror::Error;
 
 /// The study's grid spacing, m (0.127 m = 5 in).
 pub const THESIS_GRID_SPACING_M: f64 = 0.127;
@@ -148,35 +153,6 @@ pub struct Scene {
     pub truth: Vec<TruthRow>,
 }
 
-/// A scene that cannot be made.
-#[derive(Debug, Error, PartialEq)]
-pub enum SynthError {
-    /// A camera cannot be aimed (target at its centre or straight up).
-    #[error("camera {0} cannot look at the aim point")]
-    Aim(u8),
-    /// A value out of range.
-    #[error("{what} = {} is out of range: {why}", show_value(*value))]
-    Range {
-        /// Which setting.
-        what: &'static str,
-        /// Its value.
-        value: f64,
-        /// The range.
-        why: &'static str,
-    },
-    /// The object never appears in both cameras.
-    #[error("the object is never in view of both cameras")]
-    NeverSeen,
-}
-
-fn check(what: &'static str, value: f64, ok: bool, why: &'static str) -> Result<(), SynthError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(SynthError::Range { what, value, why })
-    }
-}
-
 /// Build the two cameras of a spec.
 pub fn make_cameras(spec: &SceneSpec) -> Result<[PinholeCamera; 2], SynthError> {
     let aim = spec.rig.vortex_to_rig(spec.aim_vortex_m);
@@ -243,43 +219,8 @@ pub fn true_sync2(spec: &SceneSpec) -> f64 {
 
 /// Generate the scene of `spec`.
 pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
-    check("f_px", spec.f_px, spec.f_px > 0.0, "must be > 0")?;
-    check(
-        "grid_spacing_m",
-        spec.grid_spacing_m,
-        spec.grid_spacing_m > 1e-3,
-        "must be > 1 mm",
-    )?;
-    check(
-        "noise_px",
-        spec.noise_px,
-        spec.noise_px >= 0.0,
-        "must be >= 0",
-    )?;
-    check(
-        "grid_noise_px",
-        spec.grid_noise_px,
-        spec.grid_noise_px >= 0.0,
-        "must be >= 0",
-    )?;
-    check(
-        "grid_bottom_m",
-        spec.grid_bottom_m,
-        spec.grid_bottom_m >= 0.0,
-        "must be >= 0",
-    )?;
-    check(
-        "dropout",
-        spec.dropout,
-        (0.0..1.0).contains(&spec.dropout),
-        "must be in [0, 1)",
-    )?;
-    check(
-        "camera2_offset_frames",
-        spec.camera2_offset_frames,
-        spec.camera2_offset_frames.abs() <= MAX_CAMERA2_OFFSET_FRAMES,
-        "must be in [-1, 1] frames",
-    )?;
+    check_spec(spec)?;
+    let frames = check_scene_frames(spec)?;
     let cameras = make_cameras(spec)?;
     // Separate streams, so the object's noise does not depend on how many
     // dots the grid has (a distorted and an undistorted scene with one seed
@@ -290,14 +231,27 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
         make_grid(spec, &cameras[0], &mut grid_rng),
         make_grid(spec, &cameras[1], &mut grid_rng),
     ];
+    for (c, g) in grids.iter().enumerate() {
+        check_grid_dots(g).map_err(|source| SynthError::GridDots {
+            camera: c + 1,
+            grid_bottom_m: spec.grid_bottom_m,
+            source,
+        })?;
+    }
     let fps = spec.rig.frame_rate_hz;
-    let frames = (spec.path.duration_s() * fps).floor() as i64;
     let mut logs: [Vec<PixelObs>; 2] = [Vec::new(), Vec::new()];
     let mut truth = Vec::new();
     for k in 0..=frames {
         let t = k as f64 / fps;
         let p = spec.path.position(t);
-        let frame1 = spec.sync1 + spec.lead_frames + k;
+        let frame_of = |sync: i64, what| {
+            scene_frame(sync, spec.lead_frames, k).ok_or(SynthError::FrameNumber {
+                what,
+                value: sync,
+                frames: spec.lead_frames.saturating_add(k),
+            })
+        };
+        let frame1 = frame_of(spec.sync1, "sync1")?;
         truth.push(TruthRow {
             time_s: t,
             frame: frame1,
@@ -317,9 +271,13 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
             if dropped || !cam.in_image(px, IMAGE_MARGIN_PX) {
                 continue;
             }
-            let sync = if c == 0 { spec.sync1 } else { spec.sync2 };
+            let frame = if c == 0 {
+                frame1
+            } else {
+                frame_of(spec.sync2, "sync2")?
+            };
             logs[c].push(PixelObs {
-                frame: sync + spec.lead_frames + k,
+                frame,
                 u_px: px[0] + spec.noise_px * noise[0],
                 v_px: px[1] + spec.noise_px * noise[1],
                 line: 0,
@@ -330,6 +288,12 @@ pub fn generate_scene(spec: &SceneSpec) -> Result<Scene, SynthError> {
     }
     if logs.iter().any(|l| l.is_empty()) {
         return Err(SynthError::NeverSeen);
+    }
+    for (c, l) in logs.iter().enumerate() {
+        check_pixel_log(l).map_err(|source| SynthError::Log {
+            camera: c + 1,
+            source,
+        })?;
     }
     Ok(Scene {
         cameras,
