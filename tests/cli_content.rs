@@ -340,6 +340,30 @@ fn point_12_messages_name_their_place() {
         let e = text(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{e}");
         assert!(e.contains("cannot write /dev/full"), "{e}");
+        // Every command's output names itself once (the writer names it,
+        // io::output::NamedWriter), small outputs and large alike.
+        for args in [
+            vec![
+                "compare",
+                "--experiment",
+                &repo("samples/thesis/test1.csv") as &str,
+                "--case",
+                &repo("samples/thesis/test1.toml"),
+                "--point-estimate",
+            ],
+            vec!["hang", "--table", &repo("samples/thesis/hang-spheres.csv")],
+        ] {
+            let mut args = args;
+            args.extend(["-o", "/dev/full"]);
+            let o = run_in(p, &args);
+            let e = text(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+            assert_eq!(
+                e.matches("cannot write /dev/full").count(),
+                1,
+                "{args:?}: {e}"
+            );
+        }
     }
     // Numbers as the user wrote them, not the noise of a unit conversion.
     let o = run_in(

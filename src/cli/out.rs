@@ -33,12 +33,3 @@ pub fn write_err(args: Arguments<'_>) {
     let _ = s.write_fmt(args);
     let _ = s.flush();
 }
-
-/// The name of an output file for a write error's message: its path, or
-/// standard output when there is none (`-o -` or no `-o`).
-pub fn output_name(path: Option<&std::path::Path>) -> String {
-    match path {
-        Some(p) if p != std::path::Path::new("-") => format!("cannot write {}", p.display()),
-        _ => "cannot write to standard output".to_string(),
-    }
-}

@@ -6,9 +6,8 @@ use super::model_args::{
     case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
     FlightArgs, ModelArgs,
 };
-use super::out::output_name;
 use super::predictive_args::plan_from_args;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
@@ -173,7 +172,7 @@ pub fn run(a: Args) -> Result<()> {
             seed: a.flight.ensemble.seed,
         };
         let summary = run_predictive(&req, progress)?;
-        write_band_csv(out.writer(), &summary).with_context(|| output_name(a.output.as_deref()))?;
+        write_band_csv(out.writer(), &summary)?;
         out.finish()?;
         if !a.quiet {
             errln!(
@@ -189,8 +188,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     match a.flight.ensemble.ensemble {
         None => {
-            write_track_header(out.writer(), false)
-                .with_context(|| output_name(a.output.as_deref()))?;
+            write_track_header(out.writer(), false)?;
             let mut err: Option<std::io::Error> = None;
             let w = out.writer();
             let outcome = flight.fly(&case.start, a.flight.ensemble.seed, &mut |s| {
@@ -208,7 +206,7 @@ pub fn run(a: Args) -> Result<()> {
                 }
             })?;
             if let Some(e) = err {
-                return Err(anyhow::Error::new(e).context(output_name(a.output.as_deref())));
+                return Err(anyhow::Error::new(e));
             }
             out.finish()?;
             if !a.quiet {
@@ -228,8 +226,7 @@ pub fn run(a: Args) -> Result<()> {
             let start = case.start;
             let summary =
                 flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
-            write_band_csv(out.writer(), &summary)
-                .with_context(|| output_name(a.output.as_deref()))?;
+            write_band_csv(out.writer(), &summary)?;
             out.finish()?;
             if !a.quiet {
                 errln!(

@@ -1,7 +1,6 @@
 //! `debristrack track`: two pixel logs to one 3D track (docs/design.md §3).
 
 use super::exit::usage;
-use super::out::output_name;
 use anyhow::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
@@ -12,9 +11,7 @@ use debristrack::io::{
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
 use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
-use debristrack::track::{
-    build_track, check_syncs, show_sync, TrackConfig, TrackError, TrackSummary,
-};
+use debristrack::track::{build_track, check_syncs, show_sync, TrackConfig, TrackSummary};
 use debristrack::triangulate::Method;
 use std::path::{Path, PathBuf};
 
@@ -355,12 +352,7 @@ impl TrackRun {
             &self.config,
             &mut |row| write_track_row(out.writer(), row),
         )
-        .map_err(|e| match e {
-            TrackError::Write(w) => {
-                anyhow::Error::new(w).context(output_name(self.output.as_deref()))
-            }
-            e => anyhow::Error::new(e),
-        })?;
+        .map_err(anyhow::Error::new)?;
         out.finish()?;
         Ok(summary)
     }

@@ -14,8 +14,11 @@
 //! | directory | refused ([`OutputError::IsDirectory`], exit 2) |
 //! | anything else (`/dev/null`, `/dev/full`, a FIFO, a socket) | opened and written directly: never replaced, renamed or removed |
 //!
-//! A write error (a full disk, `/dev/full`) is [`OutputError::Commit`], a
-//! system fault (exit 1). Making the temporary and renaming it into place
+//! A write error (a full disk, `/dev/full`) names the output wherever it
+//! happens, in a write or at [`Output::finish`]: the writer is a
+//! [`NamedWriter`], whose errors read "cannot write PATH: cause" and keep
+//! their kind (a closed pipe stays a closed pipe, exit 0); other write
+//! faults are system faults (exit 1). Making the temporary and renaming it into place
 //! are changes recorded with [`super::cleanup`], so a run stopped by
 //! SIGINT/SIGTERM removes the temporary, and a new file inside an output
 //! folder too. Which paths a command may write at all (never an input,
@@ -108,7 +111,10 @@ pub enum OutputError {
         /// Cause.
         source: std::io::Error,
     },
-    /// The finished file could not be written or put in place.
+    /// A write failed (the error names the output: [`NamedWriter`]).
+    #[error(transparent)]
+    Write(std::io::Error),
+    /// The finished file could not be put in place.
     #[error("cannot write {path}")]
     Commit {
         /// The target path.
@@ -241,14 +247,69 @@ pub fn resolve_target(path: &Path) -> Result<Target, OutputError> {
     })
 }
 
+/// A write to an output failed: the output's name, and the cause.
+#[derive(Debug, Error)]
+#[error("cannot write {name}")]
+pub struct WriteFailed {
+    /// The output ("standard output", or its path).
+    pub name: String,
+    /// Cause.
+    #[source]
+    pub source: std::io::Error,
+}
+
+/// A writer whose errors name the output (module doc).
+pub struct NamedWriter<W> {
+    inner: W,
+    name: String,
+}
+
+impl<W: Write> NamedWriter<W> {
+    /// `inner`, named `name`.
+    pub fn new(inner: W, name: impl Into<String>) -> Self {
+        NamedWriter {
+            inner,
+            name: name.into(),
+        }
+    }
+
+    fn named(&self, source: std::io::Error) -> std::io::Error {
+        std::io::Error::new(
+            source.kind(),
+            WriteFailed {
+                name: self.name.clone(),
+                source,
+            },
+        )
+    }
+}
+
+impl<W: Write> Write for NamedWriter<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.inner.write(buf).map_err(|e| self.named(e))
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush().map_err(|e| self.named(e))
+    }
+}
+
+/// Standard output's name in messages.
+pub const STDOUT_NAME: &str = "standard output";
+
+/// Buffered standard output, named.
+fn named_stdout() -> BufWriter<NamedWriter<std::io::Stdout>> {
+    BufWriter::new(NamedWriter::new(std::io::stdout(), STDOUT_NAME))
+}
+
 /// Where a command's main output goes.
 pub enum Output {
     /// Standard output, buffered.
-    Stdout(BufWriter<std::io::Stdout>),
+    Stdout(BufWriter<NamedWriter<std::io::Stdout>>),
     /// A temporary file that becomes `target` on [`Output::finish`].
     File {
         /// The temporary file.
-        temp: BufWriter<NamedTempFile>,
+        temp: BufWriter<NamedWriter<NamedTempFile>>,
         /// The final path (symbolic links followed).
         target: PathBuf,
         /// The mode the finished file gets.
@@ -259,7 +320,7 @@ pub enum Output {
     /// A special file, written in place.
     Special {
         /// The open file.
-        file: BufWriter<fs::File>,
+        file: BufWriter<NamedWriter<fs::File>>,
         /// Its path.
         target: PathBuf,
     },
@@ -269,11 +330,11 @@ impl Output {
     /// Output to `path`, or to standard output when `None`.
     pub fn create(path: Option<&Path>) -> Result<Output, OutputError> {
         let Some(path) = path else {
-            return Ok(Output::Stdout(BufWriter::new(std::io::stdout())));
+            return Ok(Output::Stdout(named_stdout()));
         };
         super::output_dir::refuse_links_inside(path)?;
         let (target, mode) = match resolve_target(path)? {
-            Target::Stream(_, 1) => return Ok(Output::Stdout(BufWriter::new(std::io::stdout()))),
+            Target::Stream(_, 1) => return Ok(Output::Stdout(named_stdout())),
             Target::Stream(p, fd) => {
                 let file = match duplicate(fd) {
                     Some(f) => f.map_err(|source| OutputError::Create {
@@ -283,7 +344,7 @@ impl Output {
                     None => return Err(OutputError::ClosedDescriptor { path: p }),
                 };
                 return Ok(Output::Special {
-                    file: BufWriter::new(file),
+                    file: BufWriter::new(NamedWriter::new(file, p.display().to_string())),
                     target: p,
                 });
             }
@@ -296,7 +357,7 @@ impl Output {
                         source,
                     })?;
                 return Ok(Output::Special {
-                    file: BufWriter::new(file),
+                    file: BufWriter::new(NamedWriter::new(file, p.display().to_string())),
                     target: p,
                 });
             }
@@ -323,8 +384,9 @@ impl Output {
             path: target.clone(),
             source,
         })?;
+        let name = target.display().to_string();
         Ok(Output::File {
-            temp: BufWriter::new(temp),
+            temp: BufWriter::new(NamedWriter::new(temp, name)),
             target,
             mode,
             registered,
@@ -347,8 +409,8 @@ impl Output {
             move |source| OutputError::Commit { path, source }
         };
         match self {
-            Output::Stdout(mut w) => w.flush().map_err(commit(Path::new("<stdout>"))),
-            Output::Special { mut file, target } => file.flush().map_err(commit(&target)),
+            Output::Stdout(mut w) => w.flush().map_err(OutputError::Write),
+            Output::Special { mut file, .. } => file.flush().map_err(OutputError::Write),
             Output::File {
                 temp,
                 target,
@@ -357,7 +419,8 @@ impl Output {
             } => {
                 let temp = temp
                     .into_inner()
-                    .map_err(|e| commit(&target)(e.into_error()))?;
+                    .map_err(|e| OutputError::Write(e.into_error()))?
+                    .inner;
                 set_mode(temp.as_file(), mode).map_err(commit(&target))?;
                 change_files(|_| temp.persist(&target).map(drop).map_err(|e| e.error))
                     .map_err(commit(&target))?;

@@ -119,7 +119,7 @@ impl VortexConfig {
         }
         if let Some(prov) = &self.provenance {
             for (k, v) in prov {
-                header.push(format!("provenance {k}: {}", v));
+                header.push(format!("provenance {k}: {}", show_provenance(k, v)));
             }
         }
         Ok(Box::new(Labelled {
@@ -144,5 +144,27 @@ impl WindField for Labelled {
         let mut lines = self.header.clone();
         lines.extend(self.inner.describe());
         lines
+    }
+}
+
+/// Provenance lists written by `fit` as long reports (the basins, the
+/// sampler's diagnostics, the priors): a run header shows their first and
+/// last lines and says where the rest is; every other key is shown whole.
+pub const CONDENSED_PROVENANCE: [&str; 3] = ["basins", "sampler", "priors"];
+
+/// One provenance value for a run header (see [`CONDENSED_PROVENANCE`]).
+fn show_provenance(key: &str, v: &toml::Value) -> String {
+    let text = |i: &toml::Value| {
+        i.as_str()
+            .map_or_else(|| i.to_string(), |s| s.trim().to_string())
+    };
+    match v.as_array() {
+        Some(items) if items.len() > 2 && CONDENSED_PROVENANCE.contains(&key) => format!(
+            "{}; ...; {} ({} lines in the vortex file's [provenance])",
+            text(&items[0]),
+            text(&items[items.len() - 1]),
+            items.len()
+        ),
+        _ => v.to_string(),
     }
 }
