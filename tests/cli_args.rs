@@ -231,3 +231,27 @@ fn hang_words_the_shared_object_flags_for_its_single_case() {
     let l = help.find("Length, cylinders only (e.g. 38.1mm)").unwrap();
     assert!(d < m && m < l, "{help}");
 }
+
+/// Issue 22's anchor sanity: an anchor pixel more than half a spacing from
+/// every dot is refused naming the nearest dot's pixel; a good one names
+/// the dot it anchored.
+#[test]
+fn detect_grid_refuses_an_anchor_far_from_every_dot() {
+    let grid = "samples/rendered/grid1.png";
+    let base = ["detect-grid", "--image", grid, "--spacing", "0.127"];
+    let o = run(&[&base[..], &["--anchor", "5,5=0,0"]].concat());
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("grid1.png") && e.contains("nearest placed dot, at (22.9, 14.3) px"),
+        "{e}"
+    );
+    assert!(o.stdout.is_empty());
+    let o = run(&[&base[..], &["--anchor", "480,270=0.762,0.381"]].concat());
+    let e = text(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(
+        e.contains("anchored the dot at (484.4, 269.4) px") && e.contains("(0.762, 0.381) m"),
+        "{e}"
+    );
+}

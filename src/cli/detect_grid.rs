@@ -108,6 +108,16 @@ pub fn run(a: Args) -> Result<()> {
         det.spacing_px_median,
         det.threshold_window_px
     );
+    if let Some(d) = det.dots.get(det.anchor_index) {
+        let [u, v] = a.pixels.pixel_convention.from_corner([d.u_px, d.v_px]);
+        errln!(
+            "detect-grid: anchored the dot at ({u:.1}, {v:.1}) px (nearest to --anchor {}, {}) to grid ({}, {}) m",
+            anchor.px[0],
+            anchor.px[1],
+            anchor.grid_m[0],
+            anchor.grid_m[1]
+        );
+    }
     for r in &det.rejected {
         errln!(
             "  not placed: ({:.1}, {:.1}) px: {}",

@@ -15,7 +15,9 @@
 //!    breadth-first growth from a seed dot that predicts each neighbour from
 //!    the local (already placed) geometry, accepts only an unambiguous nearest
 //!    dot within a tolerance and never guesses;
-//! 6. anchor: the placed dot nearest [`GridDetectOptions::anchor_px`] gets
+//! 6. anchor: the placed dot nearest [`GridDetectOptions::anchor_px`]
+//!    (within [`ANCHOR_MAX_OF_SPACING`] of a spacing, else an error naming
+//!    the nearest dot) gets
 //!    [`GridDetectOptions::anchor_grid_m`]; every other dot is offset from it by
 //!    whole lattice steps of [`GridDetectOptions::spacing_m`].
 //!
@@ -36,6 +38,11 @@ mod tests;
 mod types;
 
 use image::GrayImage;
+
+/// Farthest the anchor pixel may lie from the dot it names, as a share of
+/// the lattice spacing: beyond half a spacing another dot is as near, and
+/// the grid would be placed one dot off.
+pub const ANCHOR_MAX_OF_SPACING: f64 = 0.5;
 
 pub use overlay::draw_overlay;
 pub use types::*;
@@ -259,15 +266,16 @@ pub fn detect_grid(
             found: 0,
             needed: MIN_DOTS,
         })?;
-    if best > lat.spacing_px {
+    let (nearest, ia, ja) = placed[anchor_index];
+    if best > ANCHOR_MAX_OF_SPACING * lat.spacing_px {
         return Err(DetectGridError::AnchorOutside {
             u: au,
             v: av,
+            nearest: pts[nearest],
             distance_px: best,
-            max_px: lat.spacing_px,
+            max_px: ANCHOR_MAX_OF_SPACING * lat.spacing_px,
         });
     }
-    let (_, ia, ja) = placed[anchor_index];
     let [d0, h0] = opts.anchor_grid_m;
     let dots = placed
         .iter()

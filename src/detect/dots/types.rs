@@ -233,13 +233,16 @@ pub enum DetectGridError {
         /// What failed.
         why: String,
     },
-    /// No placed dot lies within a lattice spacing of the anchor pixel.
-    #[error("anchor ({}, {}) px is {} px from the nearest placed dot (max {max_px:.1} px)", show_fixed(*u, 1), show_fixed(*v, 1), show_fixed(*distance_px, 1))]
+    /// No placed dot lies within half a lattice spacing of the anchor
+    /// pixel ([`super::ANCHOR_MAX_OF_SPACING`]).
+    #[error("anchor ({}, {}) px is {} px from the nearest placed dot, at ({}, {}) px (max {max_px:.1} px, half the grid's spacing): give the pixel of the dot whose grid coordinates --anchor names", show_fixed(*u, 1), show_fixed(*v, 1), show_fixed(*distance_px, 1), show_fixed(nearest[0], 1), show_fixed(nearest[1], 1))]
     AnchorOutside {
         /// Anchor `u`, px.
         u: f64,
         /// Anchor `v`, px.
         v: f64,
+        /// The nearest placed dot's pixel.
+        nearest: [f64; 2],
         /// Distance to the nearest placed dot, px.
         distance_px: f64,
         /// Largest accepted distance, px.
