@@ -94,7 +94,10 @@ const REPORT_OUT: &str = "report";
 
 fn plan_inputs(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Result<()> {
     let mut plan = PathPlan::new();
-    plan.read(&exp.path).read(&exp.rig).read(&exp.case);
+    plan.read(&exp.path).read(&exp.case);
+    if let Some(rig) = exp.rig.path() {
+        plan.read(rig);
+    }
     for (cam, source) in exp.cameras.iter().zip(sources) {
         match &cam.grid {
             GridSource::Image { path, .. } => plan.read(path),
@@ -175,7 +178,15 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
     };
     let mut track_key = StageKey::new("track");
     track_key
-        .text("rig", &hash_file(&exp.rig)?)
+        .text(
+            "rig",
+            &match exp.rig.path() {
+                Some(p) => hash_file(p)?,
+                None => blake3::hash(exp.rig.to_string().as_bytes())
+                    .to_hex()
+                    .to_string(),
+            },
+        )
         .text("stride", &exp.stride.to_string())
         .text("sync", exp.sync.name());
     for k in grid_keys
@@ -251,7 +262,7 @@ pub fn run(a: Args) -> Result<()> {
     let sources = [exp.cameras[0].open_frames()?, exp.cameras[1].open_frames()?];
     plan_inputs(&exp, &sources, &out)?;
     // The rig and the case are checked before any stage runs.
-    debristrack::io::read_rig(&exp.rig)?;
+    debristrack::io::read_rig_source(&exp.rig)?;
     debristrack::io::case_toml::read_case(&exp.case)?;
     let dir = OutputDir::open(&out, OutputKind::Process)?;
     for sub in OUT_FOLDERS {

@@ -212,7 +212,7 @@ pub fn run_object(
 /// Inputs of the track stage.
 pub struct TrackInputs<'a> {
     /// Rig file.
-    pub rig: &'a Path,
+    pub rig: &'a debristrack::io::CalibrationSource,
     /// Grid CSVs.
     pub grids: [PathBuf; 2],
     /// Pixel logs.
@@ -245,13 +245,8 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
         stride: t.stride,
         refine_sync: t.sync_mode == SyncMode::Refine,
         sync_sigma,
-        ..TrackArgs::quiet(
-            t.rig.to_path_buf(),
-            t.grids.clone(),
-            t.logs.clone(),
-            syncs,
-            out,
-        )
+        rig: t.rig.clone(),
+        ..TrackArgs::quiet(PathBuf::new(), t.grids.clone(), t.logs.clone(), syncs, out)
     };
     let mut run = TrackRun::from_args(&args)?;
     let refined = if t.sync_mode == SyncMode::Refine {

@@ -161,8 +161,9 @@ pub struct Camera {
 pub struct Experiment {
     /// The file.
     pub path: PathBuf,
-    /// The rig file.
-    pub rig: PathBuf,
+    /// The rig: a file (relative to the experiment file), or
+    /// `built-in:NAME`.
+    pub rig: crate::io::CalibrationSource,
     /// The simulator's case file.
     pub case: PathBuf,
     /// The output folder.
@@ -353,7 +354,12 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
     };
     Ok(Experiment {
         path: path.to_path_buf(),
-        rig: base.join(&t.rig),
+        rig: match t.rig.to_str().map(crate::io::parse_source) {
+            Some(Ok(crate::io::CalibrationSource::Builtin(b))) => {
+                crate::io::CalibrationSource::Builtin(b)
+            }
+            _ => crate::io::CalibrationSource::File(base.join(&t.rig)),
+        },
         case: base.join(&t.case),
         output: base.join(t.output.as_deref().unwrap_or(Path::new(DEFAULT_OUTPUT_DIR))),
         stride,
@@ -375,7 +381,14 @@ mod tests {
     #[test]
     fn paths_resolve_against_the_file() {
         let e = parse_experiment(Path::new("lab/exp.toml"), GOOD).unwrap();
-        assert_eq!(e.rig, Path::new("lab/rig.toml"));
+        assert_eq!(e.rig.path(), Some(Path::new("lab/rig.toml")));
+        // A shipped rig is named like every other calibration input.
+        let b = parse_experiment(
+            Path::new("lab/exp.toml"),
+            &GOOD.replace("rig = \"rig.toml\"", "rig = \"built-in:rig\""),
+        )
+        .unwrap();
+        assert_eq!(b.rig, crate::io::parse_source("built-in:rig").unwrap());
         assert_eq!(e.output, Path::new("lab/process-output"));
         assert_eq!(e.cameras[1].grid, GridSource::Csv("lab/g2.csv".into()));
         assert_eq!(e.cameras[1].first_frame, 12);
