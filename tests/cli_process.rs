@@ -188,6 +188,15 @@ fn init_writes_a_template_once() {
     assert!(t.contains("[camera2]") && t.contains("sync_roi"), "{t}");
     let o = run(&["process", "--init", &d]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    // The template's placeholder anchors are refused until edited.
+    let exp = tmp.path().join("lab/experiment.toml");
+    let o = run(&["process", &exp.display().to_string()]);
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("experiment.toml:10:") && e.contains("still marked \"# EDIT\""),
+        "{e}"
+    );
 }
 
 /// `frame -> (x, y, z)` of a track or truth CSV (`#` lines skipped).

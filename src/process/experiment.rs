@@ -17,6 +17,10 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 use toml::Spanned;
 
+/// The marker `process --init` puts on the placeholders that only the lab
+/// can fill in (the anchors); a file still carrying it is refused.
+pub const EDIT_MARKER: &str = "# EDIT";
+
 /// The output folder when the file names none (beside the file).
 pub const DEFAULT_OUTPUT_DIR: &str = "process-output";
 
@@ -37,6 +41,15 @@ pub enum ExperimentError {
         camera: &'static str,
         /// What is wrong.
         why: &'static str,
+    },
+    /// A line still carries the template's [`EDIT_MARKER`]: a placeholder
+    /// (an anchor) that must be set from the lab's own pictures.
+    #[error("{at}: still marked {EDIT_MARKER:?} by `process --init`: {line:?} is the template's placeholder; set it from your own grid picture (the pixel of one dot and its grid coordinates), then delete the marker")]
+    Unedited {
+        /// Where the marker sits.
+        at: Box<Location>,
+        /// The line, trimmed.
+        line: String,
     },
     /// A stride of 0.
     #[error("{at}: [track] stride = 0: must be at least 1")]
@@ -278,6 +291,20 @@ pub fn read_experiment(path: &Path) -> Result<Experiment, ExperimentError> {
 /// As [`read_experiment`].
 pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, ExperimentError> {
     let t: ExperimentToml = parse_toml_file(path, text)?;
+    if let Some((k, line)) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.contains(EDIT_MARKER))
+    {
+        return Err(ExperimentError::Unedited {
+            at: Box::new(Location::new(
+                path,
+                k + 1,
+                line.find(EDIT_MARKER).map_or(1, |c| c + 1),
+            )),
+            line: line.trim().to_string(),
+        });
+    }
     let base = path.parent().unwrap_or(Path::new(""));
     let at = |span: std::ops::Range<usize>| {
         let (line, column) = line_col(text, span.start);
@@ -425,6 +452,14 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("[camera1] grid_image needs anchor"), "{e}");
+        let marked = GOOD.replace(
+            "anchor = \"1,2=0.1,0.2\"\n",
+            "anchor = \"1,2=0.1,0.2\"  # EDIT: one dot of your grid\n",
+        );
+        let e = parse_experiment(Path::new("x.toml"), &marked)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("x.toml:5:25: still marked \"# EDIT\""), "{e}");
         let e = parse_experiment(Path::new("x.toml"), &format!("{GOOD}[track]\nstride = 0\n"))
             .unwrap_err()
             .to_string();
