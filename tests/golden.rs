@@ -64,7 +64,7 @@ fn bundled_samples_are_what_synth_makes() {
             synth(path, seed, Path::new(&rel));
             continue;
         }
-        let tmp = tempfile::tempdir_in(root().join("target")).unwrap();
+        let tmp = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
         let made = tmp.path().join(name);
         synth(path, seed, &made);
         check_dir(&made, &root().join(&rel));
@@ -119,7 +119,7 @@ fn rendered_sample_is_what_synth_renders() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         return;
     }
-    let tmp = tempfile::tempdir_in(root().join("target")).unwrap();
+    let tmp = tempfile::tempdir_in(env!("CARGO_TARGET_TMPDIR")).unwrap();
     let made = tmp.path().join("rendered");
     let o = Command::new(env!("CARGO_BIN_EXE_debristrack"))
         .current_dir(root())
