@@ -188,7 +188,19 @@ impl<'a> MemberGrid<'a> {
             None if self.times[0] < t - GRID_TIME_TOL_S => {
                 return self.fail(t, "first sample after the first grid time");
             }
-            Some((tp, _)) if t <= tp => return self.fail(t, "sample times not increasing"),
+            Some((tp, _)) if t < tp => return self.fail(t, "sample times decreasing"),
+            Some((tp, _)) if t == tp => {
+                // A second state at the same instant (a flight that lands
+                // at its start emits its start and its impact at t = 0):
+                // the later one stands.
+                if let Some(k) = self.filled.checked_sub(1) {
+                    if (self.times[k] - t).abs() <= GRID_TIME_TOL_S {
+                        self.values[k] = v;
+                    }
+                }
+                self.last = Some((t, v));
+                return;
+            }
             _ => {}
         }
         while self.filled < self.times.len() && self.times[self.filled] <= t + GRID_TIME_TOL_S {

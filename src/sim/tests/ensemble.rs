@@ -223,7 +223,7 @@ fn failed_members_are_counted_not_fatal() {
                 }
                 1 if i == 5 => {
                     push(0.0, [1.0; 3]);
-                    push(0.0, [1.0; 3]); // not increasing
+                    push(-0.1, [1.0; 3]); // decreasing
                 }
                 1 if i == 9 => push(0.05, [1.0; 3]), // starts after the grid
                 _ => times.iter().for_each(|&t| push(t, [1.0; 3])),
@@ -344,4 +344,25 @@ fn coverage_counts_points_inside_the_band() {
     assert_abs_diff_eq!(s.coverage(2, &pts[..1]), 1.0, epsilon = 1e-15);
     assert!(s.coverage(3, &pts).is_nan());
     assert!(s.coverage(0, &[(5.0, 1.0)]).is_nan());
+}
+
+#[test]
+fn a_member_that_ends_at_its_start_is_held_at_its_last_state() {
+    let times = grid(3, 0.1);
+    let s = run_ensemble(
+        4,
+        1,
+        &times,
+        |_, _, push| {
+            push(0.0, [1.0; 3]);
+            push(0.0, [2.0; 3]);
+            Ok(())
+        },
+        false,
+    )
+    .unwrap();
+    assert_eq!((s.members, s.failed), (4, 0));
+    for k in 0..times.len() {
+        assert_abs_diff_eq!(s.mean[k][0], 2.0, epsilon = 1e-12);
+    }
 }
