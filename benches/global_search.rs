@@ -11,11 +11,11 @@
 //! time as its budget, and works in the unit box of the priors (a point
 //! outside is clamped and pays a quadratic penalty).
 
-use debristrack::fit::data::{free_params, load_flights};
+use debristrack::fit::data::recommended_flight_problem;
 use debristrack::fit::density::Noise;
 use debristrack::fit::explore::find_basins;
 use debristrack::fit::solve::{cost_of, fit, solver_residuals, FitOptions, DEFAULT_STARTS};
-use debristrack::fit::{recommended_free, Problem};
+use debristrack::fit::Problem;
 use debristrack::io::batch::read_batch;
 use debristrack::wind::VortexConfig;
 use std::path::Path;
@@ -28,13 +28,7 @@ const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn problem() -> Problem {
     let batch = read_batch(Path::new("samples/thesis/tests.toml")).expect("the bundled batch");
-    let items = load_flights(&batch, &VortexConfig::thesis_vane5()).expect("its flights");
-    let names: Vec<String> = recommended_free(true)
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let free = free_params(&names, &[], &items).expect("the recommended set");
-    Problem::new(items, free)
+    recommended_flight_problem(&batch, &VortexConfig::thesis_vane5()).expect("its flights")
 }
 
 fn main() {

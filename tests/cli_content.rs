@@ -6,20 +6,10 @@
 
 mod common;
 
-use common::{root, run_in, snapshot, text};
+use common::{assert_refused, root, run_in, snapshot, text};
 use std::fs;
 use std::path::Path;
 use std::process::Output;
-
-/// Expect exit 2 with every `needle` in stderr and no panic.
-fn assert_refused(o: &Output, needles: &[&str]) {
-    let e = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "{n:?} not in: {e}");
-    }
-}
 
 /// Expect success; standard output and error together.
 fn assert_ok(o: &Output) -> String {

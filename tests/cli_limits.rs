@@ -7,20 +7,9 @@
 
 mod common;
 
-use common::{have_ffmpeg, root, run_in, snapshot, text};
+use common::{assert_refused, have_ffmpeg, root, run_in, snapshot, text};
 use std::fs;
 use std::path::Path;
-use std::process::Output;
-
-/// Expect exit 2 with every `needle` in stderr and no panic.
-fn assert_refused(o: &Output, needles: &[&str]) {
-    let e = text(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "{n:?} not in: {e}");
-    }
-}
 
 /// A sample's path, as text.
 fn sample(name: &str) -> String {

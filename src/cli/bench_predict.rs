@@ -16,15 +16,15 @@
 
 use super::exit::usage;
 use anyhow::{Context, Result};
-use debristrack::fit::data::{free_params, load_flights};
+use debristrack::fit::data::recommended_flight_problem;
 use debristrack::fit::density::Noise;
 use debristrack::fit::explore::find_basins;
 use debristrack::fit::launch::{most_probable, read_launches, Launch};
 use debristrack::fit::sample::{sample_posterior, SampleOptions, DEFAULT_STEPS};
 use debristrack::fit::solve::{fit, FitOptions, DEFAULT_STARTS};
 use debristrack::fit::truth_check::{check_truth, CheckOptions, LaunchCheck};
-use debristrack::fit::{recommended_free, Problem};
-use debristrack::io::batch::read_batch;
+use debristrack::fit::Problem;
+use debristrack::io::batch::{read_batch, Batch};
 use debristrack::wind::VortexConfig;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -81,7 +81,8 @@ pub fn run(a: &PredictBenchArgs) -> Result<()> {
     if a.starts == 0 || a.steps < 10 {
         return Err(usage("--starts must be at least 1 and --steps at least 10"));
     }
-    let problem = load_problem(a)?;
+    let batch = read_batch(&a.batch)?;
+    let problem = recommended_flight_problem(&batch, &VortexConfig::thesis_vane5())?;
     let launches = distinct_launches(read_launches(&a.launches)?);
     let all: Vec<usize> = (0..problem.items.len()).collect();
     let fit_opts = FitOptions {
@@ -136,7 +137,7 @@ pub fn run(a: &PredictBenchArgs) -> Result<()> {
     ));
     truths.truncate(a.truths);
     if truths.is_empty() {
-        return time_compare(a);
+        return time_compare(a, &batch);
     }
     // 3. Each truth.
     let opts = CheckOptions {
@@ -197,8 +198,7 @@ pub fn run(a: &PredictBenchArgs) -> Result<()> {
         1e3 * mean(&median_err),
         1e3 * mean(&point_err)
     )?;
-    time_compare(a)?;
-    Ok(())
+    time_compare(a, &batch)
 }
 
 /// One launch's line.
@@ -218,18 +218,6 @@ fn print_launch(l: &LaunchCheck) -> Result<()> {
 fn mean(v: &[f64]) -> f64 {
     let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
     f.iter().sum::<f64>() / f.len().max(1) as f64
-}
-
-/// The batch's flights in the as-printed vortex, the recommended free set.
-fn load_problem(a: &PredictBenchArgs) -> Result<Problem> {
-    let batch = read_batch(&a.batch)?;
-    let items = load_flights(&batch, &VortexConfig::thesis_vane5())?;
-    let names: Vec<String> = recommended_free(true)
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    let free = free_params(&names, &[], &items)?;
-    Ok(Problem::new(items, free))
 }
 
 /// Launches with distinct object and start (a repeated launch, as the
@@ -268,8 +256,7 @@ fn as_printed_truth(problem: &Problem, all: &[usize]) -> Vec<f64> {
 }
 
 /// Time `compare --predictive 200` (this program as a child).
-fn time_compare(a: &PredictBenchArgs) -> Result<()> {
-    let batch = read_batch(&a.batch)?;
+fn time_compare(a: &PredictBenchArgs, batch: &Batch) -> Result<()> {
     let Some(first) = batch.experiments.first() else {
         return Ok(());
     };

@@ -93,11 +93,11 @@ fn run_separately(exp: &Experiment, dir: &Path) -> Result<()> {
     }
     let track = dir.join("track.csv");
     let mut w = words(&["track", "--rig"]);
-    let rig = match &exp.rig {
-        debristrack::io::CalibrationSource::File(p) => text(p),
-        debristrack::io::CalibrationSource::Builtin(b) => format!("built-in:{}", b.name),
-    };
-    w.extend([rig, "--grid1".into(), text(&grids[0])]);
+    w.extend([
+        text(&exp.rig.path_for_errors()),
+        "--grid1".into(),
+        text(&grids[0]),
+    ]);
     w.extend([
         "--grid2".into(),
         text(&grids[1]),

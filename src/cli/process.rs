@@ -9,6 +9,7 @@ use super::process_stages::{
 };
 use anyhow::Result;
 use debristrack::detect::frames::FrameSource;
+use debristrack::io::CalibrationSource;
 use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::process::{
     hash_file, hash_frames, read_experiment, Experiment, GridSource, StageKey, STAGE_MANIFEST,
@@ -180,11 +181,12 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
     track_key
         .text(
             "rig",
-            &match exp.rig.path() {
-                Some(p) => hash_file(p)?,
-                None => blake3::hash(exp.rig.to_string().as_bytes())
-                    .to_hex()
-                    .to_string(),
+            &match &exp.rig {
+                CalibrationSource::File(p) => hash_file(p)?,
+                // The shipped text: a changed built-in rig reruns the track.
+                CalibrationSource::Builtin(b) => {
+                    blake3::hash(b.text.as_bytes()).to_hex().to_string()
+                }
             },
         )
         .text("stride", &exp.stride.to_string())

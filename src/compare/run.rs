@@ -5,7 +5,7 @@
 //! once), and the comparison made. Which draws to fly is the caller's.
 
 use super::experiment::{parse_experiment, read_experiment_bytes};
-use super::table::{compare_bands, Bands};
+use super::table::{check_flies, compare_bands, Bands};
 use super::{
     fit_role, CompareError, Comparison, Experiment, FitRole, MeasuredFinals, SimulatedPath,
 };
@@ -196,12 +196,8 @@ pub fn run_comparison(
         simulated.push(&s);
     })?;
     simulated.landed = outcome.end.landed();
-    // Said before any ensemble flies (its members would fail on it too).
-    if simulated.landed && simulated.end_s() <= experiment.times_s[0] {
-        return Err(CompareError::NeverFlies {
-            t_s: simulated.end_s(),
-        });
-    }
+    // Said before any ensemble flies.
+    check_flies(&experiment, &simulated)?;
     let band = match ensemble {
         None => None,
         Some(req) => {

@@ -230,6 +230,15 @@ fn coverage(rows: &[ComparisonRow], levels: impl Fn(&ComparisonRow) -> Option<[f
     inside as f64 / rows.len().max(1) as f64
 }
 
+/// [`CompareError::NeverFlies`] when `sim` lands by the experiment's
+/// first time (a start on the floor): nothing to compare.
+pub fn check_flies(exp: &Experiment, sim: &SimulatedPath) -> Result<(), CompareError> {
+    if sim.landed && sim.end_s() <= exp.times_s[0] {
+        return Err(CompareError::NeverFlies { t_s: sim.end_s() });
+    }
+    Ok(())
+}
+
 /// As [`compare`], with every band of `bands`.
 pub fn compare_bands(
     exp: &Experiment,
@@ -241,9 +250,7 @@ pub fn compare_bands(
     let level =
         |b: Option<&EnsembleSummary>, k: usize| b.and_then(|b| b.quantiles.get(k).map(|q| q[0]));
     let median = bands.predictive.filter(|_| bands.median_as_numerical);
-    if sim.landed && sim.end_s() <= exp.times_s[0] {
-        return Err(CompareError::NeverFlies { t_s: sim.end_s() });
-    }
+    check_flies(exp, sim)?;
     let mut rows = Vec::new();
     let mut beyond = 0;
     let impact = sim.positions_m.last().copied().filter(|_| sim.landed);

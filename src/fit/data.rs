@@ -44,6 +44,22 @@ pub fn load_flights(batch: &Batch, vortex: &VortexConfig) -> Result<Vec<Item>, F
     Ok(out)
 }
 
+/// `batch`'s flights in `vortex` with the recommended free set for
+/// flights ([`super::recommended_free`]) over their default priors: the
+/// problem `fit --batch` builds without `--free` or `--bound`.
+pub fn recommended_flight_problem(
+    batch: &Batch,
+    vortex: &VortexConfig,
+) -> Result<super::Problem, FitError> {
+    let items = load_flights(batch, vortex)?;
+    let names: Vec<String> = super::recommended_free(true)
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let free = free_params(&names, &[], &items)?;
+    Ok(super::Problem::new(items, free))
+}
+
 /// The rows of hanging table `path` (rows at `swirl` only, when given), each
 /// in the vortex file of `vortex_dir` that matches its swirl ratio.
 pub fn load_hang(

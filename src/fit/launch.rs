@@ -364,14 +364,13 @@ pub fn disagreements(
                     };
                     // One basin's median outside the other's 5-95 % band.
                     let outside = |v: f64, q: [f64; 3]| v < q[0] || v > q[2];
-                    let (inner, outer, band) = if outside(bb[1], ba) {
-                        (b, a, ba)
+                    let (inner, median, outer, band) = if outside(bb[1], ba) {
+                        (b, bb[1], a, ba)
                     } else if outside(ba[1], bb) {
-                        (a, b, bb)
+                        (a, ba[1], b, bb)
                     } else {
                         continue;
                     };
-                    let median = if inner == b { bb[1] } else { ba[1] };
                     if median.is_finite() {
                         out.push(format!(
                             "warning: {}: basins {} and {} (comparable evidence) disagree on its {what}: basin {}'s median {:.3} {unit} lies outside basin {}'s 90 % band {:.3}..{:.3} {unit}; the data cannot tell which holds",

@@ -1,6 +1,7 @@
-//! Synthetic flights with known parameters, for tests and `bench fit`:
-//! tracks flown by the fit's own model at known parameter values, sampled
-//! at 30 Hz, with Gaussian position noise.
+//! Synthetic flights with known parameters, for tests, `bench fit` and
+//! `bench predict`: flights flown by the fit's own model at known parameter
+//! values (tracks sampled at 30 Hz, or a problem's own frame times), with
+//! Gaussian position noise.
 //!
 //! Left to callers: choosing the parameters and checking the estimates.
 
@@ -66,8 +67,10 @@ pub fn synthetic_problem(starts: &[(f64, f64)], free: &[&str]) -> Result<Problem
     Ok(Problem::new(items, free))
 }
 
-/// Fill `p`'s tracks with its own prediction at `truth` plus Gaussian noise
-/// of `noise_m` per coordinate (seeded). A flight that fails keeps NaNs.
+/// Fill `p`'s flights with its own prediction at `truth` plus Gaussian
+/// noise of `noise_m` per observed coordinate (x, y, z for a track, the
+/// radial location for a bare series; seeded). A flight that fails keeps
+/// NaNs.
 pub fn observe(p: &mut Problem, truth: &[f64], noise_m: f64, seed: u64) {
     let mut rng = Rng::seed_from(seed);
     for i in 0..p.items.len() {
@@ -75,17 +78,24 @@ pub fn observe(p: &mut Problem, truth: &[f64], noise_m: f64, seed: u64) {
         let Item::Flight(f) = &mut p.items[i] else {
             continue;
         };
-        let Some(ps) = f.experiment.positions_m.as_mut() else {
-            continue;
-        };
-        for (k, q) in ps.iter_mut().enumerate() {
-            let at = |a: usize| e.obs.get(3 * k + a).map_or(f64::NAN, |o| o.predicted);
-            *q = Vec3::new(
-                at(0) + noise_m * rng.normal(),
-                at(1) + noise_m * rng.normal(),
-                at(2) + noise_m * rng.normal(),
-            );
-            f.experiment.radial_m[k] = q.norm();
+        match f.experiment.positions_m.as_mut() {
+            Some(ps) => {
+                for (k, q) in ps.iter_mut().enumerate() {
+                    let at = |a: usize| e.obs.get(3 * k + a).map_or(f64::NAN, |o| o.predicted);
+                    *q = Vec3::new(
+                        at(0) + noise_m * rng.normal(),
+                        at(1) + noise_m * rng.normal(),
+                        at(2) + noise_m * rng.normal(),
+                    );
+                    f.experiment.radial_m[k] = q.norm();
+                }
+            }
+            None => {
+                for (k, r) in f.experiment.radial_m.iter_mut().enumerate() {
+                    let truth_r = e.radial.get(k).map_or(f64::NAN, |x| x.2);
+                    *r = truth_r + noise_m * rng.normal();
+                }
+            }
         }
     }
 }

@@ -26,11 +26,10 @@ use super::launch::{Launch, LaunchSetting};
 use super::problem::{Item, Problem};
 use super::sample::{sample_posterior, PosteriorRun, SampleOptions};
 use super::solve::{fit, FitOptions};
+use super::synthetic::observe;
 use super::FitError;
-use crate::rng::Rng;
 use crate::sim::EnsembleSummary;
 use crate::wind::VortexConfig;
-use crate::Vec3;
 use std::time::Instant;
 
 /// Posterior draws flown for each launch's band (evenly spaced through
@@ -82,37 +81,17 @@ pub struct TruthCheck {
     pub predict_s: f64,
 }
 
-/// Replace every flight of `p` by the flight at `truth` plus noise (module
-/// doc, step 1). Deterministic in `seed`.
+/// Replace every flight of `p` by the flight at `truth` plus noise, its
+/// final time and velocity dropped (module doc, step 1). Deterministic in
+/// `seed`.
 pub fn observe_truth(p: &mut Problem, truth: &[f64], noise_m: f64, seed: u64) {
-    let mut rng = Rng::seed_from(seed);
-    for i in 0..p.items.len() {
-        let e = p.eval_item(i, truth);
-        let Item::Flight(f) = &mut p.items[i] else {
-            continue;
-        };
-        f.final_time_s = None;
-        f.final_velocity_mps = None;
-        match f.experiment.positions_m.as_mut() {
-            Some(ps) => {
-                for (k, q) in ps.iter_mut().enumerate() {
-                    let at = |a: usize| e.obs.get(3 * k + a).map_or(f64::NAN, |o| o.predicted);
-                    *q = Vec3::new(
-                        at(0) + noise_m * rng.normal(),
-                        at(1) + noise_m * rng.normal(),
-                        at(2) + noise_m * rng.normal(),
-                    );
-                    f.experiment.radial_m[k] = q.norm();
-                }
-            }
-            None => {
-                for (k, r) in f.experiment.radial_m.iter_mut().enumerate() {
-                    let truth_r = e.radial.get(k).map_or(f64::NAN, |x| x.2);
-                    *r = truth_r + noise_m * rng.normal();
-                }
-            }
+    for item in &mut p.items {
+        if let Item::Flight(f) = item {
+            f.final_time_s = None;
+            f.final_velocity_mps = None;
         }
     }
+    observe(p, truth, noise_m, seed);
 }
 
 /// Run the check of `truth` on `template` (its flights give the launches
