@@ -109,6 +109,8 @@ pub enum ObjectError {
     Shape(&'static str),
 }
 
+crate::error::input_fault_always!(ObjectError);
+
 /// `value` if it is in `[min, max]` (so finite), else an
 /// [`ObjectError::OutOfRange`] naming `what` and the range.
 pub fn check_range(

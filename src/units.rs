@@ -31,6 +31,8 @@ pub enum UnitError {
     },
 }
 
+crate::error::input_fault_always!(UnitError);
+
 /// Length suffixes with their power of ten to metres.
 const LENGTH_UNITS: &[(&str, i32)] = &[("mm", -3), ("cm", -2), ("km", 3), ("m", 0)];
 /// Mass suffixes with their power of ten to kilograms.

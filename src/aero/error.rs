@@ -63,6 +63,8 @@ pub enum AeroError {
     },
 }
 
+crate::error::input_fault_always!(AeroError);
+
 /// What is wrong at one place of a table; carried by [`AeroError::Table`].
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum TableFault {

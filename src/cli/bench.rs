@@ -1,6 +1,6 @@
 //! `debristrack bench`: the headline performance figures, measured here.
 
-use anyhow::Result;
+use super::exit::Result;
 use clap::{Subcommand, ValueEnum};
 use debristrack::gridmap::{GridMapper, MapMode};
 use debristrack::io::PixelLogReader;

@@ -2,7 +2,7 @@
 //! flights with leave-one-out (issue acceptance: at most 2 s on the
 //! project's 2-core machine).
 
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::fit::cross::leave_one_out;
 use debristrack::fit::synthetic::{observe, synthetic_problem};
 use debristrack::fit::{fit, FitOptions};

@@ -1,7 +1,7 @@
 //! `debristrack bench lens`: the map modes beyond the grid and through an
 //! odd lens, on synthetic scenes with known truth.
 
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::gridmap::MapMode;
 use debristrack::synth::lens_check::{
     below_grid_spec, decentred_spec, score_modes, SceneScores, BELOW_GRID_BOTTOM_M, DECENTRE,

@@ -15,7 +15,7 @@
 //!    fitted vortex (this program, run as a child), timed.
 
 use super::exit::usage;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::fit::data::recommended_flight_problem;
 use debristrack::fit::density::Noise;
 use debristrack::fit::explore::find_basins;

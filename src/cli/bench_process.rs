@@ -5,7 +5,7 @@
 //! (issue acceptance: process within 10 % of the separate stages).
 
 use super::exit::usage;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::process::{read_experiment, sync_mask, Experiment, GridSource};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -35,11 +35,11 @@ fn run_self(args: &[String]) -> Result<String> {
         .output()
         .context("cannot run debristrack")?;
     if !o.status.success() {
-        anyhow::bail!(
+        return Err(super::exit::Failure::system(format!(
             "`debristrack {}` failed: {}",
             args.join(" "),
             String::from_utf8_lossy(&o.stderr).trim()
-        );
+        )));
     }
     Ok(String::from_utf8_lossy(&o.stdout).into_owned())
 }

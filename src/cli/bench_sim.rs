@@ -2,7 +2,7 @@
 
 use super::bench::peak_rss_mb;
 use super::model_args::{DEFAULT_TURBULENCE, DEFAULT_TURBULENCE_TIME_S};
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::{Integrator, RunConfig, SampleMode, TurbulenceSpec};

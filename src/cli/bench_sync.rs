@@ -6,7 +6,7 @@
 //! switch-off frame is partly lit. Errors are pooled over seeded scenes.
 
 use super::track::{Args as TrackArgs, MappingArg, TrackRun};
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };

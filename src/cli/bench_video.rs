@@ -5,7 +5,7 @@
 //! acceptance: within 0.05 px for H.264).
 
 use super::detect_args::parse_region;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::detect::frames::{
     FrameSource, ObjectOptions, ObjectRun, Roi, DEFAULT_BACKGROUND_SAMPLES, FFMPEG_PACKAGE,
 };
@@ -50,7 +50,7 @@ fn detect(source: &FrameSource, exclude: Roi) -> Result<ObjectRun> {
 /// Encode the frames of `source` (decoded here, piped as raw gray) into
 /// `out` with `codec`.
 fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
-    let first = source.files().first().context("no frames to encode")?;
+    let first = source.files().first().ok_or_else(|| super::exit::Failure::system("no frames to encode"))?;
     let img = debristrack::detect::frames::decode_frame(&first.path)?;
     let size = format!("{}x{}", img.width(), img.height());
     let mut child = Command::new("ffmpeg")
@@ -62,7 +62,7 @@ fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
         .stderr(Stdio::piped())
         .spawn()
         .with_context(|| format!("cannot run ffmpeg (Debian package `{FFMPEG_PACKAGE}`)"))?;
-    let mut stdin = child.stdin.take().context("ffmpeg's input")?;
+    let mut stdin = child.stdin.take().ok_or_else(|| super::exit::Failure::system("ffmpeg's input"))?;
     let fed = source.for_frames(
         &source.files().iter().map(|f| f.frame).collect::<Vec<_>>(),
         |_, img| -> Result<()> { Ok(stdin.write_all(img.as_raw())?) },
@@ -71,7 +71,7 @@ fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
     let o = child.wait_with_output()?;
     fed?;
     if !o.status.success() {
-        anyhow::bail!("ffmpeg: {}", String::from_utf8_lossy(&o.stderr).trim());
+        return Err(super::exit::Failure::system(format!("ffmpeg: {}", String::from_utf8_lossy(&o.stderr).trim())));
     }
     Ok(())
 }

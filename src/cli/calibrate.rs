@@ -2,7 +2,7 @@
 
 use super::format::TableFormat as Format;
 use super::track::load_grid;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::gridmap::{CalibrationReport, GridMapper, LensFit};
 use debristrack::io::{read_grid_dots, read_rig_source};
 use debristrack::rig::Rig;

@@ -3,7 +3,7 @@
 //! for editing. No thesis equation.
 
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use clap::Subcommand;
 use debristrack::io::builtin::{BuiltinFile, BUILTIN_FILES};
 use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};

@@ -6,7 +6,7 @@ use super::model_args::{
 };
 use super::predictive_args::{plan_from_args, PredictiveArgs};
 use super::simulate::model_from_args;
-use anyhow::Result;
+use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::compare::format::{csv, json, markdown};

@@ -2,7 +2,7 @@
 
 use super::exit::usage;
 use super::track::{Args as TrackArgs, TrackRun};
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::io::{create_dirs, read_track_points, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
 use debristrack::track::TrackSummary;
@@ -85,7 +85,7 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         let sync_roi = region_at(&cam.sync_roi)?;
         let object_roi = cam.object_roi.as_ref().map(region_at).transpose()?;
         let (sync, line) = run_sync(&source, sync_roi, exp.exposure, &file("sync", n))?;
-        syncs[i] = sync.ok_or_else(|| anyhow::anyhow!("camera {n}: no sync frame"))?;
+        syncs[i] = sync.ok_or_else(|| super::exit::Failure::system(format!("camera {n}: no sync frame")))?;
         found.push(format!("sync {line}"));
         found.push(format!(
             "object {}",

@@ -4,8 +4,7 @@
 //! is a clap usage error naming its flag) and for the forms of `process`'s
 //! experiment file.
 
-use super::exit::usage;
-use anyhow::Result;
+use super::exit::{Result, UsageError};
 use debristrack::detect::frames::Roi;
 use debristrack::units::parse_length_m;
 
@@ -18,11 +17,18 @@ pub struct Anchor {
     pub grid_m: [f64; 2],
 }
 
-fn numbers(text: &str, n: usize, what: &str) -> Result<Vec<f64>> {
+/// A parsed form, or why it is malformed (clap shows it under the flag).
+type Parsed<T> = std::result::Result<T, UsageError>;
+
+fn usage(msg: String) -> UsageError {
+    UsageError(msg)
+}
+
+fn numbers(text: &str, n: usize, what: &str) -> Parsed<Vec<f64>> {
     let v: Vec<f64> = text
         .split(',')
         .map(|s| s.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
+        .collect::<std::result::Result<_, _>>()
         .map_err(|_| usage(format!("cannot read {what} {text:?}")))?;
     if v.len() != n || v.iter().any(|x| !x.is_finite()) {
         return Err(usage(format!(
@@ -33,11 +39,11 @@ fn numbers(text: &str, n: usize, what: &str) -> Result<Vec<f64>> {
 }
 
 /// `n` lengths separated by commas (units allowed; a bare number is metres).
-fn lengths(text: &str, n: usize, what: &str) -> Result<Vec<f64>> {
+fn lengths(text: &str, n: usize, what: &str) -> Parsed<Vec<f64>> {
     let v: Vec<f64> = text
         .split(',')
         .map(parse_length_m)
-        .collect::<Result<_, _>>()
+        .collect::<std::result::Result<_, _>>()
         .map_err(|_| usage(format!("cannot read {what} {text:?}")))?;
     if v.len() != n {
         return Err(usage(format!(
@@ -57,6 +63,13 @@ pub struct ImageReadError {
     pub message: String,
 }
 
+impl debristrack::error::InputFault for ImageReadError {
+    /// An image that cannot be read is the input's fault.
+    fn is_input_fault(&self) -> bool {
+        true
+    }
+}
+
 /// Read a PNG or JPEG as 8-bit grayscale.
 pub fn read_gray(path: &std::path::Path) -> Result<image::GrayImage> {
     let err = |e: &dyn std::fmt::Display| ImageReadError {
@@ -69,7 +82,7 @@ pub fn read_gray(path: &std::path::Path) -> Result<image::GrayImage> {
 }
 
 /// Parse `U,V=D,H`.
-pub fn parse_anchor(text: &str) -> Result<Anchor> {
+pub fn parse_anchor(text: &str) -> Parsed<Anchor> {
     let Some((px, grid)) = text.split_once('=') else {
         return Err(usage(format!(
             "--anchor {text:?}: expected U,V=D,H (pixel = grid metres)"
@@ -84,7 +97,7 @@ pub fn parse_anchor(text: &str) -> Result<Anchor> {
 }
 
 /// Parse `X,Y,W,H` (pixels, W and H > 0).
-pub fn parse_roi(text: &str) -> Result<[u32; 4]> {
+pub fn parse_roi(text: &str) -> Parsed<[u32; 4]> {
     let v = numbers(text, 4, "region")?;
     if v.iter().any(|x| *x < 0.0 || x.fract() != 0.0) || v[2] == 0.0 || v[3] == 0.0 {
         return Err(usage(format!(
@@ -95,7 +108,7 @@ pub fn parse_roi(text: &str) -> Result<[u32; 4]> {
 }
 
 /// Parse `X,Y,W,H` into a region.
-pub fn parse_region(text: &str) -> Result<Roi> {
+pub fn parse_region(text: &str) -> Parsed<Roi> {
     let [x, y, w, h] = parse_roi(text)?;
     Ok(Roi::new(x, y, w, h))
 }

@@ -2,7 +2,7 @@
 
 use super::detect_args::{parse_anchor, Anchor};
 use super::exit::usage;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
 use debristrack::gridmap::GridDot;
 use debristrack::io::grid_csv::check_grid_dots;
@@ -87,7 +87,8 @@ pub fn run(a: Args) -> Result<()> {
             draw_overlay(&img, &det).write_to(
                 &mut std::io::Cursor::new(&mut bytes),
                 image::ImageFormat::Png,
-            )?;
+            )
+            .map_err(super::exit::Failure::system)?;
             let mut out = Output::create(Some(p))?;
             out.writer().write_all(&bytes)?;
             Some(out)

@@ -3,7 +3,7 @@
 
 use super::detect_args::parse_region;
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
     ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
@@ -176,7 +176,8 @@ fn write_overlays(dir: &std::path::Path, frames: &FrameSource, hits: &[ObjectPoi
         rgb.write_to(
             &mut std::io::Cursor::new(&mut bytes),
             image::ImageFormat::Png,
-        )?;
+        )
+        .map_err(super::exit::Failure::system)?;
         let mut out = Output::create(Some(&dir.join(format!("overlay_{frame:05}.png"))))?;
         out.writer().write_all(&bytes)?;
         out.finish()?;

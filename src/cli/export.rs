@@ -4,7 +4,7 @@
 
 use super::exit::usage;
 use super::pixel_args::LogConventionArgs;
-use anyhow::Result;
+use super::exit::Result;
 use clap::{Subcommand, ValueEnum};
 use debristrack::interchange::dltdv8::{
     read_track_rows, write_xypts, write_xyzpts, xypts_rows, HeaderStyle, DEFAULT_MAX_FRAMES,

@@ -12,7 +12,7 @@ use super::exit::usage;
 use super::fit_inputs::{build_problem, check_numbers, read_inputs};
 use super::fit_output::{header_lines, print_basins, print_summary, write_vortices};
 use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
-use anyhow::Result;
+use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::fit::density::Noise;
 use debristrack::fit::sample::SampleOptions;

@@ -10,7 +10,7 @@
 
 use super::exit::usage;
 use super::fit::{Args, MAX_POSTERIOR_DRAWS, MAX_STARTS, MAX_STEPS};
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::aero::drag_fast::FastDragCurve;
 use debristrack::equilibrium::rows::check_hang_geometry;
 use debristrack::equilibrium::table::HangRow;

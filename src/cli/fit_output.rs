@@ -8,7 +8,7 @@
 
 use super::exit::usage;
 use super::fit::Args;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::aero::DragCurve;
 use debristrack::fit::table::{mean_abs_percent, table_rows, TableRow};
 use debristrack::fit::vortex_out::{fitted_vortex_text, PosteriorOut, Provenance};

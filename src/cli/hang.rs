@@ -7,7 +7,7 @@
 use super::exit::usage;
 use super::format::TableFormat;
 use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
 use debristrack::io::{Output, PathPlan};

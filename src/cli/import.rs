@@ -2,7 +2,7 @@
 //! pixel logs `track` reads ([`debristrack::interchange`]).
 
 use super::pixel_args::{convention_comment, PixelConventionArgs};
-use anyhow::Result;
+use super::exit::Result;
 use clap::Subcommand;
 use debristrack::interchange::{
     argus, dltdv8, join_numbers, FramePoint, WideTrack, DEFAULT_CAMERAS,

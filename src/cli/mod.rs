@@ -109,8 +109,8 @@ enum Command {
 }
 
 /// The error and its causes, each once.
-fn describe_error(e: &anyhow::Error) -> String {
-    debristrack::error::describe_chain(e.as_ref())
+fn describe_error(e: &exit::Failure) -> String {
+    debristrack::error::describe_chain(e.error().as_ref())
 }
 
 /// Print clap's help, version or usage error and say the exit code: 2 for

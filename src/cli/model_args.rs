@@ -6,7 +6,7 @@
 //! usage error naming its flag.
 
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::aero::{
     read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,

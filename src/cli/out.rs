@@ -27,6 +27,13 @@ pub fn write_out(args: Arguments<'_>) -> Result<(), StdoutError> {
         .map_err(StdoutError)
 }
 
+impl debristrack::error::InputFault for StdoutError {
+    /// Standard output refusing a write is the system's fault.
+    fn is_input_fault(&self) -> bool {
+        false
+    }
+}
+
 /// Write `args` to stderr; a failure is ignored (see the module doc).
 pub fn write_err(args: Arguments<'_>) {
     let mut s = std::io::stderr().lock();

@@ -10,7 +10,7 @@
 //! before, and `--predictive` is refused for it (exit 2).
 
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::wind::VortexConfig;
 
 /// Largest `--predictive` accepted: 10,000 flights (a few seconds each

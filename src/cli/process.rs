@@ -7,7 +7,7 @@ use super::process_stages::{
     build_comparison, compare_words, region_at, run_grid, run_object, run_sync, run_track,
     write_comparison, StageLine, Stages, TrackInputs,
 };
-use anyhow::Result;
+use super::exit::{Context, Result};
 use debristrack::detect::frames::FrameSource;
 use debristrack::io::CalibrationSource;
 use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
@@ -68,7 +68,7 @@ fn write_template(dir: &Path) -> Result<()> {
         )));
     }
     std::fs::create_dir_all(dir)
-        .map_err(|e| anyhow::Error::new(e).context(format!("cannot create {}", dir.display())))?;
+        .with_context(|| format!("cannot create {}", dir.display()))?;
     let mut o = Output::create(Some(&path))?;
     o.writer().write_all(TEMPLATE.as_bytes())?;
     o.finish()?;
@@ -163,10 +163,10 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
     }
     let sync_frame = |i: usize| {
         syncs[i].0.ok_or_else(|| {
-            anyhow::anyhow!(
+            super::exit::Failure::system(format!(
                 "the stage manifest holds no sync frame for camera {}",
                 i + 1
-            )
+            ))
         })
     };
     let inputs = TrackInputs {

@@ -6,7 +6,7 @@
 use super::detect_args::{parse_anchor, parse_region};
 use super::exit::usage;
 use super::track::{Args as TrackArgs, TrackRun};
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
 use debristrack::detect::frames::{

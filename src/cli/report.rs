@@ -4,7 +4,7 @@
 use super::compare::build_run;
 use super::exit::usage;
 use super::model_args::{FlightArgs, ObjectArgs};
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use debristrack::compare::MeasuredFinals;
 use debristrack::io::batch::read_batch;
 use debristrack::io::PathPlan;
@@ -112,11 +112,11 @@ fn stem(p: &Path) -> String {
 }
 
 /// Map a report error to the right exit code (usage faults exit 2).
-fn report_err(e: ReportError) -> anyhow::Error {
+fn report_err(e: ReportError) -> super::exit::Failure {
     if e.is_usage() {
         usage(e.to_string())
     } else {
-        anyhow::Error::new(e)
+        e.into()
     }
 }
 

@@ -1,7 +1,7 @@
 //! `debristrack scale` and `debristrack swirl`: Eq. 2.11-2.13.
 
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::scaling::{
     mass_scale, parse_ratio, prototype_of, swirl_ratio, DebrisSize, AIR_DENSITY_KGPM3,
 };

@@ -7,7 +7,7 @@ use super::model_args::{
     FlightArgs, ModelArgs,
 };
 use super::predictive_args::plan_from_args;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
@@ -206,7 +206,7 @@ pub fn run(a: Args) -> Result<()> {
                 }
             })?;
             if let Some(e) = err {
-                return Err(anyhow::Error::new(e));
+                return Err(e.into());
             }
             out.finish()?;
             if !a.quiet {

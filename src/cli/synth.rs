@@ -1,7 +1,7 @@
 //! `debristrack synth`: a synthetic stereo scene with known truth.
 
 use super::exit::usage;
-use anyhow::Result;
+use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::io::{read_rig, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::path::PathSpec;
@@ -296,7 +296,7 @@ pub fn run(a: Args) -> Result<()> {
         let t0 = std::time::Instant::now();
         let sum = write_rendered(out.path(), &spec, &scene, &r, format).map_err(|e| match e {
             RenderError::Range { .. } | RenderError::TooLarge { .. } => usage(e.to_string()),
-            e => anyhow::Error::new(e),
+            e => e.into(),
         })?;
         errln!(
             "synth: rendered {}x{} px, {} + {} frames ({} + {} with the object), {} + {} dots in {:.1} s",

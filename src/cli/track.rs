@@ -1,7 +1,7 @@
 //! `debristrack track`: two pixel logs to one 3D track (docs/design.md §3).
 
 use super::exit::usage;
-use anyhow::{Context, Result};
+use super::exit::{Context, Result};
 use clap::ValueEnum;
 use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
 use debristrack::io::{
@@ -352,7 +352,7 @@ impl TrackRun {
             &self.config,
             &mut |row| write_track_row(out.writer(), row),
         )
-        .map_err(anyhow::Error::new)?;
+?;
         out.finish()?;
         Ok(summary)
     }

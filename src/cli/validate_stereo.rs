@@ -1,7 +1,7 @@
 //! `debristrack validate-stereo`: the study's Table 2.2 from a track.
 
 use super::format::TableFormat as Format;
-use anyhow::Result;
+use super::exit::Result;
 use debristrack::io::{read_track_points, Output, PathPlan};
 use debristrack::units::parse_length_m;
 use debristrack::validate::{check_hanging, StereoCheck};

@@ -144,3 +144,14 @@ pub enum CompareError {
     #[error(transparent)]
     Sim(#[from] SimError),
 }
+
+impl crate::error::InputFault for CompareError {
+    /// Every compare fault is the input's, except a simulation that failed
+    /// for a reason other than its configuration.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::compare::CompareError::Sim(s) => s.is_input_fault(),
+            _ => true,
+        }
+    }
+}

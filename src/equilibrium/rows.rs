@@ -147,6 +147,12 @@ pub enum HangRowsError {
     },
 }
 
+impl crate::error::InputFault for HangRowsError {
+    fn is_input_fault(&self) -> bool {
+        self.is_usage()
+    }
+}
+
 /// Where a row is: `file:line` of its table, or "the single case".
 fn row_place(table: &Option<PathBuf>, line: usize) -> String {
     match table {

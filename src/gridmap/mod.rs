@@ -195,6 +195,8 @@ pub enum GridError {
     },
 }
 
+crate::error::input_fault_always!(GridError);
+
 /// Calibration summary of one camera's grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CalibrationReport {

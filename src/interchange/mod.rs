@@ -107,6 +107,12 @@ pub enum InterchangeError {
     },
 }
 
+impl crate::error::InputFault for InterchangeError {
+    fn is_input_fault(&self) -> bool {
+        crate::interchange::InterchangeError::is_input_fault(self)
+    }
+}
+
 impl InterchangeError {
     /// Whether the fault is the input's (everything but a failed write).
     pub fn is_input_fault(&self) -> bool {

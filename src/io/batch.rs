@@ -89,6 +89,8 @@ pub enum BatchError {
     },
 }
 
+crate::error::input_fault_always!(BatchError);
+
 /// Resolve `p` against `base` unless it is absolute.
 pub fn resolve_path(base: &Path, p: &Path) -> PathBuf {
     if p.is_absolute() {

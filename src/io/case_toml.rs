@@ -79,6 +79,8 @@ pub enum CaseError {
     Object(#[from] ObjectError),
 }
 
+crate::error::input_fault_always!(CaseError);
+
 /// A number in SI units or a text with a unit suffix.
 #[derive(Debug, Clone)]
 enum Quantity {

@@ -175,6 +175,8 @@ pub enum CsvError {
     },
 }
 
+crate::error::input_fault_always!(CsvError);
+
 /// What a malformed number field was expected to hold.
 pub const KIND_NUMBER: &str = "a number";
 

@@ -59,6 +59,8 @@ pub enum GridDotsError {
     },
 }
 
+crate::error::input_fault_always!(GridDotsError);
+
 /// A dot's values in [`GRID_LIMITS`] order.
 fn dot_values(d: &GridDot) -> [f64; 4] {
     [d.d_m, d.h_m, d.u_px, d.v_px]

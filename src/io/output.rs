@@ -124,6 +124,12 @@ pub enum OutputError {
     },
 }
 
+impl crate::error::InputFault for OutputError {
+    fn is_input_fault(&self) -> bool {
+        self.is_usage()
+    }
+}
+
 impl OutputError {
     /// True for faults of the user's request (exit code 2), false for faults
     /// of the system (exit code 1).

@@ -84,6 +84,8 @@ pub enum PixelLogError {
     },
 }
 
+crate::error::input_fault_always!(PixelLogError);
+
 /// Check `obs` as the pixel-log reader checks each row (pixels within
 /// [`MAX_PIXEL_COORD_PX`], sigma finite and not negative, frames strictly
 /// increasing): producers call it before writing, and the writer refuses

@@ -26,6 +26,8 @@ pub enum RigFileError {
     },
 }
 
+crate::error::input_fault_always!(RigFileError);
+
 /// Read and validate a rig file.
 pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
     let text = read_toml_text(path)?;

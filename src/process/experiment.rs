@@ -97,6 +97,17 @@ pub enum ExperimentError {
     },
 }
 
+impl crate::error::InputFault for ExperimentError {
+    /// Every fault of the file is the input's; frames that cannot be
+    /// opened are judged by their cause.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::process::ExperimentError::Frames { source, .. } => source.is_input_fault(),
+            _ => true,
+        }
+    }
+}
+
 /// The exposure assumed when the file gives none: the whole frame.
 pub const DEFAULT_EXPOSURE: f64 = 1.0;
 

@@ -59,6 +59,12 @@ pub struct HashError {
     pub source: std::io::Error,
 }
 
+impl crate::error::InputFault for HashError {
+    fn is_input_fault(&self) -> bool {
+        crate::process::HashError::is_input_fault(self)
+    }
+}
+
 impl HashError {
     /// True when the file is missing (or a part of its path is a file): the
     /// experiment file named it, so the input is at fault (exit 2); any other

@@ -150,6 +150,12 @@ impl ReportError {
     }
 }
 
+impl crate::error::InputFault for ReportError {
+    fn is_input_fault(&self) -> bool {
+        self.is_usage()
+    }
+}
+
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
     move |source| ReportError::Io {
         path: path.to_path_buf(),

@@ -57,6 +57,8 @@ pub enum ScalingError {
     },
 }
 
+crate::error::input_fault_always!(ScalingError);
+
 /// `value` within `[min, max]` `unit`, else [`ScalingError::OutOfRange`].
 fn within(
     what: &'static str,

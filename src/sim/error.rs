@@ -104,3 +104,48 @@ pub enum SimError {
         first: Box<SimError>,
     },
 }
+
+impl crate::error::InputFault for SimError {
+    /// Every simulation fault is the input's except a bad ensemble sample
+    /// (a fault of the code). A divergence or a step that shrank below its
+    /// floor counts as the input's: with every input within its physical
+    /// range the model stays finite, so a run that diverges was asked to fly
+    /// a configuration it cannot (an all-failed ensemble is judged by its
+    /// first failure).
+    fn is_input_fault(&self) -> bool {
+        use crate::sim::SimError as E;
+        match self {
+            E::Config { .. }
+            | E::StartBelowFloor { .. }
+            | E::TooManySteps { .. }
+            | E::TooManyRows { .. }
+            | E::StepLimit { .. }
+            | E::TooManyMembers { .. }
+            | E::Diverged { .. }
+            | E::StepTooSmall { .. }
+            | E::Member { .. } => true,
+            E::AllMembersFailed { first, .. } => first.is_input_fault(),
+            E::BadSample { .. } => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::InputFault;
+
+    #[test]
+    fn faults_are_told_apart() {
+        let bad = SimError::Config {
+            what: "dt_s must be > 0",
+            value: -1.0,
+        };
+        assert!(bad.is_input_fault());
+        let ours = SimError::BadSample {
+            t_s: 0.1,
+            what: "not increasing",
+        };
+        assert!(!ours.is_input_fault());
+    }
+}

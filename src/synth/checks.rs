@@ -82,6 +82,8 @@ pub enum SynthError {
     },
 }
 
+crate::error::input_fault_always!(SynthError);
+
 /// Camera frame number `sync + lead_frames + k`, checked: `None` past the
 /// range of a frame number.
 pub fn scene_frame(sync: i64, lead_frames: i64, k: i64) -> Option<i64> {

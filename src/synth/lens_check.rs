@@ -91,6 +91,13 @@ pub enum LensCheckError {
     Triangulate(#[from] TriangulateError),
 }
 
+impl crate::error::InputFault for LensCheckError {
+    /// A scene that cannot be made or mapped is the request's fault.
+    fn is_input_fault(&self) -> bool {
+        true
+    }
+}
+
 /// Score `spec`'s scene under each of `modes`.
 pub fn score_modes(spec: &SceneSpec, modes: &[MapMode]) -> Result<SceneScores, LensCheckError> {
     let scene = generate_scene(spec)?;

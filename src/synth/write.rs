@@ -24,6 +24,12 @@ pub enum SceneWriteError {
     },
 }
 
+impl crate::error::InputFault for SceneWriteError {
+    fn is_input_fault(&self) -> bool {
+        matches!(self, crate::synth::write::SceneWriteError::Output(e) if e.is_usage())
+    }
+}
+
 /// The columns of `truth.csv`.
 pub const TRUTH_COLUMNS: [&str; 5] = ["time_s", "frame", "x_m", "y_m", "z_m"];
 

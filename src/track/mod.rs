@@ -179,6 +179,13 @@ pub enum TrackError {
     Write(#[from] std::io::Error),
 }
 
+impl crate::error::InputFault for TrackError {
+    /// Every track fault is the input's, except a failed write.
+    fn is_input_fault(&self) -> bool {
+        !matches!(self, crate::track::TrackError::Write(_))
+    }
+}
+
 /// Build a track from two streamed pixel logs, passing each row to `sink`.
 pub fn build_track<R1: BufRead, R2: BufRead>(
     rig: &Rig,

@@ -114,6 +114,16 @@ pub enum RefineSyncError {
     },
 }
 
+impl crate::error::InputFault for RefineSyncError {
+    /// Every refusal is the input's; a failed pair is judged as in `track`.
+    fn is_input_fault(&self) -> bool {
+        match self {
+            crate::track::refine_sync::RefineSyncError::Track(e) => e.is_input_fault(),
+            _ => true,
+        }
+    }
+}
+
 /// Read a whole pixel log into memory.
 pub fn collect_obs<R: BufRead>(mut log: PixelLogReader<R>) -> Result<Vec<PixelObs>, CsvError> {
     let mut obs = Vec::new();

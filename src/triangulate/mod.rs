@@ -102,6 +102,8 @@ pub enum TriangulateError {
     },
 }
 
+crate::error::input_fault_always!(TriangulateError);
+
 /// Triangulate the grid hits of camera 1 and camera 2 with `method`.
 pub fn triangulate(
     rig: &Rig,

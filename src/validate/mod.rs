@@ -71,6 +71,8 @@ pub enum ValidateError {
     },
 }
 
+crate::error::input_fault_always!(ValidateError);
+
 /// Fit a circle to the `(x, y)` of `points`.
 pub fn fit_circle(points: &[[f64; 2]]) -> Result<Circle, ValidateError> {
     let n = points.len();

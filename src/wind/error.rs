@@ -17,6 +17,8 @@ pub struct ParamError {
     pub reason: String,
 }
 
+crate::error::input_fault_always!(ParamError);
+
 impl ParamError {
     /// A parameter error for `key` with value `value`.
     pub fn new(
@@ -99,6 +101,8 @@ pub enum WindError {
         message: String,
     },
 }
+
+crate::error::input_fault_always!(WindError);
 
 /// `path:line:column`, dropping the parts that are unknown (0).
 fn location(path: &Path, line: usize, column: usize) -> String {

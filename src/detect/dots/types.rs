@@ -250,6 +250,8 @@ pub enum DetectGridError {
     },
 }
 
+crate::error::input_fault_always!(DetectGridError);
+
 /// A placed dot is a row of the grid-dot file (`d_m,h_m,u_px,v_px`).
 impl From<DetectedDot> for crate::gridmap::GridDot {
     fn from(d: DetectedDot) -> Self {

@@ -48,6 +48,16 @@ pub enum SigmaCheckError {
     NoFrames,
 }
 
+impl crate::error::InputFault for SigmaCheckError {
+    fn is_input_fault(&self) -> bool {
+        match self {
+            SigmaCheckError::Render(e) => e.is_input_fault(),
+            SigmaCheckError::Frames(e) => e.is_input_fault(),
+            SigmaCheckError::NoFrames => false,
+        }
+    }
+}
+
 /// Renders camera 1's frames of the first `frames` truth rows of `scene`
 /// (made from `scene_spec`) with `render`, detects the object in each with
 /// `opts` and compares centroid and stated sigma with the truth.

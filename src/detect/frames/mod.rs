@@ -230,6 +230,18 @@ pub enum FramesError {
     },
 }
 
+impl crate::error::InputFault for FramesError {
+    /// Every frame fault is the input's, except ffmpeg missing or failing to
+    /// start (the machine's).
+    fn is_input_fault(&self) -> bool {
+        use crate::detect::frames::{FramesError, VideoError};
+        !matches!(
+            self,
+            FramesError::Video(VideoError::FfmpegMissing { .. } | VideoError::Spawn { .. })
+        )
+    }
+}
+
 /// Most digits of a frame number a message quotes in full.
 const MAX_SHOWN_DIGITS: usize = 24;
 

@@ -110,5 +110,18 @@ pub enum RenderError {
     },
 }
 
+/// A render or scene writer wraps an output fault transparently (so the
+/// chain shows only the fault's own cause): its verdict is the fault's.
+impl crate::error::InputFault for RenderError {
+    fn is_input_fault(&self) -> bool {
+        use crate::synth::render::RenderError;
+        match self {
+            RenderError::Range { .. } | RenderError::TooLarge { .. } => true,
+            RenderError::Output(e) => e.is_usage(),
+            _ => false,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests;
