@@ -163,7 +163,10 @@ mod tests {
 
     #[test]
     fn chain_prints_each_cause_once() {
-        let e = Open(std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"));
+        let e = Open(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            "no such file",
+        ));
         assert_eq!(describe_chain(&e), "x.csv: cannot open: no such file");
         assert!(!std::io::Error::other("disk").is_input_fault());
     }

@@ -88,6 +88,7 @@ pub mod interchange;
 pub mod interp;
 pub mod io;
 pub mod object;
+pub mod pixel_log;
 pub mod process;
 pub mod report;
 pub mod rig;

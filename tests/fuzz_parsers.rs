@@ -1,11 +1,11 @@
 //! Every parser gets random bytes and random CSV shapes: it must return an
 //! error (or, for the rare valid input, a value), never panic.
 
+use debristrack::gridmap::grid_csv::parse_grid_dots;
 use debristrack::gridmap::{GridDot, GridMapper, MapMode};
-use debristrack::io::grid_csv::parse_grid_dots;
-use debristrack::io::pixel_log::PixelLogReader;
-use debristrack::io::rig_file::parse_rig;
-use debristrack::io::track_csv::parse_track_points_from;
+use debristrack::pixel_log::PixelLogReader;
+use debristrack::rig::file::parse_rig;
+use debristrack::track::track_csv::parse_track_points_from;
 use proptest::prelude::*;
 use std::io::BufReader;
 use std::path::Path;
@@ -137,7 +137,7 @@ proptest! {
     ) {
         let body: String = keys.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
         let text = if sections { format!("[object]\n{body}[start]\n{body}") } else { body };
-        let _ = debristrack::io::case_toml::parse_case(Path::new("c.toml"), &text);
+        let _ = debristrack::object::case_toml::parse_case(Path::new("c.toml"), &text);
         if let Ok(v) = debristrack::wind::VortexConfig::parse(Path::new("v.toml"), &text) {
             let _ = v.build();
         }

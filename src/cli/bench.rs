@@ -3,7 +3,7 @@
 use super::exit::Result;
 use clap::{Subcommand, ValueEnum};
 use debristrack::gridmap::{GridMapper, MapMode};
-use debristrack::io::PixelLogReader;
+use debristrack::pixel_log::PixelLogReader;
 use debristrack::synth::score::sample_pixel_pairs;
 use debristrack::synth::{generate_scene, SceneSpec};
 use debristrack::track::{build_track, TrackConfig};
@@ -276,7 +276,7 @@ fn stereo(a: &StereoArgs) -> Result<()> {
             PixelLogReader::open(&l1)?,
             PixelLogReader::open(&l2)?,
             &cfg,
-            &mut |row| debristrack::io::write_track_row(&mut sink, row),
+            &mut |row| debristrack::track::write_track_row(&mut sink, row),
         )?;
         let secs = t0.elapsed().as_secs_f64();
         outln!(

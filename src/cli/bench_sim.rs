@@ -1,8 +1,8 @@
 //! `debristrack bench sim`: the simulator's headline figures.
 
 use super::bench::peak_rss_mb;
-use super::model_args::{DEFAULT_TURBULENCE, DEFAULT_TURBULENCE_TIME_S};
 use super::exit::Result;
+use super::model_args::{DEFAULT_TURBULENCE, DEFAULT_TURBULENCE_TIME_S};
 use debristrack::flight::{Flight, FlightModel};
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::{Integrator, RunConfig, SampleMode, TurbulenceSpec};

@@ -5,8 +5,8 @@
 //! from the whole-frame syncs; `detect-sync` reads rendered frames whose
 //! switch-off frame is partly lit. Errors are pooled over seeded scenes.
 
-use super::track::{Args as TrackArgs, MappingArg, TrackRun};
 use super::exit::Result;
+use super::track::{Args as TrackArgs, MappingArg, TrackRun};
 use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };

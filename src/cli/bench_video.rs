@@ -50,7 +50,10 @@ fn detect(source: &FrameSource, exclude: Roi) -> Result<ObjectRun> {
 /// Encode the frames of `source` (decoded here, piped as raw gray) into
 /// `out` with `codec`.
 fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
-    let first = source.files().first().ok_or_else(|| super::exit::Failure::system("no frames to encode"))?;
+    let first = source
+        .files()
+        .first()
+        .ok_or_else(|| super::exit::Failure::system("no frames to encode"))?;
     let img = debristrack::detect::frames::decode_frame(&first.path)?;
     let size = format!("{}x{}", img.width(), img.height());
     let mut child = Command::new("ffmpeg")
@@ -62,7 +65,10 @@ fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
         .stderr(Stdio::piped())
         .spawn()
         .with_context(|| format!("cannot run ffmpeg (Debian package `{FFMPEG_PACKAGE}`)"))?;
-    let mut stdin = child.stdin.take().ok_or_else(|| super::exit::Failure::system("ffmpeg's input"))?;
+    let mut stdin = child
+        .stdin
+        .take()
+        .ok_or_else(|| super::exit::Failure::system("ffmpeg's input"))?;
     let fed = source.for_frames(
         &source.files().iter().map(|f| f.frame).collect::<Vec<_>>(),
         |_, img| -> Result<()> { Ok(stdin.write_all(img.as_raw())?) },
@@ -71,7 +77,10 @@ fn encode(source: &FrameSource, codec: &[&str], out: &Path) -> Result<()> {
     let o = child.wait_with_output()?;
     fed?;
     if !o.status.success() {
-        return Err(super::exit::Failure::system(format!("ffmpeg: {}", String::from_utf8_lossy(&o.stderr).trim())));
+        return Err(super::exit::Failure::system(format!(
+            "ffmpeg: {}",
+            String::from_utf8_lossy(&o.stderr).trim()
+        )));
     }
     Ok(())
 }

@@ -1,10 +1,11 @@
 //! `debristrack calibrate`: the accuracy figures of each camera's grid.
 
+use super::exit::Result;
 use super::format::TableFormat as Format;
 use super::track::load_grid;
-use super::exit::Result;
+use debristrack::gridmap::read_grid_dots;
 use debristrack::gridmap::{CalibrationReport, GridMapper, LensFit};
-use debristrack::io::{read_grid_dots, read_rig_source};
+use debristrack::rig::read_rig_source;
 use debristrack::rig::Rig;
 use std::fmt::Write as _;
 use std::path::PathBuf;

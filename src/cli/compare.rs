@@ -1,12 +1,12 @@
 //! `debristrack compare`: a measured trajectory beside the simulator's.
 
 use super::exit::usage;
+use super::exit::Result;
 use super::model_args::{
     case_from_args, vortex_from_args, EnsembleArgs, FlightArgs, ModelArgs, ObjectArgs, StartArgs,
 };
 use super::predictive_args::{plan_from_args, PredictiveArgs};
 use super::simulate::model_from_args;
-use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::compare::format::{csv, json, markdown};

@@ -1,10 +1,11 @@
 //! `debristrack demo`: the main job on the bundled samples, end to end.
 
 use super::exit::usage;
-use super::track::{Args as TrackArgs, TrackRun};
 use super::exit::{Context, Result};
-use debristrack::io::{create_dirs, read_track_points, Output, OutputDir, OutputKind, PathPlan};
+use super::track::{Args as TrackArgs, TrackRun};
+use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
+use debristrack::track::read_track_points;
 use debristrack::track::TrackSummary;
 use debristrack::validate::check_hanging;
 use std::path::{Path, PathBuf};
@@ -85,7 +86,8 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         let sync_roi = region_at(&cam.sync_roi)?;
         let object_roi = cam.object_roi.as_ref().map(region_at).transpose()?;
         let (sync, line) = run_sync(&source, sync_roi, exp.exposure, &file("sync", n))?;
-        syncs[i] = sync.ok_or_else(|| super::exit::Failure::system(format!("camera {n}: no sync frame")))?;
+        syncs[i] =
+            sync.ok_or_else(|| super::exit::Failure::system(format!("camera {n}: no sync frame")))?;
         found.push(format!("sync {line}"));
         found.push(format!(
             "object {}",

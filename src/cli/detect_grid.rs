@@ -4,9 +4,10 @@ use super::detect_args::{parse_anchor, Anchor};
 use super::exit::usage;
 use super::exit::{Context, Result};
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
+use debristrack::gridmap::grid_csv::check_grid_dots;
+use debristrack::gridmap::write_grid_dots_in;
 use debristrack::gridmap::GridDot;
-use debristrack::io::grid_csv::check_grid_dots;
-use debristrack::io::{write_grid_dots_in, Output, PathPlan};
+use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
@@ -84,11 +85,12 @@ pub fn run(a: Args) -> Result<()> {
     let overlay = match &a.overlay {
         Some(p) => {
             let mut bytes = Vec::new();
-            draw_overlay(&img, &det).write_to(
-                &mut std::io::Cursor::new(&mut bytes),
-                image::ImageFormat::Png,
-            )
-            .map_err(super::exit::Failure::system)?;
+            draw_overlay(&img, &det)
+                .write_to(
+                    &mut std::io::Cursor::new(&mut bytes),
+                    image::ImageFormat::Png,
+                )
+                .map_err(super::exit::Failure::system)?;
             let mut out = Output::create(Some(p))?;
             out.writer().write_all(&bytes)?;
             Some(out)

@@ -8,7 +8,8 @@ use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
     ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
-use debristrack::io::{write_pixel_log, Output, OutputDir, OutputKind, PathPlan, PixelObs};
+use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
+use debristrack::pixel_log::{write_pixel_log, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;

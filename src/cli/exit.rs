@@ -62,10 +62,12 @@ impl Failure {
             error: self.error.context(context),
         }
     }
+}
 
-    /// The error and its causes.
-    pub fn error(&self) -> &anyhow::Error {
-        &self.error
+/// The error and its causes, each once.
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&debristrack::error::describe_chain(self.error.as_ref()))
     }
 }
 

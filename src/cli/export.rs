@@ -3,14 +3,15 @@
 //! ([`debristrack::interchange::dltdv8`]).
 
 use super::exit::usage;
-use super::pixel_args::LogConventionArgs;
 use super::exit::Result;
+use super::pixel_args::LogConventionArgs;
 use clap::{Subcommand, ValueEnum};
 use debristrack::interchange::dltdv8::{
     read_track_rows, write_xypts, write_xyzpts, xypts_rows, HeaderStyle, DEFAULT_MAX_FRAMES,
 };
 use debristrack::io::pixel_convention::PixelConvention;
-use debristrack::io::{Output, OutputDir, OutputKind, PathPlan, PixelLogReader, PixelObs};
+use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
+use debristrack::pixel_log::{PixelLogReader, PixelObs};
 use std::path::{Path, PathBuf};
 
 /// Write debristrack's files in another tool's layout.

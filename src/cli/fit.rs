@@ -9,10 +9,10 @@
 //! files. No thesis equation.
 
 use super::exit::usage;
+use super::exit::Result;
 use super::fit_inputs::{build_problem, check_numbers, read_inputs};
 use super::fit_output::{header_lines, print_basins, print_summary, write_vortices};
 use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
-use super::exit::Result;
 use clap::ValueEnum;
 use debristrack::fit::density::Noise;
 use debristrack::fit::sample::SampleOptions;

@@ -9,8 +9,8 @@
 //! the plan once their names are known.
 
 use super::exit::usage;
-use super::fit::{Args, MAX_POSTERIOR_DRAWS, MAX_STARTS, MAX_STEPS};
 use super::exit::{Context, Result};
+use super::fit::{Args, MAX_POSTERIOR_DRAWS, MAX_STARTS, MAX_STEPS};
 use debristrack::aero::drag_fast::FastDragCurve;
 use debristrack::equilibrium::rows::check_hang_geometry;
 use debristrack::equilibrium::table::HangRow;

@@ -7,8 +7,8 @@
 //! ([`debristrack::fit::write`]) and writing it to the main output.
 
 use super::exit::usage;
-use super::fit::Args;
 use super::exit::{Context, Result};
+use super::fit::Args;
 use debristrack::aero::DragCurve;
 use debristrack::fit::table::{mean_abs_percent, table_rows, TableRow};
 use debristrack::fit::vortex_out::{fitted_vortex_text, PosteriorOut, Provenance};

@@ -5,9 +5,9 @@
 //! prints the table.
 
 use super::exit::usage;
+use super::exit::Result;
 use super::format::TableFormat;
 use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
-use super::exit::Result;
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
 use debristrack::io::{Output, PathPlan};

@@ -1,14 +1,15 @@
 //! `debristrack import dltdv8|argus`: another tool's 2D points as the two
 //! pixel logs `track` reads ([`debristrack::interchange`]).
 
-use super::pixel_args::{convention_comment, PixelConventionArgs};
 use super::exit::Result;
+use super::pixel_args::{convention_comment, PixelConventionArgs};
 use clap::Subcommand;
 use debristrack::interchange::{
     argus, dltdv8, join_numbers, FramePoint, WideTrack, DEFAULT_CAMERAS,
 };
-use debristrack::io::pixel_log::check_pixel_log;
-use debristrack::io::{write_pixel_log, Output, OutputDir, OutputKind, PathPlan, PixelObs};
+use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
+use debristrack::pixel_log::check_pixel_log;
+use debristrack::pixel_log::{write_pixel_log, PixelObs};
 use std::path::{Path, PathBuf};
 
 /// Read another digitising tool's 2D points into DIR/log1.csv and
@@ -72,8 +73,8 @@ pub struct ArgusArgs {
 }
 
 /// Tallest image `import argus --image-height` takes, px: the pixel logs'
-/// coordinate limit ([`debristrack::io::grid_csv::MAX_PIXEL_COORD_PX`]).
-const MAX_IMAGE_HEIGHT_PX: i64 = debristrack::io::grid_csv::MAX_PIXEL_COORD_PX as i64;
+/// coordinate limit ([`debristrack::gridmap::grid_csv::MAX_PIXEL_COORD_PX`]).
+const MAX_IMAGE_HEIGHT_PX: i64 = debristrack::gridmap::grid_csv::MAX_PIXEL_COORD_PX as i64;
 
 /// The two cameras of `--cameras`.
 fn chosen_cameras(c: &ImportArgs) -> Result<[u32; 2]> {

@@ -108,11 +108,6 @@ enum Command {
     Bench(bench::Args),
 }
 
-/// The error and its causes, each once.
-fn describe_error(e: &exit::Failure) -> String {
-    debristrack::error::describe_chain(e.error().as_ref())
-}
-
 /// Print clap's help, version or usage error and say the exit code: 2 for
 /// a usage error; for --help and --version 0, or 1 when standard output
 /// cannot take them (`> /dev/full`; a closed pipe is still success).
@@ -169,7 +164,7 @@ pub fn main() -> ExitCode {
         Err(e) => {
             let code = exit::code_for(&e);
             if code != 0 {
-                errln!("error: {}", describe_error(&e));
+                errln!("error: {}", e);
             }
             ExitCode::from(code)
         }

@@ -12,8 +12,8 @@ use debristrack::aero::{
     read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,
 };
 use debristrack::io::builtin::builtin_vortex_set;
-use debristrack::io::case_toml::{read_case, CaseSpec};
 use debristrack::io::{parse_source, CalibrationSource, PathPlan};
+use debristrack::object::case_toml::{read_case, CaseSpec};
 use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
 use debristrack::sim::{Integrator, TurbulenceSpec, DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};

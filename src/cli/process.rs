@@ -3,11 +3,11 @@
 //! `process --init DIR`, which writes a commented experiment template.
 
 use super::exit::usage;
+use super::exit::{Context, Result};
 use super::process_stages::{
     build_comparison, compare_words, region_at, run_grid, run_object, run_sync, run_track,
     write_comparison, StageLine, Stages, TrackInputs,
 };
-use super::exit::{Context, Result};
 use debristrack::detect::frames::FrameSource;
 use debristrack::io::CalibrationSource;
 use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
@@ -67,8 +67,7 @@ fn write_template(dir: &Path) -> Result<()> {
             path.display()
         )));
     }
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create {}", dir.display()))?;
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut o = Output::create(Some(&path))?;
     o.writer().write_all(TEMPLATE.as_bytes())?;
     o.finish()?;
@@ -264,8 +263,8 @@ pub fn run(a: Args) -> Result<()> {
     let sources = [exp.cameras[0].open_frames()?, exp.cameras[1].open_frames()?];
     plan_inputs(&exp, &sources, &out)?;
     // The rig and the case are checked before any stage runs.
-    debristrack::io::read_rig_source(&exp.rig)?;
-    debristrack::io::case_toml::read_case(&exp.case)?;
+    debristrack::rig::read_rig_source(&exp.rig)?;
+    debristrack::object::case_toml::read_case(&exp.case)?;
     let dir = OutputDir::open(&out, OutputKind::Process)?;
     for sub in OUT_FOLDERS {
         create_dirs(&out.join(sub))?;

@@ -5,16 +5,18 @@
 
 use super::detect_args::{parse_anchor, parse_region};
 use super::exit::usage;
-use super::track::{Args as TrackArgs, TrackRun};
 use super::exit::{Context, Result};
+use super::track::{Args as TrackArgs, TrackRun};
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
 use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, FrameSource, ObjectOptions, Roi,
     DEFAULT_BACKGROUND_SAMPLES,
 };
+use debristrack::gridmap::write_grid_dots;
 use debristrack::gridmap::GridDot;
-use debristrack::io::{write_grid_dots, write_pixel_log, Output, PixelObs};
+use debristrack::io::Output;
+use debristrack::pixel_log::{write_pixel_log, PixelObs};
 use debristrack::process::{
     sync_mask, Located, StageKey, StageManifest, StageRecord, SyncMode, SyncReading,
 };
@@ -125,7 +127,7 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone>
     )
     .with_context(|| image.display().to_string())?;
     let dots: Vec<GridDot> = det.dots.iter().copied().map(GridDot::from).collect();
-    debristrack::io::grid_csv::check_grid_dots(&dots).map_err(|e| {
+    debristrack::gridmap::grid_csv::check_grid_dots(&dots).map_err(|e| {
         usage(format!(
             "{}: the anchor places the dots where a grid-dot file cannot hold them: {e}",
             anchor.at

@@ -3,8 +3,8 @@
 
 use super::compare::build_run;
 use super::exit::usage;
-use super::model_args::{FlightArgs, ObjectArgs};
 use super::exit::{Context, Result};
+use super::model_args::{FlightArgs, ObjectArgs};
 use debristrack::compare::MeasuredFinals;
 use debristrack::io::batch::read_batch;
 use debristrack::io::PathPlan;

@@ -2,20 +2,21 @@
 //! vortex model.
 
 use super::exit::usage;
+use super::exit::Result;
 use super::model_args::{
     case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
     FlightArgs, ModelArgs,
 };
 use super::predictive_args::plan_from_args;
-use super::exit::Result;
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Air;
 use debristrack::flight::{Flight, FlightModel};
-use debristrack::io::{write_track_header, write_track_row, Output, PathPlan, TrackRow};
+use debristrack::io::{Output, PathPlan};
 use debristrack::sim::{
     check_ensemble_size, check_output_rows, EnsembleSummary, RunConfig, SampleMode,
     DEFAULT_MAX_ROWS,
 };
+use debristrack::track::{write_track_header, write_track_row, TrackRow};
 use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;

@@ -3,7 +3,8 @@
 use super::exit::usage;
 use super::exit::Result;
 use clap::ValueEnum;
-use debristrack::io::{read_rig, OutputDir, OutputKind, PathPlan};
+use debristrack::io::{OutputDir, OutputKind, PathPlan};
+use debristrack::rig::read_rig;
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{
     check_render_size, default_sync_roi, write_rendered, FrameFormat, RenderError, RenderSpec,
@@ -201,7 +202,7 @@ fn simulated_path(
     vortex: &debristrack::io::CalibrationSource,
 ) -> Result<PathSpec> {
     use debristrack::flight::{Flight, FlightModel};
-    use debristrack::io::case_toml::read_case;
+    use debristrack::object::case_toml::read_case;
     use debristrack::sim::{RunConfig, SampleMode};
     let case = read_case(case_path)?;
     let wind = debristrack::wind::VortexConfig::read_source(vortex)?.build()?;

@@ -3,15 +3,16 @@
 use super::exit::usage;
 use super::exit::{Context, Result};
 use clap::ValueEnum;
+use debristrack::gridmap::read_grid_dots;
 use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
-use debristrack::io::{
-    read_grid_dots, read_rig_source, write_track_header, write_track_row, Output, PathPlan,
-    PixelLogReader,
-};
+use debristrack::io::{Output, PathPlan};
+use debristrack::pixel_log::PixelLogReader;
+use debristrack::rig::read_rig_source;
 use debristrack::rig::Rig;
 use debristrack::track::miss_check::check_ray_miss;
 use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
 use debristrack::track::{build_track, check_syncs, show_sync, TrackConfig, TrackSummary};
+use debristrack::track::{write_track_header, write_track_row};
 use debristrack::triangulate::Method;
 use std::path::{Path, PathBuf};
 
@@ -351,8 +352,7 @@ impl TrackRun {
             log2,
             &self.config,
             &mut |row| write_track_row(out.writer(), row),
-        )
-?;
+        )?;
         out.finish()?;
         Ok(summary)
     }

@@ -1,8 +1,9 @@
 //! `debristrack validate-stereo`: the study's Table 2.2 from a track.
 
-use super::format::TableFormat as Format;
 use super::exit::Result;
-use debristrack::io::{read_track_points, Output, PathPlan};
+use super::format::TableFormat as Format;
+use debristrack::io::{Output, PathPlan};
+use debristrack::track::read_track_points;
 use debristrack::units::parse_length_m;
 use debristrack::validate::{check_hanging, StereoCheck};
 use std::path::PathBuf;

@@ -6,7 +6,7 @@
 //! silently ignored. No thesis equation.
 
 use super::CompareError;
-use crate::io::track_csv::is_track_column;
+use crate::track::track_csv::is_track_column;
 use std::path::Path;
 
 /// The position columns of a track.

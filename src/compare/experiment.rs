@@ -15,8 +15,8 @@
 
 use super::columns::{check_experiment_columns, Layout, POSITION_COLUMNS};
 use super::CompareError;
-use crate::io::track_csv::check_track_value;
 use crate::io::{CsvError, CsvReader};
+use crate::track::track_csv::check_track_value;
 use crate::Vec3;
 use std::path::{Path, PathBuf};
 

@@ -11,7 +11,7 @@ use crate::compare::read_experiment;
 use crate::equilibrium::rows::{object_of, vortex_for_swirl, SWIRL_MATCH_TOL};
 use crate::equilibrium::table::read_hang_table;
 use crate::io::batch::Batch;
-use crate::io::case_toml::read_case;
+use crate::object::case_toml::read_case;
 use crate::wind::{ParamSlot, VortexConfig};
 use std::path::Path;
 

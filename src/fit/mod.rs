@@ -183,7 +183,7 @@ pub enum FitError {
     Batch(#[from] crate::io::batch::BatchError),
     /// A case file.
     #[error(transparent)]
-    Case(#[from] crate::io::case_toml::CaseError),
+    Case(#[from] crate::object::case_toml::CaseError),
     /// An experiment file.
     #[error(transparent)]
     Compare(#[from] crate::compare::CompareError),

@@ -50,6 +50,7 @@
 use crate::value_text::show_value;
 mod cells;
 mod correction;
+pub mod grid_csv;
 pub mod homography;
 mod hybrid;
 mod jacobian;
@@ -68,6 +69,7 @@ use thiserror::Error;
 
 pub use cells::{INSIDE_TOL, MAX_WALK_STEPS, MIN_CORNER_SINE};
 pub use correction::CORRECTION_MAX_RESIDUAL_FRACTION;
+pub use grid_csv::{read_grid_dots, write_grid_dots, write_grid_dots_in};
 pub use homography::Homography;
 pub use hybrid::{BLEND_CELLS, LENS_TRUST_FLOOR_MM, UNTRUSTED_LENS_RATIO};
 pub use jacobian::JACOBIAN_STEP_PX;

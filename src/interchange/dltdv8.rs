@@ -15,10 +15,11 @@
 //! No thesis equation. Left to callers: choosing files and conventions.
 
 use super::{read_wide, CameraColumn, InterchangeError, WideTrack};
+use crate::gridmap::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::csv_write::{write_rows, Fixed};
-use crate::io::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::pixel_convention::PixelConvention;
-use crate::io::{CsvReader, PixelObs};
+use crate::io::CsvReader;
+use crate::pixel_log::PixelObs;
 use std::io::Write;
 use std::path::Path;
 

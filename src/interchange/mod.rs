@@ -13,7 +13,7 @@
 pub mod argus;
 pub mod dltdv8;
 
-use crate::io::grid_csv::MAX_PIXEL_COORD_PX;
+use crate::gridmap::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::{CsvError, CsvReader};
 use std::path::{Path, PathBuf};
 use thiserror::Error;

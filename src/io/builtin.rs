@@ -65,6 +65,12 @@ macro_rules! shipped {
     };
 }
 
+/// The shipped 3:1 cylinder coefficient model
+/// (`calibration/cylinder-3to1-coefficients.csv`), which the aerodynamics
+/// read as their default table.
+pub const CYLINDER_COEFFICIENTS_TEXT: &str =
+    include_str!("../../calibration/cylinder-3to1-coefficients.csv");
+
 /// Every shipped calibration file, in `calibration list` order.
 pub const BUILTIN_FILES: &[BuiltinFile] = &[
     shipped!(
@@ -106,7 +112,7 @@ pub const BUILTIN_FILES: &[BuiltinFile] = &[
         name: "cylinder-3to1-coefficients",
         shipped_path: "calibration/cylinder-3to1-coefficients.csv",
         what: "3:1 cylinder force and moment coefficients (default of --coefficients)",
-        text: crate::aero::cylinder::BUILTIN_TABLE_TEXT,
+        text: CYLINDER_COEFFICIENTS_TEXT,
     },
 ];
 

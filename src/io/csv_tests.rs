@@ -2,8 +2,6 @@
 //! mark, comments, true line numbers (rust-csv#208) and the fault messages.
 
 use super::csv::{record_start_line, CsvReader, Finite};
-use super::grid_csv::parse_grid_dots;
-use super::pixel_log::PixelLogReader;
 use approx::assert_relative_eq;
 use serde::Deserialize;
 use std::path::Path;
@@ -86,11 +84,6 @@ fn a_bad_value_after_a_blank_line_is_reported_at_its_true_line() {
         e,
         "t.csv:4:2: column `u_px`: cannot read \"12x.5\" as a number"
     );
-    // Several blank and comment lines, and a log read through its reader.
-    let text = "# log\nframe,u_px,v_px\n\n\n# gap\n  # indented\n7,1,NaN\n";
-    let mut log = PixelLogReader::from_reader(Path::new("l.csv"), text.as_bytes()).unwrap();
-    let e = log.next_obs().unwrap_err().to_string();
-    assert_eq!(e, "l.csv:7:3: column `v_px`: \"NaN\" is not finite");
 }
 
 #[test]
@@ -145,8 +138,16 @@ fn header_faults_keep_their_messages() {
 
 #[test]
 fn not_utf8_is_a_read_fault_at_its_line() {
-    let bytes = b"d_m,h_m,u_px,v_px\n0,0,1,1\n0,\xff,1,1\n";
-    let e = parse_grid_dots(Path::new("g.csv"), &bytes[..]).unwrap_err();
+    let bytes = b"frame,u_px,v_px\n0,1,1\n0,\xff,1\n";
+    let mut r = CsvReader::from_reader(
+        Path::new("g.csv"),
+        &bytes[..],
+        &["frame", "u_px", "v_px"],
+        false,
+    )
+    .unwrap();
+    assert!(r.next_row::<Obs>().unwrap().is_some());
+    let e = r.next_row::<Obs>().unwrap_err();
     assert_eq!(e.to_string(), "g.csv:3: cannot read");
     assert_eq!(
         crate::error::describe_chain(&e),

@@ -21,7 +21,6 @@
 pub mod batch;
 pub mod bounded;
 pub mod builtin;
-pub mod case_toml;
 pub mod cleanup;
 pub mod csv;
 pub mod csv_error;
@@ -30,28 +29,15 @@ mod csv_tests;
 pub mod csv_write;
 pub mod fd_path;
 pub mod first_line;
-#[cfg(test)]
-mod format_props;
-pub mod grid_csv;
 pub mod manifest;
 pub mod output;
 pub mod output_dir;
 pub mod paths;
 pub mod pixel_convention;
-pub mod pixel_log;
-pub mod rig_file;
 pub mod toml_error;
-pub mod track_csv;
 
 pub use builtin::{parse_source, CalibrationSource};
 pub use csv::{CsvError, CsvReader};
-pub use grid_csv::{read_grid_dots, write_grid_dots, write_grid_dots_in};
 pub use output::{Output, OutputError};
 pub use output_dir::{create_dirs, OutputDir, OutputKind};
 pub use paths::PathPlan;
-pub use pixel_log::{write_pixel_log, PixelLogReader, PixelObs};
-pub use rig_file::{read_rig, read_rig_source, RigFileError};
-pub use track_csv::{
-    read_track_points, write_track_header, write_track_row, PairKind, PointSigma, StereoCols,
-    TrackPoint, TrackRow,
-};

@@ -4,8 +4,8 @@
 //! ([`scene_frame`]); and [`SynthError`], why a scene cannot be made.
 
 use super::{SceneSpec, MAX_CAMERA2_OFFSET_FRAMES};
-use crate::io::grid_csv::GridDotsError;
-use crate::io::pixel_log::PixelLogError;
+use crate::gridmap::grid_csv::GridDotsError;
+use crate::pixel_log::PixelLogError;
 use crate::value_text::show_value;
 use thiserror::Error;
 

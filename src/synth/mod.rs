@@ -30,10 +30,10 @@ pub mod render;
 pub mod score;
 pub mod write;
 
+use crate::gridmap::grid_csv::check_grid_dots;
 use crate::gridmap::GridDot;
-use crate::io::grid_csv::check_grid_dots;
-use crate::io::pixel_log::check_pixel_log;
-use crate::io::PixelObs;
+use crate::pixel_log::check_pixel_log;
+use crate::pixel_log::PixelObs;
 use crate::rig::Rig;
 use crate::rng::Rng;
 use crate::Vec3;

@@ -2,8 +2,10 @@
 //! `scene.toml` that records how it was made and how to track it.
 
 use super::{Scene, SceneSpec};
+use crate::gridmap::write_grid_dots;
 use crate::io::csv_write::{write_rows, Fixed};
-use crate::io::{write_grid_dots, write_pixel_log, Output, OutputError};
+use crate::io::{Output, OutputError};
+use crate::pixel_log::write_pixel_log;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -19,7 +19,9 @@
 //! pairs is the caller's ([`super::build_track`]).
 
 use super::pairing::{Pair, PairCounts};
-use crate::io::{CsvError, PairKind, PixelLogReader, PixelObs};
+use crate::io::CsvError;
+use crate::pixel_log::{PixelLogReader, PixelObs};
+use crate::track::PairKind;
 use std::collections::VecDeque;
 use std::io::BufRead;
 

@@ -22,11 +22,18 @@ pub mod interpolate;
 pub mod miss_check;
 pub mod pairing;
 pub mod refine_sync;
+pub mod track_csv;
 pub mod velocity;
 
+pub use track_csv::{
+    read_track_points, write_track_header, write_track_row, PairKind, PointSigma, StereoCols,
+    TrackPoint, TrackRow,
+};
+
 use crate::gridmap::{GridError, GridMapper, MapMode};
-use crate::io::PointSigma;
-use crate::io::{CsvError, PixelLogReader, StereoCols, TrackRow};
+use crate::io::CsvError;
+use crate::pixel_log::PixelLogReader;
+
 use crate::rig::Rig;
 use crate::triangulate::uncertainty::{
     grid_covariance_m2, point_covariance_m2, sync_covariance_px2,
@@ -295,7 +302,7 @@ pub(crate) fn reconstruct(
     // map's Jacobian comes with it.
     let sigmas = [&pair.obs1, &pair.obs2].map(|o| cfg.pixel_sigma_px.or(o.sigma_px));
     let with_jacobian = sigmas.iter().all(Option::is_some);
-    let map = |camera: u8, grid: &GridMapper, o: &crate::io::PixelObs| {
+    let map = |camera: u8, grid: &GridMapper, o: &crate::pixel_log::PixelObs| {
         let mapped = if with_jacobian {
             grid.map_with_jacobian(cfg.map_mode, o.u_px, o.v_px)
                 .map(|(p, j)| (p, Some(j)))

@@ -6,7 +6,9 @@
 //! row each.
 
 use super::interpolate::InterpPairing;
-use crate::io::{CsvError, PairKind, PixelLogReader, PixelObs};
+use crate::io::CsvError;
+use crate::pixel_log::{PixelLogReader, PixelObs};
+use crate::track::PairKind;
 use std::io::BufRead;
 
 /// Two observations of one instant.

@@ -2,11 +2,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::*;
-use crate::io::{write_track_row, TrackRow};
 use crate::synth::path::PathSpec;
 use crate::synth::score::{score, TruthScore};
 use crate::synth::write::write_scene;
 use crate::synth::{generate_scene, SceneSpec};
+use crate::track::{write_track_row, TrackRow};
 
 struct Run {
     rows: Vec<TrackRow>,

@@ -4,10 +4,11 @@
 
 use super::refine_sync::{refine_sync2, RefineSyncError};
 use super::*;
-use crate::io::{PairKind, PixelObs};
+use crate::pixel_log::PixelObs;
 use crate::synth::path::PathSpec;
 use crate::synth::score::score;
 use crate::synth::{generate_scene, true_sync2, Scene, SceneSpec};
+use crate::track::PairKind;
 
 fn spiral(offset: f64) -> (SceneSpec, Scene, [GridMapper; 2]) {
     let spec = SceneSpec {

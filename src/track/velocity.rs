@@ -4,7 +4,7 @@
 //! same formula uses the real time step, so it stays consistent but is less
 //! accurate there (rows after a gap are flagged by the caller).
 
-use crate::io::{StereoCols, TrackRow};
+use crate::track::{StereoCols, TrackRow};
 use crate::Vec3;
 
 #[derive(Debug, Clone, Copy)]

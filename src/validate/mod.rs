@@ -8,8 +8,8 @@
 //! the measurement. The fitted centre's offset from the vortex axis is
 //! reported too: it shows a misplaced rig. Reading the track is the caller's.
 
-use crate::io::TrackPoint;
 use crate::solve_least_squares;
+use crate::track::TrackPoint;
 use crate::value_text::show_value;
 use nalgebra::DMatrix;
 use thiserror::Error;

@@ -57,8 +57,7 @@ pub const MAX_TABLE_COEFFICIENT: f64 = 100.0;
 pub const SYMMETRY_PLANE_TOL: f64 = 1e-12;
 
 /// The shipped model file's text (`calibration/cylinder-3to1-coefficients.csv`).
-pub const BUILTIN_TABLE_TEXT: &str =
-    include_str!("../../../calibration/cylinder-3to1-coefficients.csv");
+pub const BUILTIN_TABLE_TEXT: &str = crate::io::builtin::CYLINDER_COEFFICIENTS_TEXT;
 
 /// The shipped file's name, used in messages.
 pub const BUILTIN_TABLE_NAME: &str = "built-in: cylinder-3to1-coefficients";

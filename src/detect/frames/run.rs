@@ -33,6 +33,17 @@ pub struct ObjectPoint {
     pub sigma_px: f64,
 }
 
+/// An object detection (pixel-log convention) as a pixel-log row with its
+/// `sigma_px`; `line` is 0.
+impl From<ObjectPoint> for crate::pixel_log::PixelObs {
+    fn from(p: ObjectPoint) -> Self {
+        crate::pixel_log::PixelObs {
+            sigma_px: Some(p.sigma_px),
+            ..crate::pixel_log::PixelObs::from((p.frame, p.uv_px))
+        }
+    }
+}
+
 /// Result of [`detect_objects`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ObjectRun {

@@ -21,9 +21,9 @@
 //! object and start are lives in [`crate::object`]; flying them is left to
 //! the callers.
 
+use super::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::error::Location;
 use crate::io::toml_error::{line_col, parse_toml_file, read_toml_text, TomlFileError};
-use crate::object::{ObjectError, ObjectKind, ObjectSpec, RotationMode, StartSpec};
 use crate::units::{parse_length_m, parse_mass_kg, UnitError};
 use serde::Deserialize;
 use std::path::Path;

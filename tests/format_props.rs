@@ -4,15 +4,17 @@
 //! back. A writer either refuses the values (its format's validator says
 //! why) or writes a file its reader takes, value for value.
 
-use crate::gridmap::GridDot;
-use crate::interchange::dltdv8::{read_xypts, write_xypts, xypts_rows, HeaderStyle};
-use crate::interchange::DEFAULT_CAMERAS;
-use crate::io::grid_csv::{check_grid_dots, read_grid_dots, write_grid_dots, MAX_PIXEL_COORD_PX};
-use crate::io::pixel_convention::PixelConvention;
-use crate::io::pixel_log::{check_pixel_log, write_pixel_log, PixelLogReader, PixelObs};
-use crate::io::rig_file::parse_rig;
-use crate::io::Output;
-use crate::rig::{Rig, RigToml};
+use debristrack::gridmap::grid_csv::{
+    check_grid_dots, read_grid_dots, write_grid_dots, MAX_PIXEL_COORD_PX,
+};
+use debristrack::gridmap::GridDot;
+use debristrack::interchange::dltdv8::{read_xypts, write_xypts, xypts_rows, HeaderStyle};
+use debristrack::interchange::DEFAULT_CAMERAS;
+use debristrack::io::pixel_convention::PixelConvention;
+use debristrack::io::Output;
+use debristrack::pixel_log::{check_pixel_log, write_pixel_log, PixelLogReader, PixelObs};
+use debristrack::rig::file::parse_rig;
+use debristrack::rig::{Rig, RigToml};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 

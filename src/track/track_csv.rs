@@ -11,13 +11,13 @@
 //! ([`PairKind`]); the sigmas are the propagated standard uncertainties,
 //! empty when no pixel sigma is known.
 //!
-//! Reading goes through the crate's one CSV reader ([`super::csv`]). Rows are
+//! Reading goes through the crate's one CSV reader ([`crate::io::csv`]). Rows are
 //! written with `write!` rather than `csv::Writer`: `track` streams a row per
 //! frame, and on `csv::Writer` with serde rows `bench stereo`'s streamed
 //! track fell from about 444k to 129k frames/s (the fields are plain numbers
 //! and booleans, so no quoting is ever needed).
 
-use super::csv::{CsvError, CsvReader, Finite};
+use crate::io::csv::{CsvError, CsvReader, Finite};
 use crate::Vec3;
 use serde::Deserialize;
 use std::io::{Read, Write};

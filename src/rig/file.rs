@@ -1,10 +1,10 @@
 //! Reading `rig.toml` (docs/design.md §3). Missing keys, unknown keys and bad values
 //! are errors naming the file, and for syntax faults the line and column.
 
-pub use super::toml_error::line_col;
-use super::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
+use super::{Rig, RigError, RigToml};
 use crate::error::Location;
-use crate::rig::{Rig, RigError, RigToml};
+pub use crate::io::toml_error::line_col;
+use crate::io::toml_error::{parse_toml_file, read_toml_text, TomlFileError};
 use std::collections::BTreeMap;
 use std::path::Path;
 use thiserror::Error;
@@ -35,10 +35,10 @@ pub fn read_rig(path: &Path) -> Result<Rig, RigFileError> {
 }
 
 /// Read and validate a rig file or the shipped rig (`built-in:rig`).
-pub fn read_rig_source(source: &super::CalibrationSource) -> Result<Rig, RigFileError> {
+pub fn read_rig_source(source: &crate::io::CalibrationSource) -> Result<Rig, RigFileError> {
     match source {
-        super::CalibrationSource::File(p) => read_rig(p),
-        super::CalibrationSource::Builtin(f) => parse_rig(&source.path_for_errors(), f.text),
+        crate::io::CalibrationSource::File(p) => read_rig(p),
+        crate::io::CalibrationSource::Builtin(f) => parse_rig(&source.path_for_errors(), f.text),
     }
 }
 

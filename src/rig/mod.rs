@@ -6,7 +6,10 @@
 //! rig has camera 1 at the origin and camera 2 at `(d, 0, 0)`; a user's rig may
 //! put each camera anywhere in front of the grid (`camera1_rig_m`,
 //! `camera2_rig_m`). This module validates the values and converts between the
-//! rig and vortex frames; reading the TOML file is [`crate::io::read_rig`].
+//! rig and vortex frames; reading the TOML file is [`crate::rig::read_rig`].
+
+pub mod file;
+pub use file::{read_rig, read_rig_source, RigFileError};
 
 use crate::io::toml_error::{exact_three, exact_three_opt};
 use crate::value_text::show_value;

@@ -13,12 +13,12 @@
 //! The writer adds that column when some observation carries a sigma, and
 //! leaves it out otherwise (synthetic truth, imported logs).
 
-use super::bounded::BoundedRead;
-use super::csv::{CsvError, CsvReader, Finite};
-use super::csv_write::{write_rows, Fixed};
-use super::grid_csv::MAX_PIXEL_COORD_PX;
-use super::output::Output;
-use super::pixel_convention::PixelConvention;
+use crate::gridmap::grid_csv::MAX_PIXEL_COORD_PX;
+use crate::io::bounded::BoundedRead;
+use crate::io::csv::{CsvError, CsvReader, Finite};
+use crate::io::csv_write::{write_rows, Fixed};
+use crate::io::output::Output;
+use crate::io::pixel_convention::PixelConvention;
 use crate::value_text::show_value;
 use serde::{Deserialize, Serialize};
 use std::fs::File;
@@ -165,7 +165,7 @@ impl PixelLogReader<BufReader<BoundedRead<File>>> {
     /// its first line declares (`corner` when none).
     pub fn open(path: &Path) -> Result<Self, CsvError> {
         let mut csv = CsvReader::open_unchecked(path)?;
-        let declared = super::grid_csv::declared_in(&csv)?;
+        let declared = crate::gridmap::grid_csv::declared_in(&csv)?;
         csv.check_columns(&LOG_COLUMNS, &[SIGMA_COLUMN], false)?;
         let mut r = Self::new(csv);
         r.declared = declared;
@@ -300,17 +300,6 @@ pub fn write_pixel_log(out: &mut Output, obs: &[PixelObs]) -> std::io::Result<()
     write_rows(out.writer(), &[frame, u, v, SIGMA_COLUMN], rows)
 }
 
-/// An object detection (pixel-log convention) as a pixel-log row with its
-/// `sigma_px`; `line` is 0.
-impl From<crate::detect::frames::ObjectPoint> for PixelObs {
-    fn from(p: crate::detect::frames::ObjectPoint) -> Self {
-        PixelObs {
-            sigma_px: Some(p.sigma_px),
-            ..PixelObs::from((p.frame, p.uv_px))
-        }
-    }
-}
-
 /// A detector hit `(frame, [u, v])` (pixel-log convention) as a pixel-log
 /// row; `line` is 0, as for every row not read from a file.
 impl From<(i64, [f64; 2])> for PixelObs {
@@ -328,7 +317,6 @@ impl From<(i64, [f64; 2])> for PixelObs {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::detect::frames::ObjectPoint;
 
     fn written(obs: &[PixelObs]) -> (tempfile::TempDir, std::path::PathBuf, String) {
         let dir = tempfile::tempdir().unwrap();
@@ -373,12 +361,11 @@ mod tests {
 
     #[test]
     fn sigma_column_is_written_only_when_known_and_reads_back() {
-        let hit = ObjectPoint {
-            frame: 3,
-            uv_px: [10.25, 20.5],
-            sigma_px: 0.0125,
+        let hit = PixelObs {
+            sigma_px: Some(0.0125),
+            ..PixelObs::from((3, [10.25, 20.5]))
         };
-        let obs = [PixelObs::from(hit), PixelObs::from((4, [11.0, 21.0]))];
+        let obs = [hit, PixelObs::from((4, [11.0, 21.0]))];
         let (_d, path, text) = written(&obs);
         assert_eq!(
             text,
@@ -391,5 +378,13 @@ mod tests {
         assert_eq!((b.frame, b.sigma_px), (4, None));
         let (_d, _, text) = written(&obs[1..]);
         assert_eq!(text, "frame,u_px,v_px\n4,11.0000,21.0000\n");
+    }
+
+    #[test]
+    fn a_bad_value_after_blank_and_comment_lines_is_at_its_true_line() {
+        let text = "# log\nframe,u_px,v_px\n\n\n# gap\n  # indented\n7,1,NaN\n";
+        let mut log = PixelLogReader::from_reader(Path::new("l.csv"), text.as_bytes()).unwrap();
+        let e = log.next_obs().unwrap_err().to_string();
+        assert_eq!(e, "l.csv:7:3: column `v_px`: \"NaN\" is not finite");
     }
 }

@@ -2,14 +2,14 @@
 //! Coordinates beyond [`MAX_PIXEL_COORD_PX`] and [`MAX_GRID_COORD_M`] are
 //! refused with their file, line and column. A file in a pixel convention
 //! other than `corner` says so on its first line
-//! ([`super::pixel_convention::CONVENTION_COMMENT_PREFIX`]); reading converts
+//! ([`crate::io::pixel_convention::CONVENTION_COMMENT_PREFIX`]); reading converts
 //! it to `corner`, so every map works in one convention.
 
-use super::csv::{CsvError, CsvReader, Finite};
-use super::csv_write::{write_rows, Fixed};
-use super::output::Output;
-use super::pixel_convention::{convention_comment, declared_convention, PixelConvention};
-use crate::gridmap::GridDot;
+use super::GridDot;
+use crate::io::csv::{CsvError, CsvReader, Finite};
+use crate::io::csv_write::{write_rows, Fixed};
+use crate::io::output::Output;
+use crate::io::pixel_convention::{convention_comment, declared_convention, PixelConvention};
 use crate::value_text::show_value;
 use serde::{Deserialize, Serialize};
 use std::io::Read;

@@ -14,6 +14,8 @@
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 
+pub mod case_toml;
+
 use crate::error::OutOfRange;
 use crate::value_text::show_value;
 use serde::Deserialize;
