@@ -63,8 +63,6 @@ mod proptests;
 mod sphere;
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-mod timing;
 
 pub use cylinder::{
     attitude_from_pitch_yaw, cylinder_loads, read_cylinder_table, solid_cylinder_inertia, Coeffs,

@@ -9,7 +9,6 @@ use super::chain::Chain;
 use super::diagnostics::{diagnose_chain, estimate_autocorr_time};
 use super::start::{start_ball, BallCentre};
 use super::stretch::{run_stretch, SamplerOptions};
-use crate::rng::Rng;
 use nalgebra::DMatrix;
 
 /// Mean of `g` over the kept draws and its Monte Carlo standard error
@@ -179,58 +178,6 @@ fn walkers_in_separate_modes_are_flagged() {
         .filter(|&w| chain.position(last, w)[0] < 0.0)
         .count();
     assert!((8..=24).contains(&left), "{left}");
-}
-
-/// Cost of the direct sums at the size the fit runs (64 walkers, 5,000
-/// steps, 8 parameters, tau 30 and a capped tau). Run with
-/// `cargo test --lib bayes::tests -- --ignored --nocapture`.
-#[test]
-#[ignore = "timing report, not a check"]
-fn report_autocorr_cost() {
-    for phi in [0.935, 0.999] {
-        let (walkers, steps) = (64, 5_000);
-        let series = ar1_series(walkers, steps, phi, 11);
-        let t0 = std::time::Instant::now();
-        let ac = estimate_autocorr_time(&series);
-        let one = t0.elapsed();
-        // Eight parameters, each the same series.
-        let eight = Chain {
-            dim: 8,
-            walkers,
-            steps,
-            positions: (0..steps)
-                .flat_map(|s| series.iter().flat_map(move |w| [w[s]; 8]))
-                .collect(),
-            log_prob: vec![0.0; walkers * steps],
-            accepted: walkers * steps / 3,
-            invalid_proposals: 0,
-            jump_proposals: 0,
-            jumps_accepted: 0,
-        };
-        let t0 = std::time::Instant::now();
-        let d = diagnose_chain(&eight, 0, &[]);
-        println!(
-            "phi {phi}: tau {:.1} window {} capped {}: one parameter {:?}, diagnose 8 parameters {:?} (tau {:.1})",
-            ac.tau, ac.window, ac.capped, one, t0.elapsed(), d.tau[7]
-        );
-    }
-}
-
-/// `walkers` stationary AR(1) series of length `n` with coefficient `phi`.
-fn ar1_series(walkers: usize, n: usize, phi: f64, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Rng::seed_from(seed);
-    let s = (1.0 - phi * phi).sqrt();
-    (0..walkers)
-        .map(|_| {
-            let mut x = rng.normal();
-            (0..n)
-                .map(|_| {
-                    x = phi * x + s * rng.normal();
-                    x
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// Two well separated 2D Gaussian modes holding 70 % and 30 % of the mass:

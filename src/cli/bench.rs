@@ -58,9 +58,7 @@ pub struct DetectArgs {
 }
 
 fn detect(a: &DetectArgs) -> Result<()> {
-    use debristrack::detect::frames::{
-        bench_detect, list_frames, median_background, ObjectOptions,
-    };
+    use debristrack::detect::frames::{list_frames, median_background, ObjectOptions};
     use debristrack::synth::render::{write_rendered, FrameFormat, RenderSpec};
     let spec = SceneSpec::default();
     let mut scene = generate_scene(&spec)?;
@@ -78,8 +76,8 @@ fn detect(a: &DetectArgs) -> Result<()> {
     let frames = list_frames(&dir.path().join("frames1"))?;
     let background = median_background(&frames, 15)?;
     let opts = ObjectOptions::default();
-    let _warm = bench_detect(&frames, &background, &opts)?;
-    let r = bench_detect(&frames, &background, &opts)?;
+    let _warm = super::bench_detect::bench_detect(&frames, &background, &opts)?;
+    let r = super::bench_detect::bench_detect(&frames, &background, &opts)?;
     outln!(
         "detect: {} rendered 1920x1080 PNG frames with {BENCH_FRAME_NOISE} gray levels of noise (rendered in {:.1} s), one thread",
         r.frames, render_s
@@ -114,7 +112,8 @@ fn print_sigma_check(
     scene: &debristrack::synth::Scene,
     frames: usize,
 ) -> Result<()> {
-    use debristrack::detect::frames::{check_centroid_sigma, ObjectOptions};
+    use debristrack::detect::frames::ObjectOptions;
+    use debristrack::synth::centroid_check::check_centroid_sigma;
     use debristrack::synth::render::RenderSpec;
     outln!("  centroid sigma_px against the truth (camera 1, {frames} frames, seed {SIGMA_CHECK_SEED}):")?;
     outln!("    noise_gray  frames  noise_est_gray  rms_error_px  mean_sigma_px  rms/sigma")?;

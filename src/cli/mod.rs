@@ -30,6 +30,7 @@ macro_rules! errln {
 pub mod out;
 
 pub mod bench;
+pub mod bench_detect;
 pub mod bench_fit;
 pub mod bench_lens;
 pub mod bench_predict;

@@ -22,6 +22,7 @@
 //! [`write::write_scene`].
 
 pub mod camera;
+pub mod centroid_check;
 pub mod checks;
 pub mod coverage;
 pub mod lens_check;

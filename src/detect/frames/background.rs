@@ -18,7 +18,7 @@ const MAX_BACKGROUND_SAMPLES: usize = 63;
 /// frames samples from a sequence of `len` frames: evenly spread, first
 /// and last included (the middle one for a single sample); `max_samples`
 /// is clamped to `1..=63`. Empty for `len == 0`.
-pub(crate) fn sample_indices(len: usize, max_samples: usize) -> Vec<usize> {
+pub fn sample_indices(len: usize, max_samples: usize) -> Vec<usize> {
     if len == 0 {
         return Vec::new();
     }

@@ -28,8 +28,6 @@ use std::fmt;
 use std::path::PathBuf;
 
 mod background;
-mod bench;
-mod bench_sigma;
 mod centroid;
 mod listing;
 mod object;
@@ -45,22 +43,20 @@ mod video;
 mod tests;
 #[cfg(test)]
 mod tests_io;
-#[cfg(test)]
-mod tests_timing;
 
 pub use background::{
-    build_median_background, load_background, median_background, median_of_images,
+    build_median_background, load_background, median_background, median_of_images, sample_indices,
     MedianBackground, DEFAULT_BACKGROUND_SAMPLES,
 };
-pub use bench::{bench_detect, BenchResult};
-pub use bench_sigma::{check_centroid_sigma, SigmaCheck, SigmaCheckError};
 pub use image::GrayImage;
 pub use listing::{decode_frame, list_frames, FrameFile};
 pub use object::{
     detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold, QUANTISATION_SIGMA_GRAY,
 };
 pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
-pub use run::{detect_objects, detect_objects_sequential, ObjectPoint, ObjectRun};
+pub use run::{
+    detect_objects, detect_objects_sequential, ObjectPoint, ObjectRun, PIXEL_CENTRE_OFFSET,
+};
 pub use source::{FrameSource, VIDEO_FRAMES_PER_THREAD};
 pub use sync::{
     brightness_trace, find_switch_off, find_switch_off_with, mean_in_roi, SyncResult,

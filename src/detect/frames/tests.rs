@@ -300,38 +300,6 @@ fn missing_ambiguous_dark_overexposed() {
     assert_eq!(detect_object(&speck, &bg, &opts), Err(NoObject::Missing));
 }
 
-/// Manual benchmark on 1920x1080 PNG frames:
-/// `cargo test --release -- --ignored bench_1080p --nocapture`.
-#[test]
-#[ignore]
-fn bench_1080p() {
-    let (w, h) = (1920, 1080);
-    let scene = Scene::new(w, h, true);
-    let bg = scene.background();
-    let dir = tempfile::tempdir().unwrap();
-    let mut rng = Rng(1);
-    for i in 0..30 {
-        let c = [200.0 + 50.3 * i as f64, 300.0 + 17.1 * i as f64];
-        let img = scene.frame(&[(c, 15.0, OBJ)], &mut rng);
-        img.save(dir.path().join(format!("f_{i:03}.png"))).unwrap();
-    }
-    let frames = list_frames(dir.path()).unwrap();
-    let opts = ObjectOptions::default();
-    for _ in 0..2 {
-        let b = bench_detect(&frames, &bg, &opts).unwrap();
-        eprintln!("{b:?}");
-    }
-    let img = decode_frame(&frames[0].path).unwrap();
-    let t = std::time::Instant::now();
-    for _ in 0..50 {
-        std::hint::black_box(detect_object(&img, &bg, &opts).unwrap());
-    }
-    eprintln!(
-        "detect only: {:.3} ms/frame",
-        t.elapsed().as_secs_f64() / 50.0 * 1e3
-    );
-}
-
 #[test]
 fn non_convex_blob_is_one_component() {
     // A "U" (and a "W") made of overlapping small disks: its arms only join

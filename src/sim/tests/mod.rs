@@ -5,5 +5,4 @@ mod ensemble;
 mod fixtures;
 mod integrators;
 mod run_loop;
-mod timing;
 mod turbulence;

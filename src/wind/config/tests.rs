@@ -277,53 +277,6 @@ fn every_table_spelling_locates_a_bad_value_alike() {
     assert!(s.starts_with("dir/v.toml:4:1: rankine = [rankine]"), "{s}");
 }
 
-#[test]
-#[ignore = "timing by hand: cargo test --release -- --ignored --nocapture"]
-fn time_built_fields() {
-    let t0 = std::time::Instant::now();
-    let vane5 = VortexConfig::thesis_vane5().build().unwrap();
-    println!("build vane-5: {:.2} ms", t0.elapsed().as_secs_f64() * 1e3);
-    let others = [
-        "model = \"rankine\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n",
-        "model = \"burgers-rott\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n[burgers_rott]\ninflow_per_s = 2.0\n",
-        "model = \"baker-sterling\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n[baker_sterling]\nheight_m = 0.15\nswirl = 1.5\n",
-        "model = \"thesis\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n[translation]\nvelocity_mps = [1.0, 0.5]\n",
-    ];
-    let mut fields = vec![("vane-5 (config, cubic)".to_string(), vane5)];
-    for t in others {
-        let c = parse(t).unwrap();
-        let name = format!(
-            "{} (config{})",
-            c.model.name(),
-            if c.translation.is_some() {
-                ", translating"
-            } else {
-                ""
-            }
-        );
-        fields.push((name, c.build().unwrap()));
-    }
-    let n = 2_000_000;
-    for (name, w) in &fields {
-        let mut acc = 0.0;
-        let t0 = std::time::Instant::now();
-        for i in 0..n {
-            let f = i as f64 / n as f64;
-            let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-            acc += w.velocity(std::hint::black_box(p.into()), f)[2];
-        }
-        let dt = t0.elapsed().as_secs_f64() / n as f64 * 1e9;
-        let t1 = std::time::Instant::now();
-        for i in 0..n {
-            let f = i as f64 / n as f64;
-            let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-            acc += w.pressure_gradient(std::hint::black_box(p.into()), f)[0];
-        }
-        let dg = t1.elapsed().as_secs_f64() / n as f64 * 1e9;
-        println!("{name}: velocity {dt:.1} ns, pressure_gradient {dg:.1} ns (checksum {acc:.3})");
-    }
-}
-
 mod fuzz;
 
 #[test]

@@ -257,22 +257,3 @@ fn other_station_sets_work() {
     // The Debug form stays short (no table dump).
     assert!(format!("{:?}", vane5()).len() < 2000);
 }
-
-#[test]
-#[ignore = "timing by hand: cargo test --release -- --ignored --nocapture"]
-fn time_velocity() {
-    let w = vane5();
-    let n = 2_000_000;
-    let mut acc = 0.0;
-    let t0 = std::time::Instant::now();
-    for i in 0..n {
-        let f = i as f64 / n as f64;
-        let p = [0.3 + 1.5 * f, 0.2 - 0.4 * f, 0.05 + 0.9 * f];
-        acc += w.velocity(std::hint::black_box(Vec3::from(p)), 0.0)[2];
-    }
-    let dt = t0.elapsed().as_secs_f64();
-    println!(
-        "thesis velocity(): {:.1} ns/call (checksum {acc})",
-        dt / n as f64 * 1e9
-    );
-}

@@ -1,12 +1,14 @@
-//! Decode vs decode+detect timing (`debristrack bench detect`).
+//! Decode vs decode+detect timing (`debristrack bench detect`): the
+//! measurement loop, here in the command because it measures and proves
+//! nothing the library needs.
 
 use std::time::Instant;
 
 use image::GrayImage;
 
-use super::listing::decode_frame;
-use super::object::{detect_object, ObjectOptions};
-use super::{FrameFile, FramesError};
+use debristrack::detect::frames::{
+    decode_frame, detect_object, FrameFile, FramesError, ObjectOptions,
+};
 
 /// Timing of [`bench_detect`] (single thread, so numbers are per core).
 #[derive(Debug, Clone, Copy, PartialEq)]

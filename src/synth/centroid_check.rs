@@ -1,22 +1,22 @@
 //! The stated centroid uncertainty against the actual centroid error, on
-//! frames rendered with known truth and pixel noise (`debristrack bench
-//! detect`, and the test that holds the model to it).
+//! frames rendered with known truth and pixel noise (printed by
+//! `debristrack bench detect`; the test below holds the model to it).
 //!
 //! No thesis equation. The frames are camera 1's view of a synthetic
 //! scene's first positions, the sync light off; the background is the
-//! per-pixel median of up to [`super::DEFAULT_BACKGROUND_SAMPLES`] of them,
+//! per-pixel median of up to [`DEFAULT_BACKGROUND_SAMPLES`] of them,
 //! as `detect-object` makes it. The truth is the silhouette's exact area
 //! centroid (the renderer's). What noise levels to try is the caller's.
 
 use rayon::prelude::*;
 
-use super::background::sample_indices;
-use super::object::{detect_object, ObjectOptions};
-use super::run::PIXEL_CENTRE_OFFSET;
-use super::{median_of_images, FramesError, DEFAULT_BACKGROUND_SAMPLES};
-use crate::synth::render::write::frame_seed;
-use crate::synth::render::{FrameRenderer, RenderError, RenderSpec};
-use crate::synth::{Scene, SceneSpec};
+use super::render::write::frame_seed;
+use super::render::{FrameRenderer, RenderError, RenderSpec};
+use super::{Scene, SceneSpec};
+use crate::detect::frames::{
+    detect_object, median_of_images, sample_indices, FramesError, ObjectOptions,
+    DEFAULT_BACKGROUND_SAMPLES, PIXEL_CENTRE_OFFSET,
+};
 
 /// What [`check_centroid_sigma`] measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,7 +26,7 @@ pub struct SigmaCheck {
     /// RMS centroid error per axis against the truth,
     /// `sqrt(mean((du² + dv²) / 2))`, px.
     pub rms_error_px: f64,
-    /// Mean stated [`super::ObjectHit::sigma_px`], px.
+    /// Mean stated [`crate::detect::frames::ObjectHit::sigma_px`], px.
     pub mean_sigma_px: f64,
     /// `rms_error_px / mean_sigma_px` (1 when the statement is right).
     pub ratio: f64,
