@@ -6,10 +6,10 @@
 //! switch-off frame is partly lit. Errors are pooled over seeded scenes.
 
 use super::exit::Result;
-use super::track::{Args as TrackArgs, MappingArg, TrackRun};
 use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };
+use debristrack::gridmap::MapMode;
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
 use debristrack::synth::score::{
@@ -17,6 +17,7 @@ use debristrack::synth::score::{
 };
 use debristrack::synth::write::write_scene;
 use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
+use debristrack::track::job::{TrackJob, TrackSettings};
 use std::path::Path;
 
 /// Options of `bench sync`.
@@ -104,13 +105,13 @@ struct Tracked {
 /// sync's uncertainty and without it.
 fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Result<Tracked> {
     let out = dir.join(format!("track-{}.csv", u8::from(refine)));
-    let args = TrackArgs {
+    let settings = TrackSettings {
         refine_sync: refine,
-        mapping: MappingArg::Local,
-        pixel_sigma: refine.then_some(pixel_sigma),
-        ..TrackArgs::quiet_scene(dir, sync, &out)
+        map_mode: MapMode::Local,
+        pixel_sigma_px: refine.then_some(pixel_sigma),
+        ..TrackSettings::scene(dir, sync, &out)
     };
-    let mut run = TrackRun::from_args(&args)?;
+    let mut run = TrackJob::load(&settings)?;
     let truth = read_truth(&dir.join("truth.csv"))?;
     let mut tracked = Tracked {
         rms_mm: 0.0,

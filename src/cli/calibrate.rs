@@ -2,11 +2,11 @@
 
 use super::exit::Result;
 use super::format::TableFormat as Format;
-use super::track::load_grid;
 use debristrack::gridmap::read_grid_dots;
 use debristrack::gridmap::{CalibrationReport, GridMapper, LensFit};
 use debristrack::rig::read_rig_source;
 use debristrack::rig::Rig;
+use debristrack::track::job::load_grid;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -90,7 +90,7 @@ fn lens_table(rows: &[(usize, PathBuf, CalibrationReport)], trusted: &[bool]) ->
 /// Load a grid; the first two get the lens model of their rig camera.
 fn load(path: &std::path::Path, rig: &Rig, index: usize) -> Result<GridMapper> {
     match index {
-        1 | 2 => load_grid(path, rig, index as u8),
+        1 | 2 => Ok(load_grid(path, rig, index as u8)?),
         _ => Ok(GridMapper::build(&read_grid_dots(path)?)?),
     }
 }

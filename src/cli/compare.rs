@@ -2,21 +2,15 @@
 
 use super::exit::usage;
 use super::exit::Result;
-use super::model_args::{
-    case_from_args, vortex_from_args, EnsembleArgs, FlightArgs, ModelArgs, ObjectArgs, StartArgs,
-};
-use super::predictive_args::{plan_from_args, PredictiveArgs};
-use super::simulate::model_from_args;
+use super::model_args::FlightArgs;
+use super::predictive_args::warn_if_unconverged;
 use clap::ValueEnum;
 use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::compare::format::{csv, json, markdown};
-use debristrack::compare::{
-    run_comparison, CompareRun, EnsembleRequest, MeasuredFinals, PosteriorRequest, RunExtras,
-    StartChoice,
-};
-use debristrack::flight::Flight;
+use debristrack::compare::job::build_comparison;
+use debristrack::compare::{CompareRun, MeasuredFinals};
+use debristrack::flight::settings::FlightSettings;
 use debristrack::io::{Output, PathPlan};
-use debristrack::sim::SampleMode;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -103,89 +97,32 @@ fn parse_final_velocity(s: &str) -> Result<f64, String> {
     parse_final(s, MAX_FINAL_VELOCITY_MPS, "m/s")
 }
 
-/// The model flags of one comparison (shared by every experiment of a
-/// `report`).
-#[derive(Debug, Clone, Copy)]
-pub struct RunFlags<'a> {
-    /// Start overrides.
-    pub start: &'a StartArgs,
-    /// Vortex and force models.
-    pub model: &'a ModelArgs,
-    /// Turbulence and ensemble.
-    pub ensemble: &'a EnsembleArgs,
-    /// Posterior draws.
-    pub predictive: &'a PredictiveArgs,
-}
-
-/// Fly and compare one experiment with the shared flags.
+/// Fly and compare one experiment with `settings`, warning on stderr when
+/// the posterior draws are not converged (a progress bar when stderr is a
+/// terminal).
 pub fn build_run(
     name: &str,
     exp_path: &Path,
-    object: &ObjectArgs,
-    flags: RunFlags,
+    settings: &FlightSettings,
     finals: MeasuredFinals,
 ) -> Result<CompareRun> {
-    let RunFlags {
-        start,
-        model,
-        ensemble: ens,
-        predictive,
-    } = flags;
-    let case = case_from_args(object, start, false)?;
-    let given = (start.r0.is_some() && start.h0.is_some()) || object.case.is_some();
-    let choice = if given {
-        StartChoice::Given(case.start)
-    } else {
-        StartChoice::FirstPoint
-    };
-    let vortex = vortex_from_args(model)?;
-    let wind = vortex.build()?;
-    let plan = plan_from_args(predictive, &vortex)?;
-    // The mean-wind flight has no turbulence; the ensemble has.
-    let mut fm = model_from_args(model, ens, SampleMode::EveryStep, &vortex)?;
-    let turbulence = fm.turbulence.take();
-    let flight = Flight::new(case.object, wind.as_ref(), &fm)?;
-    let tm = model_from_args(model, ens, SampleMode::EveryStep, &vortex)?;
-    let tflight = match turbulence {
-        Some(_) => Some(Flight::new(case.object, wind.as_ref(), &tm)?),
-        None => None,
-    };
     let progress = std::io::stderr().is_terminal();
-    let ensemble = match (&tflight, ens.ensemble) {
-        (Some(f), Some(n)) => Some(EnsembleRequest {
-            flight: f,
-            members: n,
-            seed: ens.seed,
-        }),
-        _ => None,
-    };
-    let name = case.name.clone().unwrap_or_else(|| name.to_string());
-    let extras = RunExtras {
-        ensemble,
-        predictive: plan.as_ref().map(|p| PosteriorRequest {
-            vortices: &p.vortices,
-            model: &tm,
-            seed: ens.seed,
-            converged: p.converged,
-            median_as_numerical: p.median_as_numerical,
-        }),
-        vortex: Some(&vortex),
-    };
-    Ok(run_comparison(
-        &name, exp_path, &flight, choice, finals, extras, progress,
-    )?)
+    let run = build_comparison(name, exp_path, settings, finals, progress)?;
+    warn_if_unconverged(run.predictive.as_ref().map(|p| p.converged));
+    Ok(run)
 }
 
 /// Run `compare`.
 pub fn run(a: Args) -> Result<()> {
-    if !a.flight.object.is_given() {
+    let settings = a.flight.settings();
+    if !settings.object.is_given() {
         return Err(usage(
             "give the object: --case FILE, or --object with --diameter and --mass",
         ));
     }
     let mut plan = PathPlan::new();
     plan.read(&a.experiment).write(a.output.as_ref());
-    a.flight.add_inputs(&mut plan);
+    settings.add_inputs(&mut plan);
     plan.check()?;
     let name = a
         .experiment
@@ -196,8 +133,7 @@ pub fn run(a: Args) -> Result<()> {
     let run = build_run(
         &name,
         &a.experiment,
-        &a.flight.object,
-        a.flight.run_flags(),
+        &settings,
         MeasuredFinals {
             time_s: a.final_time,
             velocity_mps: a.final_velocity,

@@ -2,9 +2,10 @@
 
 use super::exit::usage;
 use super::exit::{Context, Result};
-use super::track::{Args as TrackArgs, TrackRun};
-use debristrack::io::{create_dirs, Output, OutputDir, OutputKind, PathPlan};
+use debristrack::flight::settings::{FlightSettings, ObjectSettings};
+use debristrack::io::{create_dirs, parse_source, Output, OutputDir, OutputKind, PathPlan};
 use debristrack::synth::score::{read_framed_positions, read_truth, score, TruthScore};
+use debristrack::track::job::{TrackJob, TrackSettings};
 use debristrack::track::read_track_points;
 use debristrack::track::TrackSummary;
 use debristrack::validate::check_hanging;
@@ -45,11 +46,11 @@ fn scene_syncs(dir: &Path) -> Result<(i64, i64)> {
 
 fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, TruthScore)> {
     let (sync1, sync2) = scene_syncs(dir)?;
-    let args = TrackArgs {
+    let settings = TrackSettings {
         stride,
-        ..TrackArgs::quiet_scene(dir, [sync1 as f64, sync2 as f64], out)
+        ..TrackSettings::scene(dir, [sync1 as f64, sync2 as f64], out)
     };
-    let summary = TrackRun::from_args(&args)?.execute()?;
+    let summary = TrackJob::load(&settings)?.execute()?;
     let truth = read_truth(&dir.join("truth.csv"))?;
     let track = read_framed_positions(out)?;
     Ok((summary, score(&track, &truth)))
@@ -118,13 +119,6 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     ))
 }
 
-/// The compare flags, parsed from words so that every default is the CLI's.
-#[derive(Debug, clap::Parser)]
-struct CompareFlags {
-    #[command(flatten)]
-    flight: super::model_args::FlightArgs,
-}
-
 /// The as-printed vortex, compared beside the default (fitted) one.
 const PRINTED_VORTEX: &str = super::model_args::PRINTED_VORTEX;
 
@@ -139,7 +133,7 @@ const SIMFLIGHT_TITLE: &str =
     "Synthetic free flight: the Test 2 sphere simulated, rendered and tracked";
 
 /// Members of the demo's turbulent ensembles.
-const DEMO_ENSEMBLE: &str = "300";
+const DEMO_ENSEMBLE: usize = 300;
 
 /// Write `text` to `path` atomically.
 fn write_text(path: &Path, text: &str) -> Result<()> {
@@ -155,7 +149,6 @@ fn compare_experiments(
     samples: &Path,
     out: &Path,
 ) -> Result<(Vec<String>, Vec<debristrack::compare::CompareRun>)> {
-    use clap::Parser;
     use debristrack::compare::format::markdown;
     use debristrack::compare::MeasuredFinals;
     let mut lines = Vec::new();
@@ -220,30 +213,18 @@ fn compare_experiments(
             })
     };
     for (name, exp, case, band, vortex, title) in cases {
-        let mut words: Vec<String> = vec![
-            "compare".into(),
-            "--case".into(),
-            case.display().to_string(),
-        ];
+        let mut settings = FlightSettings {
+            object: ObjectSettings::from_case(case),
+            ..FlightSettings::default()
+        };
         if let Some(v) = vortex {
-            words.extend(["--vortex".into(), v.into()]);
+            settings.model.vortex = parse_source(v).map_err(usage)?;
         }
         if band {
-            words.extend([
-                "--ensemble".into(),
-                DEMO_ENSEMBLE.into(),
-                "--seed".into(),
-                "1".into(),
-            ]);
+            settings.ensemble.members = Some(DEMO_ENSEMBLE);
+            settings.ensemble.seed = 1;
         }
-        let f = CompareFlags::try_parse_from(&words).map_err(|e| usage(e.to_string()))?;
-        let run = super::compare::build_run(
-            name,
-            &exp,
-            &f.flight.object,
-            f.flight.run_flags(),
-            finals_of(&exp),
-        )?;
+        let run = super::compare::build_run(name, &exp, &settings, finals_of(&exp))?;
         let mut run = run;
         if let Some(t) = title {
             run.name = t.to_string();
@@ -281,12 +262,6 @@ fn compare_experiments(
 
 /// The study's hanging-object tables solved for their equilibria.
 fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
-    use clap::Parser;
-    #[derive(Debug, clap::Parser)]
-    struct HangFlags {
-        #[command(flatten)]
-        hang: super::hang::Args,
-    }
     let mut lines = Vec::new();
     // As printed (the default folder), then the low-swirl vortices fitted
     // to both tables (in-sample: see the README for the cross-validated figures).
@@ -304,15 +279,7 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
     ] {
         for name in ["hang-spheres", "hang-cylinders"] {
             let table = samples.join("thesis").join(format!("{name}.csv"));
-            let f = HangFlags::try_parse_from([
-                "hang",
-                "--table",
-                &table.display().to_string(),
-                "--vortex-dir",
-                dir,
-            ])
-            .map_err(|e| usage(e.to_string()))?;
-            let run = super::hang::solve_args(&f.hang)?;
+            let run = super::hang::solve_table(&table, Path::new(dir))?;
             let solved = &run.solved;
             let path = out.join(format!("{name}{suffix}.md"));
             write_text(&path, &super::hang::markdown_of(solved, &run.models))?;

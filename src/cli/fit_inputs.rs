@@ -189,8 +189,9 @@ pub fn build_problem(a: &Args, items: Vec<Item>, predict: &[Item]) -> Result<Pro
         final_velocity_mps: a.sigma_final_velocity,
         hang_radius_m: a.sigma_hang_radius,
     };
-    problem.drag = FastDragCurve::new(a.forces.drag_curve()?.as_ref());
-    problem.coefficients = a.forces.cylinder_table()?;
+    let forces = a.forces.settings();
+    problem.drag = FastDragCurve::new(forces.drag_curve()?.as_ref());
+    problem.coefficients = forces.cylinder_table()?;
     problem.pressure_force = !a.forces.no_pressure_force;
     problem.suspension_height_m = a.vortices.suspension_height;
     for item in &problem.items {
@@ -222,7 +223,7 @@ fn plan_paths(a: &Args, batch: Option<&Batch>) -> Result<PathPlan> {
     }
     plan.read_opt(a.predict_launch.as_ref());
     a.vortices.add_inputs(&mut plan);
-    a.forces.add_inputs(&mut plan);
+    a.forces.settings().add_inputs(&mut plan);
     if let Some(w) = a.write_vortex.as_ref().filter(|w| !w.is_dir()) {
         plan.clone().write(Some(w)).check()?;
     }

@@ -10,10 +10,12 @@ use super::format::TableFormat;
 use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
+use debristrack::equilibrium::DEFAULT_SUSPENSION_HEIGHT_M;
+use debristrack::flight::settings::ForceSettings;
 use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Solve hanging-object equilibria: the radius at which an object on a
 /// string from the vortex axis circles steadily.
@@ -126,7 +128,8 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
     let mut plan = PathPlan::new();
     plan.read_opt(a.table.as_ref()).write(a.output.as_ref());
     a.vortices.add_inputs(&mut plan);
-    a.forces.add_inputs(&mut plan);
+    let forces = a.forces.settings();
+    forces.add_inputs(&mut plan);
     plan.check()?;
     let rows = match &a.table {
         Some(t) => read_hang_table(t)?,
@@ -136,11 +139,28 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
         rows,
         a.vortices.vortex_dir.clone(),
         a.vortices.suspension_height,
-        a.forces.drag_curve()?.as_ref(),
-        a.forces.cylinder_table()?,
-        !a.forces.no_pressure_force,
+        forces.drag_curve()?.as_ref(),
+        forces.cylinder_table()?,
+        !forces.no_pressure_force,
     )
     .with_table(a.table.clone()))
+}
+
+/// Solve every row of `table` in the vortices of `vortex_dir`, with the
+/// default forces and suspension height (as `hang --table` without other
+/// flags).
+pub fn solve_table(table: &Path, vortex_dir: &Path) -> Result<HangRun> {
+    let forces = ForceSettings::default();
+    let config = HangRowsConfig::new(
+        read_hang_table(table)?,
+        vortex_dir.to_path_buf(),
+        DEFAULT_SUSPENSION_HEIGHT_M,
+        forces.drag_curve()?.as_ref(),
+        forces.cylinder_table()?,
+        !forces.no_pressure_force,
+    )
+    .with_table(Some(table.to_path_buf()));
+    Ok(solve_rows(&config)?)
 }
 
 /// Parse the flags and solve every row they name.

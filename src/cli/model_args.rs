@@ -5,36 +5,33 @@
 //! with their units by clap (`debristrack::units`), so a malformed one is a
 //! usage error naming its flag.
 
-use super::exit::usage;
-use super::exit::Result;
 use clap::ValueEnum;
-use debristrack::aero::{
-    read_cylinder_table, read_drag_table, CylinderCoefficients, DragCurve, StandardDragCurve,
+use debristrack::flight::settings::{
+    EnsembleSettings, FlightSettings, ForceSettings, IntegratorChoice, ModelSettings,
+    ObjectSettings, PressureChoice, StartSettings, VzChoice,
 };
 use debristrack::io::builtin::builtin_vortex_set;
 use debristrack::io::{parse_source, CalibrationSource, PathPlan};
-use debristrack::object::case_toml::{read_case, CaseSpec};
-use debristrack::object::{ObjectKind, ObjectSpec, RotationMode, StartSpec};
-use debristrack::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
-use debristrack::sim::{Integrator, TurbulenceSpec, DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};
+use debristrack::object::{ObjectKind, RotationMode};
+use debristrack::sim::integrate::DEFAULT_RTOL;
+use debristrack::sim::{DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};
 use debristrack::units::{parse_length_m, parse_mass_kg};
-use debristrack::wind::{PressureModel, VortexConfig};
 use std::path::PathBuf;
 
 /// The default vortex of the flight commands: the study's Vane-5 vortex with
 /// its unmeasured parts fitted to Tests 1 and 2 (`debristrack fit`), which
 /// predicts each test better than the as-printed one when fitted on the
 /// other alone (README, "Accuracy and speed").
-pub const DEFAULT_VORTEX: &str = "built-in:vortex-vane5-fitted";
+pub use debristrack::flight::settings::DEFAULT_VORTEX;
 /// The study's Vane-5 vortex as printed (Eq. 3.1-3.4, continuity Vz, Eq. 3.18).
-pub const PRINTED_VORTEX: &str = "built-in:vortex-vane5";
+pub use debristrack::flight::settings::PRINTED_VORTEX;
 /// The default folder of `hang --vortex-dir` / `fit --vortex-dir`: the
 /// shipped as-printed vortices (Vane 1, 3 and 5).
 pub const DEFAULT_VORTEX_DIR: &str = "built-in:calibration";
 /// Default turbulence intensities (inside, outside rc), fraction of the local wind speed.
-pub const DEFAULT_TURBULENCE: [f64; 2] = [0.20, 0.10];
+pub use debristrack::flight::settings::DEFAULT_TURBULENCE;
 /// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
-pub const DEFAULT_TURBULENCE_TIME_S: [f64; 2] = [0.03, 0.06];
+pub use debristrack::flight::settings::DEFAULT_TURBULENCE_TIME_S;
 
 /// A pair of values inside and outside rc, given as one flag value `IN,OUT`
 /// (`--turbulence 0.2,0.1`, `--turbulence-time 0.03,0.06`).
@@ -187,24 +184,6 @@ pub struct ForceArgs {
     pub coefficients: Option<PathBuf>,
 }
 
-impl ForceArgs {
-    /// The files these flags read.
-    pub fn add_inputs(&self, plan: &mut PathPlan) {
-        plan.read_opt(self.drag_table.as_ref())
-            .read_opt(self.coefficients.as_ref());
-    }
-
-    /// The sphere drag curve: the `--drag-table`, or the standard curve.
-    pub fn drag_curve(&self) -> Result<Box<dyn DragCurve>> {
-        drag_curve(self.drag_table.as_deref())
-    }
-
-    /// The cylinder coefficients: the `--coefficients` table, or the shipped model.
-    pub fn cylinder_table(&self) -> Result<CylinderCoefficients> {
-        cylinder_table(self.coefficients.as_deref())
-    }
-}
-
 /// Where hanging rows find their vortices and hang from: shared by `hang`
 /// and `fit --hang`.
 #[derive(Debug, Clone, clap::Args)]
@@ -226,27 +205,6 @@ impl HangVortexArgs {
         if builtin_vortex_set(&self.vortex_dir).is_none() {
             plan.read_folder(&self.vortex_dir);
         }
-    }
-}
-
-impl ModelArgs {
-    /// The files these flags read: the vortex file, the Vz table it names
-    /// or `--vz-table`, and the force tables.
-    pub fn add_inputs(&self, plan: &mut PathPlan) {
-        plan.read_source(&self.vortex)
-            .read_opt(self.vz_table.as_ref());
-        if let Ok(v) = VortexConfig::read_source(&self.vortex) {
-            plan.read_opt(v.vertical.table.as_ref());
-        }
-        self.forces.add_inputs(plan);
-    }
-}
-
-impl FlightArgs {
-    /// Every file a flight's flags read.
-    pub fn add_inputs(&self, plan: &mut PathPlan) {
-        plan.read_opt(self.object.case.as_ref());
-        self.model.add_inputs(plan);
     }
 }
 
@@ -331,142 +289,131 @@ pub struct FlightArgs {
     pub predictive: super::predictive_args::PredictiveArgs,
 }
 
-impl FlightArgs {
-    /// The flags every experiment of a comparison shares.
-    pub fn run_flags(&self) -> super::compare::RunFlags<'_> {
-        super::compare::RunFlags {
-            start: &self.start,
-            model: &self.model,
-            ensemble: &self.ensemble,
-            predictive: &self.predictive,
-        }
-    }
-}
-
-/// The case from the flags (or the case file), with start overrides.
-pub fn case_from_args(o: &ObjectArgs, s: &StartArgs, need_start: bool) -> Result<CaseSpec> {
-    let mut case = match &o.case {
-        Some(path) => read_case(path)?,
-        None => {
-            let kind =
-                match o.shape.object {
-                    Some(ObjectArg::Sphere) => ObjectKind::Sphere,
-                    Some(ObjectArg::Cylinder) => ObjectKind::Cylinder,
-                    None => return Err(usage(
-                        "give --object sphere|cylinder with --diameter and --mass, or --case FILE",
-                    )),
-                };
-            let d = o
-                .shape
-                .diameter
-                .ok_or_else(|| usage("--diameter is required"))?;
-            let m = o.shape.mass.ok_or_else(|| usage("--mass is required"))?;
-            let rotation = match o.rotation {
+impl ObjectArgs {
+    /// The object settings these flags give.
+    pub fn settings(&self) -> ObjectSettings {
+        ObjectSettings {
+            case: self.case.clone(),
+            kind: self.shape.object.map(|o| match o {
+                ObjectArg::Sphere => ObjectKind::Sphere,
+                ObjectArg::Cylinder => ObjectKind::Cylinder,
+            }),
+            diameter_m: self.shape.diameter,
+            mass_kg: self.shape.mass,
+            length_m: self.shape.length,
+            rotation: match self.rotation {
                 RotationArg::Fixed => RotationMode::Fixed,
                 RotationArg::Free => RotationMode::Free,
-            };
-            let object = ObjectSpec::new(kind, d, o.shape.length, m, rotation)?;
-            let (r0, h0) = match (s.r0, s.h0) {
-                (Some(r), Some(h)) => (r, h),
-                _ if !need_start => (0.0, object.start_half_height_m()),
-                _ => return Err(usage("--r0 and --h0 are required (or give --case FILE)")),
-            };
-            let start = StartSpec::new(&object, r0, h0, s.theta0.unwrap_or(0.0))?;
-            return Ok(CaseSpec {
-                name: None,
-                object,
-                start,
-            });
-        }
-    };
-    if s.r0.is_some() || s.h0.is_some() || s.theta0.is_some() {
-        let r0 = s.r0.unwrap_or(case.start.r0_m);
-        let h0 = s.h0.unwrap_or(case.start.h0_m);
-        let th = s.theta0.unwrap_or(case.start.theta0_rad);
-        case.start = StartSpec::new(&case.object, r0, h0, th)?;
-    }
-    Ok(case)
-}
-
-/// The vortex configuration with the flags' overrides applied.
-pub fn vortex_from_args(m: &ModelArgs) -> Result<VortexConfig> {
-    let mut v = VortexConfig::read_source(&m.vortex)?;
-    match m.vz {
-        VzArg::File => {}
-        VzArg::Continuity => v.set_vertical_continuity(),
-        VzArg::Zero => v.set_vertical_zero(),
-    }
-    if let Some(t) = &m.vz_table {
-        v.set_vertical_table(t.clone());
-    }
-    match m.pressure {
-        PressureArg::File => {}
-        PressureArg::Cubic => v.set_pressure(PressureModel::Cubic),
-        PressureArg::Cyclostrophic => v.set_pressure(PressureModel::Cyclostrophic),
-    }
-    Ok(v)
-}
-
-/// The integrator from the flags.
-pub fn integrator_from_args(m: &ModelArgs) -> Integrator {
-    match m.integrator {
-        IntegratorArg::Thesis => Integrator::Thesis {
-            dt: m.dt.unwrap_or(0.0035),
-        },
-        IntegratorArg::Rk4 => Integrator::Rk4 {
-            dt: m.dt.unwrap_or(0.0035),
-        },
-        IntegratorArg::Adaptive => match Integrator::adaptive() {
-            Integrator::Adaptive {
-                atol, dt_initial, ..
-            } => Integrator::Adaptive {
-                rtol: m.rtol,
-                atol,
-                dt_initial,
-                dt_max: m.dt.unwrap_or(DEFAULT_DT_MAX_S),
             },
-            other => other,
-        },
+        }
     }
 }
 
-/// The sphere drag curve: a user table, or the standard curve.
-pub fn drag_curve(table: Option<&std::path::Path>) -> Result<Box<dyn DragCurve>> {
-    Ok(match table {
-        Some(p) => Box::new(read_drag_table(p)?),
-        None => Box::new(StandardDragCurve),
-    })
+impl StartArgs {
+    /// The start settings these flags give.
+    pub fn settings(&self) -> StartSettings {
+        StartSettings {
+            r0_m: self.r0,
+            h0_m: self.h0,
+            theta0_rad: self.theta0,
+        }
+    }
 }
 
-/// The cylinder coefficients: a user table, or the shipped model.
-pub fn cylinder_table(table: Option<&std::path::Path>) -> Result<CylinderCoefficients> {
-    Ok(match table {
-        Some(p) => read_cylinder_table(p)?,
-        None => CylinderCoefficients::builtin(),
-    })
+impl ForceArgs {
+    /// The force settings these flags give.
+    pub fn settings(&self) -> ForceSettings {
+        ForceSettings {
+            no_pressure_force: self.no_pressure_force,
+            drag_table: self.drag_table.clone(),
+            coefficients: self.coefficients.clone(),
+        }
+    }
 }
 
-/// The turbulence spec, when asked for (an ensemble implies the defaults).
-pub fn turbulence_from_args(e: &EnsembleArgs) -> Result<Option<TurbulenceSpec>> {
-    if e.turbulence.is_none() && e.turbulence_time.is_none() && e.ensemble.is_none() {
-        return Ok(None);
+impl ModelArgs {
+    /// The model settings these flags give.
+    pub fn settings(&self) -> ModelSettings {
+        ModelSettings {
+            vortex: self.vortex.clone(),
+            vz: match self.vz {
+                VzArg::File => VzChoice::File,
+                VzArg::Continuity => VzChoice::Continuity,
+                VzArg::Zero => VzChoice::Zero,
+            },
+            vz_table: self.vz_table.clone(),
+            pressure: match self.pressure {
+                PressureArg::File => PressureChoice::File,
+                PressureArg::Cubic => PressureChoice::Cubic,
+                PressureArg::Cyclostrophic => PressureChoice::Cyclostrophic,
+            },
+            forces: self.forces.settings(),
+            integrator: match self.integrator {
+                IntegratorArg::Thesis => IntegratorChoice::Thesis,
+                IntegratorArg::Rk4 => IntegratorChoice::Rk4,
+                IntegratorArg::Adaptive => IntegratorChoice::Adaptive,
+            },
+            dt_s: self.dt,
+            rtol: self.rtol,
+            t_max_s: self.t_max,
+            exact_wind: self.exact_wind,
+            max_steps: self.max_steps,
+        }
     }
-    if e.ensemble == Some(0) {
-        return Err(usage("--ensemble needs at least 1 member"));
+}
+
+impl EnsembleArgs {
+    /// The ensemble settings these flags give.
+    pub fn settings(&self) -> EnsembleSettings {
+        EnsembleSettings {
+            members: self.ensemble,
+            max_members: self.max_members,
+            seed: self.seed,
+            intensity: self.turbulence.map(|t| [t.inside, t.outside]),
+            time_scale_s: self.turbulence_time.map(|t| [t.inside, t.outside]),
+        }
     }
-    let i = e
-        .turbulence
-        .unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE));
-    let t = e
-        .turbulence_time
-        .unwrap_or(InsideOutside::from(DEFAULT_TURBULENCE_TIME_S));
-    let spec = TurbulenceSpec {
-        intensity_inside: i.inside,
-        intensity_outside: i.outside,
-        time_scale_inside_s: t.inside,
-        time_scale_outside_s: t.outside,
-    };
-    spec.validate()
-        .map_err(|e| usage(format!("turbulence: {e}")))?;
-    Ok(Some(spec))
+}
+
+impl FlightArgs {
+    /// The flight settings these flags give.
+    pub fn settings(&self) -> FlightSettings {
+        FlightSettings {
+            object: self.object.settings(),
+            start: self.start.settings(),
+            model: self.model.settings(),
+            ensemble: self.ensemble.settings(),
+            predictive: self.predictive.settings(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Flags {
+        #[command(flatten)]
+        flight: FlightArgs,
+        #[command(flatten)]
+        hang: HangVortexArgs,
+    }
+
+    /// The library's defaults are the flags' defaults, so `process` and
+    /// `demo`, which fly the library's, fly what `compare` does.
+    #[test]
+    fn the_flags_defaults_are_the_librarys() {
+        let f = Flags::try_parse_from(["t"]).unwrap();
+        assert_eq!(f.flight.settings(), FlightSettings::default());
+        assert_eq!(
+            f.hang.suspension_height,
+            debristrack::equilibrium::DEFAULT_SUSPENSION_HEIGHT_M
+        );
+        let f = Flags::try_parse_from(["t", "--case", "c.toml", "--ensemble", "5"]).unwrap();
+        let s = f.flight.settings();
+        assert_eq!(s.object, ObjectSettings::from_case("c.toml"));
+        assert_eq!(s.ensemble.members, Some(5));
+    }
 }

@@ -4,26 +4,12 @@
 //! is each command's.
 //!
 //! A vortex file with a `[posterior]` is flown as its posterior by default
-//! ([`DEFAULT_PREDICTIVE`] draws; `compare` and `report` then take the
+//! ([`debristrack::flight::settings::DEFAULT_PREDICTIVE`] draws; `compare` and `report` then take the
 //! predictive median as their numerical value); `--point-estimate` flies
 //! the file's point values instead. A vortex without one is flown as
 //! before, and `--predictive` is refused for it (exit 2).
 
-use super::exit::usage;
-use super::exit::Result;
-use debristrack::wind::VortexConfig;
-
-/// Largest `--predictive` accepted: 10,000 flights (a few seconds each
-/// thousand on two cores; more draws than any posterior file holds).
-pub const MAX_PREDICTIVE: usize = 10_000;
-
-/// Draws flown when the vortex has a `[posterior]` and `--predictive` is
-/// not given: 200, enough for the 5 % and 95 % quantiles to rest on ten
-/// draws each, within the 3 s budget of a comparison.
-pub const DEFAULT_PREDICTIVE: usize = 200;
-
-/// What a vortex without a posterior is told when `--predictive` is given.
-pub const NO_POSTERIOR: &str = "--predictive needs a vortex with a [posterior] (write one with `debristrack fit --posterior N --write-vortex FILE`)";
+use debristrack::flight::settings::PredictiveSettings;
 
 /// Posterior predictive flags.
 #[derive(Debug, Clone, Default, clap::Args)]
@@ -39,49 +25,22 @@ pub struct PredictiveArgs {
     pub point_estimate: bool,
 }
 
-/// The posterior draws to fly.
-#[derive(Debug, Clone)]
-pub struct PredictivePlan {
-    /// One vortex per draw.
-    pub vortices: Vec<VortexConfig>,
-    /// Whether the sampler called the draws converged.
-    pub converged: bool,
-    /// The numerical values are the predictive median.
-    pub median_as_numerical: bool,
+impl PredictiveArgs {
+    /// The predictive settings these flags give.
+    pub fn settings(&self) -> PredictiveSettings {
+        PredictiveSettings {
+            draws: self.predictive,
+            point_estimate: self.point_estimate,
+        }
+    }
 }
 
-/// Check `--predictive` (1..=[`MAX_PREDICTIVE`]).
-pub fn check_predictive(n: usize) -> Result<()> {
-    if n == 0 || n > MAX_PREDICTIVE {
-        return Err(usage(format!(
-            "--predictive must be 1..={MAX_PREDICTIVE} draws, got {n}"
-        )));
-    }
-    Ok(())
-}
+/// What a run flown on draws the sampler did not call converged says.
+pub const UNCONVERGED_WARNING: &str = "warning: the vortex's [posterior] is NOT converged (the sampler did not call its chain converged); its bands are used as they are";
 
-/// The draws of `vortex` that the flags ask for, or `None` (fly the point
-/// values only). Warns on stderr when the draws are not converged.
-pub fn plan_from_args(a: &PredictiveArgs, vortex: &VortexConfig) -> Result<Option<PredictivePlan>> {
-    if let Some(n) = a.predictive {
-        check_predictive(n)?;
+/// Warn on stderr when `plan`'s draws are not converged.
+pub fn warn_if_unconverged(converged: Option<bool>) {
+    if converged == Some(false) {
+        errln!("{UNCONVERGED_WARNING}");
     }
-    let posterior = vortex.posterior()?;
-    let n = match (&posterior, a.predictive) {
-        (None, Some(_)) => return Err(usage(NO_POSTERIOR)),
-        (None, None) => return Ok(None),
-        (Some(_), Some(n)) => n,
-        (Some(_), None) if a.point_estimate => return Ok(None),
-        (Some(_), None) => DEFAULT_PREDICTIVE,
-    };
-    let converged = posterior.as_ref().is_some_and(|p| p.converged);
-    let vortices = vortex.posterior_vortices(n)?.unwrap_or_default();
-    if !converged {
-        errln!("warning: the vortex's [posterior] is NOT converged (the sampler did not call its chain converged); its bands are used as they are");
-    }
-    Ok(Some(PredictivePlan {
-        vortices,
-        converged,
-        median_as_numerical: !a.point_estimate,
-    }))
 }

@@ -5,8 +5,8 @@
 use super::exit::usage;
 use super::exit::{Context, Result};
 use super::process_stages::{
-    build_comparison, compare_words, region_at, run_grid, run_object, run_sync, run_track,
-    write_comparison, StageLine, Stages, TrackInputs,
+    build_comparison, region_at, run_grid, run_object, run_sync, run_track, write_comparison,
+    StageLine, Stages, TrackInputs, COMPARE_FLAGS_KEY,
 };
 use debristrack::detect::frames::FrameSource;
 use debristrack::io::CalibrationSource;
@@ -204,10 +204,10 @@ fn run_stages(exp: &Experiment, sources: &[FrameSource; 2], out: &Path) -> Resul
     compare_key
         .upstream(&track_key)
         .text("case", &hash_file(&exp.case)?)
-        .text("flags", &compare_words(Path::new("")).join(" "));
+        .text("flags", COMPARE_FLAGS_KEY);
     // The vortex the comparison flies in: the built-in default's text, or
     // the file's contents.
-    match debristrack::io::parse_source(super::model_args::DEFAULT_VORTEX) {
+    match debristrack::io::parse_source(debristrack::flight::settings::DEFAULT_VORTEX) {
         Ok(debristrack::io::CalibrationSource::Builtin(f)) => {
             compare_key.text("vortex", f.text);
         }

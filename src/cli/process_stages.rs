@@ -6,13 +6,13 @@
 use super::detect_args::{parse_anchor, parse_region};
 use super::exit::usage;
 use super::exit::{Context, Result};
-use super::track::{Args as TrackArgs, TrackRun};
 use debristrack::compare::CompareRun;
 use debristrack::detect::dots::{detect_grid, GridDetectOptions};
 use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, FrameSource, ObjectOptions, Roi,
     DEFAULT_BACKGROUND_SAMPLES,
 };
+use debristrack::flight::settings::{FlightSettings, ObjectSettings};
 use debristrack::gridmap::write_grid_dots;
 use debristrack::gridmap::GridDot;
 use debristrack::io::Output;
@@ -20,6 +20,7 @@ use debristrack::pixel_log::{write_pixel_log, PixelObs};
 use debristrack::process::{
     sync_mask, Located, StageKey, StageManifest, StageRecord, SyncMode, SyncReading,
 };
+use debristrack::track::job::{TrackJob, TrackSettings};
 use debristrack::track::MAX_SYNC_SIGMA_FRAMES;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -243,14 +244,14 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
         SyncMode::Refine => (readings, None),
         SyncMode::Genlocked => (readings.map(f64::round), None),
     };
-    let args = TrackArgs {
+    let settings = TrackSettings {
         stride: t.stride,
         refine_sync: t.sync_mode == SyncMode::Refine,
-        sync_sigma,
+        sync_sigma_frames: sync_sigma,
         rig: t.rig.clone(),
-        ..TrackArgs::quiet(PathBuf::new(), t.grids.clone(), t.logs.clone(), syncs, out)
+        ..TrackSettings::new(t.grids.clone(), t.logs.clone(), syncs, out)
     };
-    let mut run = TrackRun::from_args(&args)?;
+    let mut run = TrackJob::load(&settings)?;
     let refined = if t.sync_mode == SyncMode::Refine {
         Some(run.apply_refined_sync()?)
     } else {
@@ -295,31 +296,21 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone> {
     ))
 }
 
-/// The compare flags, parsed from words so that every default is the CLI's.
-#[derive(Debug, clap::Parser)]
-struct CompareFlags {
-    #[command(flatten)]
-    flight: super::model_args::FlightArgs,
-}
+/// What the compare stage's key records of its settings: the case and
+/// every model default (as `compare --case FILE` with no other flag).
+pub const COMPARE_FLAGS_KEY: &str = "compare --case ";
 
-/// The words of the comparison's flags: the case, every model default.
-pub fn compare_words(case: &Path) -> Vec<String> {
-    vec![
-        "compare".into(),
-        "--case".into(),
-        case.display().to_string(),
-    ]
-}
-
-/// The track flown by the simulator from the case and compared.
+/// The track flown by the simulator from the case (every other setting its
+/// default) and compared.
 pub fn build_comparison(case: &Path, track: &Path) -> Result<CompareRun> {
-    use clap::Parser;
-    let f = CompareFlags::try_parse_from(compare_words(case)).map_err(|e| usage(e.to_string()))?;
+    let settings = FlightSettings {
+        object: ObjectSettings::from_case(case),
+        ..FlightSettings::default()
+    };
     super::compare::build_run(
         "experiment",
         track,
-        &f.flight.object,
-        f.flight.run_flags(),
+        &settings,
         debristrack::compare::MeasuredFinals::default(),
     )
 }

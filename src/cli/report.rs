@@ -6,6 +6,7 @@ use super::exit::usage;
 use super::exit::{Context, Result};
 use super::model_args::{FlightArgs, ObjectArgs};
 use debristrack::compare::MeasuredFinals;
+use debristrack::flight::settings::FlightSettings;
 use debristrack::io::batch::read_batch;
 use debristrack::io::PathPlan;
 use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
@@ -143,7 +144,8 @@ pub fn run(a: Args) -> Result<()> {
     plan.read_opt(a.batch.as_ref())
         .read_opt(a.baseline_vortex.as_ref().and_then(|b| b.path()))
         .write_dir(&a.out);
-    a.flight.add_inputs(&mut plan);
+    let shared = a.flight.settings();
+    shared.add_inputs(&mut plan);
     for job in &jobs {
         plan.read(&job.file).read_opt(job.object.case.as_ref());
     }
@@ -166,17 +168,13 @@ pub fn run(a: Args) -> Result<()> {
                 job.file.display()
             )));
             }
-            let mut item = build_run(
-                &stem(&job.file),
-                &job.file,
-                &job.object,
-                super::compare::RunFlags {
-                    model,
-                    ..a.flight.run_flags()
-                },
-                job.finals,
-            )
-            .with_context(|| format!("experiment {}", job.file.display()))?;
+            let settings = FlightSettings {
+                object: job.object.settings(),
+                model: model.settings(),
+                ..shared.clone()
+            };
+            let mut item = build_run(&stem(&job.file), &job.file, &settings, job.finals)
+                .with_context(|| format!("experiment {}", job.file.display()))?;
             if let Some(n) = job.title.as_ref().or(job.name.as_ref()) {
                 item.name = n.clone();
             }

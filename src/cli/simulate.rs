@@ -3,21 +3,13 @@
 
 use super::exit::usage;
 use super::exit::Result;
-use super::model_args::{
-    case_from_args, integrator_from_args, turbulence_from_args, vortex_from_args, EnsembleArgs,
-    FlightArgs, ModelArgs,
-};
-use super::predictive_args::plan_from_args;
+use super::model_args::FlightArgs;
+use super::predictive_args::warn_if_unconverged;
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
-use debristrack::flight::Air;
-use debristrack::flight::{Flight, FlightModel};
+use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
-use debristrack::sim::{
-    check_ensemble_size, check_output_rows, EnsembleSummary, RunConfig, SampleMode,
-    DEFAULT_MAX_ROWS,
-};
+use debristrack::sim::{check_output_rows, EnsembleSummary, SampleMode, DEFAULT_MAX_ROWS};
 use debristrack::track::{write_track_header, write_track_row, TrackRow};
-use debristrack::wind::VortexConfig;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -59,36 +51,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Build the flight model from the shared flags and the vortex (which sets
-/// the coefficient multiplier `parameters.cd_scale`).
-pub fn model_from_args(
-    m: &ModelArgs,
-    e: &EnsembleArgs,
-    sample: SampleMode,
-    vortex: &VortexConfig,
-) -> Result<FlightModel> {
-    if let Some(n) = e.ensemble {
-        check_ensemble_size(n, e.max_members)?;
-    }
-    let run = RunConfig {
-        integrator: integrator_from_args(m),
-        t_max_s: m.t_max,
-        sample,
-        max_steps: m.max_steps,
-    };
-    run.validate()?;
-    Ok(FlightModel {
-        air: Air::default(),
-        run,
-        drag: m.forces.drag_curve()?,
-        coefficients: m.forces.cylinder_table()?,
-        pressure_force: !m.forces.no_pressure_force,
-        turbulence: turbulence_from_args(e)?,
-        tabulate_wind: !m.exact_wind,
-        cd_scale: vortex.cd_scale(),
-    })
-}
-
 /// The per-time quantile bands of an ensemble (turbulent or posterior
 /// predictive) as CSV, up to the time every member is on the floor.
 fn write_band_csv(w: &mut dyn std::io::Write, summary: &EnsembleSummary) -> std::io::Result<()> {
@@ -114,7 +76,8 @@ fn write_band_csv(w: &mut dyn std::io::Write, summary: &EnsembleSummary) -> std:
 
 /// Run `simulate`.
 pub fn run(a: Args) -> Result<()> {
-    let case = case_from_args(&a.flight.object, &a.flight.start, true)?;
+    let settings = a.flight.settings();
+    let case = settings.case(true)?;
     if let Some(hz) = a.sample_rate {
         if !(hz.is_finite() && hz > 0.0) {
             return Err(usage("--sample-rate must be a positive number of Hz"));
@@ -122,16 +85,16 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mut plan = PathPlan::new();
     plan.write(a.output.as_ref());
-    a.flight.add_inputs(&mut plan);
+    settings.add_inputs(&mut plan);
     plan.check()?;
-    let vortex = vortex_from_args(&a.flight.model)?;
+    let vortex = settings.model.vortex_config()?;
     let wind = vortex.build()?;
     let sample = match (a.sample_rate, a.flight.ensemble.ensemble) {
         (Some(hz), _) => SampleMode::Rate(hz),
         (None, Some(_)) => SampleMode::Rate(30.0),
         (None, None) => SampleMode::EveryStep,
     };
-    let model = model_from_args(&a.flight.model, &a.flight.ensemble, sample, &vortex)?;
+    let model = settings.flight_model(sample, &vortex)?;
     let hz = match sample {
         SampleMode::Rate(hz) => hz,
         SampleMode::EveryStep => 30.0,
@@ -139,9 +102,10 @@ pub fn run(a: Args) -> Result<()> {
     check_output_rows(model.run.sample_rows(hz), a.max_rows)?;
     let flight = Flight::new(case.object, wind.as_ref(), &model)?;
     let plan = match a.flight.predictive.predictive {
-        Some(_) => plan_from_args(&a.flight.predictive, &vortex)?,
+        Some(_) => settings.predictive.plan(&vortex)?,
         None => None,
     };
+    warn_if_unconverged(plan.as_ref().map(|p| p.converged));
     if !a.quiet {
         errln!(
             "simulate: {}",

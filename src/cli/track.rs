@@ -1,20 +1,13 @@
 //! `debristrack track`: two pixel logs to one 3D track (docs/design.md §3).
 
-use super::exit::usage;
-use super::exit::{Context, Result};
+use super::exit::Result;
 use clap::ValueEnum;
-use debristrack::gridmap::read_grid_dots;
-use debristrack::gridmap::{GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
-use debristrack::io::{Output, PathPlan};
-use debristrack::pixel_log::PixelLogReader;
-use debristrack::rig::read_rig_source;
-use debristrack::rig::Rig;
+use debristrack::gridmap::MapMode;
+use debristrack::track::job::{TrackJob, TrackSettings};
 use debristrack::track::miss_check::check_ray_miss;
-use debristrack::track::refine_sync::{collect_obs, refine_sync2, RefinedSync};
-use debristrack::track::{build_track, check_syncs, show_sync, TrackConfig, TrackSummary};
-use debristrack::track::{write_track_header, write_track_row};
+use debristrack::track::TrackSummary;
 use debristrack::triangulate::Method;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Triangulation method on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -85,7 +78,7 @@ impl MappingArg {
 pub struct Args {
     /// Rig file (frame rate, baseline d, grid distance l, camera
     /// positions), or `built-in:rig` (the default: the study's rig).
-    #[arg(long, value_name = "R.toml", default_value = "built-in:rig", value_parser = debristrack::io::parse_source)]
+    #[arg(long, value_name = "R.toml", default_value = debristrack::track::job::DEFAULT_RIG, value_parser = debristrack::io::parse_source)]
     pub rig: debristrack::io::CalibrationSource,
     /// Camera 1's grid-dot file (d_m,h_m,u_px,v_px).
     #[arg(long, value_name = "G1.csv")]
@@ -154,252 +147,25 @@ pub struct Args {
 }
 
 impl Args {
-    /// `track` with its defaults (stride 1, midpoint, hybrid map, no pixel
-    /// sigma, no refinement) on these files, written quietly to `out`: for
-    /// commands that run a track themselves (demo, process, bench).
-    pub fn quiet(
-        rig: PathBuf,
-        grids: [PathBuf; 2],
-        logs: [PathBuf; 2],
-        sync: [f64; 2],
-        out: &Path,
-    ) -> Self {
-        let [grid1, grid2] = grids;
-        let [log1, log2] = logs;
-        Args {
-            rig: debristrack::io::CalibrationSource::File(rig),
-            grid1,
-            grid2,
-            log1,
-            log2,
-            sync1: sync[0],
-            sync2: sync[1],
-            refine_sync: false,
-            sync_sigma: None,
-            stride: 1,
-            method: MethodArg::Midpoint,
-            mapping: MappingArg::Hybrid,
-            pixel_sigma: None,
-            output: Some(out.to_path_buf()),
-            quiet: true,
-            pixels: Default::default(),
-        }
-    }
-
-    /// [`Args::quiet`] on a synthetic scene folder (`rig.toml`,
-    /// `grid1.csv`, `grid2.csv`, `log1.csv`, `log2.csv`).
-    pub fn quiet_scene(dir: &Path, sync: [f64; 2], out: &Path) -> Self {
-        let f = |name: &str| dir.join(name);
-        Args::quiet(
-            f("rig.toml"),
-            [f("grid1.csv"), f("grid2.csv")],
-            [f("log1.csv"), f("log2.csv")],
-            sync,
-            out,
-        )
-    }
-}
-
-/// The checked configuration of a `track` run.
-#[derive(Debug)]
-pub struct TrackRun {
-    /// The rig.
-    pub rig: Rig,
-    /// Camera maps.
-    pub grids: [GridMapper; 2],
-    /// Pixel logs.
-    pub logs: [PathBuf; 2],
-    /// The pixel logs' convention from the flag (None: each log's own).
-    pub log_convention: Option<debristrack::io::pixel_convention::PixelConvention>,
-    /// Track settings.
-    pub config: TrackConfig,
-    /// Grid files (named in warnings).
-    pub grid_paths: [PathBuf; 2],
-    /// Output file, or stdout.
-    pub output: Option<PathBuf>,
-    /// Refine sync2 from the ray miss before building the track.
-    pub refine_sync: bool,
-}
-
-/// Load and check a camera's grid file, and fit the lens model of camera
-/// `camera` (1 or 2) of `rig`.
-pub fn load_grid(path: &Path, rig: &Rig, camera: u8) -> Result<GridMapper> {
-    let dots = read_grid_dots(path)?;
-    let centre = if camera == 1 {
-        rig.camera1_rig_m
-    } else {
-        rig.camera2_rig_m
-    };
-    GridMapper::build_for_camera(&dots, centre, rig.grid_distance_m)
-        .with_context(|| format!("{}: grid dots", path.display()))
-}
-
-/// Warnings about a camera's lens model for a run in `mode`: none fitted,
-/// or one whose residual at the dots is far above the local map's.
-pub fn lens_warnings(grid: &GridMapper, path: &Path, mode: MapMode) -> Option<String> {
-    if !matches!(mode, MapMode::Hybrid | MapMode::Lens) {
-        return None;
-    }
-    match grid.lens() {
-        Err(e) => Some(format!(
-            "{}: {e}; pixels outside the grid cells use the global homography",
-            path.display()
-        )),
-        Ok(l) if !grid.lens_trusted() => Some(format!(
-            "{}: the lens model is not trusted: its residual at the dots, {:.3} mm RMS, is more than {} times the local map's leave-one-out {:.3} mm; rows outside the grid are less accurate than inside",
-            path.display(),
-            l.dot_rms_mm,
-            UNTRUSTED_LENS_RATIO,
-            grid.report().loo_rms_mm
-        )),
-        Ok(_) => None,
-    }
-}
-
-impl TrackRun {
-    /// Check the arguments and load the calibration.
-    pub fn from_args(a: &Args) -> Result<TrackRun> {
-        if a.stride == 0 {
-            return Err(usage("--stride must be at least 1"));
-        }
-        let method = match a.method {
-            MethodArg::Midpoint => Method::Midpoint,
-            MethodArg::Thesis => Method::Thesis,
-        };
-        if let Some(s) = a.pixel_sigma {
-            if !(s.is_finite() && s > 0.0) {
-                return Err(usage(format!(
-                    "--pixel-sigma {s}: must be a finite number of pixels greater than zero"
-                )));
-            }
-        }
-
-        let rig = read_rig_source(&a.rig)?;
-        if method == Method::Thesis && !rig.is_canonical() {
-            return Err(usage(format!(
-                "{}: --method thesis needs the canonical rig (camera 1 at the origin, camera 2 at (d, 0, 0)); use --method midpoint",
-                a.rig
-            )));
-        }
-        let mut plan = PathPlan::new();
-        let config = TrackConfig {
-            sync1: a.sync1,
-            sync2: a.sync2,
-            stride: a.stride,
-            method,
-            map_mode: a.mapping.mode(),
-            pixel_sigma_px: a.pixel_sigma,
-            sync_sigma_frames: a.sync_sigma,
-        };
-        check_syncs(&config).map_err(|e| usage(format!("--{e}")))?;
-        plan.read_source(&a.rig);
-        for input in [&a.grid1, &a.grid2, &a.log1, &a.log2] {
-            plan.read(input);
-        }
-        plan.write(a.output.as_ref()).check()?;
-        let grids = [load_grid(&a.grid1, &rig, 1)?, load_grid(&a.grid2, &rig, 2)?];
-        if a.mapping == MappingArg::Lens {
-            for (g, path) in grids.iter().zip([&a.grid1, &a.grid2]) {
-                if let Err(e) = g.lens() {
-                    return Err(usage(format!("{}: --mapping lens: {e}", path.display())));
-                }
-            }
-        }
-        Ok(TrackRun {
-            rig,
-            grids,
-            logs: [a.log1.clone(), a.log2.clone()],
-            log_convention: a.pixels.pixel_convention,
-            config,
-            grid_paths: [a.grid1.clone(), a.grid2.clone()],
-            output: a.output.clone(),
-            refine_sync: a.refine_sync,
-        })
-    }
-
-    /// Camera `k + 1`'s pixel log, read in its convention.
-    fn open_log(
-        &self,
-        k: usize,
-    ) -> Result<PixelLogReader<impl std::io::BufRead>, debristrack::io::CsvError> {
-        PixelLogReader::open(&self.logs[k])?.with_convention(self.log_convention)
-    }
-
-    /// Camera 2's sync refined from both logs (read into memory).
-    pub fn refine(&self) -> Result<RefinedSync> {
-        let logs = [
-            collect_obs(self.open_log(0)?)?,
-            collect_obs(self.open_log(1)?)?,
-        ];
-        Ok(refine_sync2(
-            &self.rig,
-            [&self.grids[0], &self.grids[1]],
-            [&logs[0], &logs[1]],
-            [&self.logs[0], &self.logs[1]],
-            &self.config,
-        )?)
-    }
-
-    /// Build the track and write it; returns the summary.
-    pub fn execute(&self) -> Result<TrackSummary> {
-        let (log1, log2) = (self.open_log(0)?, self.open_log(1)?);
-        let mut out = Output::create(self.output.as_deref())?;
-        write_track_header(out.writer(), true)?;
-        let summary = build_track(
-            &self.rig,
-            [&self.grids[0], &self.grids[1]],
-            log1,
-            log2,
-            &self.config,
-            &mut |row| write_track_row(out.writer(), row),
-        )?;
-        out.finish()?;
-        Ok(summary)
-    }
-
-    /// Refine camera 2's sync and set it in the config, with its
-    /// uncertainty unless one was given (`--sync-sigma`).
-    pub fn apply_refined_sync(&mut self) -> Result<RefinedSync> {
-        let r = self.refine()?;
-        self.config.sync2 = r.sync2;
-        if self.config.sync_sigma_frames.is_none() {
-            self.config.sync_sigma_frames = Some(r.sigma_frames);
-        }
-        Ok(r)
-    }
-
-    /// One line naming the models and defaults of the run.
-    pub fn describe(&self) -> String {
-        let pixel = match self.config.pixel_sigma_px {
-            Some(s) => format!("{s} px (--pixel-sigma)"),
-            None => "each log's sigma_px column where present".into(),
-        };
-        let sync = match self.config.sync_sigma_frames {
-            Some(s) if s > 0.0 => format!("{s:.4} frame along camera 2's image motion"),
-            _ => "none (syncs taken as exact)".into(),
-        };
-        format!(
-            "{}\n  uncertainty: pixel sigma {pixel}; sync2 sigma {sync}; first-order propagation through the maps and the triangulation",
-            self.describe_models()
-        )
-    }
-
-    /// The models and settings of the run, one line.
-    fn describe_models(&self) -> String {
-        format!(
-            "track: method {}, mapping {}, stride {}, sync1 {}, sync2 {}, {} Hz",
-            self.config.method.name(),
-            match self.config.map_mode {
-                MapMode::Hybrid => "hybrid (per grid cell, lens model outside)",
-                MapMode::Local => "local (per grid cell, global homography outside)",
-                MapMode::Global => "global homography",
-                MapMode::Lens => "lens model",
+    /// The track settings these flags give.
+    pub fn settings(&self) -> TrackSettings {
+        TrackSettings {
+            rig: self.rig.clone(),
+            grids: [self.grid1.clone(), self.grid2.clone()],
+            logs: [self.log1.clone(), self.log2.clone()],
+            sync: [self.sync1, self.sync2],
+            refine_sync: self.refine_sync,
+            sync_sigma_frames: self.sync_sigma,
+            stride: self.stride,
+            method: match self.method {
+                MethodArg::Midpoint => Method::Midpoint,
+                MethodArg::Thesis => Method::Thesis,
             },
-            self.config.stride,
-            show_sync(self.config.sync1),
-            show_sync(self.config.sync2),
-            self.rig.frame_rate_hz
-        )
+            map_mode: self.mapping.mode(),
+            pixel_sigma_px: self.pixel_sigma,
+            log_convention: self.pixels.pixel_convention,
+            output: self.output.clone(),
+        }
     }
 }
 
@@ -410,36 +176,36 @@ const INCOMPLETE_STDOUT: &str =
 
 /// Run `track`.
 pub fn run(a: Args) -> Result<()> {
-    let mut run = TrackRun::from_args(&a)?;
-    let refined = if run.refine_sync {
-        let r = run.apply_refined_sync()?;
+    let mut job = TrackJob::load(&a.settings())?;
+    let refined = if job.refine_sync {
+        let r = job.apply_refined_sync()?;
         errln!("{}", r.describe());
         Some(r)
     } else {
         None
     };
-    let summary = match run.execute() {
+    let summary = match job.execute() {
         Ok(s) => TrackSummary {
             refined_sync: refined,
             ..s
         },
-        Err(e) if run.output.is_none() => return Err(e.context(INCOMPLETE_STDOUT)),
-        Err(e) => return Err(e),
+        Err(e) if job.output.is_none() => {
+            return Err(super::exit::Failure::from(e).context(INCOMPLETE_STDOUT))
+        }
+        Err(e) => return Err(e.into()),
     };
-    let residuals = run.grids.each_ref().map(|g| g.report().loo_rms_mm);
+    let residuals = job.grids.each_ref().map(|g| g.report().loo_rms_mm);
     let check = check_ray_miss(&summary, residuals);
     if !a.quiet {
-        errln!("{}", run.describe());
-        errln!("{}", summary.describe(run.config.stride));
+        errln!("{}", job.describe());
+        errln!("{}", summary.describe(job.config.stride));
         errln!("{}", check.describe());
     }
     if let Some(w) = check.warning() {
         errln!("track: {w}");
     }
-    for (g, path) in run.grids.iter().zip(&run.grid_paths) {
-        if let Some(w) = lens_warnings(g, path, run.config.map_mode) {
-            errln!("track: warning: {w}");
-        }
+    for w in job.lens_warnings() {
+        errln!("track: warning: {w}");
     }
     Ok(())
 }

@@ -17,6 +17,7 @@ use crate::value_text::show_value;
 pub mod columns;
 pub mod experiment;
 pub mod format;
+pub mod job;
 pub mod role;
 pub mod run;
 pub mod table;

@@ -19,6 +19,7 @@ pub mod cylinder;
 pub mod fly;
 pub mod predictive;
 pub mod pressure;
+pub mod settings;
 pub mod sphere;
 
 pub use fly::{Flight, FlightModel};

@@ -20,6 +20,18 @@ use crate::object::{ObjectKind, ObjectSpec, StartSpec};
 use crate::sim::{run_ensemble, EnsembleSummary, SimError};
 use crate::wind::{PressureModel, VortexConfig, WindField};
 
+/// The posterior draws to fly (from
+/// [`super::settings::PredictiveSettings::plan`]).
+#[derive(Debug, Clone)]
+pub struct PredictivePlan {
+    /// One vortex per draw.
+    pub vortices: Vec<VortexConfig>,
+    /// Whether the sampler called the draws converged.
+    pub converged: bool,
+    /// The numerical values are the predictive median.
+    pub median_as_numerical: bool,
+}
+
 /// Pressure tables kept by [`cached_pressure`].
 const KEPT_PRESSURE_TABLES: usize = 16;
 

@@ -19,6 +19,7 @@
 //! Rows go to a caller's sink; writing files is left to callers.
 
 pub mod interpolate;
+pub mod job;
 pub mod miss_check;
 pub mod pairing;
 pub mod refine_sync;
