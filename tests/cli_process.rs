@@ -5,33 +5,9 @@
 
 mod common;
 
-use common::{have_ffmpeg, root, run, text};
+use common::{copy_sample, have_ffmpeg, root, run, text};
 use std::fs;
-use std::path::{Path, PathBuf};
-
-/// A copy of samples/rendered in a temporary folder.
-fn copy_sample() -> (tempfile::TempDir, PathBuf) {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("rendered");
-    copy_tree(&root().join("samples/rendered"), &dir);
-    (tmp, dir)
-}
-
-fn copy_tree(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let p = e.unwrap().path();
-        let name = p.file_name().unwrap();
-        if name == "process-output" {
-            continue;
-        }
-        if p.is_dir() {
-            copy_tree(&p, &to.join(name));
-        } else {
-            fs::copy(&p, to.join(name)).unwrap();
-        }
-    }
-}
+use std::path::Path;
 
 /// Run `process` on `exp`; expect success and return standard output.
 fn process(exp: &Path) -> String {

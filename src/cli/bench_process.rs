@@ -78,7 +78,7 @@ fn run_separately(exp: &Experiment, dir: &Path) -> Result<()> {
         w.push(text(&cam.frames));
         w.extend(first.clone());
         syncs.push(run_self(&w)?.trim().to_string());
-        let roi = super::process_stages::region_at(&cam.sync_roi)?;
+        let roi = debristrack::process::stage_work::region_at(&cam.sync_roi)?;
         let mask = sync_mask(roi);
         let log = dir.join(format!("log{n}.csv"));
         let exclude = format!("{},{},{},{}", mask.x, mask.y, mask.w, mask.h);

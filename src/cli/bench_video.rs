@@ -4,8 +4,8 @@
 //! identical, and the largest centroid difference is printed (issue
 //! acceptance: within 0.05 px for H.264).
 
-use super::detect_args::parse_region;
 use super::exit::{Context, Result};
+use debristrack::detect::forms::parse_region;
 use debristrack::detect::frames::{
     FrameSource, ObjectOptions, ObjectRun, Roi, DEFAULT_BACKGROUND_SAMPLES, FFMPEG_PACKAGE,
 };

@@ -60,7 +60,7 @@ fn track_scene(dir: &Path, out: &Path, stride: u32) -> Result<(TrackSummary, Tru
 /// light and object per camera, then track; `rendered/experiment.toml`),
 /// scored against the scene's truth.
 fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
-    use super::process_stages::{
+    use debristrack::process::stage_work::{
         region_at, run_grid, run_object, run_sync, run_track, TrackInputs,
     };
     use debristrack::process::{read_experiment, GridSource, SyncReading};

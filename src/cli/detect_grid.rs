@@ -1,9 +1,9 @@
 //! `debristrack detect-grid`: a camera's grid dots found in its grid picture.
 
-use super::detect_args::{parse_anchor, Anchor};
 use super::exit::usage;
 use super::exit::{Context, Result};
 use debristrack::detect::dots::{detect_grid, draw_overlay, GridDetectOptions};
+use debristrack::detect::forms::{parse_anchor, read_gray, Anchor};
 use debristrack::gridmap::grid_csv::check_grid_dots;
 use debristrack::gridmap::write_grid_dots_in;
 use debristrack::gridmap::GridDot;
@@ -64,7 +64,7 @@ pub fn run(a: Args) -> Result<()> {
         .write(a.output.as_ref())
         .write(a.overlay.as_ref())
         .check()?;
-    let img = super::detect_args::read_gray(&a.image)?;
+    let img = read_gray(&a.image)?;
     let opts = GridDetectOptions {
         spacing_m: a.spacing,
         anchor_px: a.pixels.pixel_convention.to_corner(anchor.px),

@@ -1,13 +1,14 @@
 //! `debristrack detect-object` and `debristrack detect-sync`: the object and
 //! the sync light found in a camera's frames.
 
-use super::detect_args::parse_region;
 use super::exit::usage;
 use super::exit::Result;
+use debristrack::detect::forms::parse_region;
 use debristrack::detect::frames::{
     find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
     ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
+use debristrack::detect::frames::{plan_frames, write_brightness_trace};
 use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
 use debristrack::pixel_log::{write_pixel_log, PixelObs};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -138,15 +139,6 @@ impl FirstFrameArg {
             )));
         }
         Ok(source)
-    }
-}
-
-/// Declare a frame source's inputs in `plan`.
-pub fn plan_frames<'a>(plan: &'a mut PathPlan, source: &FrameSource) -> &'a mut PathPlan {
-    if source.is_video() {
-        plan.read(source.path())
-    } else {
-        plan.read_dir(source.path(), source.files().iter().map(|f| &f.path))
     }
 }
 
@@ -283,17 +275,6 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     Ok(())
 }
 
-/// Write a sync light's brightness trace to `path` as CSV frame,brightness.
-pub fn write_trace(path: &std::path::Path, trace: &[(i64, f64)]) -> Result<()> {
-    let mut out = Output::create(Some(path))?;
-    writeln!(out.writer(), "frame,brightness")?;
-    for (f, b) in trace {
-        writeln!(out.writer(), "{f},{b:.3}")?;
-    }
-    out.finish()?;
-    Ok(())
-}
-
 /// Run `detect-sync`.
 pub fn run_sync(a: SyncArgs) -> Result<()> {
     if !(a.exposure > 0.0 && a.exposure <= 1.0) {
@@ -310,7 +291,7 @@ pub fn run_sync(a: SyncArgs) -> Result<()> {
     let sync = find_switch_off(&trace)?;
     let fraction = fractional_switch_off(&trace, &sync, a.exposure, a.roi.area())?;
     if let Some(t) = &a.trace {
-        write_trace(t, &trace)?;
+        write_brightness_trace(t, &trace)?;
     }
     outln!("{:.2}", fraction.frame)?;
     errln!(

@@ -17,4 +17,5 @@
 //! the CSV contracts of docs/design.md §3 is the command line's job.
 
 pub mod dots;
+pub mod forms;
 pub mod frames;

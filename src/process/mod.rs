@@ -1,14 +1,17 @@
 //! `debristrack process`: one experiment file run from camera frames to a
-//! report. This module holds the library side: the experiment file
-//! ([`experiment`]), the stage keys and the small manifest that lets a
-//! second run skip unchanged stages ([`manifest`]), and the sync-light mask
-//! of the object search ([`sync_mask`]). Running the stages themselves (grid,
-//! sync, object log per camera, then track, compare and report) is the
-//! command line's (`src/cli/process.rs`), which calls each stage's library.
-//! No thesis equation.
+//! report. The experiment file ([`experiment`]); the stage keys and the
+//! small manifest that lets a second run skip unchanged stages
+//! ([`manifest`], [`stages`]); each stage's work ([`stage_work`]: grid, sync
+//! and object log per camera, then track and comparison, each calling its
+//! stage's library); the whole run ([`pipeline::process_experiment`]); and
+//! the sync-light mask of the object search ([`sync_mask`]). The command
+//! line only prints what the run returns. No thesis equation.
 
 pub mod experiment;
 pub mod manifest;
+pub mod pipeline;
+pub mod stage_work;
+pub mod stages;
 
 pub use experiment::{
     read_experiment, Camera, Experiment, ExperimentError, GridSource, Located, SyncMode,
@@ -17,6 +20,8 @@ pub use manifest::{
     hash_file, hash_frames, HashError, StageKey, StageManifest, StageRecord, SyncReading,
     STAGE_MANIFEST,
 };
+pub use pipeline::{process_experiment, ProcessOutcome};
+pub use stage_work::ProcessError;
 
 use crate::detect::frames::Roi;
 

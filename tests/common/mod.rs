@@ -94,3 +94,28 @@ pub fn have_ffmpeg() -> bool {
     }
     ok
 }
+
+/// A copy of samples/rendered (without its process-output) in a temporary
+/// folder: the folder and the copy's path.
+pub fn copy_sample() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rendered");
+    copy_tree(&root().join("samples/rendered"), &dir);
+    (tmp, dir)
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap();
+        if name == "process-output" {
+            continue;
+        }
+        if p.is_dir() {
+            copy_tree(&p, &to.join(name));
+        } else {
+            std::fs::copy(&p, to.join(name)).unwrap();
+        }
+    }
+}

@@ -37,6 +37,7 @@ mod runs;
 mod source;
 mod sync;
 mod sync_fraction;
+mod trace_csv;
 mod video;
 
 #[cfg(test)]
@@ -63,6 +64,7 @@ pub use sync::{
     DEFAULT_SWITCH_HOLD,
 };
 pub use sync_fraction::{fractional_switch_off, FractionalSync};
+pub use trace_csv::{plan_frames, write_brightness_trace, TraceWriteError};
 pub use video::{
     is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE,
     VIDEO_EXTENSIONS,
