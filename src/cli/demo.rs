@@ -282,7 +282,10 @@ fn hang_tables(samples: &Path, out: &Path) -> Result<Vec<String>> {
             let run = super::hang::solve_table(&table, Path::new(dir))?;
             let solved = &run.solved;
             let path = out.join(format!("{name}{suffix}.md"));
-            write_text(&path, &super::hang::markdown_of(solved, &run.models))?;
+            write_text(
+                &path,
+                &debristrack::equilibrium::render::markdown_table(solved, &run.models),
+            )?;
             let worst = solved.iter().map(|s| s.percent().abs()).fold(0.0, f64::max);
             lines.push(format!(
                 "{name}{suffix}: {} rows, largest |% diff| of the equilibrium radius {worst:.1} % ({note}; study: 7.4 %; see README) -> {}",
@@ -334,7 +337,7 @@ pub fn run(a: Args) -> Result<()> {
     let track = read_track_points(&a.out.join("hanging-track.csv"))?;
     let (h, r) = (0.97, 0.37);
     let check = check_hanging(&track, h, r)?;
-    let table = super::validate_stereo::markdown(&check);
+    let table = check.markdown();
     let check_path = a.out.join("hanging-stereo-check.md");
     let mut o = Output::create(Some(&check_path))?;
     writeln!(o.writer(), "# Hanging-object stereo check (study Table 2.2 form)\n\nKnown circle of the synthetic scene: h = {h} m, r = {r} m.\n")?;

@@ -8,13 +8,13 @@ use super::exit::usage;
 use super::exit::Result;
 use super::format::TableFormat;
 use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
-use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun, Solved};
+use debristrack::equilibrium::render::{csv_table, markdown_table};
+use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
 use debristrack::equilibrium::DEFAULT_SUSPENSION_HEIGHT_M;
 use debristrack::flight::settings::ForceSettings;
 use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Solve hanging-object equilibria: the radius at which an object on a
@@ -168,114 +168,15 @@ pub fn solve_args(a: &Args) -> Result<HangRun> {
     Ok(solve_rows(&config_from_args(a)?)?)
 }
 
-fn markdown(rows: &[Solved], header: &[String]) -> String {
-    let mut s = String::new();
-    let cyl = rows.iter().any(|r| r.row.length_m.is_some());
-    let thesis = rows.iter().any(|r| r.row.thesis_r_m.is_some());
-    s.push_str("| D (mm) |");
-    if cyl {
-        s.push_str(" L (mm) |");
-    }
-    s.push_str(" m (g) | S | Vmax (m/s) | h (mm) | l (mm) | measured r (mm) | calculated r (mm) | % diff |");
-    if thesis {
-        s.push_str(" thesis r (mm) | thesis % diff |");
-    }
-    s.push('\n');
-    let cols = 9 + usize::from(cyl) + if thesis { 2 } else { 0 };
-    s.push_str(&"|---".repeat(cols));
-    s.push_str("|\n");
-    let (mut worst, mut worst_thesis): (f64, f64) = (0.0, 0.0);
-    for r in rows {
-        let w = &r.row;
-        let pct = r.percent();
-        worst = worst.max(pct.abs());
-        let _ = write!(s, "| {:.1} |", w.diameter_m * 1e3);
-        if cyl {
-            let _ = write!(
-                s,
-                " {} |",
-                w.length_m.map_or("-".into(), |l| format!("{:.1}", l * 1e3))
-            );
-        }
-        let [m, sw, vm, h, l, mr, cr] = r.shown_values();
-        let _ = write!(
-            s,
-            " {m:.2} | {sw} | {vm:.2} | {h:.0} | {l:.0} | {mr:.0} | {cr:.0} | {pct:+.2} |"
-        );
-        if thesis {
-            match w.thesis_r_m.zip(r.thesis_percent()) {
-                Some((t, tp)) => {
-                    worst_thesis = worst_thesis.max(tp.abs());
-                    let _ = write!(s, " {:.0} | {:+.2} |", t * 1e3, tp);
-                }
-                None => s.push_str(" - | - |"),
-            }
-        }
-        s.push('\n');
-    }
-    let _ = writeln!(
-        s,
-        "\nLargest |% diff|: ours {worst:.2} %{}.",
-        if thesis {
-            format!(", the study's {worst_thesis:.2} % (recomputed from its printed r)")
-        } else {
-            String::new()
-        }
-    );
-    s.push_str("% diff = 100 (calculated - measured) / measured; measured r = sqrt(l^2 - h^2) unless the table gives it.\n\nModels:\n");
-    for l in header {
-        let _ = writeln!(s, "- {l}");
-    }
-    s
-}
-
-fn csv(rows: &[Solved]) -> String {
-    let mut s = String::from("line,diameter_mm,length_mm,mass_g,swirl_ratio,v_theta_max_mps,h_mm,string_length_mm,measured_r_mm,calculated_r_mm,percent_difference,thesis_calculated_r_mm,thesis_percent_difference,vortex\n");
-    for r in rows {
-        let w = &r.row;
-        let pct = r.percent();
-        let (tr, tp) = match w.thesis_r_m.zip(r.thesis_percent()) {
-            Some((t, p)) => (format!("{:.1}", t * 1e3), format!("{p:.3}")),
-            None => (String::new(), String::new()),
-        };
-        let [mass, swirl, vmax, drop, string, measured, calculated] = r.shown_values();
-        let _ = writeln!(
-            s,
-            "{},{:.2},{},{:.3},{},{},{:.1},{:.1},{:.1},{:.2},{:.3},{},{},{}",
-            w.line,
-            w.diameter_m * 1e3,
-            w.length_m
-                .map_or(String::new(), |l| format!("{:.2}", l * 1e3)),
-            mass,
-            swirl,
-            vmax,
-            drop,
-            string,
-            measured,
-            calculated,
-            pct,
-            tr,
-            tp,
-            r.vortex
-        );
-    }
-    s
-}
-
 /// Run `hang`.
 pub fn run(a: Args) -> Result<()> {
     let run = solve_args(&a)?;
     let text = match a.format {
-        TableFormat::Md => markdown(&run.solved, &run.models),
-        TableFormat::Csv => csv(&run.solved),
+        TableFormat::Md => markdown_table(&run.solved, &run.models),
+        TableFormat::Csv => csv_table(&run.solved),
     };
     let mut out = Output::create(a.output.as_deref())?;
     std::io::Write::write_all(out.writer(), text.as_bytes())?;
     out.finish()?;
     Ok(())
-}
-
-/// The Markdown table of solved rows.
-pub fn markdown_of(solved: &[Solved], header: &[String]) -> String {
-    markdown(solved, header)
 }

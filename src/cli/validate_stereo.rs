@@ -5,7 +5,7 @@ use super::format::TableFormat as Format;
 use debristrack::io::{Output, PathPlan};
 use debristrack::track::read_track_points;
 use debristrack::units::parse_length_m;
-use debristrack::validate::{check_hanging, StereoCheck};
+use debristrack::validate::check_hanging;
 use std::path::PathBuf;
 
 /// Compare a hanging-object track with the hand-measured height and radius.
@@ -37,40 +37,6 @@ pub struct Args {
     pub output: Option<PathBuf>,
 }
 
-/// Render the check as Markdown.
-pub fn markdown(c: &StereoCheck) -> String {
-    let mut s = String::from(
-        "| quantity | measured (mm) | stereo photogrammetry (mm) | percent difference |\n|---|---|---|---|\n",
-    );
-    for r in &c.rows {
-        s.push_str(&format!(
-            "| {} | {:.1} | {:.1} | {:.2} |\n",
-            r.quantity, r.measured_mm, r.stereo_mm, r.percent_difference
-        ));
-    }
-    s.push_str(&format!(
-        "\n{} track points; height std {:.1} mm; circle centre ({:.1}, {:.1}) mm from the vortex axis, fit RMS {:.2} mm.\n",
-        c.points,
-        c.height_std_m * 1e3,
-        c.circle.cx_m * 1e3,
-        c.circle.cy_m * 1e3,
-        c.circle.rms_m * 1e3
-    ));
-    s
-}
-
-/// Render the check as CSV.
-pub fn csv(c: &StereoCheck) -> String {
-    let mut s = String::from("quantity,measured_mm,stereo_photogrammetry_mm,percent_difference\n");
-    for r in &c.rows {
-        s.push_str(&format!(
-            "{},{:.2},{:.2},{:.3}\n",
-            r.quantity, r.measured_mm, r.stereo_mm, r.percent_difference
-        ));
-    }
-    s
-}
-
 /// Run `validate-stereo`.
 pub fn run(a: Args) -> Result<()> {
     let (h, r) = (a.measured_height, a.measured_radius);
@@ -81,8 +47,8 @@ pub fn run(a: Args) -> Result<()> {
     let track = read_track_points(&a.track)?;
     let check = check_hanging(&track, h, r)?;
     let text = match a.format {
-        Format::Md => markdown(&check),
-        Format::Csv => csv(&check),
+        Format::Md => check.markdown(),
+        Format::Csv => check.csv(),
     };
     let mut out = Output::create(a.output.as_deref())?;
     out.writer().write_all(text.as_bytes())?;

@@ -17,6 +17,7 @@
 //! (`HangSetup::suspension_height_m`, `calibration/vortex-vane*.toml`).
 //! Choosing the vortex file for a single [`solve_hang`] is the caller's job.
 
+pub mod render;
 pub mod rows;
 pub mod solve;
 pub mod table;

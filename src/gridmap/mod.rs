@@ -57,6 +57,7 @@ mod jacobian;
 mod lattice;
 pub mod lens;
 mod loo;
+pub mod report_text;
 
 #[cfg(test)]
 mod proptests;

@@ -155,6 +155,23 @@ fn check_finite(key: &'static str, v: [f64; 3]) -> Result<Vec3, RigError> {
 }
 
 impl Rig {
+    /// The rig in one line: rate, baseline, grid distance, the cameras in
+    /// both frames, and whether it is the study's canonical layout.
+    pub fn describe(&self) -> String {
+        format!(
+            "{} Hz, baseline d = {} m, grid distance l = {} m, camera 1 at {:?} m (vortex frame), camera 1 {:?} m and camera 2 {:?} m (rig frame){}",
+            self.frame_rate_hz,
+            self.baseline_m,
+            self.grid_distance_m,
+            self.camera1_in_vortex_m,
+            self.camera1_rig_m,
+            self.camera2_rig_m,
+            if self.is_canonical() { ", canonical" } else { ", general (midpoint triangulation only)" }
+        )
+    }
+}
+
+impl Rig {
     /// The study's rig: d = 1.5 m, l = 4.2 m, 30 Hz, camera 1 at
     /// (-0.89, -3.0, 0.14) m in the vortex frame.
     pub fn thesis() -> Rig {

@@ -221,6 +221,45 @@ pub fn check_hanging(
     })
 }
 
+impl StereoCheck {
+    /// Render the check as Markdown.
+    pub fn markdown(&self) -> String {
+        let c = self;
+        let mut s = String::from(
+            "| quantity | measured (mm) | stereo photogrammetry (mm) | percent difference |\n|---|---|---|---|\n",
+        );
+        for r in &c.rows {
+            s.push_str(&format!(
+                "| {} | {:.1} | {:.1} | {:.2} |\n",
+                r.quantity, r.measured_mm, r.stereo_mm, r.percent_difference
+            ));
+        }
+        s.push_str(&format!(
+            "\n{} track points; height std {:.1} mm; circle centre ({:.1}, {:.1}) mm from the vortex axis, fit RMS {:.2} mm.\n",
+            c.points,
+            c.height_std_m * 1e3,
+            c.circle.cx_m * 1e3,
+            c.circle.cy_m * 1e3,
+            c.circle.rms_m * 1e3
+        ));
+        s
+    }
+
+    /// Render the check as CSV.
+    pub fn csv(&self) -> String {
+        let c = self;
+        let mut s =
+            String::from("quantity,measured_mm,stereo_photogrammetry_mm,percent_difference\n");
+        for r in &c.rows {
+            s.push_str(&format!(
+                "{},{:.2},{:.2},{:.3}\n",
+                r.quantity, r.measured_mm, r.stereo_mm, r.percent_difference
+            ));
+        }
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
