@@ -78,6 +78,7 @@
 pub mod aero;
 pub mod bayes;
 pub mod compare;
+pub mod demo;
 pub mod detect;
 pub mod equilibrium;
 pub mod error;

@@ -11,11 +11,9 @@ use super::model_args::{ForceArgs, HangVortexArgs, ObjectArg, ObjectShapeArgs};
 use debristrack::equilibrium::render::{csv_table, markdown_table};
 use debristrack::equilibrium::rows::{solve_rows, HangRowsConfig, HangRun};
 use debristrack::equilibrium::table::{read_hang_table, HangRow};
-use debristrack::equilibrium::DEFAULT_SUSPENSION_HEIGHT_M;
-use debristrack::flight::settings::ForceSettings;
 use debristrack::io::{Output, PathPlan};
 use debristrack::units::parse_length_m;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Solve hanging-object equilibria: the radius at which an object on a
 /// string from the vortex axis circles steadily.
@@ -144,23 +142,6 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
         !forces.no_pressure_force,
     )
     .with_table(a.table.clone()))
-}
-
-/// Solve every row of `table` in the vortices of `vortex_dir`, with the
-/// default forces and suspension height (as `hang --table` without other
-/// flags).
-pub fn solve_table(table: &Path, vortex_dir: &Path) -> Result<HangRun> {
-    let forces = ForceSettings::default();
-    let config = HangRowsConfig::new(
-        read_hang_table(table)?,
-        vortex_dir.to_path_buf(),
-        DEFAULT_SUSPENSION_HEIGHT_M,
-        forces.drag_curve()?.as_ref(),
-        forces.cylinder_table()?,
-        !forces.no_pressure_force,
-    )
-    .with_table(Some(table.to_path_buf()));
-    Ok(solve_rows(&config)?)
 }
 
 /// Parse the flags and solve every row they name.

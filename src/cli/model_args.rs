@@ -18,20 +18,20 @@ use debristrack::sim::{DEFAULT_MAX_MEMBERS, DEFAULT_MAX_STEPS};
 use debristrack::units::{parse_length_m, parse_mass_kg};
 use std::path::PathBuf;
 
+/// Default turbulence intensities (inside, outside rc), fraction of the local wind speed.
+pub use debristrack::flight::settings::DEFAULT_TURBULENCE;
+/// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
+pub use debristrack::flight::settings::DEFAULT_TURBULENCE_TIME_S;
 /// The default vortex of the flight commands: the study's Vane-5 vortex with
 /// its unmeasured parts fitted to Tests 1 and 2 (`debristrack fit`), which
 /// predicts each test better than the as-printed one when fitted on the
 /// other alone (README, "Accuracy and speed").
 pub use debristrack::flight::settings::DEFAULT_VORTEX;
-/// The study's Vane-5 vortex as printed (Eq. 3.1-3.4, continuity Vz, Eq. 3.18).
-pub use debristrack::flight::settings::PRINTED_VORTEX;
 /// The default folder of `hang --vortex-dir` / `fit --vortex-dir`: the
 /// shipped as-printed vortices (Vane 1, 3 and 5).
-pub const DEFAULT_VORTEX_DIR: &str = "built-in:calibration";
-/// Default turbulence intensities (inside, outside rc), fraction of the local wind speed.
-pub use debristrack::flight::settings::DEFAULT_TURBULENCE;
-/// Default integral time scales (inside, outside rc), s: of order rc / Vmax (0.04 s).
-pub use debristrack::flight::settings::DEFAULT_TURBULENCE_TIME_S;
+pub use debristrack::flight::settings::DEFAULT_VORTEX_DIR;
+/// The study's Vane-5 vortex as printed (Eq. 3.1-3.4, continuity Vz, Eq. 3.18).
+pub use debristrack::flight::settings::PRINTED_VORTEX;
 
 /// A pair of values inside and outside rc, given as one flag value `IN,OUT`
 /// (`--turbulence 0.2,0.1`, `--turbulence-time 0.03,0.06`).

@@ -31,6 +31,9 @@ use std::path::PathBuf;
 pub const DEFAULT_VORTEX: &str = "built-in:vortex-vane5-fitted";
 /// The study's vortex as printed.
 pub const PRINTED_VORTEX: &str = "built-in:vortex-vane5";
+/// The folder of vortices the hanging-object rows are solved in by default:
+/// the shipped as-printed ones (Vane 1, 3 and 5), chosen by swirl ratio.
+pub const DEFAULT_VORTEX_DIR: &str = "built-in:calibration";
 /// Default turbulence intensity inside, outside the core radius (fraction of
 /// the local wind speed).
 pub const DEFAULT_TURBULENCE: [f64; 2] = [0.20, 0.10];
