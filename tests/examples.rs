@@ -53,19 +53,16 @@ fn the_process_example_writes_what_the_command_writes() {
         "logs/sync1.csv",
         "logs/sync2.csv",
     ] {
-        let (a, b) = (lib_out.join(name), cli_out.join(name));
         assert_eq!(
-            fs::read(&a).unwrap(),
-            fs::read(&b).unwrap(),
+            in_folder(&lib_dir, name),
+            in_folder(&cli_dir, name),
             "{name} differs"
         );
     }
-    let page = |d: &std::path::Path| {
-        fs::read_to_string(d.join("out/report/index.html"))
-            .unwrap()
-            .replace(&d.display().to_string(), "DIR")
-    };
-    assert_eq!(page(&lib_dir), page(&cli_dir));
+    assert_eq!(
+        in_folder(&lib_dir, "report/index.html"),
+        in_folder(&cli_dir, "report/index.html")
+    );
     // A second run through the library finds nothing changed.
     let again = process_example::run(&lib_dir.join("experiment.toml"), &lib_out).unwrap();
     assert_eq!(again.ran, 0, "{:?}", again.stages);
