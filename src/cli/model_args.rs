@@ -148,13 +148,6 @@ pub struct ObjectArgs {
     pub rotation: RotationArg,
 }
 
-impl ObjectArgs {
-    /// Whether the object is named at all (a case file or `--object`).
-    pub fn is_given(&self) -> bool {
-        self.case.is_some() || self.shape.object.is_some()
-    }
-}
-
 /// The start, overriding a case file's.
 #[derive(Debug, Clone, clap::Args)]
 pub struct StartArgs {

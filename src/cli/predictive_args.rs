@@ -35,12 +35,9 @@ impl PredictiveArgs {
     }
 }
 
-/// What a run flown on draws the sampler did not call converged says.
-pub const UNCONVERGED_WARNING: &str = "warning: the vortex's [posterior] is NOT converged (the sampler did not call its chain converged); its bands are used as they are";
-
 /// Warn on stderr when `plan`'s draws are not converged.
 pub fn warn_if_unconverged(converged: Option<bool>) {
     if converged == Some(false) {
-        errln!("{UNCONVERGED_WARNING}");
+        errln!("{}", debristrack::compare::job::UNCONVERGED_WARNING);
     }
 }

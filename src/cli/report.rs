@@ -1,16 +1,14 @@
 //! `debristrack report`: one or more experiments flown and compared, written
 //! as a self-contained HTML page with plots, a Markdown copy and the CSVs.
 
-use super::compare::build_run;
 use super::exit::usage;
-use super::exit::{Context, Result};
-use super::model_args::{FlightArgs, ObjectArgs};
-use debristrack::compare::MeasuredFinals;
-use debristrack::flight::settings::FlightSettings;
-use debristrack::io::batch::read_batch;
+use super::exit::Result;
+use super::model_args::FlightArgs;
 use debristrack::io::PathPlan;
-use debristrack::report::{check_output_dir, write_report, ReportError, ReportItem};
-use std::path::{Path, PathBuf};
+use debristrack::report::job::{describe_item, jobs_from_batch, jobs_from_files, ReportRequest};
+use debristrack::report::{check_output_dir, write_report, ReportError};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 
 /// Write a report folder comparing measured trajectories with the
 /// simulator's: DIR/index.html (one self-contained page: inputs and every
@@ -72,46 +70,6 @@ pub struct Args {
     pub flight: FlightArgs,
 }
 
-/// One experiment to fly: display name (None: as `build_run` chooses),
-/// file, and the object flags (with the case file resolved).
-struct Job {
-    name: Option<String>,
-    title: Option<String>,
-    file: PathBuf,
-    object: ObjectArgs,
-    finals: MeasuredFinals,
-}
-
-fn read_jobs(path: &Path, object: &ObjectArgs) -> Result<(Option<String>, Vec<Job>)> {
-    let batch = read_batch(path).map_err(|e| usage(e.to_string()))?;
-    let jobs = batch
-        .experiments
-        .into_iter()
-        .map(|e| {
-            let mut o = object.clone();
-            if let Some(c) = e.case {
-                o.case = Some(c);
-            }
-            Job {
-                name: e.name,
-                title: e.title,
-                file: e.file,
-                object: o,
-                finals: MeasuredFinals {
-                    time_s: e.final_time_s,
-                    velocity_mps: e.final_velocity_mps,
-                },
-            }
-        })
-        .collect();
-    Ok((batch.title, jobs))
-}
-
-fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map_or("experiment".into(), |s| s.to_string_lossy().into_owned())
-}
-
 /// Map a report error to the right exit code (usage faults exit 2).
 fn report_err(e: ReportError) -> super::exit::Failure {
     if e.is_usage() {
@@ -123,84 +81,25 @@ fn report_err(e: ReportError) -> super::exit::Failure {
 
 /// Run `report`.
 pub fn run(a: Args) -> Result<()> {
+    let shared = a.flight.settings();
     let (batch_title, jobs) = match &a.batch {
-        Some(b) => read_jobs(b, &a.flight.object)?,
-        None => {
-            let jobs = a
-                .experiment
-                .iter()
-                .map(|f| Job {
-                    name: None,
-                    title: None,
-                    file: f.clone(),
-                    object: a.flight.object.clone(),
-                    finals: MeasuredFinals::default(),
-                })
-                .collect();
-            (None, jobs)
-        }
+        Some(b) => jobs_from_batch(b, &shared.object)?,
+        None => (None, jobs_from_files(&a.experiment, &shared.object)),
+    };
+    let request = ReportRequest {
+        jobs,
+        shared,
+        baseline_vortex: a.baseline_vortex.clone(),
+        batch: a.batch.clone(),
     };
     let mut plan = PathPlan::new();
-    plan.read_opt(a.batch.as_ref())
-        .read_opt(a.baseline_vortex.as_ref().and_then(|b| b.path()))
-        .write_dir(&a.out);
-    let shared = a.flight.settings();
-    shared.add_inputs(&mut plan);
-    for job in &jobs {
-        plan.read(&job.file).read_opt(job.object.case.as_ref());
-    }
+    plan.write_dir(&a.out);
+    request.add_inputs(&mut plan);
     plan.check()?;
     check_output_dir(&a.out, a.force).map_err(report_err)?;
-    let mut items: Vec<ReportItem> = Vec::with_capacity(jobs.len());
-    let mut models = vec![(a.flight.model.clone(), None)];
-    if let Some(b) = &a.baseline_vortex {
-        let mut m = a.flight.model.clone();
-        m.vortex = b.clone();
-        models[0].1 = Some(a.flight.model.vortex.stem());
-        models.push((m, Some(b.stem())));
-    }
-    let mut item_jobs: Vec<&Job> = Vec::new();
-    for job in &jobs {
-        for (model, label) in &models {
-            if !job.object.is_given() {
-                return Err(usage(format!(
-                "{}: give the object: --case FILE, or --object with --diameter and --mass (or `case` in the batch file)",
-                job.file.display()
-            )));
-            }
-            let settings = FlightSettings {
-                object: job.object.settings(),
-                model: model.settings(),
-                ..shared.clone()
-            };
-            let mut item = build_run(&stem(&job.file), &job.file, &settings, job.finals)
-                .with_context(|| format!("experiment {}", job.file.display()))?;
-            if let Some(n) = job.title.as_ref().or(job.name.as_ref()) {
-                item.name = n.clone();
-            }
-            if let Some(l) = label {
-                item.name = format!("{} [{l}]", item.name);
-            }
-            let mut extra = Vec::new();
-            if let Some(c) = &job.object.case {
-                extra.push(format!("case file: {}", c.display()));
-            }
-            extra.push(format!("vortex file: {}", model.vortex));
-            if let Some(b) = &a.batch {
-                extra.push(format!("batch file: {}", b.display()));
-            }
-            // Before the version line, which closes the inputs.
-            let at = item.inputs.len().saturating_sub(1);
-            item.inputs.splice(at..at, extra);
-            items.push(item);
-            item_jobs.push(job);
-        }
-    }
-    // Tell repeated names apart by their files.
-    for i in 0..items.len() {
-        if items.iter().filter(|o| o.name == items[i].name).count() > 1 {
-            items[i].name = format!("{} ({})", items[i].name, stem(&item_jobs[i].file));
-        }
+    let (items, warnings) = request.fly(std::io::stderr().is_terminal())?;
+    for w in warnings {
+        errln!("{w}");
     }
     let title = a
         .title
@@ -212,77 +111,8 @@ pub fn run(a: Args) -> Result<()> {
         });
     let files = write_report(&a.out, &title, &items, a.force).map_err(report_err)?;
     for it in &items {
-        let c = &it.comparison;
-        errln!(
-            "report: {} ({}): {} rows, mean |% diff| {:.1} %, max {:.1} %, RMS {:.4} m{}",
-            it.name,
-            it.fit_role.map_or("-", |r| r.label()),
-            c.rows.len(),
-            c.mean_abs_percent,
-            c.max_abs_percent,
-            c.rms_m,
-            c.band_coverage.map_or(String::new(), |b| format!(
-                ", {:.0} % inside the 5-95 % band",
-                b * 100.0
-            )) + &c.predictive_coverage.map_or(String::new(), |b| format!(
-                ", {:.0} % inside the posterior predictive 5-95 % band",
-                b * 100.0
-            )) + &c.sigma_agreement.map_or(String::new(), |a| format!(
-                ", {} of {} rows within 2σ of the measurement",
-                a.within, a.rows
-            ))
-        );
+        errln!("{}", describe_item(it));
     }
     outln!("{}", files.index().display())?;
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::cli::model_args::RotationArg;
-
-    fn no_object() -> ObjectArgs {
-        ObjectArgs {
-            case: None,
-            shape: Default::default(),
-            rotation: RotationArg::Fixed,
-        }
-    }
-
-    #[test]
-    fn batch_paths_are_relative_to_the_batch_file() {
-        let dir = tempfile::tempdir().expect("tempdir");
-        let path = dir.path().join("b.toml");
-        std::fs::write(
-            &path,
-            "title = \"T\"\n[[experiment]]\nname = \"A\"\nfile = \"a.csv\"\ncase = \"sub/a.toml\"\n[[experiment]]\nfile = \"/abs/b.csv\"\n",
-        )
-        .expect("write");
-        let (title, jobs) = read_jobs(&path, &no_object()).expect("batch");
-        assert_eq!(title.as_deref(), Some("T"));
-        assert_eq!(jobs.len(), 2);
-        assert_eq!(jobs[0].name.as_deref(), Some("A"));
-        assert_eq!(jobs[0].file, dir.path().join("a.csv"));
-        assert_eq!(jobs[0].object.case, Some(dir.path().join("sub/a.toml")));
-        assert_eq!(jobs[1].file, PathBuf::from("/abs/b.csv"));
-        assert_eq!(jobs[1].object.case, None);
-    }
-
-    #[test]
-    fn batch_errors_name_the_file_line_and_column() {
-        let dir = tempfile::tempdir().expect("tempdir");
-        let path = dir.path().join("b.toml");
-        std::fs::write(&path, "[[experiment]]\nfile = \"a.csv\"\ncolour = 1\n").expect("write");
-        let e = read_jobs(&path, &no_object()).err().expect("unknown key");
-        let msg = format!("{e:#}");
-        assert!(
-            msg.contains("b.toml:3:1") && msg.contains("colour"),
-            "{msg}"
-        );
-        assert_eq!(crate::cli::exit::code_for(&e), 2);
-        std::fs::write(&path, "title = \"x\"\n").expect("write");
-        let e = read_jobs(&path, &no_object()).err().expect("no entries");
-        assert!(format!("{e}").contains("no [[experiment]]"));
-    }
 }

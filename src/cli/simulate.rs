@@ -8,7 +8,8 @@ use super::predictive_args::warn_if_unconverged;
 use debristrack::flight::predictive::{run_predictive, PredictiveRequest};
 use debristrack::flight::Flight;
 use debristrack::io::{Output, PathPlan};
-use debristrack::sim::{check_output_rows, EnsembleSummary, SampleMode, DEFAULT_MAX_ROWS};
+use debristrack::sim::band_csv::{band_csv, BandRows};
+use debristrack::sim::{check_output_rows, SampleMode, DEFAULT_MAX_ROWS};
 use debristrack::track::{write_track_header, write_track_row, TrackRow};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -49,29 +50,6 @@ pub struct Args {
     /// Print no run header on stderr.
     #[arg(short, long)]
     pub quiet: bool,
-}
-
-/// The per-time quantile bands of an ensemble (turbulent or posterior
-/// predictive) as CSV, up to the time every member is on the floor.
-fn write_band_csv(w: &mut dyn std::io::Write, summary: &EnsembleSummary) -> std::io::Result<()> {
-    writeln!(
-        w,
-        "time_s,members_landed,radial_location_p05_m,radial_location_p25_m,radial_location_p50_m,radial_location_p75_m,radial_location_p95_m,radius_p05_m,radius_p25_m,radius_p50_m,radius_p75_m,radius_p95_m,height_p05_m,height_p25_m,height_p50_m,height_p75_m,height_p95_m"
-    )?;
-    for (k, t) in summary.times.iter().enumerate() {
-        let q = &summary.quantiles[k];
-        write!(w, "{t:.6},{}", summary.landed[k])?;
-        for quantity in q {
-            for v in quantity {
-                write!(w, ",{v:.5}")?;
-            }
-        }
-        writeln!(w)?;
-        if summary.landed[k] == summary.members {
-            break; // every member is on the floor from here on
-        }
-    }
-    Ok(())
 }
 
 /// Run `simulate`.
@@ -137,7 +115,8 @@ pub fn run(a: Args) -> Result<()> {
             seed: a.flight.ensemble.seed,
         };
         let summary = run_predictive(&req, progress)?;
-        write_band_csv(out.writer(), &summary)?;
+        out.writer()
+            .write_all(band_csv(&summary, 0.0, BandRows::UntilAllLanded).as_bytes())?;
         out.finish()?;
         if !a.quiet {
             errln!(
@@ -191,7 +170,8 @@ pub fn run(a: Args) -> Result<()> {
             let start = case.start;
             let summary =
                 flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
-            write_band_csv(out.writer(), &summary)?;
+            out.writer()
+                .write_all(band_csv(&summary, 0.0, BandRows::UntilAllLanded).as_bytes())?;
             out.finish()?;
             if !a.quiet {
                 errln!(

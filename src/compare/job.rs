@@ -18,6 +18,18 @@ use crate::sim::{SampleMode, SimError};
 use crate::wind::WindError;
 use std::path::Path;
 
+/// What a run flown on draws the sampler did not call converged says.
+pub const UNCONVERGED_WARNING: &str = "warning: the vortex's [posterior] is NOT converged (the sampler did not call its chain converged); its bands are used as they are";
+
+/// The warning a comparison's caller shows: its posterior draws were not
+/// converged.
+pub fn unconverged_warning(run: &CompareRun) -> Option<&'static str> {
+    run.predictive
+        .as_ref()
+        .is_some_and(|p| !p.converged)
+        .then_some(UNCONVERGED_WARNING)
+}
+
 /// Why a comparison could not be set up or run.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareJobError {

@@ -137,9 +137,7 @@ pub(super) fn compare_experiments(
             settings.ensemble.seed = 1;
         }
         let run = build_comparison(name, &exp, &settings, finals_of(&exp), false)?;
-        if run.predictive.as_ref().is_some_and(|p| !p.converged) {
-            warnings.push(crate::process::pipeline::UNCONVERGED_WARNING.to_string());
-        }
+        warnings.extend(crate::compare::job::unconverged_warning(&run).map(String::from));
         let mut run = run;
         if let Some(t) = title {
             run.name = t.to_string();

@@ -18,6 +18,7 @@ use super::{
     hash_file, hash_frames, read_experiment, Experiment, GridSource, HashError, StageKey,
     STAGE_MANIFEST, SYNC_MASK_MARGIN_PX,
 };
+use crate::compare::job::unconverged_warning;
 use crate::detect::frames::{plan_frames, FrameSource};
 use crate::flight::settings::DEFAULT_VORTEX;
 use crate::io::{
@@ -52,8 +53,6 @@ pub const REPORT_OUT: &str = "report";
 /// What the compare stage's key records of its settings: the case and
 /// every flight default (as `compare --case FILE` with no other flag).
 const COMPARE_FLAGS_KEY: &str = "compare --case ";
-/// What a run flown on draws the sampler did not call converged says.
-pub const UNCONVERGED_WARNING: &str = "warning: the vortex's [posterior] is NOT converged (the sampler did not call its chain converged); its bands are used as they are";
 
 /// What a processed experiment did.
 #[derive(Debug, Clone)]
@@ -254,9 +253,7 @@ fn run_stages(
     let mut run = None;
     let mut warnings = Vec::new();
     let mut flown = |run: crate::compare::CompareRun| {
-        if run.predictive.as_ref().is_some_and(|p| !p.converged) {
-            warnings.push(UNCONVERGED_WARNING.to_string());
-        }
+        warnings.extend(unconverged_warning(&run).map(String::from));
         run
     };
     st.run("compare", &compare_key, &[COMPARE_MD, COMPARE_CSV], |s| {

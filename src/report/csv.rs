@@ -114,26 +114,12 @@ pub fn band_times(item: &ReportItem) -> Vec<f64> {
 }
 
 fn band_csv(item: &ReportItem) -> Option<String> {
-    let b = item.band.as_ref()?;
-    let mut t = String::from("time_s,members,members_landed");
-    for q in ["radial_location", "radius", "height"] {
-        for p in ["p05", "p25", "p50", "p75", "p95"] {
-            let _ = write!(t, ",{q}_{p}_m");
-        }
-    }
-    t.push('\n');
-    for (k, time) in band_times(item).iter().enumerate() {
-        let Some(q) = b.quantiles.get(k) else { break };
-        let landed = b.landed.get(k).copied().unwrap_or(0);
-        let _ = write!(t, "{time:.6},{},{landed}", b.members);
-        for quantity in q {
-            for v in quantity {
-                let _ = write!(t, ",{}", cell(Some(*v), 6));
-            }
-        }
-        t.push('\n');
-    }
-    Some(t)
+    let t0 = item.experiment.times_s.first().copied().unwrap_or(0.0);
+    Some(crate::sim::band_csv::band_csv(
+        item.band.as_ref()?,
+        t0,
+        crate::sim::band_csv::BandRows::All,
+    ))
 }
 
 /// One row per experiment: the results table across a batch.

@@ -29,6 +29,7 @@
 
 mod csv;
 mod html;
+pub mod job;
 mod markdown;
 mod plots;
 pub mod summary;

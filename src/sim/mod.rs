@@ -25,6 +25,7 @@
 //! moments), the wind field, the mapping of states to reported quantities,
 //! and the choice of turbulence parameters.
 
+pub mod band_csv;
 pub mod config;
 pub mod dynamics;
 pub mod ensemble;
