@@ -56,7 +56,7 @@ fn sim(c: &mut Criterion) {
     let mut group = c.benchmark_group("ensemble");
     group.sample_size(10);
     group.bench_function("test1_turbulent_1000_members", |b| {
-        b.iter(|| tflight.run_ensemble(&start, 1000, 7, &times, false))
+        b.iter(|| tflight.run_ensemble(&start, 1000, 7, &times, &debristrack::sim::no_progress))
     });
     group.finish();
 }

@@ -26,7 +26,7 @@ pub fn run(experiment: &Path, case: &Path) -> Result<CompareRun, CompareJobError
         experiment,
         &settings,
         MeasuredFinals::default(),
-        false,
+        &debristrack::sim::no_progress,
     )
 }
 

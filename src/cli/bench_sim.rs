@@ -88,7 +88,8 @@ pub fn run(a: &SimArgs) -> Result<()> {
     let flight = Flight::new(object, wind.as_ref(), &turbulent)?;
     let times: Vec<f64> = (0..=45).map(|k| f64::from(k) / 30.0).collect();
     let t0 = Instant::now();
-    let summary = flight.run_ensemble(&start, a.members, 7, &times, false)?;
+    let summary =
+        flight.run_ensemble(&start, a.members, 7, &times, &debristrack::sim::no_progress)?;
     let secs = t0.elapsed().as_secs_f64();
     outln!(
         "  turbulent ensemble of {} members (rk4 dt 0.0035 s, intensity {}/{} inside/outside rc, {} threads): {:.2} s (target <= 1.5 s on 2 cores); {} failed",

@@ -106,8 +106,8 @@ pub fn build_run(
     settings: &FlightSettings,
     finals: MeasuredFinals,
 ) -> Result<CompareRun> {
-    let progress = std::io::stderr().is_terminal();
-    let run = build_comparison(name, exp_path, settings, finals, progress)?;
+    let bar = super::progress::MemberBar::new(true);
+    let run = build_comparison(name, exp_path, settings, finals, &|d, n| bar.advance(d, n))?;
     warn_if_unconverged(run.predictive.as_ref().map(|p| p.converged));
     Ok(run)
 }

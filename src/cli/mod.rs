@@ -56,6 +56,7 @@ pub mod model_args;
 pub mod pixel_args;
 pub mod predictive_args;
 pub mod process;
+pub mod progress;
 pub mod report;
 pub mod scale;
 pub mod simulate;

@@ -7,7 +7,6 @@ use super::model_args::FlightArgs;
 use debristrack::io::PathPlan;
 use debristrack::report::job::{describe_item, jobs_from_batch, jobs_from_files, ReportRequest};
 use debristrack::report::{check_output_dir, write_report, ReportError};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Write a report folder comparing measured trajectories with the
@@ -97,7 +96,8 @@ pub fn run(a: Args) -> Result<()> {
     request.add_inputs(&mut plan);
     plan.check()?;
     check_output_dir(&a.out, a.force).map_err(report_err)?;
-    let (items, warnings) = request.fly(std::io::stderr().is_terminal())?;
+    let bar = super::progress::MemberBar::new(true);
+    let (items, warnings) = request.fly(&|d, n| bar.advance(d, n))?;
     for w in warnings {
         errln!("{w}");
     }

@@ -11,7 +11,6 @@ use debristrack::io::{Output, PathPlan};
 use debristrack::sim::band_csv::{band_csv, BandRows};
 use debristrack::sim::{check_output_rows, SampleMode, DEFAULT_MAX_ROWS};
 use debristrack::track::{write_track_header, write_track_row, TrackRow};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// Fly a sphere or a 3:1 cylinder through the vortex model, from rest.
@@ -104,7 +103,8 @@ pub fn run(a: Args) -> Result<()> {
         .map(|k| k as f64 / hz)
         .take_while(|t| *t <= model.run.t_max_s + 1e-12)
         .collect();
-    let progress = std::io::stderr().is_terminal() && !a.quiet;
+    let bar = super::progress::MemberBar::new(!a.quiet);
+    let progress = |d, n| bar.advance(d, n);
     if let Some(p) = plan {
         let req = PredictiveRequest {
             object: case.object,
@@ -114,7 +114,7 @@ pub fn run(a: Args) -> Result<()> {
             times: &times,
             seed: a.flight.ensemble.seed,
         };
-        let summary = run_predictive(&req, progress)?;
+        let summary = run_predictive(&req, &progress)?;
         out.writer()
             .write_all(band_csv(&summary, 0.0, BandRows::UntilAllLanded).as_bytes())?;
         out.finish()?;
@@ -169,7 +169,7 @@ pub fn run(a: Args) -> Result<()> {
         Some(n) => {
             let start = case.start;
             let summary =
-                flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, progress)?;
+                flight.run_ensemble(&start, n, a.flight.ensemble.seed, &times, &progress)?;
             out.writer()
                 .write_all(band_csv(&summary, 0.0, BandRows::UntilAllLanded).as_bytes())?;
             out.finish()?;

@@ -1,6 +1,6 @@
 //! The header of an experiment file, checked against the two layouts
 //! `compare` reads: a track (the track format's columns,
-//! [`crate::io::track_csv`]) or a bare radial series. Unknown columns, a
+//! [`crate::track::track_csv`]) or a bare radial series. Unknown columns, a
 //! partial track (`x_m`, `y_m` without `z_m`) and both radial columns at
 //! once are refused at the header's line and column, so no column is ever
 //! silently ignored. No thesis equation.

@@ -62,13 +62,13 @@ impl crate::error::InputFault for CompareJobError {
 /// `experiment` (a track CSV or a radial-location series), calling it
 /// `name` unless the case names it. Without a full start in the settings,
 /// the flight starts at rest at the experiment's first point. `progress`
-/// draws a progress bar on stderr for ensembles.
+/// hears of each finished ensemble member.
 pub fn build_comparison(
     name: &str,
     experiment: &Path,
     settings: &FlightSettings,
     finals: MeasuredFinals,
-    progress: bool,
+    progress: crate::sim::Progress<'_>,
 ) -> Result<CompareRun, CompareJobError> {
     let case = settings.case(false)?;
     let choice = if settings.start.is_given(&settings.object) {

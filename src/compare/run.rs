@@ -179,7 +179,7 @@ pub fn run_comparison(
     choice: StartChoice,
     finals: MeasuredFinals,
     extras: RunExtras,
-    progress: bool,
+    progress: crate::sim::Progress<'_>,
 ) -> Result<CompareRun, CompareError> {
     let bytes = read_experiment_bytes(path)?;
     let experiment = parse_experiment(path, &bytes)?;

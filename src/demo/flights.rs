@@ -136,7 +136,13 @@ pub(super) fn compare_experiments(
             settings.ensemble.members = Some(DEMO_ENSEMBLE);
             settings.ensemble.seed = 1;
         }
-        let run = build_comparison(name, &exp, &settings, finals_of(&exp), false)?;
+        let run = build_comparison(
+            name,
+            &exp,
+            &settings,
+            finals_of(&exp),
+            &crate::sim::no_progress,
+        )?;
         warnings.extend(crate::compare::job::unconverged_warning(&run).map(String::from));
         let mut run = run;
         if let Some(t) = title {

@@ -39,7 +39,7 @@ pub enum DemoError {
     },
     /// A CSV.
     #[error(transparent)]
-    Csv(#[from] crate::io::CsvError),
+    Csv(Box<crate::io::CsvError>),
     /// An output.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -48,28 +48,64 @@ pub enum DemoError {
     Write(#[from] std::io::Error),
     /// A track.
     #[error(transparent)]
-    Track(#[from] crate::track::job::TrackJobError),
+    Track(Box<crate::track::job::TrackJobError>),
     /// A stage of `process`.
     #[error(transparent)]
-    Process(#[from] crate::process::ProcessError),
+    Process(Box<crate::process::ProcessError>),
     /// The experiment file.
     #[error(transparent)]
     Experiment(#[from] crate::process::ExperimentError),
     /// A comparison.
     #[error(transparent)]
-    Compare(#[from] crate::compare::job::CompareJobError),
+    Compare(Box<crate::compare::job::CompareJobError>),
     /// The hanging-object check.
     #[error(transparent)]
     Validate(#[from] crate::validate::ValidateError),
     /// A force table.
     #[error(transparent)]
-    Aero(#[from] crate::aero::AeroError),
+    Aero(Box<crate::aero::AeroError>),
     /// The hanging-object tables.
     #[error(transparent)]
-    Hang(#[from] crate::equilibrium::rows::HangRowsError),
+    Hang(Box<crate::equilibrium::rows::HangRowsError>),
     /// The report.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+}
+
+impl From<crate::io::CsvError> for DemoError {
+    fn from(e: crate::io::CsvError) -> Self {
+        DemoError::Csv(Box::new(e))
+    }
+}
+
+impl From<crate::track::job::TrackJobError> for DemoError {
+    fn from(e: crate::track::job::TrackJobError) -> Self {
+        DemoError::Track(Box::new(e))
+    }
+}
+
+impl From<crate::process::ProcessError> for DemoError {
+    fn from(e: crate::process::ProcessError) -> Self {
+        DemoError::Process(Box::new(e))
+    }
+}
+
+impl From<crate::compare::job::CompareJobError> for DemoError {
+    fn from(e: crate::compare::job::CompareJobError) -> Self {
+        DemoError::Compare(Box::new(e))
+    }
+}
+
+impl From<crate::aero::AeroError> for DemoError {
+    fn from(e: crate::aero::AeroError) -> Self {
+        DemoError::Aero(Box::new(e))
+    }
+}
+
+impl From<crate::equilibrium::rows::HangRowsError> for DemoError {
+    fn from(e: crate::equilibrium::rows::HangRowsError) -> Self {
+        DemoError::Hang(Box::new(e))
+    }
 }
 
 impl crate::error::InputFault for DemoError {
@@ -83,7 +119,7 @@ impl crate::error::InputFault for DemoError {
             DemoError::Track(e) => e.is_input_fault(),
             DemoError::Process(e) => e.is_input_fault(),
             DemoError::Compare(e) => e.is_input_fault(),
-            DemoError::Hang(e) => F::is_input_fault(e),
+            DemoError::Hang(e) => F::is_input_fault(e.as_ref()),
             DemoError::Report(e) => e.is_input_fault(),
         }
     }
@@ -210,10 +246,10 @@ pub fn run_demo(samples: &Path, out: &Path) -> Result<DemoOutcome> {
         )));
     }
     let mut plan = PathPlan::new();
-    plan.read_tree(&samples).write_dir(&out);
+    plan.read_tree(samples).write_dir(out);
     plan.check()?;
     // Outputs stay only if the whole demo succeeds.
-    let guard = OutputDir::open(&out, OutputKind::Demo)?;
+    let guard = OutputDir::open(out, OutputKind::Demo)?;
     let mut lines = vec![format!(
         "debristrack {} demo: samples from {}, outputs in {}",
         env!("CARGO_PKG_VERSION"),
@@ -222,7 +258,7 @@ pub fn run_demo(samples: &Path, out: &Path) -> Result<DemoOutcome> {
     )];
     lines.push("stereo models: hybrid grid mapping (per-cell projective map with a 4x4-dot correction inside the grid cells, the lens model fitted to the dots outside), midpoint triangulation, central-difference velocities".into());
 
-    lines.push(track_from_images(&samples, &out)?);
+    lines.push(track_from_images(samples, out)?);
     for (name, stride) in [("hanging", 5u32), ("freeflight", 1u32), ("simflight", 1u32)] {
         let dir = samples.join(name);
         let out = out.join(format!("{name}-track.csv"));
@@ -261,7 +297,7 @@ pub fn run_demo(samples: &Path, out: &Path) -> Result<DemoOutcome> {
     let mut warnings = Vec::new();
     let (compared, runs) = compare_experiments(samples, out, &mut warnings)?;
     lines.extend(compared);
-    lines.extend(hang_tables(&samples, &out)?);
+    lines.extend(hang_tables(samples, out)?);
     let report = crate::report::write_report(
         &out.join("report"),
         "debristrack demo: the study's Tests 1 and 2 and a synthetic free flight",

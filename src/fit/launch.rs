@@ -205,7 +205,7 @@ impl<'a> LaunchSetting<'a> {
                 times: &self.times,
                 seed,
             },
-            false,
+            &crate::sim::no_progress,
         )?)
     }
 }

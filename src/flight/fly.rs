@@ -201,7 +201,7 @@ impl<'a> Flight<'a> {
         members: usize,
         seed: u64,
         times: &[f64],
-        progress: bool,
+        progress: crate::sim::Progress<'_>,
     ) -> Result<EnsembleSummary, SimError> {
         run_ensemble(
             members,

@@ -57,7 +57,7 @@ pub struct PredictiveRequest<'a> {
 /// height at `req.times` (quantities 0, 1, 2).
 pub fn run_predictive(
     req: &PredictiveRequest,
-    progress: bool,
+    progress: crate::sim::Progress<'_>,
 ) -> Result<EnsembleSummary, SimError> {
     let drag = FastDragCurve::new(req.model.drag.as_ref());
     run_ensemble(
@@ -178,7 +178,7 @@ mod tests {
             times: &times,
             seed: 1,
         };
-        let band = run_predictive(&req, false).unwrap();
+        let band = run_predictive(&req, &crate::sim::no_progress).unwrap();
         assert_eq!(band.members, 6);
         for q in &band.quantiles {
             assert!(q[0][4] - q[0][0] <= 1e-3, "{q:?}");
@@ -195,7 +195,7 @@ mod tests {
                 vortices: &spread,
                 ..req
             },
-            false,
+            &crate::sim::no_progress,
         )
         .unwrap();
         let last = band.quantiles.last().unwrap();

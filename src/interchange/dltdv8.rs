@@ -125,7 +125,7 @@ pub struct XyRows {
 
 /// The two cameras' pixel logs (in convention `from`) as DLTdv8 rows: a
 /// row per frame from 1 to the last frame of either log. Every frame is
-/// checked ([`check_frame`], at most `max_frames`) and every pixel (within
+/// checked (frame numbers from 1, at most `max_frames`) and every pixel (within
 /// the pixel logs' limit, as [`read_xypts`] checks) before a row is made.
 pub fn xypts_rows(
     logs: [(&Path, &[PixelObs]); 2],
@@ -195,7 +195,7 @@ pub struct XyzRow {
 
 /// The rows of a track CSV (`frame`, `x_m`, `y_m`, `z_m`, and `miss_mm`
 /// when present) as DLTdv8 rows: every row needs a frame from 1 to
-/// `max_frames` ([`check_frame`]).
+/// `max_frames`.
 pub fn read_track_rows(path: &Path, max_frames: usize) -> Result<Vec<XyzRow>, InterchangeError> {
     let mut csv = CsvReader::open(path, &["frame", "x_m", "y_m", "z_m"], true)?;
     let idx = |n: &str| csv.column(n).unwrap_or(0);

@@ -10,7 +10,7 @@
 //! [`StartSpec::position_m`] turns it into Cartesian vortex-frame metres.
 //!
 //! No thesis equation is implemented here. Reading these values from a file
-//! is [`crate::io::case_toml`]'s job, from flags the command line's; the
+//! is [`crate::object::case_toml`]'s job, from flags the command line's; the
 //! forces on the object (volume, area, inertia, coefficients) are left to
 //! [`crate::aero`] and the flight to [`crate::flight`].
 

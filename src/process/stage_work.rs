@@ -46,10 +46,10 @@ pub enum ProcessError {
     Hash(#[from] HashError),
     /// The rig file.
     #[error(transparent)]
-    Rig(#[from] crate::rig::RigFileError),
+    Rig(Box<crate::rig::RigFileError>),
     /// The case file.
     #[error(transparent)]
-    Case(#[from] crate::object::case_toml::CaseError),
+    Case(Box<crate::object::case_toml::CaseError>),
     /// A grid picture.
     #[error(transparent)]
     Image(#[from] ImageReadError),
@@ -78,10 +78,10 @@ pub enum ProcessError {
     Write(#[from] std::io::Error),
     /// The track.
     #[error(transparent)]
-    Track(#[from] TrackJobError),
+    Track(Box<TrackJobError>),
     /// The comparison.
     #[error(transparent)]
-    Compare(#[from] CompareJobError),
+    Compare(Box<CompareJobError>),
     /// The report.
     #[error(transparent)]
     Report(#[from] ReportError),
@@ -91,6 +91,30 @@ pub enum ProcessError {
         /// The camera, 1 or 2.
         camera: usize,
     },
+}
+
+impl From<crate::rig::RigFileError> for ProcessError {
+    fn from(e: crate::rig::RigFileError) -> Self {
+        ProcessError::Rig(Box::new(e))
+    }
+}
+
+impl From<crate::object::case_toml::CaseError> for ProcessError {
+    fn from(e: crate::object::case_toml::CaseError) -> Self {
+        ProcessError::Case(Box::new(e))
+    }
+}
+
+impl From<TrackJobError> for ProcessError {
+    fn from(e: TrackJobError) -> Self {
+        ProcessError::Track(Box::new(e))
+    }
+}
+
+impl From<CompareJobError> for ProcessError {
+    fn from(e: CompareJobError) -> Self {
+        ProcessError::Compare(Box::new(e))
+    }
 }
 
 impl crate::error::InputFault for ProcessError {
@@ -321,7 +345,7 @@ pub fn compare_track(case: &Path, track: &Path) -> Result<CompareRun, ProcessErr
         track,
         &settings,
         MeasuredFinals::default(),
-        false,
+        &crate::sim::no_progress,
     )?)
 }
 

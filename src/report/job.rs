@@ -44,7 +44,7 @@ pub enum ReportJobError {
         /// Its trajectory file.
         file: PathBuf,
         /// Why.
-        source: CompareJobError,
+        source: Box<CompareJobError>,
     },
 }
 
@@ -156,9 +156,12 @@ impl ReportRequest {
     }
 
     /// Every job flown and compared (each also in the baseline vortex, when
-    /// given), named apart; and the warnings for the user. `progress` draws
-    /// a progress bar on stderr for ensembles.
-    pub fn fly(&self, progress: bool) -> Result<(Vec<ReportItem>, Vec<String>), ReportJobError> {
+    /// given), named apart; and the warnings for the user. `progress` hears
+    /// of each finished ensemble member.
+    pub fn fly(
+        &self,
+        progress: crate::sim::Progress<'_>,
+    ) -> Result<(Vec<ReportItem>, Vec<String>), ReportJobError> {
         let mut models = vec![(self.shared.model.clone(), None)];
         if let Some(b) = &self.baseline_vortex {
             let mut m = self.shared.model.clone();
@@ -186,7 +189,7 @@ impl ReportRequest {
                     build_comparison(&stem(&job.file), &job.file, &settings, job.finals, progress)
                         .map_err(|source| ReportJobError::Experiment {
                             file: job.file.clone(),
-                            source,
+                            source: Box::new(source),
                         })?;
                 warnings.extend(unconverged_warning(&item).map(String::from));
                 if let Some(n) = job.title.as_ref().or(job.name.as_ref()) {
@@ -249,9 +252,7 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("b.toml");
         std::fs::write(&path, "[[experiment]]\nfile = \"a.csv\"\ncolour = 1\n").expect("write");
-        let e = jobs_from_batch(&path, &ObjectSettings::default())
-            .err()
-            .expect("unknown key");
+        let e = jobs_from_batch(&path, &ObjectSettings::default()).expect_err("unknown key");
         let msg = e.to_string();
         assert!(
             msg.contains("b.toml:3:1") && msg.contains("colour"),
@@ -259,9 +260,7 @@ mod tests {
         );
         assert!(e.is_input_fault());
         std::fs::write(&path, "title = \"x\"\n").expect("write");
-        let e = jobs_from_batch(&path, &ObjectSettings::default())
-            .err()
-            .expect("no entries");
+        let e = jobs_from_batch(&path, &ObjectSettings::default()).expect_err("no entries");
         assert!(e.to_string().contains("no [[experiment]]"));
     }
 }

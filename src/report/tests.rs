@@ -139,7 +139,7 @@ fn flown() -> ReportItem {
         StartChoice::FirstPoint,
         MeasuredFinals::default(),
         crate::compare::RunExtras::default(),
-        false,
+        &crate::sim::no_progress,
     )
     .expect("run")
 }

@@ -23,7 +23,16 @@
 
 use super::quantiles::{Histogram, HistogramRange, MAX_ABS_VALUE, QUANTILE_LEVELS};
 use super::SimError;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
+
+/// How an ensemble tells its caller that members have finished: called
+/// from the worker threads with (members done, members in all). The library
+/// draws nothing; the command line draws a bar on a terminal.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// A [`Progress`] that reports nothing.
+pub fn no_progress(_done: usize, _total: usize) {}
 
 /// A pushed sample time within this of a grid time counts as that grid time, s.
 pub const GRID_TIME_TOL_S: f64 = 1e-9;
@@ -367,7 +376,7 @@ pub fn run_ensemble<F>(
     seed: u64,
     times: &[f64],
     member: F,
-    progress: bool,
+    progress: Progress<'_>,
 ) -> Result<EnsembleSummary, SimError>
 where
     F: Fn(usize, u64, &mut dyn FnMut(f64, [f64; 3])) -> Result<(), SimError> + Sync,
@@ -384,32 +393,22 @@ where
 
 /// Run `n` members in parallel (rayon) and reduce them on the grid `times`.
 /// `member(index, member_seed, push)` simulates one member and pushes its
-/// `(t, [radial location, radius, height])` samples. A progress bar on
-/// stderr is drawn only when `progress` is true.
+/// `(t, [radial location, radius, height])` samples; `progress` hears of
+/// each finished member.
 pub fn run_ensemble_with<F>(
     opts: &EnsembleOptions,
     n: usize,
     seed: u64,
     times: &[f64],
     member: F,
-    progress: bool,
+    progress: Progress<'_>,
 ) -> Result<EnsembleSummary, SimError>
 where
     F: Fn(usize, u64, &mut dyn FnMut(f64, [f64; 3])) -> Result<(), SimError> + Sync,
 {
     use rayon::prelude::*;
     validate(n, times, opts)?;
-    let bar = if progress {
-        let bar = indicatif::ProgressBar::new(n as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} members  {elapsed_precise}  eta {eta}",
-        ) {
-            bar.set_style(style);
-        }
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let done = AtomicUsize::new(0);
     // At most one accumulator per concurrently running member.
     let pool: Mutex<Vec<Accumulator<'_>>> = Mutex::new(Vec::new());
     (0..n).into_par_iter().for_each(|i| {
@@ -417,9 +416,8 @@ where
         let mut acc = taken.unwrap_or_else(|| Accumulator::new(times, opts));
         acc.run_member(&member, i, member_seed(seed, i));
         pool.lock().unwrap_or_else(|e| e.into_inner()).push(acc);
-        bar.inc(1);
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, n);
     });
-    bar.finish_and_clear();
     let mut accs = pool.into_inner().unwrap_or_else(|e| e.into_inner());
     let mut total = accs.pop().unwrap_or_else(|| Accumulator::new(times, opts));
     for a in accs {

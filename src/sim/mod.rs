@@ -44,8 +44,8 @@ mod tests;
 pub use config::{check_output_rows, RunConfig, SampleMode, DEFAULT_MAX_ROWS, DEFAULT_MAX_STEPS};
 pub use dynamics::{Accel, Dynamics};
 pub use ensemble::{
-    check_ensemble_size, member_seed, run_ensemble, run_ensemble_with, EnsembleOptions,
-    EnsembleSummary, MemberFailure, DEFAULT_MAX_MEMBERS,
+    check_ensemble_size, member_seed, no_progress, run_ensemble, run_ensemble_with,
+    EnsembleOptions, EnsembleSummary, MemberFailure, Progress, DEFAULT_MAX_MEMBERS,
 };
 pub use error::SimError;
 pub use integrate::Integrator;

@@ -103,7 +103,7 @@ pub enum TrackJobError {
     Invalid(String),
     /// The rig file.
     #[error(transparent)]
-    Rig(#[from] RigFileError),
+    Rig(Box<RigFileError>),
     /// A grid-dot file.
     #[error(transparent)]
     GridDots(#[from] GridDotsError),
@@ -117,7 +117,7 @@ pub enum TrackJobError {
     },
     /// A pixel log.
     #[error(transparent)]
-    Log(#[from] CsvError),
+    Log(Box<CsvError>),
     /// An input or output path, or the output itself.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -126,10 +126,34 @@ pub enum TrackJobError {
     Write(#[from] std::io::Error),
     /// The reconstruction.
     #[error(transparent)]
-    Track(#[from] TrackError),
+    Track(Box<TrackError>),
     /// The sync refinement.
     #[error(transparent)]
-    Refine(#[from] RefineSyncError),
+    Refine(Box<RefineSyncError>),
+}
+
+impl From<RigFileError> for TrackJobError {
+    fn from(e: RigFileError) -> Self {
+        TrackJobError::Rig(Box::new(e))
+    }
+}
+
+impl From<CsvError> for TrackJobError {
+    fn from(e: CsvError) -> Self {
+        TrackJobError::Log(Box::new(e))
+    }
+}
+
+impl From<TrackError> for TrackJobError {
+    fn from(e: TrackError) -> Self {
+        TrackJobError::Track(Box::new(e))
+    }
+}
+
+impl From<RefineSyncError> for TrackJobError {
+    fn from(e: RefineSyncError) -> Self {
+        TrackJobError::Refine(Box::new(e))
+    }
 }
 
 impl crate::error::InputFault for TrackJobError {

@@ -95,7 +95,7 @@ pub struct TrackSummary {
     pub miss_max_mm: f64,
     /// Largest |z1 - z2| of the closed form, mm (thesis method only).
     pub z_spread_max_mm: Option<f64>,
-    /// Rows by how they were paired, in [`crate::io::PairKind::ALL`] order.
+    /// Rows by how they were paired, in [`crate::track::PairKind::ALL`] order.
     pub rows_by_pairing: [usize; 3],
     /// Camera 2's sync as refined from the ray miss (set by the caller that
     /// refined it), with its uncertainty.

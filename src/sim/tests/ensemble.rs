@@ -83,7 +83,15 @@ fn results_do_not_depend_on_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| run_ensemble(120, 2012, &times, turbulent_member, false))
+            .install(|| {
+                run_ensemble(
+                    120,
+                    2012,
+                    &times,
+                    turbulent_member,
+                    &crate::sim::no_progress,
+                )
+            })
             .unwrap()
     };
     let one = run(1);
@@ -125,7 +133,7 @@ fn quantiles_of_a_normal_population() {
             }
             Ok(())
         },
-        false,
+        &crate::sim::no_progress,
     )
     .unwrap();
     let z: [f64; 5] = [-1.644_853_6, -0.674_489_8, 0.0, 0.674_489_8, 1.644_853_6];
@@ -164,7 +172,7 @@ fn landed_members_hold_their_impact_point() {
             push(tl, [0.6, 0.3, 0.0]);
             Ok(())
         },
-        false,
+        &crate::sim::no_progress,
     )
     .unwrap();
     for (k, &t) in times.iter().enumerate() {
@@ -197,7 +205,7 @@ fn off_grid_samples_are_interpolated_onto_the_grid() {
             }
             Ok(())
         },
-        false,
+        &crate::sim::no_progress,
     )
     .unwrap();
     for (k, &t) in times.iter().enumerate() {
@@ -230,7 +238,7 @@ fn failed_members_are_counted_not_fatal() {
             }
             Ok(())
         },
-        false,
+        &crate::sim::no_progress,
     )
     .unwrap();
     assert_eq!(s.failed, 12);
@@ -250,7 +258,7 @@ fn failed_members_are_counted_not_fatal() {
                 clearance_m: -(i as f64),
             })
         },
-        false,
+        &crate::sim::no_progress,
     );
     match all {
         Err(SimError::AllMembersFailed { n, index, first }) => {
@@ -259,7 +267,7 @@ fn failed_members_are_counted_not_fatal() {
         }
         other => panic!("{other:?}"),
     }
-    let none = run_ensemble(3, 0, &times, |_, _, _| Ok(()), false).unwrap_err();
+    let none = run_ensemble(3, 0, &times, |_, _, _| Ok(()), &crate::sim::no_progress).unwrap_err();
     assert!(none.to_string().contains("no samples"), "{none}");
 }
 
@@ -267,19 +275,19 @@ fn failed_members_are_counted_not_fatal() {
 fn bad_ensemble_settings_are_rejected() {
     let ok = |_: usize, _: u64, _: &mut dyn FnMut(f64, [f64; 3])| Ok(());
     assert!(matches!(
-        run_ensemble(0, 0, &[0.0], ok, false),
+        run_ensemble(0, 0, &[0.0], ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
     assert!(matches!(
-        run_ensemble(1, 0, &[], ok, false),
+        run_ensemble(1, 0, &[], ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
     assert!(matches!(
-        run_ensemble(1, 0, &[0.0, 0.0], ok, false),
+        run_ensemble(1, 0, &[0.0, 0.0], ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
     assert!(matches!(
-        run_ensemble(1, 0, &[0.0, f64::NAN], ok, false),
+        run_ensemble(1, 0, &[0.0, f64::NAN], ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
     let bad = EnsembleOptions {
@@ -290,7 +298,7 @@ fn bad_ensemble_settings_are_rejected() {
         }; 3],
     };
     assert!(matches!(
-        run_ensemble_with(&bad, 1, 0, &[0.0], ok, false),
+        run_ensemble_with(&bad, 1, 0, &[0.0], ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
     let huge = EnsembleOptions {
@@ -301,7 +309,7 @@ fn bad_ensemble_settings_are_rejected() {
         }; 3],
     };
     assert!(matches!(
-        run_ensemble_with(&huge, 1, 0, &grid(200, 0.1), ok, false),
+        run_ensemble_with(&huge, 1, 0, &grid(200, 0.1), ok, &crate::sim::no_progress),
         Err(SimError::Config { .. })
     ));
 }
@@ -358,7 +366,7 @@ fn a_member_that_ends_at_its_start_is_held_at_its_last_state() {
             push(0.0, [2.0; 3]);
             Ok(())
         },
-        false,
+        &crate::sim::no_progress,
     )
     .unwrap();
     assert_eq!((s.members, s.failed), (4, 0));
