@@ -56,18 +56,8 @@ pub fn run(a: Args) -> Result<()> {
 
 /// Print one line per built-in file.
 fn list_builtins() -> Result<()> {
-    let width = BUILTIN_FILES
-        .iter()
-        .map(|f| f.name.len())
-        .max()
-        .unwrap_or(0);
-    for f in BUILTIN_FILES {
-        outln!(
-            "built-in:{:<width$}  {}  ({})",
-            f.name,
-            f.what,
-            f.shipped_path
-        )?;
+    for line in debristrack::io::builtin::describe_builtins() {
+        outln!("{line}")?;
     }
     Ok(())
 }

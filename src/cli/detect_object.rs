@@ -5,18 +5,12 @@ use super::exit::usage;
 use super::exit::Result;
 use debristrack::detect::forms::parse_region;
 use debristrack::detect::frames::{
-    find_switch_off, fractional_switch_off, load_background, FrameSource, ObjectOptions,
-    ObjectPoint, Roi, DEFAULT_BACKGROUND_SAMPLES,
+    find_switch_off, fractional_switch_off, load_background, plan_frames, write_brightness_trace,
+    write_hit_overlays, FrameSource, ObjectOptions, Roi, DEFAULT_BACKGROUND_SAMPLES,
 };
-use debristrack::detect::frames::{plan_frames, write_brightness_trace};
 use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
 use debristrack::pixel_log::{write_pixel_log, PixelObs};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
-
-/// Frames in a sequence above which the progress bar is shown (on a terminal).
-const PROGRESS_MIN_FRAMES: usize = 30;
 
 /// Fewest frames of a median background below which the object, present in
 /// each of them, is not removed from it (a warning is printed).
@@ -142,42 +136,6 @@ impl FirstFrameArg {
     }
 }
 
-fn progress_bar(len: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() || len < PROGRESS_MIN_FRAMES {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
-    if let Ok(style) =
-        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} frames ({eta})")
-    {
-        bar.set_style(style);
-    }
-    bar.set_prefix("detect-object");
-    bar
-}
-
-/// Write `DIR/overlay_NNNNN.png` for every hit: the frame with a red cross.
-fn write_overlays(dir: &std::path::Path, frames: &FrameSource, hits: &[ObjectPoint]) -> Result<()> {
-    let wanted: Vec<i64> = hits.iter().map(|h| h.frame).collect();
-    frames.for_frames(&wanted, |frame, gray| -> Result<()> {
-        let Ok(i) = hits.binary_search_by_key(&frame, |h| h.frame) else {
-            return Ok(());
-        };
-        let [u, v] = hits[i].uv_px;
-        let rgb = debristrack::detect::frames::draw_hit_overlay(gray, [u, v]);
-        let mut bytes = Vec::new();
-        rgb.write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
-        .map_err(super::exit::Failure::system)?;
-        let mut out = Output::create(Some(&dir.join(format!("overlay_{frame:05}.png"))))?;
-        out.writer().write_all(&bytes)?;
-        out.finish()?;
-        Ok(())
-    })
-}
-
 /// Run `detect-object`.
 pub fn run_object(a: ObjectArgs) -> Result<()> {
     let frames = a.first.open(&a.frames)?;
@@ -221,7 +179,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     if opts.min_area > opts.max_area {
         return Err(usage("--min-area is larger than --max-area"));
     }
-    let bar = progress_bar(frames.len());
+    let bar = super::progress::frame_bar(frames.len(), "detect-object");
     let run = frames.detect_objects(&background, &opts, a.strict, &|n| {
         bar.set_position(n as u64)
     })?;
@@ -245,7 +203,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     let overlays = match &a.overlays {
         Some(dir) => {
             let o = OutputDir::open(dir, OutputKind::Overlays)?;
-            write_overlays(o.path(), &frames, &run.hits)?;
+            write_hit_overlays(o.path(), &frames, &run.hits)?;
             Some(o)
         }
         None => None,

@@ -2,15 +2,12 @@
 //! pixel logs `track` reads ([`debristrack::interchange`]).
 
 use super::exit::Result;
-use super::pixel_args::{convention_comment, PixelConventionArgs};
+use super::pixel_args::PixelConventionArgs;
 use clap::Subcommand;
-use debristrack::interchange::{
-    argus, dltdv8, join_numbers, FramePoint, WideTrack, DEFAULT_CAMERAS,
-};
-use debristrack::io::{Output, OutputDir, OutputKind, PathPlan};
-use debristrack::pixel_log::check_pixel_log;
-use debristrack::pixel_log::{write_pixel_log, PixelObs};
-use std::path::{Path, PathBuf};
+use debristrack::interchange::import::{imported_logs, write_imported_logs};
+use debristrack::interchange::{argus, dltdv8, join_numbers, WideTrack, DEFAULT_CAMERAS};
+use debristrack::io::PathPlan;
+use std::path::PathBuf;
 
 /// Read another digitising tool's 2D points into DIR/log1.csv and
 /// DIR/log2.csv (pixel logs `frame,u_px,v_px`, frames as the tool numbers
@@ -111,7 +108,7 @@ pub fn run(a: Args) -> Result<()> {
             }),
         ),
     };
-    let logs = [common.out.join("log1.csv"), common.out.join("log2.csv")];
+    let logs = imported_logs(&common.out);
     let mut plan = PathPlan::new();
     plan.read(&common.file).write_dir(&common.out);
     for l in &logs {
@@ -119,30 +116,8 @@ pub fn run(a: Args) -> Result<()> {
     }
     plan.check()?;
     let track = read()?;
-    for (k, (points, camera)) in [&track.camera1, &track.camera2]
-        .into_iter()
-        .zip(track.cameras)
-        .enumerate()
-    {
-        if points.is_empty() {
-            return Err(super::exit::usage(format!(
-                "{}: track {} has no digitised point in file camera {camera} (camera {}): a pixel log needs at least one (choose others with --cameras)",
-                common.file.display(),
-                track.track,
-                k + 1
-            )));
-        }
-        let obs: Vec<PixelObs> = points.iter().map(|&p| PixelObs::from(p)).collect();
-        check_pixel_log(&obs).map_err(|e| {
-            super::exit::usage(format!("{}: camera {camera}: {e}", common.file.display()))
-        })?;
-    }
-    let guard = OutputDir::open(&common.out, OutputKind::Import)?;
     let c = common.pixels.pixel_convention;
-    for (path, points) in logs.iter().zip([&track.camera1, &track.camera2]) {
-        write_log(path, points, convention_comment(c))?;
-    }
-    guard.commit()?;
+    write_imported_logs(&track, &common.file, &common.out, c)?;
     let [c1, c2] = track.cameras;
     outln!(
         "track {}: file cameras {c1} and {c2} read (of {}) as camera 1 ({} frames) and camera 2 ({} frames) ({} pixels) -> {}, {}",
@@ -154,15 +129,5 @@ pub fn run(a: Args) -> Result<()> {
         logs[0].display(),
         logs[1].display()
     )?;
-    Ok(())
-}
-
-/// Write one camera's points as a pixel log, after `comment`.
-fn write_log(path: &Path, points: &[FramePoint], comment: &str) -> Result<()> {
-    let obs: Vec<PixelObs> = points.iter().map(|&p| PixelObs::from(p)).collect();
-    let mut o = Output::create(Some(path))?;
-    o.writer().write_all(comment.as_bytes())?;
-    write_pixel_log(&mut o, &obs)?;
-    o.finish()?;
     Ok(())
 }

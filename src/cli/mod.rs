@@ -29,14 +29,26 @@ macro_rules! errln {
 
 pub mod out;
 
+// The `bench` subcommands print the headline figures; their code lives
+// with the criterion benches in benches/headline/ (one place for benches),
+// and is compiled into the binary here.
+#[path = "../../benches/headline/bench.rs"]
 pub mod bench;
+#[path = "../../benches/headline/bench_detect.rs"]
 pub mod bench_detect;
+#[path = "../../benches/headline/bench_fit.rs"]
 pub mod bench_fit;
+#[path = "../../benches/headline/bench_lens.rs"]
 pub mod bench_lens;
+#[path = "../../benches/headline/bench_predict.rs"]
 pub mod bench_predict;
+#[path = "../../benches/headline/bench_process.rs"]
 pub mod bench_process;
+#[path = "../../benches/headline/bench_sim.rs"]
 pub mod bench_sim;
+#[path = "../../benches/headline/bench_sync.rs"]
 pub mod bench_sync;
+#[path = "../../benches/headline/bench_video.rs"]
 pub mod bench_video;
 pub mod calibrate;
 pub mod calibration;

@@ -46,3 +46,22 @@ impl MemberBar {
         }
     }
 }
+
+/// Runs shorter than this many frames draw no bar.
+const PROGRESS_MIN_FRAMES: usize = 30;
+
+/// A bar of `len` frames named `prefix`, drawn on stderr when it is a
+/// terminal and the run is long enough to watch.
+pub fn frame_bar(len: usize, prefix: &'static str) -> ProgressBar {
+    if !std::io::stderr().is_terminal() || len < PROGRESS_MIN_FRAMES {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} frames ({eta})")
+    {
+        bar.set_style(style);
+    }
+    bar.set_prefix(prefix);
+    bar
+}

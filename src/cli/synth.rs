@@ -193,38 +193,6 @@ pub fn render_spec_from_args(a: &Args) -> Result<RenderSpec> {
 /// Smallest scene camera side, px.
 const MIN_SCENE_SIDE_PX: u32 = 16;
 
-/// Rate at which a simulated flight is sampled to make a synthetic path, Hz.
-pub const SIMULATED_PATH_RATE_HZ: f64 = 1000.0;
-
-/// The simulator's flight of a case, sampled finely, as a known path.
-fn simulated_path(
-    case_path: &std::path::Path,
-    vortex: &debristrack::io::CalibrationSource,
-) -> Result<PathSpec> {
-    use debristrack::flight::{Flight, FlightModel};
-    use debristrack::object::case_toml::read_case;
-    use debristrack::sim::{RunConfig, SampleMode};
-    let case = read_case(case_path)?;
-    let wind = debristrack::wind::VortexConfig::read_source(vortex)?.build()?;
-    let model = FlightModel {
-        run: RunConfig {
-            sample: SampleMode::Rate(SIMULATED_PATH_RATE_HZ),
-            ..RunConfig::default()
-        },
-        ..FlightModel::default()
-    };
-    let flight = Flight::new(case.object, wind.as_ref(), &model)?;
-    let (mut times_s, mut positions_m) = (Vec::new(), Vec::new());
-    flight.fly(&case.start, 0, &mut |s| {
-        times_s.push(s.t_s);
-        positions_m.push(s.state.position_m);
-    })?;
-    Ok(PathSpec::Samples {
-        times_s,
-        positions_m,
-    })
-}
-
 /// Check the arguments into a scene spec.
 pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
     let rig = match &a.rig {
@@ -234,7 +202,7 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
     let sides = MIN_SCENE_SIDE_PX..=MAX_IMAGE_SIDE_PX;
     if !sides.contains(&a.width) || !sides.contains(&a.height) {
         return Err(usage(format!(
-            "--width {} x --height {} is out of range: each must be in [{MIN_SCENE_SIDE_PX}, {MAX_IMAGE_SIDE_PX}] px (MAX_IMAGE_SIDE_PX)",
+            "--width {} x --height {} is out of range: each must be in [{MIN_SCENE_SIDE_PX}, {MAX_IMAGE_SIDE_PX}] px",
             a.width, a.height
         )));
     }
@@ -244,7 +212,7 @@ pub fn spec_from_args(a: &Args) -> Result<SceneSpec> {
             PathArg::Hanging => PathSpec::hanging_default(),
             PathArg::Spiral => PathSpec::spiral_default(),
             PathArg::Simulated => match &a.case {
-                Some(c) => simulated_path(c, &a.vortex)?,
+                Some(c) => PathSpec::simulated(c, &a.vortex)?,
                 None => return Err(usage("--path simulated needs --case FILE")),
             },
         },

@@ -105,7 +105,7 @@ fn at_most_wind_speed(path: &Path, line: usize, column: usize, v: f64) -> Result
         column,
         name: "v_theta_max_mps".into(),
         text: show_value(v).to_string(),
-        kind: "a speed of at most 300 m/s (MAX_WIND_SPEED_MPS)",
+        kind: "a speed of at most 300 m/s",
     })
 }
 

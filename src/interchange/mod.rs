@@ -12,6 +12,7 @@
 
 pub mod argus;
 pub mod dltdv8;
+pub mod import;
 
 use crate::gridmap::grid_csv::MAX_PIXEL_COORD_PX;
 use crate::io::{CsvError, CsvReader};

@@ -116,6 +116,26 @@ pub const BUILTIN_FILES: &[BuiltinFile] = &[
     },
 ];
 
+/// One line per built-in file, as `calibration list` prints them: the name
+/// to give (`built-in:NAME`), what it is, and the shipped file it was made
+/// from.
+pub fn describe_builtins() -> Vec<String> {
+    let width = BUILTIN_FILES
+        .iter()
+        .map(|f| f.name.len())
+        .max()
+        .unwrap_or(0);
+    BUILTIN_FILES
+        .iter()
+        .map(|f| {
+            format!(
+                "built-in:{:<width$}  {}  ({})",
+                f.name, f.what, f.shipped_path
+            )
+        })
+        .collect()
+}
+
 /// The built-in file called `name`.
 pub fn find_builtin(name: &str) -> Option<&'static BuiltinFile> {
     BUILTIN_FILES.iter().find(|f| f.name == name)

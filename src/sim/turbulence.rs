@@ -71,11 +71,11 @@ impl TurbulenceSpec {
     pub fn validate(&self) -> Result<(), SimError> {
         for (what, v) in [
             (
-                "turbulence intensity_inside (0 <= I <= 10, MAX_INTENSITY)",
+                "turbulence intensity_inside (0 <= I <= 10)",
                 self.intensity_inside,
             ),
             (
-                "turbulence intensity_outside (0 <= I <= 10, MAX_INTENSITY)",
+                "turbulence intensity_outside (0 <= I <= 10)",
                 self.intensity_outside,
             ),
         ] {

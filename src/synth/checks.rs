@@ -61,7 +61,7 @@ pub enum SynthError {
         source: PixelLogError,
     },
     /// A scene of more frames than [`MAX_SCENE_FRAMES`].
-    #[error("the path lasts {duration_s} s: at the rig's {fps} Hz that is {frames} frames a camera, more than the limit {MAX_SCENE_FRAMES} (MAX_SCENE_FRAMES); lower frame_rate_hz")]
+    #[error("the path lasts {duration_s} s: at the rig's {fps} Hz that is {frames} frames a camera, more than the limit {MAX_SCENE_FRAMES}; lower frame_rate_hz")]
     TooManyFrames {
         /// The path's duration, s.
         duration_s: f64,
@@ -131,7 +131,7 @@ pub fn check_spec(spec: &SceneSpec) -> Result<(), SynthError> {
             what,
             value,
             (0.0..=MAX_NOISE_PX).contains(&value),
-            "must be in [0, 100] px (MAX_NOISE_PX)",
+            "must be in [0, 100] px",
         )?;
     }
     for (what, value) in [("k1", spec.k1), ("k2", spec.k2)] {
@@ -139,7 +139,7 @@ pub fn check_spec(spec: &SceneSpec) -> Result<(), SynthError> {
             what,
             value,
             value.abs() <= MAX_DISTORTION,
-            "must be in [-1, 1] (MAX_DISTORTION)",
+            "must be in [-1, 1]",
         )?;
     }
     check(

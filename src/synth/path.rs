@@ -48,7 +48,40 @@ pub enum PathSpec {
     },
 }
 
+/// Rate at which a simulated flight is sampled to make a synthetic path, Hz.
+pub const SIMULATED_PATH_RATE_HZ: f64 = 1000.0;
+
 impl PathSpec {
+    /// The simulator's flight of the case in `case_path` through `vortex`
+    /// (every other model its default), sampled at
+    /// [`SIMULATED_PATH_RATE_HZ`], as a known path.
+    pub fn simulated(
+        case_path: &std::path::Path,
+        vortex: &crate::io::CalibrationSource,
+    ) -> Result<PathSpec, crate::flight::settings::SettingsError> {
+        use crate::flight::{Flight, FlightModel};
+        use crate::sim::{RunConfig, SampleMode};
+        let case = crate::object::case_toml::read_case(case_path)?;
+        let wind = crate::wind::VortexConfig::read_source(vortex)?.build()?;
+        let model = FlightModel {
+            run: RunConfig {
+                sample: SampleMode::Rate(SIMULATED_PATH_RATE_HZ),
+                ..RunConfig::default()
+            },
+            ..FlightModel::default()
+        };
+        let flight = Flight::new(case.object, wind.as_ref(), &model)?;
+        let (mut times_s, mut positions_m) = (Vec::new(), Vec::new());
+        flight.fly(&case.start, 0, &mut |s| {
+            times_s.push(s.t_s);
+            positions_m.push(s.state.position_m);
+        })?;
+        Ok(PathSpec::Samples {
+            times_s,
+            positions_m,
+        })
+    }
+
     /// The study-like hanging circle: r = 0.37 m, h = 0.97 m, 3 revolutions.
     pub fn hanging_default() -> PathSpec {
         PathSpec::Hanging {

@@ -81,7 +81,7 @@ pub enum RefineSyncError {
     #[error(transparent)]
     Track(#[from] TrackError),
     /// Too few rows.
-    #[error("cannot refine sync2: only {rows} camera-1 frames can be paired over sync2 {start:.3} ± {SEARCH_HALF_WIDTH_FRAMES} (need {MIN_REFINE_ROWS}, MIN_REFINE_ROWS): the track is too short")]
+    #[error("cannot refine sync2: only {rows} camera-1 frames can be paired over sync2 {start:.3} ± {SEARCH_HALF_WIDTH_FRAMES} (need {MIN_REFINE_ROWS}): the track is too short")]
     TooShort {
         /// Rows found.
         rows: usize,
@@ -89,7 +89,7 @@ pub enum RefineSyncError {
         start: f64,
     },
     /// The object barely moves in camera 2's image.
-    #[error("cannot refine sync2: camera 2's pixel moves {speed:.3} px per frame (median; need {MIN_IMAGE_SPEED_PX_PER_FRAME}, MIN_IMAGE_SPEED_PX_PER_FRAME): the track is too slow for a fraction of a frame to matter")]
+    #[error("cannot refine sync2: camera 2's pixel moves {speed:.3} px per frame (median; need {MIN_IMAGE_SPEED_PX_PER_FRAME}): the track is too slow for a fraction of a frame to matter")]
     TooSlow {
         /// Median image speed, px per frame.
         speed: f64,
@@ -105,7 +105,7 @@ pub enum RefineSyncError {
         miss_mm: f64,
     },
     /// The miss hardly depends on the offset.
-    #[error("cannot refine sync2: the ray miss hardly changes with it (uncertainty {sigma:.4} frames at {at:.3} over {rows} rows; at most {MAX_SYNC_SIGMA_FRAMES}, MAX_SYNC_SIGMA_FRAMES): the motion runs along the epipolar lines or is too slow")]
+    #[error("cannot refine sync2: the ray miss hardly changes with it (uncertainty {sigma:.4} frames at {at:.3} over {rows} rows; at most {MAX_SYNC_SIGMA_FRAMES}): the motion runs along the epipolar lines or is too slow")]
     Flat {
         /// Best sync2.
         at: f64,

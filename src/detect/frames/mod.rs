@@ -54,7 +54,7 @@ pub use listing::{decode_frame, list_frames, FrameFile};
 pub use object::{
     detect_object, NoObject, ObjectHit, ObjectOptions, Polarity, Threshold, QUANTISATION_SIGMA_GRAY,
 };
-pub use overlay::{draw_hit_overlay, HIT_CROSS_HALF_PX};
+pub use overlay::{draw_hit_overlay, write_hit_overlays, OverlayWriteError, HIT_CROSS_HALF_PX};
 pub use run::{
     detect_objects, detect_objects_sequential, ObjectPoint, ObjectRun, PIXEL_CENTRE_OFFSET,
 };

@@ -78,7 +78,7 @@ pub enum RenderError {
         why: &'static str,
     },
     /// A rendered image larger than the limits.
-    #[error("a rendered image of {width} x {height} px is too large: the limit is {max_side} px a side (MAX_IMAGE_SIDE_PX) and {max_pixels} px in all (MAX_IMAGE_PIXELS); lower --width, --height or --scale")]
+    #[error("a rendered image of {width} x {height} px is too large: the limit is {max_side} px a side and {max_pixels} px in all; lower --width, --height or --scale")]
     TooLarge {
         /// Rendered width, px.
         width: f64,

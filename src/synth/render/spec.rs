@@ -143,7 +143,7 @@ impl RenderSpec {
             self.object_diameter_m,
             (crate::object::MIN_SIZE_M..=crate::object::MAX_SIZE_M)
                 .contains(&self.object_diameter_m),
-            "must be an object's size, 1 mm to 1 m (object::MIN_SIZE_M, MAX_SIZE_M)",
+            "must be an object's size, 1 mm to 1 m",
         )?;
         check(
             "texture_gray",
