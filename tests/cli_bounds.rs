@@ -38,21 +38,21 @@ fn synth_render_size_is_bounded_before_anything_is_written() {
         &[
             "synth", "--out", &out, "--render", "--width", huge, "--height", huge,
         ],
-        &["--width", "16384", "MAX_IMAGE_SIDE_PX"],
+        &["--width", "16384", "out of range"],
         &[],
     );
     s.refuse(
         &[
             "synth", "--out", &out, "--render", "--width", "16000", "--height", "16000",
         ],
-        &["16000 x 16000", "MAX_IMAGE_PIXELS", "40000000"],
+        &["16000 x 16000", "px in all", "40000000"],
         &[],
     );
     s.refuse(
         &[
             "synth", "--out", &out, "--render", "--scale", "4", "--width", "4000",
         ],
-        &["16000 x 4320", "MAX_IMAGE_PIXELS"],
+        &["16000 x 4320", "px in all"],
         &[],
     );
 }
@@ -213,7 +213,7 @@ fn ensembles_are_bounded_by_max_members() {
 fn endless_input_stops_at_the_line_limit() {
     let s = Scratch::new();
     let out = s.path("track.csv");
-    let words = ["/dev/zero", "MAX_LINE_BYTES", "1 MiB"];
+    let words = ["/dev/zero", "a line is longer than the limit", "1 MiB"];
     s.refuse(&["calibrate", "--grid", "/dev/zero"], &words, &[]);
     s.refuse(&track_args(HANG[0], "/dev/zero", &out), &words, &HANG);
     s.refuse(&track_args("/dev/zero", HANG[3], &out), &words, &HANG);
@@ -233,7 +233,7 @@ fn endless_input_stops_at_the_line_limit() {
     let long = s.write("long.toml", "a".repeat(2 << 20));
     s.refuse(
         &track_args(&long, HANG[3], &out),
-        &["long.toml", "MAX_LINE_BYTES"],
+        &["long.toml", "a line is longer than the limit"],
         &HANG,
     );
 }
@@ -298,7 +298,7 @@ fn vortex_values_must_be_physical() {
         "rankine.toml",
         "model = \"rankine\"\ncore_radius_m = 0.4\nv_theta_max_mps = 9.7\n[rankine]\ninflow_per_s = 1e200\n",
     );
-    refuse(sim(&rankine), &["wind speed of inf", "MAX_FIELD_SPEED_MPS"]);
+    refuse(sim(&rankine), &["wind speed of inf", "more than the limit"]);
 }
 
 #[test]

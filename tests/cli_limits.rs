@@ -128,7 +128,7 @@ fn point_05_simulate_refuses_too_many_output_rows() {
     )
     .unwrap();
     let o = run_in(p, &["synth", "--rig", "rig.toml", "--out", "scene"]);
-    assert_refused(&o, &["MAX_SCENE_FRAMES"]);
+    assert_refused(&o, &["more than the limit", "lower frame_rate_hz"]);
     assert!(!p.join("scene").exists());
 }
 

@@ -210,7 +210,7 @@ fn whole_frame_syncs_pair_exactly_and_refine_refuses_what_it_cannot_tell() {
         &[
             "cannot refine sync2",
             "too slow",
-            "MIN_IMAGE_SPEED_PX_PER_FRAME",
+            "px per frame (median; need",
         ],
     );
     // Too short: five frames.
@@ -224,11 +224,7 @@ fn whole_frame_syncs_pair_exactly_and_refine_refuses_what_it_cannot_tell() {
     args[8] = s.write("short1.csv", short);
     args.push("--refine-sync".into());
     let a: Vec<&str> = args.iter().map(String::as_str).collect();
-    s.expect(
-        &a,
-        2,
-        &["cannot refine sync2", "too short", "MIN_REFINE_ROWS"],
-    );
+    s.expect(&a, 2, &["cannot refine sync2", "too short", "(need 6)"]);
     let mut args = track_args(&dir, "nan");
     args.push("-q".into());
     let a: Vec<&str> = args.iter().map(String::as_str).collect();

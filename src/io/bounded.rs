@@ -57,7 +57,7 @@ fn too_large(max: u64) -> io::Error {
     io::Error::new(
         io::ErrorKind::InvalidData,
         format!(
-            "the file is larger than the limit of {} (MAX_INPUT_BYTES, {max} bytes)",
+            "the file is larger than the limit of {} ({max} bytes)",
             human_bytes(max)
         ),
     )
@@ -68,7 +68,7 @@ fn line_too_long(max: u64) -> io::Error {
     io::Error::new(
         io::ErrorKind::InvalidData,
         format!(
-            "a line is longer than the limit of {} (MAX_LINE_BYTES, {max} bytes); is this a text file?",
+            "a line is longer than the limit of {} ({max} bytes); is this a text file?",
             human_bytes(max)
         ),
     )
@@ -138,12 +138,9 @@ mod tests {
     fn limits_are_enforced_and_named() {
         assert_eq!(read_all(b"ab\ncd\n", 6, 2).unwrap(), b"ab\ncd\n");
         let e = read_all(b"ab\ncd\ne", 6, 2).unwrap_err().to_string();
-        assert!(
-            e.contains("MAX_INPUT_BYTES") && e.contains("6 bytes"),
-            "{e}"
-        );
+        assert!(e.contains("the limit of") && e.contains("6 bytes"), "{e}");
         let e = read_all(b"abc\n", 100, 2).unwrap_err().to_string();
-        assert!(e.contains("MAX_LINE_BYTES"), "{e}");
+        assert!(e.contains("a line is longer than the limit"), "{e}");
         assert_eq!(human_bytes(MAX_INPUT_BYTES), "256 MiB");
         assert_eq!(human_bytes(MAX_LINE_BYTES), "1 MiB");
     }

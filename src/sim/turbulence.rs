@@ -85,11 +85,11 @@ impl TurbulenceSpec {
         }
         for (what, v) in [
             (
-                "turbulence time_scale_inside_s (1e-4 <= T <= 100 s, MIN_TIME_SCALE_S..MAX_TIME_SCALE_S)",
+                "turbulence time_scale_inside_s (1e-4 <= T <= 100 s)",
                 self.time_scale_inside_s,
             ),
             (
-                "turbulence time_scale_outside_s (1e-4 <= T <= 100 s, MIN_TIME_SCALE_S..MAX_TIME_SCALE_S)",
+                "turbulence time_scale_outside_s (1e-4 <= T <= 100 s)",
                 self.time_scale_outside_s,
             ),
         ] {

@@ -75,7 +75,7 @@ pub enum WindError {
     },
     /// A built field whose wind is not finite or implausibly fast at a probe
     /// point (parameters that are each in range but together are not).
-    #[error("{}: the vortex gives a wind speed of {} m/s at r = {r_m:.3} m, z = {z_m:.3} m from its centre, more than the limit MAX_FIELD_SPEED_MPS = {max_mps} m/s (or a non-finite pressure); check its parameters", path.display(), crate::value_text::show_value(*speed_mps))]
+    #[error("{}: the vortex gives a wind speed of {} m/s at r = {r_m:.3} m, z = {z_m:.3} m from its centre, more than the limit of {max_mps} m/s (or a non-finite pressure); check its parameters", path.display(), crate::value_text::show_value(*speed_mps))]
     Implausible {
         /// File (or `<built-in ...>`).
         path: PathBuf,
