@@ -1,6 +1,6 @@
 //! Fly the simulator from a case file and compare the flight with a
-//! measured trajectory, through the library alone (no command line parser,
-//! no `cli` types): every flight setting `debristrack compare`'s default
+//! measured trajectory, through the library alone (no command-line parser):
+//! every flight setting `debristrack compare`'s default
 //! (the shipped fitted vortex, flown as its posterior), the comparison
 //! printed as Markdown.
 //!

@@ -1,5 +1,5 @@
 //! Run an experiment file from the cameras' frames to a report through the
-//! library alone: no command line parser, no `cli` types.
+//! library alone, with no command-line parser.
 //!
 //! ```text
 //! cargo run --release --example process -- samples/rendered/experiment.toml OUT_DIR

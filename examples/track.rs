@@ -1,5 +1,5 @@
 //! Build a 3D track from a scene's two pixel logs through the library alone
-//! (no command line parser, no `cli` types): the rig, both grid-dot files
+//! (no command-line parser): the rig, both grid-dot files
 //! and both logs of a folder as `debristrack synth` writes it, with its sync
 //! frames, every other setting `debristrack track`'s default.
 //!
