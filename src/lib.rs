@@ -14,22 +14,27 @@
 //! | grid dots, debris object and sync light found in camera images | [`detect`] |
 //! | pixel → grid coordinates, per camera | [`gridmap`] |
 //! | two grid points → a 3D point | [`triangulate`] |
-//! | pixel logs → a 3D track in the vortex frame | [`track`] |
+//! | pixel logs: 2D observations per frame and their CSV | [`pixel_log`] |
+//! | pixel logs → a 3D track in the vortex frame (and whole track jobs) | [`track`] |
 //! | hanging-object stereo check (study Table 2.2) | [`validate`] |
 //! | synthetic cameras, grids, paths and rendered frames with known truth | [`synth`] |
 //! | the rig description | [`rig`] |
 //! | the debris object and its start | [`object`] |
 //! | wind fields: the study's vortex, analytic vortices, tables, translation | [`wind`] |
 //! | drag, pressure force and cylinder coefficients | [`aero`] |
-//! | Newton's law for the objects in the inertial vortex frame | [`flight`] |
+//! | Newton's law for the objects in the inertial vortex frame; every flight setting and its default | [`flight`] |
 //! | Learning the unmeasured vortex parameters from experiments | [`fit`] |
 //! | generic trajectory machinery: state, integrators, run loop, ensembles | [`sim`] |
 //! | hanging-object equilibria (study Tables 3.2, 3.3) | [`equilibrium`] |
-//! | experiment against simulation: tables and figures | [`compare`] |
-//! | self-contained HTML and Markdown reports | [`report`] |
+//! | experiment against simulation: tables and figures (and comparison jobs) | [`compare`] |
+//! | self-contained HTML and Markdown reports (and report jobs) | [`report`] |
+//! | one experiment file from frames to report, unchanged stages skipped | [`process`] |
+//! | the bundled samples end to end | [`demo`] |
+//! | DLTdv8 and Argus interchange | [`interchange`] |
+//! | samplers for the vortex posterior | [`bayes`] |
 //! | Tachikawa scaling, swirl ratio | [`scaling`] |
-//! | the CSV and TOML file contracts, outputs that never clobber inputs | [`io`] |
-//! | error locations, input-fault verdicts, cause chains | [`error`] |
+//! | file infrastructure: the one CSV reader, bounded reads, outputs that never clobber inputs, built-in files | [`io`] |
+//! | error locations, each error's exit class, cause chains | [`error`] |
 //! | Hermite, bracket and bilinear interpolation | [`interp`] |
 //! | the median | [`stats`] |
 //! | seeded random streams | [`rng`] |

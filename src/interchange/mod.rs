@@ -8,7 +8,7 @@
 //! holds what both share: the errors and [`read_wide`], which reads one
 //! track's two cameras. What the column names look like and the pixel
 //! origin are each format's. No thesis equation. Left to callers: writing
-//! the logs (`io::pixel_log`).
+//! the logs (`crate::pixel_log`).
 
 pub mod argus;
 pub mod dltdv8;
