@@ -7,9 +7,8 @@
 
 mod common;
 
-use common::{assert_refused, have_ffmpeg, root, run_in, snapshot, text};
+use common::{assert_refused, copy_tree, have_ffmpeg, root, run_in, snapshot, text};
 use std::fs;
-use std::path::Path;
 
 /// A sample's path, as text.
 fn sample(name: &str) -> String {
@@ -173,23 +172,6 @@ fn point_07_frame_numbers_never_overflow() {
     );
     assert_refused(&o, &["v.avi", "largest frame number"]);
     assert!(!p.join("log.csv").exists());
-}
-
-/// Copy the folder `from` to `to` (files only, no `process-output`).
-pub fn copy_tree(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let p = e.unwrap().path();
-        let name = p.file_name().unwrap();
-        if name == "process-output" {
-            continue;
-        }
-        if p.is_dir() {
-            copy_tree(&p, &to.join(name));
-        } else {
-            fs::copy(&p, to.join(name)).unwrap();
-        }
-    }
 }
 
 #[test]

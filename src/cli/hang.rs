@@ -133,14 +133,12 @@ pub fn config_from_args(a: &Args) -> Result<HangRowsConfig> {
         Some(t) => read_hang_table(t)?,
         None => vec![single_row(a)?],
     };
-    Ok(HangRowsConfig::new(
+    Ok(HangRowsConfig::with_forces(
         rows,
         a.vortices.vortex_dir.clone(),
         a.vortices.suspension_height,
-        forces.drag_curve()?.as_ref(),
-        forces.cylinder_table()?,
-        !forces.no_pressure_force,
-    )
+        &forces,
+    )?
     .with_table(a.table.clone()))
 }
 

@@ -16,15 +16,12 @@ use std::path::Path;
 /// Every row of `table` solved in the vortices of `vortex_dir`, with the
 /// default forces and suspension height (as `hang --table` alone).
 fn solve_table(table: &Path, vortex_dir: &Path) -> Result<HangRun> {
-    let forces = ForceSettings::default();
-    let config = HangRowsConfig::new(
+    let config = HangRowsConfig::with_forces(
         read_hang_table(table)?,
         vortex_dir.to_path_buf(),
         DEFAULT_SUSPENSION_HEIGHT_M,
-        forces.drag_curve()?.as_ref(),
-        forces.cylinder_table()?,
-        !forces.no_pressure_force,
-    )
+        &ForceSettings::default(),
+    )?
     .with_table(Some(table.to_path_buf()));
     Ok(solve_rows(&config)?)
 }

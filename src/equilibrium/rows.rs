@@ -52,6 +52,24 @@ pub struct HangRowsConfig {
 }
 
 impl HangRowsConfig {
+    /// A config for `rows` with the force models of `forces` (its drag
+    /// curve tabulated once).
+    pub fn with_forces(
+        rows: Vec<HangRow>,
+        vortex_dir: PathBuf,
+        suspension_height_m: f64,
+        forces: &crate::flight::settings::ForceSettings,
+    ) -> Result<Self, crate::aero::AeroError> {
+        Ok(HangRowsConfig::new(
+            rows,
+            vortex_dir,
+            suspension_height_m,
+            forces.drag_curve()?.as_ref(),
+            forces.cylinder_table()?,
+            !forces.no_pressure_force,
+        ))
+    }
+
     /// A config for `rows` with the drag curve tabulated from `drag`.
     pub fn new(
         rows: Vec<HangRow>,

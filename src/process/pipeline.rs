@@ -144,7 +144,8 @@ fn run_camera_stages<'a>(
     exp: &'a Experiment,
     sources: &[FrameSource; 2],
 ) -> Result<(TrackInputs<'a>, Vec<StageKey>), ProcessError> {
-    let mut keys = Vec::new();
+    // The track's key takes the grids, then the logs, then the syncs.
+    let (mut grid_keys, mut log_keys, mut sync_keys) = (Vec::new(), Vec::new(), Vec::new());
     let mut grid_paths = Vec::new();
     let mut syncs = Vec::new();
     for (i, (cam, source)) in exp.cameras.iter().zip(sources).enumerate() {
@@ -165,7 +166,7 @@ fn run_camera_stages<'a>(
                 grid_paths.push(path.clone());
             }
         }
-        let grid_key = key;
+        grid_keys.push(key);
         let frames_hash = hash_frames(source)?;
         let sync_roi = region_at(&cam.sync_roi)?;
         let object_roi = cam.object_roi.as_ref().map(region_at).transpose()?;
@@ -180,7 +181,7 @@ fn run_camera_stages<'a>(
         })?;
         let sync = sync.ok_or(ProcessError::NoSyncFrame { camera: n })?;
         syncs.push(sync);
-        let sync_key = key;
+        sync_keys.push(key);
         let mut key = StageKey::new(&format!("object{n}"));
         key.text("frames", &frames_hash)
             .text("first_frame", &cam.first_frame.to_string())
@@ -191,7 +192,7 @@ fn run_camera_stages<'a>(
         st.run(&format!("object{n}"), &key, &[&name], |s| {
             run_object(source, sync_roi, object_roi, &s.path(&name))
         })?;
-        keys.push((grid_key, sync_key, key));
+        log_keys.push(key);
     }
     let inputs = TrackInputs {
         rig: &exp.rig,
@@ -201,16 +202,9 @@ fn run_camera_stages<'a>(
         stride: exp.stride,
         sync_mode: exp.sync,
     };
-    // The track's key takes the grids, then the logs, then the syncs.
-    let (mut grids, mut logs, mut sync_keys) = (Vec::new(), Vec::new(), Vec::new());
-    for (g, s, o) in keys {
-        grids.push(g);
-        sync_keys.push(s);
-        logs.push(o);
-    }
-    grids.extend(logs);
-    grids.extend(sync_keys);
-    Ok((inputs, grids))
+    grid_keys.extend(log_keys);
+    grid_keys.extend(sync_keys);
+    Ok((inputs, grid_keys))
 }
 
 /// Every stage of `exp`, run or skipped, into `out`; the warnings for the

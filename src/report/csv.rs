@@ -104,9 +104,14 @@ fn experiment_csv(item: &ReportItem) -> String {
     t
 }
 
+/// The experiment's first time, where its ensemble's clock starts.
+fn band_t0(item: &ReportItem) -> f64 {
+    item.experiment.times_s.first().copied().unwrap_or(0.0)
+}
+
 /// Band times on the experiment's clock (the ensemble runs from zero).
 pub fn band_times(item: &ReportItem) -> Vec<f64> {
-    let t0 = item.experiment.times_s.first().copied().unwrap_or(0.0);
+    let t0 = band_t0(item);
     item.band
         .as_ref()
         .map(|b| b.times.iter().map(|t| t + t0).collect())
@@ -114,10 +119,9 @@ pub fn band_times(item: &ReportItem) -> Vec<f64> {
 }
 
 fn band_csv(item: &ReportItem) -> Option<String> {
-    let t0 = item.experiment.times_s.first().copied().unwrap_or(0.0);
     Some(crate::sim::band_csv::band_csv(
         item.band.as_ref()?,
-        t0,
+        band_t0(item),
         crate::sim::band_csv::BandRows::All,
     ))
 }

@@ -104,7 +104,8 @@ pub fn copy_sample() -> (tempfile::TempDir, PathBuf) {
     (tmp, dir)
 }
 
-fn copy_tree(from: &Path, to: &Path) {
+/// Copy the folder `from` to `to` (files only, no `process-output`).
+pub fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for e in std::fs::read_dir(from).unwrap() {
         let p = e.unwrap().path();
