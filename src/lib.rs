@@ -36,6 +36,7 @@
 //! | file infrastructure: the one CSV reader, bounded reads, outputs that never clobber inputs, built-in files | [`io`] |
 //! | error locations, each error's exit class, cause chains | [`error`] |
 //! | Hermite, bracket and bilinear interpolation | [`interp`] |
+//! | local polynomial fits of a sampled 2D track, and its scatter about them | [`local_fit`] |
 //! | the median | [`stats`] |
 //! | seeded random streams | [`rng`] |
 //! | lengths and masses with unit suffixes | [`units`] |
@@ -93,6 +94,7 @@ pub mod gridmap;
 pub mod interchange;
 pub mod interp;
 pub mod io;
+pub mod local_fit;
 pub mod object;
 pub mod pixel_log;
 pub mod process;
