@@ -137,6 +137,15 @@ pub struct Args {
     /// Output CSV (default: standard output). Never one of the inputs.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
+    /// Refuse (exit 2) when a camera's grid puts the camera elsewhere than
+    /// the rig file does. The check always runs: each camera's centre is
+    /// estimated from its grid dots alone (a free-centre lens fit) and
+    /// compared with the rig file's; more than max(5 sigma, 20 mm) apart is
+    /// a `warning: resection: ...` on stderr (a grid anchored on the wrong
+    /// dot, a wrong grid_distance_m, or a mistyped camera position), which
+    /// this flag makes an error.
+    #[arg(long)]
+    pub strict_rig: bool,
     /// Print no summary on stderr.
     #[arg(short, long)]
     pub quiet: bool,
@@ -165,6 +174,7 @@ impl Args {
             pixel_sigma_px: self.pixel_sigma,
             log_convention: self.pixels.pixel_convention,
             output: self.output.clone(),
+            strict_rig: self.strict_rig,
         }
     }
 }
@@ -204,7 +214,7 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(w) = check.warning() {
         errln!("track: {w}");
     }
-    for w in job.lens_warnings() {
+    for w in job.lens_warnings().into_iter().chain(job.rig_warnings()) {
         errln!("track: warning: {w}");
     }
     Ok(())

@@ -229,6 +229,9 @@ pub struct CalibrationReport {
     pub global_max_mm: f64,
     /// The fitted lens model and its residuals, or why there is none.
     pub lens: Result<LensFit, LensError>,
+    /// Where the grid alone puts the camera (free-centre resection,
+    /// [`lens::resection`]), or why there is no estimate (no lens model).
+    pub resection: Result<lens::Resection, LensError>,
 }
 
 /// A camera's pixel-to-grid map. Immutable after [`GridMapper::build`];
@@ -286,6 +289,10 @@ impl GridMapper {
             Some((c, l)) => lens::fit_lens(dots, &global, c, l),
             None => Err(LensError::NoCentre),
         };
+        let resection = match &lens {
+            Ok(l) => lens::resect_camera(dots, &l.model),
+            Err(e) => Err(e.clone()),
+        };
         let report = CalibrationReport {
             dot_count: dots.len(),
             cell_count: cells.len(),
@@ -297,6 +304,7 @@ impl GridMapper {
             global_rms_mm: global_res.rms_mm,
             global_max_mm: global_res.max_mm,
             lens: lens.clone(),
+            resection,
         };
         Ok(GridMapper {
             global,

@@ -10,6 +10,7 @@
 //! streamed rows means for standard output.
 
 use super::refine_sync::{collect_obs, refine_sync2, RefineSyncError, RefinedSync};
+use super::rig_check::{check_rig, ResectionCheck};
 use super::{
     build_track, check_syncs, show_sync, write_track_header, write_track_row, TrackConfig,
     TrackError, TrackSummary,
@@ -54,6 +55,9 @@ pub struct TrackSettings {
     pub log_convention: Option<PixelConvention>,
     /// Output CSV (None: standard output).
     pub output: Option<PathBuf>,
+    /// Refuse to run when a camera's grid puts it elsewhere than the rig
+    /// file does ([`super::rig_check`]); otherwise that is a warning.
+    pub strict_rig: bool,
 }
 
 impl TrackSettings {
@@ -75,6 +79,7 @@ impl TrackSettings {
             pixel_sigma_px: None,
             log_convention: None,
             output: Some(output.to_path_buf()),
+            strict_rig: false,
         }
     }
 
@@ -130,6 +135,9 @@ pub enum TrackJobError {
     /// The sync refinement.
     #[error(transparent)]
     Refine(Box<RefineSyncError>),
+    /// `--strict-rig`, and a camera's grid disagrees with the rig file.
+    #[error("{} (refused by --strict-rig)", .0.join("; "))]
+    StrictRig(Vec<String>),
 }
 
 impl From<RigFileError> for TrackJobError {
@@ -191,6 +199,8 @@ pub struct TrackJob {
     pub output: Option<PathBuf>,
     /// Refine sync2 from the ray miss before building the track.
     pub refine_sync: bool,
+    /// Each camera's resection against the rig file.
+    pub resections: [ResectionCheck; 2],
 }
 
 /// Load and check a camera's grid file, and fit the lens model of camera
@@ -280,7 +290,13 @@ impl TrackJob {
                 }
             }
         }
+        let resections = check_rig(&rig, [&grids[0], &grids[1]]);
+        let disagree: Vec<String> = resections.iter().filter_map(|c| c.warning()).collect();
+        if s.strict_rig && !disagree.is_empty() {
+            return Err(TrackJobError::StrictRig(disagree));
+        }
         Ok(TrackJob {
+            resections,
             rig,
             grids,
             logs: s.logs.clone(),
@@ -353,6 +369,12 @@ impl TrackJob {
             refined_sync: refined,
             ..summary
         })
+    }
+
+    /// The resection warnings of both cameras (the rig file against the
+    /// grids, [`super::rig_check`]).
+    pub fn rig_warnings(&self) -> Vec<String> {
+        self.resections.iter().filter_map(|c| c.warning()).collect()
     }
 
     /// The lens warnings of both cameras for this run's map.

@@ -23,6 +23,7 @@ pub mod job;
 pub mod miss_check;
 pub mod pairing;
 pub mod refine_sync;
+pub mod rig_check;
 pub mod track_csv;
 pub mod velocity;
 

@@ -25,9 +25,9 @@ use thiserror::Error;
 /// a 4 x 4 patch is the least that shows the distortion's curvature.
 pub const MIN_LENS_DOTS: usize = 16;
 /// Central-difference step of the (unit-scaled) parameters.
-const FD_STEP: f64 = 1e-7;
+pub(super) const FD_STEP: f64 = 1e-7;
 /// Residual, px, given to a dot that the trial model puts behind the camera.
-const BEHIND_RESIDUAL_PX: f64 = 1e6;
+pub(super) const BEHIND_RESIDUAL_PX: f64 = 1e6;
 /// Levenberg-Marquardt evaluations per (parameter + 1).
 const PATIENCE: usize = 200;
 
@@ -103,14 +103,22 @@ pub fn fit_lens(
             0.0,
         ]),
     };
-    let (done, _report) = LevenbergMarquardt::new()
+    let (Lsq(done), _report) = minimize(problem);
+    let model = done.model(&done.p);
+    residuals_of(model, dots, global)
+}
+
+/// Levenberg-Marquardt on `problem` to the tightest tolerances, at most
+/// [`PATIENCE`] evaluations per (parameter + 1).
+pub(super) fn minimize<P: FitProblem>(
+    problem: P,
+) -> (Lsq<P>, levenberg_marquardt::MinimizationReport<f64>) {
+    LevenbergMarquardt::new()
         .with_patience(PATIENCE)
         .with_ftol(1e-15)
         .with_xtol(1e-15)
         .with_gtol(1e-15)
-        .minimize(problem);
-    let model = done.model(&done.p);
-    residuals_of(model, dots, global)
+        .minimize(Lsq(problem))
 }
 
 /// Reprojection and back-mapped residuals of `model` at the dots.
@@ -243,11 +251,44 @@ impl Problem<'_> {
             ..self.base
         }
     }
+}
 
+impl FitProblem for Problem<'_> {
+    fn dots(&self) -> &[GridDot] {
+        self.dots
+    }
+    fn params_ref(&self) -> &DVector<f64> {
+        &self.p
+    }
+    fn params_mut(&mut self) -> &mut DVector<f64> {
+        &mut self.p
+    }
+    fn model_at(&self, p: &DVector<f64>) -> LensModel {
+        self.model(p)
+    }
+}
+
+/// A lens model fitted to grid dots by their pixel residuals: the
+/// parameters, and the model they make. The residuals and their
+/// central-difference Jacobian are the same for every such fit
+/// ([`fit_lens`], and the free-centre [`super::resection`]).
+pub(super) trait FitProblem {
+    /// The dots fitted.
+    fn dots(&self) -> &[GridDot];
+    /// The current parameters.
+    fn params_ref(&self) -> &DVector<f64>;
+    /// The current parameters, to set.
+    fn params_mut(&mut self) -> &mut DVector<f64>;
+    /// The model of parameters `p`.
+    fn model_at(&self, p: &DVector<f64>) -> LensModel;
+
+    /// Pixel residuals `(u, v)` per dot of the model of `p`
+    /// ([`BEHIND_RESIDUAL_PX`] for a dot behind the camera).
     fn residuals_at(&self, p: &DVector<f64>) -> DVector<f64> {
-        let model = self.model(p);
-        let mut r = DVector::zeros(2 * self.dots.len());
-        for (k, g) in self.dots.iter().enumerate() {
+        let model = self.model_at(p);
+        let dots = self.dots();
+        let mut r = DVector::zeros(2 * dots.len());
+        for (k, g) in dots.iter().enumerate() {
             let (e0, e1) = match model.project([g.d_m, g.h_m]) {
                 Some((q, _)) => (q[0] - g.u_px, q[1] - g.v_px),
                 None => (BEHIND_RESIDUAL_PX, BEHIND_RESIDUAL_PX),
@@ -257,35 +298,43 @@ impl Problem<'_> {
         }
         r
     }
+
+    /// Central-difference Jacobian of the residuals at `p`, step `step`.
+    fn jacobian_at(&self, p: &DVector<f64>, step: f64) -> DMatrix<f64> {
+        let n = p.len();
+        let mut j = DMatrix::zeros(2 * self.dots().len(), n);
+        for c in 0..n {
+            let (mut hi, mut lo) = (p.clone(), p.clone());
+            hi[c] += step;
+            lo[c] -= step;
+            let d = (self.residuals_at(&hi) - self.residuals_at(&lo)) / (2.0 * step);
+            j.set_column(c, &d);
+        }
+        j
+    }
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
+/// A [`FitProblem`] as the `levenberg-marquardt` crate's problem.
+pub(super) struct Lsq<P>(pub P);
+
+impl<P: FitProblem> LeastSquaresProblem<f64, Dyn, Dyn> for Lsq<P> {
     type ResidualStorage = Owned<f64, Dyn>;
     type JacobianStorage = Owned<f64, Dyn, Dyn>;
     type ParameterStorage = Owned<f64, Dyn>;
 
     fn set_params(&mut self, p: &DVector<f64>) {
-        self.p.copy_from(p);
+        self.0.params_mut().copy_from(p);
     }
 
     fn params(&self) -> DVector<f64> {
-        self.p.clone()
+        self.0.params_ref().clone()
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        Some(self.residuals_at(&self.p))
+        Some(self.0.residuals_at(self.0.params_ref()))
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let n = self.p.len();
-        let mut j = DMatrix::zeros(2 * self.dots.len(), n);
-        for c in 0..n {
-            let (mut hi, mut lo) = (self.p.clone(), self.p.clone());
-            hi[c] += FD_STEP;
-            lo[c] -= FD_STEP;
-            let d = (self.residuals_at(&hi) - self.residuals_at(&lo)) / (2.0 * FD_STEP);
-            j.set_column(c, &d);
-        }
-        Some(j)
+        Some(self.0.jacobian_at(self.0.params_ref(), FD_STEP))
     }
 }

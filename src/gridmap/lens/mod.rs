@@ -23,10 +23,12 @@
 //! enough to trust.
 
 mod fit;
+pub mod resection;
 #[cfg(test)]
 mod tests;
 
 pub use fit::{fit_lens, LensError, LensFit, MIN_LENS_DOTS};
+pub use resection::{resect_camera, Resection};
 
 use crate::{Mat3, Vec3};
 use nalgebra::Matrix2;
