@@ -1,0 +1,109 @@
+//! The rig file checked against the grids by resection (issue 22): grids
+//! anchored two dots off along the baseline are caught by `track` for both
+//! cameras and refused with `--strict-rig`; the bundled samples' true grids
+//! raise nothing.
+
+mod common;
+
+use common::{assert_refused, root, run_in, text};
+use std::path::Path;
+
+/// Grid spacing of the bundled grids, m.
+const SPACING_M: f64 = 0.127;
+
+/// Write `from`'s grid-dot CSV to `to` with every `d_m` moved by `shift_m`
+/// (the same pixels read as other dots: a grid anchored on the wrong dot).
+fn write_shifted_grid(from: &Path, to: &Path, shift_m: f64) {
+    let body = std::fs::read_to_string(from).unwrap();
+    let mut out = String::new();
+    for (i, line) in body.lines().enumerate() {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        if i > 0 {
+            let d: f64 = cells[0].parse().unwrap();
+            cells[0] = format!("{:.6}", d + shift_m);
+        }
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    std::fs::write(to, out).unwrap();
+}
+
+/// `track` on sample `name` with grids `g1`, `g2` (paths relative to
+/// `dir`), writing `out`; extra flags after.
+fn track(
+    dir: &Path,
+    name: &str,
+    grids: [&str; 2],
+    out: &str,
+    extra: &[&str],
+) -> std::process::Output {
+    let s = root().join("samples").join(name);
+    let p = |f: &str| s.join(f).to_string_lossy().into_owned();
+    let (rig, log1, log2) = (p("rig.toml"), p("log1.csv"), p("log2.csv"));
+    let mut args = vec![
+        "track", "--rig", &rig, "--grid1", grids[0], "--grid2", grids[1], "--log1", &log1,
+        "--log2", &log2, "--sync1", "17", "--sync2", "42", "-o", out,
+    ];
+    args.extend_from_slice(extra);
+    run_in(dir, &args)
+}
+
+#[test]
+fn true_grids_of_every_bundled_sample_raise_no_resection_warning() {
+    for name in ["hanging", "freeflight", "simflight", "rendered"] {
+        let dir = tempfile::tempdir().unwrap();
+        let s = root().join("samples").join(name);
+        let (g1, g2) = (s.join("grid1.csv"), s.join("grid2.csv"));
+        let o = track(
+            dir.path(),
+            name,
+            [&g1.to_string_lossy(), &g2.to_string_lossy()],
+            "t.csv",
+            &["--strict-rig"],
+        );
+        let e = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{name}: {e}");
+        assert!(!e.contains("resection: camera"), "{name}: {e}");
+    }
+}
+
+#[test]
+fn grids_two_dots_off_along_the_baseline_are_caught_for_both_cameras() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = root().join("samples/hanging");
+    for k in 1..=2 {
+        write_shifted_grid(
+            &s.join(format!("grid{k}.csv")),
+            &dir.path().join(format!("grid{k}.csv")),
+            2.0 * SPACING_M,
+        );
+    }
+    let grids = ["grid1.csv", "grid2.csv"];
+    let o = track(dir.path(), "hanging", grids, "t.csv", &[]);
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    for k in 1..=2 {
+        let needle = format!("warning: resection: camera {k} is at (");
+        assert!(e.contains(&needle), "{needle:?} not in: {e}");
+    }
+    assert!(
+        e.contains("254 mm apart; check the anchor dot, grid_distance and camera positions"),
+        "{e}"
+    );
+
+    let o = track(
+        dir.path(),
+        "hanging",
+        grids,
+        "strict.csv",
+        &["--strict-rig"],
+    );
+    assert_refused(
+        &o,
+        &["resection: camera 1", "resection: camera 2", "--strict-rig"],
+    );
+    assert!(
+        !dir.path().join("strict.csv").exists(),
+        "no output on refusal"
+    );
+}
