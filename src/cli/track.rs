@@ -217,5 +217,8 @@ pub fn run(a: Args) -> Result<()> {
     for w in job.lens_warnings().into_iter().chain(job.rig_warnings()) {
         errln!("track: warning: {w}");
     }
+    if !a.quiet {
+        errln!("{}", job.assess_health(&summary)?.describe());
+    }
     Ok(())
 }

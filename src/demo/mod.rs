@@ -219,8 +219,10 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         syncs,
         stride: exp.stride,
         sync_mode: exp.sync,
+        strict_rig: exp.strict_rig,
     };
-    let (_, tracked) = run_track(&inputs, &track_path)?;
+    let health_path = out.join("rendered-rig-health.txt");
+    let (_, tracked) = run_track(&inputs, &track_path, &health_path)?;
     let e = score(
         &read_framed_positions(&track_path)?,
         &read_truth(&dir.join("truth.csv"))?,

@@ -199,6 +199,9 @@ pub struct Experiment {
     pub exposure: f64,
     /// How the track stage takes the syncs.
     pub sync: SyncMode,
+    /// Refuse to track when a camera's grid disagrees with the rig file
+    /// (`[track] strict_rig`, default false: a warning).
+    pub strict_rig: bool,
     /// The two cameras.
     pub cameras: [Camera; 2],
 }
@@ -233,6 +236,7 @@ struct TrackToml {
     stride: Option<Spanned<u32>>,
     exposure: Option<Spanned<f64>>,
     sync: Option<Spanned<String>>,
+    strict_rig: Option<bool>,
 }
 
 impl Camera {
@@ -403,6 +407,7 @@ pub fn parse_experiment(path: &Path, text: &str) -> Result<Experiment, Experimen
         stride,
         exposure,
         sync,
+        strict_rig: t.track.strict_rig.unwrap_or(false),
         cameras: [
             camera("camera1", &t.camera1)?,
             camera("camera2", &t.camera2)?,

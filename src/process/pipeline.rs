@@ -44,6 +44,8 @@ pub fn log_out(cam: usize) -> String {
 const OUT_FOLDERS: [&str; 2] = ["grids", "logs"];
 /// The track in the output folder.
 pub const TRACK_OUT: &str = "track.csv";
+/// The rig's health after the track, in the output folder.
+pub const HEALTH_OUT: &str = "rig-health.txt";
 /// The comparison in the output folder, Markdown.
 pub const COMPARE_MD: &str = "comparison.md";
 /// The comparison in the output folder, CSV.
@@ -69,8 +71,12 @@ pub struct ProcessOutcome {
     pub stage_s: f64,
     /// Time in all, s.
     pub total_s: f64,
-    /// Warnings for the user (an unconverged posterior).
+    /// Warnings for the user (an unconverged posterior; a rig the grids
+    /// disagree with, an untrusted lens model).
     pub warnings: Vec<String>,
+    /// The rig-health block of the track ([`crate::track::health`]), one
+    /// line each.
+    pub health: Vec<String>,
 }
 
 impl ProcessOutcome {
@@ -101,6 +107,7 @@ impl ProcessOutcome {
                 self.ran, self.stage_s, self.total_s
             ));
         }
+        v.extend(self.health.iter().cloned());
         v
     }
 }
@@ -201,6 +208,7 @@ fn run_camera_stages<'a>(
         syncs: [syncs[0], syncs[1]],
         stride: exp.stride,
         sync_mode: exp.sync,
+        strict_rig: exp.strict_rig,
     };
     grid_keys.extend(log_keys);
     grid_keys.extend(sync_keys);
@@ -213,20 +221,22 @@ fn run_stages(
     exp: &Experiment,
     sources: &[FrameSource; 2],
     out: &Path,
-) -> Result<(Stages, Vec<String>), ProcessError> {
+) -> Result<(Stages, Vec<String>, Vec<String>), ProcessError> {
     let mut st = Stages::new(out);
     let (inputs, upstream) = run_camera_stages(&mut st, exp, sources)?;
     let mut track_key = StageKey::new("track");
     track_key
         .text("rig", &hash_source(&exp.rig)?)
         .text("stride", &exp.stride.to_string())
-        .text("sync", exp.sync.name());
+        .text("sync", exp.sync.name())
+        .text("strict_rig", &exp.strict_rig.to_string());
     for k in &upstream {
         track_key.upstream(k);
     }
-    st.run("track", &track_key, &[TRACK_OUT], |s| {
-        run_track(&inputs, &s.path(TRACK_OUT))
+    st.run("track", &track_key, &[TRACK_OUT, HEALTH_OUT], |s| {
+        run_track(&inputs, &s.path(TRACK_OUT), &s.path(HEALTH_OUT))
     })?;
+    let health = std::fs::read_to_string(st.path(HEALTH_OUT))?;
     let mut compare_key = StageKey::new("compare");
     compare_key
         .upstream(&track_key)
@@ -245,7 +255,11 @@ fn run_stages(
     }
     let track = st.path(TRACK_OUT);
     let mut run = None;
-    let mut warnings = Vec::new();
+    let mut warnings: Vec<String> = health
+        .lines()
+        .filter(|l| l.starts_with("warning: "))
+        .map(String::from)
+        .collect();
     let mut flown = |run: crate::compare::CompareRun| {
         warnings.extend(unconverged_warning(&run).map(String::from));
         run
@@ -268,7 +282,12 @@ fn run_stages(
         let files = write_report(&s.path(REPORT_OUT), &title, &[r], true)?;
         Ok::<_, ProcessError>((None, format!("{}", files.index().display())))
     })?;
-    Ok((st, warnings))
+    let block = health
+        .lines()
+        .filter(|l| !l.starts_with("warning: "))
+        .map(String::from)
+        .collect();
+    Ok((st, warnings, block))
 }
 
 /// Run the experiment file `path` into `out` (default: the file's
@@ -287,7 +306,7 @@ pub fn process_experiment(path: &Path, out: Option<&Path>) -> Result<ProcessOutc
     for sub in OUT_FOLDERS {
         create_dirs(&out.join(sub))?;
     }
-    let (st, warnings) = run_stages(&exp, &sources, &out)?;
+    let (st, warnings, health) = run_stages(&exp, &sources, &out)?;
     let mut o = Output::create(Some(&out.join(STAGE_MANIFEST)))?;
     o.writer().write_all(st.new.to_text().as_bytes())?;
     o.finish()?;
@@ -302,5 +321,6 @@ pub fn process_experiment(path: &Path, out: Option<&Path>) -> Result<ProcessOutc
         stage_s,
         total_s,
         warnings,
+        health,
     })
 }

@@ -262,6 +262,8 @@ pub struct TrackInputs<'a> {
     pub stride: u32,
     /// How the syncs are taken.
     pub sync_mode: SyncMode,
+    /// Refuse a rig the grids disagree with.
+    pub strict_rig: bool,
 }
 
 /// The words of the track stage's summary about the syncs.
@@ -302,8 +304,10 @@ fn describe_syncs(
 }
 
 /// The 3D track, written to `out` (midpoint triangulation, hybrid mapping:
-/// the defaults of `track`).
-pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone, ProcessError> {
+/// the defaults of `track`), and the rig's health after it written to
+/// `health` (its warnings first, each on a line of its own starting
+/// `warning: `).
+pub fn run_track(t: &TrackInputs, out: &Path, health: &Path) -> Result<StageDone, ProcessError> {
     let readings = t.syncs.map(|s| s.frame);
     // The two readings' uncertainties combine into the offset's; a
     // refinement replaces it with its own; a genlocked rig has none.
@@ -318,9 +322,24 @@ pub fn run_track(t: &TrackInputs, out: &Path) -> Result<StageDone, ProcessError>
         refine_sync: t.sync_mode == SyncMode::Refine,
         sync_sigma_frames: sync_sigma,
         rig: t.rig.clone(),
+        strict_rig: t.strict_rig,
         ..TrackSettings::new(t.grids.clone(), t.logs.clone(), syncs, out)
     };
-    let s = TrackJob::load(&settings)?.run()?;
+    let mut job = TrackJob::load(&settings)?;
+    let s = job.run()?;
+    let mut text = String::new();
+    for w in job.lens_warnings().into_iter().chain(job.rig_warnings()) {
+        text.push_str(&format!("warning: {w}\n"));
+    }
+    text.push_str(
+        &job.assess_health(&s)
+            .map_err(TrackJobError::from)?
+            .describe(),
+    );
+    text.push('\n');
+    let mut o = Output::create(Some(health))?;
+    o.writer().write_all(text.as_bytes())?;
+    o.finish()?;
     let words = describe_syncs(t, syncs, offset_sigma, s.refined_sync.as_ref());
     Ok((
         None,

@@ -18,6 +18,7 @@
 //! residuals.
 //! Rows go to a caller's sink; writing files is left to callers.
 
+pub mod health;
 pub mod interpolate;
 pub mod job;
 pub mod miss_check;

@@ -121,16 +121,15 @@ impl ResectionCheck {
         ))
     }
 
-    /// One line for a rig-health block: the distance, its limit and ok /
-    /// check (or why the check cannot tell).
+    /// One line for a rig-health block: the distance and its limit (or
+    /// why the check cannot tell).
     pub fn describe(&self) -> String {
         let head = format!("camera {} resection", self.camera);
         match (self.verdict(), self.distance_and_limit_mm()) {
             (Verdict::CannotTell(why), _) => format!("{head}: cannot tell ({why})"),
-            (v, Some((d, limit))) => format!(
-                "{head}: {d:.1} mm from the rig file's centre (limit {limit:.0} mm)  {}",
-                if v == Verdict::Agrees { "ok" } else { "check" }
-            ),
+            (_, Some((d, limit))) => {
+                format!("{head}: {d:.1} mm from the rig file's centre (limit {limit:.0} mm)")
+            }
             (_, None) => format!("{head}: cannot tell"),
         }
     }
@@ -172,7 +171,11 @@ mod tests {
             for c in verdicts(&spec, 0.0) {
                 assert_eq!(c.verdict(), Verdict::Agrees, "{}", c.describe());
                 assert!(c.warning().is_none());
-                assert!(c.describe().ends_with("ok"), "{}", c.describe());
+                assert!(
+                    c.describe().contains("mm from the rig file's centre"),
+                    "{}",
+                    c.describe()
+                );
             }
         }
     }
