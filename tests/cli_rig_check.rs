@@ -107,3 +107,91 @@ fn grids_two_dots_off_along_the_baseline_are_caught_for_both_cameras() {
         "no output on refusal"
     );
 }
+
+#[test]
+fn calibrate_warns_on_shifted_grids_and_strict_rig_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = root().join("samples/hanging");
+    for k in 1..=2 {
+        write_shifted_grid(
+            &s.join(format!("grid{k}.csv")),
+            &dir.path().join(format!("grid{k}.csv")),
+            2.0 * SPACING_M,
+        );
+    }
+    let rig = s.join("rig.toml").to_string_lossy().into_owned();
+    let args = [
+        "calibrate",
+        "--grid",
+        "grid1.csv",
+        "--grid",
+        "grid2.csv",
+        "--rig",
+        &rig,
+    ];
+    let o = run_in(dir.path(), &args);
+    let (out, e) = (text(&o.stdout), text(&o.stderr));
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(e.contains("calibrate: warning: resection: camera 1"), "{e}");
+    assert!(e.contains("calibrate: warning: resection: camera 2"), "{e}");
+    assert!(
+        out.contains("camera 1 resection: 254.0 mm from the rig file's centre"),
+        "{out}"
+    );
+    let mut strict = args.to_vec();
+    strict.push("--strict-rig");
+    assert_refused(
+        &run_in(dir.path(), &strict),
+        &["resection: camera 1", "--strict-rig"],
+    );
+    // The true grids: no warning, and the figure says how close.
+    let g = |k: u8| {
+        s.join(format!("grid{k}.csv"))
+            .to_string_lossy()
+            .into_owned()
+    };
+    let (g1, g2) = (g(1), g(2));
+    let o = run_in(
+        dir.path(),
+        &[
+            "calibrate",
+            "--grid",
+            &g1,
+            "--grid",
+            &g2,
+            "--rig",
+            &rig,
+            "--strict-rig",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(
+        !text(&o.stderr).contains("resection"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn process_with_anchors_two_dots_off_warns_and_strict_rig_refuses() {
+    let (_tmp, dir) = common::copy_sample();
+    let exp = dir.join("experiment.toml");
+    let body = std::fs::read_to_string(&exp)
+        .unwrap()
+        .replace("=1.270,0.508", "=1.524,0.508")
+        .replace("=0.635,0.508", "=0.889,0.508");
+    std::fs::write(&exp, &body).unwrap();
+    let o = run_in(&dir, &["process", "experiment.toml", "--out", "out1"]);
+    let (out, e) = (text(&o.stdout), text(&o.stderr));
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    for k in 1..=2 {
+        let needle = format!("warning: resection: camera {k} is at (");
+        assert!(e.contains(&needle), "{needle:?} not in: {e}");
+    }
+    assert!(out.contains("rig health: "), "{out}");
+    assert!(out.contains("resection: 254"), "{out}");
+    std::fs::write(&exp, format!("{body}\n[track]\nstrict_rig = true\n")).unwrap();
+    let o = run_in(&dir, &["process", "experiment.toml", "--out", "out2"]);
+    assert_refused(&o, &["resection: camera 1", "--strict-rig"]);
+    assert!(!dir.join("out2").exists(), "no output folder on refusal");
+}

@@ -1,6 +1,6 @@
 //! `debristrack calibrate`: the accuracy figures of each camera's grid.
 
-use super::exit::Result;
+use super::exit::{usage, Result};
 use super::format::TableFormat as Format;
 use debristrack::gridmap::read_grid_dots;
 use debristrack::gridmap::report_text::{calibration_csv, calibration_markdown, CameraReport};
@@ -8,6 +8,7 @@ use debristrack::gridmap::GridMapper;
 use debristrack::rig::read_rig_source;
 use debristrack::rig::Rig;
 use debristrack::track::job::load_grid;
+use debristrack::track::rig_check::{check_rig, ResectionCheck};
 use std::path::PathBuf;
 
 /// Report each camera's grid: dots, cells, and the residuals that measure it.
@@ -41,6 +42,14 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Md)]
     pub format: Format,
+    /// Refuse (exit 2) when a camera's grid puts the camera elsewhere than
+    /// the rig file (or, without --rig, the study's rig) does: each of the
+    /// first two grids' camera centres is estimated from its dots alone (a
+    /// free-centre lens fit) and compared with the rig's; more than
+    /// max(5 sigma, 20 mm) apart is a `warning: resection: ...` on stderr,
+    /// which this flag makes an error.
+    #[arg(long)]
+    pub strict_rig: bool,
 }
 
 /// Load a grid; the first two get the lens model of their rig camera.
@@ -56,6 +65,7 @@ pub fn run(a: Args) -> Result<()> {
     let rig = a.rig.as_ref().map(read_rig_source).transpose()?;
     let lens_rig = rig.clone().unwrap_or_else(Rig::thesis);
     let mut rows = Vec::new();
+    let mut grids = Vec::new();
     for (i, path) in a.grid.iter().enumerate() {
         let g = load(path, &lens_rig, i + 1)?;
         rows.push(CameraReport {
@@ -64,11 +74,31 @@ pub fn run(a: Args) -> Result<()> {
             lens_trusted: g.lens_trusted(),
             report: g.report(),
         });
+        grids.push(g);
     }
-    let text = match a.format {
+    let checks = match &grids[..] {
+        [g1, g2, ..] => check_rig(&lens_rig, [g1, g2]).to_vec(),
+        _ => Vec::new(),
+    };
+    let warnings: Vec<String> = checks.iter().filter_map(ResectionCheck::warning).collect();
+    if a.strict_rig && !warnings.is_empty() {
+        return Err(usage(format!(
+            "{} (refused by --strict-rig)",
+            warnings.join("; ")
+        )));
+    }
+    let mut text = match a.format {
         Format::Csv => calibration_csv(&rows),
         Format::Md => calibration_markdown(&rows, rig.as_ref().map(Rig::describe).as_deref()),
     };
+    if a.format == Format::Md {
+        for c in &checks {
+            text.push_str(&format!("{}\n", c.describe()));
+        }
+    }
     out!("{text}")?;
+    for w in warnings {
+        errln!("calibrate: warning: {w}");
+    }
     Ok(())
 }
