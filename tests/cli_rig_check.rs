@@ -195,3 +195,38 @@ fn process_with_anchors_two_dots_off_warns_and_strict_rig_refuses() {
     assert_refused(&o, &["resection: camera 1", "--strict-rig"]);
     assert!(!dir.join("out2").exists(), "no output folder on refusal");
 }
+
+#[test]
+fn detect_grid_warns_when_the_anchor_puts_dots_below_the_floor() {
+    let dir = tempfile::tempdir().unwrap();
+    let img = root().join("samples/rendered/grid1.png");
+    let img = img.to_string_lossy();
+    let detect = |anchor: &str, out: &str| {
+        run_in(
+            dir.path(),
+            &[
+                "detect-grid",
+                "--image",
+                &img,
+                "--anchor",
+                anchor,
+                "-o",
+                out,
+            ],
+        )
+    };
+    // The sample's anchor: the lowest row at h = -0.127 m, above the floor
+    // (h = -0.14 m on the study's rig).
+    let o = detect("484,269=1.270,0.508", "good.csv");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(!text(&o.stderr).contains("warning"), "{}", text(&o.stderr));
+    // Two rows low: the bottom rows fall under the floor.
+    let o = detect("484,269=1.270,0.254", "low.csv");
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(e.contains("detect-grid: warning: "), "{e}");
+    assert!(
+        e.contains("dots lie below the floor (lowest h = -0.381 m; the floor is at h = -0.140 m"),
+        "{e}"
+    );
+}

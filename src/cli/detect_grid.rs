@@ -8,6 +8,7 @@ use debristrack::gridmap::grid_csv::check_grid_dots;
 use debristrack::gridmap::write_grid_dots_in;
 use debristrack::gridmap::GridDot;
 use debristrack::io::{Output, PathPlan};
+use debristrack::track::rig_check::check_grid_placement;
 use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
@@ -48,6 +49,13 @@ pub struct Args {
     /// Also write an overlay PNG with every dot's centre marked.
     #[arg(long, value_name = "OUT.png")]
     pub overlay: Option<PathBuf>,
+    /// The rig the grid belongs to, to check where the anchor puts it: a
+    /// warning names dots below the floor (grid H is the rig frame's z,
+    /// from camera 1's centre, so the floor is at H = -z of
+    /// camera1_in_vortex_m) and dots more than 1.5 grid distances from the
+    /// cameras.
+    #[arg(long, value_name = "R.toml", default_value = debristrack::track::job::DEFAULT_RIG, value_parser = debristrack::io::parse_source)]
+    pub rig: debristrack::io::CalibrationSource,
     /// The convention of the grid file written and of the anchor's U,V.
     #[command(flatten)]
     pub pixels: super::pixel_args::PixelConventionArgs,
@@ -64,6 +72,7 @@ pub fn run(a: Args) -> Result<()> {
         .write(a.output.as_ref())
         .write(a.overlay.as_ref())
         .check()?;
+    let rig = debristrack::rig::read_rig_source(&a.rig)?;
     let img = read_gray(&a.image)?;
     let opts = GridDetectOptions {
         spacing_m: a.spacing,
@@ -128,6 +137,9 @@ pub fn run(a: Args) -> Result<()> {
             r.v_px,
             r.reason
         );
+    }
+    for w in check_grid_placement(&rig, &dots) {
+        errln!("detect-grid: warning: {w} (rig {})", a.rig);
     }
     Ok(())
 }

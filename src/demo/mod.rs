@@ -183,6 +183,8 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
     use crate::process::{read_experiment, GridSource, SyncReading};
     let dir = samples.join("rendered");
     let exp = read_experiment(&dir.join("experiment.toml"))?;
+    let rig = crate::rig::read_rig_source(&exp.rig)
+        .map_err(|e| DemoError::Process(Box::new(e.into())))?;
     let work = out.join("images");
     create_dirs(&work)?;
     let file = |name: &str, n: usize| work.join(format!("{name}{n}.csv"));
@@ -196,7 +198,10 @@ fn track_from_images(samples: &Path, out: &Path) -> Result<String> {
         let n = i + 1;
         match &cam.grid {
             GridSource::Image { path, anchor } => {
-                found.push(format!("grid {}", run_grid(path, anchor, &grids[i])?.1));
+                found.push(format!(
+                    "grid {}",
+                    run_grid(path, anchor, &rig, &grids[i])?.1
+                ));
             }
             GridSource::Csv(path) => grids[i] = path.clone(),
         }

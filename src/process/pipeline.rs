@@ -155,16 +155,19 @@ fn run_camera_stages<'a>(
     let (mut grid_keys, mut log_keys, mut sync_keys) = (Vec::new(), Vec::new(), Vec::new());
     let mut grid_paths = Vec::new();
     let mut syncs = Vec::new();
+    let rig = crate::rig::read_rig_source(&exp.rig)?;
+    let rig_hash = hash_source(&exp.rig)?;
     for (i, (cam, source)) in exp.cameras.iter().zip(sources).enumerate() {
         let n = i + 1;
         let mut key = StageKey::new(&format!("grid{n}"));
         match &cam.grid {
             GridSource::Image { path, anchor } => {
                 key.text("image", &hash_file(path)?)
-                    .text("anchor", &anchor.text);
+                    .text("anchor", &anchor.text)
+                    .text("rig", &rig_hash);
                 let name = grid_out(n);
                 st.run(&format!("grid{n}"), &key, &[&name], |s| {
-                    run_grid(path, anchor, &s.path(&name))
+                    run_grid(path, anchor, &rig, &s.path(&name))
                 })?;
                 grid_paths.push(st.path(&name));
             }

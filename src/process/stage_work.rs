@@ -141,8 +141,15 @@ pub fn region_at(r: &Located) -> Result<Roi, ProcessError> {
     parse_region(&r.text).map_err(|e| ProcessError::Invalid(format!("{}: {e}", r.at)))
 }
 
-/// Grid dots found in `image` from `anchor`, written to `out`.
-pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone, ProcessError> {
+/// Grid dots found in `image` from `anchor`, written to `out`; the
+/// summary carries any warning about where `rig` puts them
+/// ([`crate::track::rig_check::check_grid_placement`]).
+pub fn run_grid(
+    image: &Path,
+    anchor: &Located,
+    rig: &crate::rig::Rig,
+    out: &Path,
+) -> Result<StageDone, ProcessError> {
     let a = parse_anchor(&anchor.text)
         .map_err(|e| ProcessError::Invalid(format!("{}: {e}", anchor.at)))?;
     let img = crate::detect::forms::read_gray(image)?;
@@ -168,14 +175,15 @@ pub fn run_grid(image: &Path, anchor: &Located, out: &Path) -> Result<StageDone,
     let mut o = Output::create(Some(out))?;
     write_grid_dots(&mut o, &dots)?;
     o.finish()?;
-    Ok((
-        None,
-        format!(
-            "{} dots placed, {} not placed",
-            det.dots.len(),
-            det.rejected.len()
-        ),
-    ))
+    let mut line = format!(
+        "{} dots placed, {} not placed",
+        det.dots.len(),
+        det.rejected.len()
+    );
+    for w in crate::track::rig_check::check_grid_placement(rig, &dots) {
+        line.push_str(&format!("; warning: {w}"));
+    }
+    Ok((None, line))
 }
 
 /// The sync light's switch-off, to a fraction of a frame from the partly

@@ -135,6 +135,48 @@ impl ResectionCheck {
     }
 }
 
+/// Tolerance below the floor before a grid dot counts as under it, m (a
+/// tape-measured camera height is good to about this).
+pub const FLOOR_TOLERANCE_M: f64 = 0.005;
+/// Farthest a grid dot may lie from the middle of the cameras, along the
+/// grid or up it, in grid distances `l` (beyond it no lens of the rig
+/// could see it square enough to be a calibration).
+pub const PLAUSIBLE_EXTENT_GRID_DISTANCES: f64 = 1.5;
+
+/// Warnings about where a grid's dots are placed against the rig: dots
+/// below the floor (grid `h` is the rig frame's `z`, whose origin is
+/// camera 1's centre, so the floor is at `h = -z` of camera 1 in the vortex
+/// frame), and dots beyond the rig's plausible extent.
+pub fn check_grid_placement(rig: &Rig, dots: &[crate::gridmap::GridDot]) -> Vec<String> {
+    let mut out = Vec::new();
+    let floor = -rig.camera1_in_vortex_m[2];
+    let below = dots
+        .iter()
+        .filter(|g| g.h_m < floor - FLOOR_TOLERANCE_M)
+        .count();
+    if below > 0 {
+        let lowest = dots.iter().map(|g| g.h_m).fold(f64::INFINITY, f64::min);
+        out.push(format!(
+            "{below} of {} dots lie below the floor (lowest h = {lowest:.3} m; the floor is at h = {floor:.3} m, camera 1 being {:.3} m above it): check the anchor's H",
+            dots.len(),
+            rig.camera1_in_vortex_m[2]
+        ));
+    }
+    let mid = 0.5 * (rig.camera1_rig_m + rig.camera2_rig_m);
+    let reach = PLAUSIBLE_EXTENT_GRID_DISTANCES * rig.grid_distance_m;
+    let far = |g: &&crate::gridmap::GridDot| {
+        (g.d_m - mid[0]).abs() > reach || (g.h_m - mid[2]).abs() > reach
+    };
+    let beyond = dots.iter().filter(far).count();
+    if beyond > 0 {
+        out.push(format!(
+            "{beyond} of {} dots lie more than {reach:.2} m ({PLAUSIBLE_EXTENT_GRID_DISTANCES} grid distances) from the cameras along or up the grid: check the anchor and the spacing",
+            dots.len()
+        ));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -207,5 +249,41 @@ mod tests {
             );
             assert!(c.warning().is_none());
         }
+    }
+}
+
+#[cfg(test)]
+mod placement_tests {
+    use super::*;
+    use crate::gridmap::GridDot;
+
+    fn dots(dh: &[(f64, f64)]) -> Vec<GridDot> {
+        dh.iter()
+            .map(|&(d, h)| GridDot {
+                d_m: d,
+                h_m: h,
+                u_px: 0.0,
+                v_px: 0.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_bundled_grids_lowest_row_is_above_the_floor() {
+        let rig = Rig::thesis();
+        assert!(check_grid_placement(&rig, &dots(&[(0.0, -0.127), (1.0, 0.5)])).is_empty());
+    }
+
+    #[test]
+    fn dots_under_the_floor_or_far_away_are_named() {
+        let rig = Rig::thesis();
+        let w = check_grid_placement(&rig, &dots(&[(0.0, -0.3), (0.0, 0.0), (9.0, 0.0)]));
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[0].starts_with("1 of 3 dots lie below the floor (lowest h = -0.300 m; the floor is at h = -0.140 m"), "{}", w[0]);
+        assert!(
+            w[1].starts_with("1 of 3 dots lie more than 6.30 m"),
+            "{}",
+            w[1]
+        );
     }
 }
