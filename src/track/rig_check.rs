@@ -90,7 +90,7 @@ impl ResectionCheck {
             Ok(r) => r,
             Err(e) => return Verdict::CannotTell(e.to_string()),
         };
-        if !(r.rms_px <= MAX_RESECTION_RMS_PX) {
+        if r.rms_px.is_nan() || r.rms_px > MAX_RESECTION_RMS_PX {
             return Verdict::CannotTell(format!(
                 "the free-centre lens model leaves {:.3} px RMS at the dots (trusted up to {MAX_RESECTION_RMS_PX} px)",
                 r.rms_px
