@@ -102,7 +102,8 @@ fn detect(a: &DetectArgs) -> Result<()> {
         four.hits.len() + four.skipped.len(),
         rss()
     )?;
-    print_sigma_check(&spec, &scene, a.frames.max(2))
+    print_sigma_check(&spec, &scene, a.frames.max(2))?;
+    super::bench_detect::print_centroid_sizes()
 }
 
 /// The stated centroid sigma against the actual error at each of

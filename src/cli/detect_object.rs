@@ -32,12 +32,21 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 /// reason; an unreadable frame is reported and skipped unless --strict.
 /// Keep the sync light out of the search with --exclude (or --roi).
 /// Output: the pixel log frame,u_px,v_px,sigma_px. sigma_px is each
-/// centroid's standard uncertainty per axis from image noise: the noise of
-/// frame - background (1.4826 x its MAD over the search region, at least
-/// 1/sqrt(12) gray level for 8-bit rounding) propagated through the
-/// centroid weights, one value for u and v (sqrt((var_u + var_v)/2)). It
-/// leaves out systematic errors (motion blur, a partly hidden object).
-/// track uses it as the pixel sigma when --pixel-sigma is not given.
+/// centroid's standard uncertainty per axis, in two parts. The noise term:
+/// the noise of frame - background (1.4826 x its MAD over the search
+/// region, at least 1/sqrt(12) gray level for 8-bit rounding) propagated
+/// through the centroid weights, one value for u and v
+/// (sqrt((var_u + var_v)/2)). The track term, estimated from the data as
+/// DLTdv-style tools do: each frame's centroid is predicted from its
+/// neighbours within 2 frames by a local quadratic fitted without it, the
+/// per-axis scatter s of those predictions is taken robustly (median-based),
+/// and excess^2 = max(0, s^2 - mean(noise^2)) is added to every frame's
+/// noise term in quadrature; it covers what a real video adds
+/// (compression, blur, the silhouette's pixel edge). A run of fewer than 5
+/// predictable frames (a single frame has no track) keeps the noise term
+/// alone; a bias constant over the track (a partly hidden object) is not
+/// covered. The summary on stderr gives both parts. track uses sigma_px
+/// as the pixel sigma when --pixel-sigma is not given.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  debristrack detect-object --frames samples/rendered/frames1 -o log1.csv\n  debristrack detect-object --frames camera1.mp4 --first-frame 12 --exclude 0,0,30,30 -o log1.csv"
@@ -224,6 +233,16 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
         run.bad_files.len(),
         background_text
     );
+    match run.track_sigma {
+        Some(t) => errln!(
+            "  sigma_px: image-noise term {:.4} px RMS; track scatter {:.4} px about a local quadratic over {} frames, excess {:.4} px added in quadrature",
+            t.noise_rms_px,
+            t.scatter_px,
+            t.frames,
+            t.excess_px
+        ),
+        None => errln!("  sigma_px: image-noise term alone (too few frames for the track scatter)"),
+    }
     for (frame, why) in &run.skipped {
         errln!("  frame {frame}: {why}");
     }

@@ -7,9 +7,15 @@
 //! per-pixel median of up to [`DEFAULT_BACKGROUND_SAMPLES`] of them,
 //! as `detect-object` makes it. The truth is the silhouette's exact area
 //! centroid (the renderer's). What noise levels to try is the caller's.
+//!
+//! [`check_centroid_on_disks`] does the same on the independent disk
+//! renders of [`super::render::disk`] (supersampled, shaded, gamma, motion
+//! and optical blur; truth the mean disk centre over the exposure), for the
+//! centroid's accuracy at a given object size.
 
 use rayon::prelude::*;
 
+use super::render::disk::DiskSpec;
 use super::render::write::frame_seed;
 use super::render::{FrameRenderer, RenderError, RenderSpec};
 use super::{Scene, SceneSpec};
@@ -118,6 +124,67 @@ pub fn check_centroid_sigma(
     })
 }
 
+/// What [`check_centroid_on_disks`] measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiskCheck {
+    /// Frames rendered.
+    pub frames: usize,
+    /// Frames in which the object was found.
+    pub found: usize,
+    /// RMS centroid error per axis against the truth, px.
+    pub rms_error_px: f64,
+    /// RMS stated image-noise sigma, px.
+    pub rms_sigma_px: f64,
+}
+
+/// Seed stream of the disk frames' noise.
+const DISK_NOISE_STREAM: u64 = 0x5eed_d15c;
+
+/// Renders the `spec.frames` frames of `spec`, makes the median background
+/// of up to [`DEFAULT_BACKGROUND_SAMPLES`] of them, detects the object in
+/// each with `opts` and compares the centroid with the truth.
+///
+/// # Errors
+/// [`SigmaCheckError::Frames`] when no background can be made,
+/// [`SigmaCheckError::NoFrames`] when no frame gave the object.
+pub fn check_centroid_on_disks(
+    spec: &DiskSpec,
+    opts: &ObjectOptions,
+) -> Result<DiskCheck, SigmaCheckError> {
+    let rendered: Vec<_> = (0..spec.frames)
+        .into_par_iter()
+        .map(|f| spec.render_frame(f, spec.seed ^ DISK_NOISE_STREAM ^ (f as u64) << 20))
+        .collect();
+    let picks: Vec<_> = sample_indices(rendered.len(), DEFAULT_BACKGROUND_SAMPLES)
+        .into_iter()
+        .map(|i| rendered[i].clone())
+        .collect();
+    let background = median_of_images(&picks)?;
+    let found: Vec<(f64, f64)> = rendered
+        .par_iter()
+        .enumerate()
+        .filter_map(|(f, img)| {
+            let hit = detect_object(img, &background, opts).ok()?;
+            let t = spec.truth(f);
+            let d = [0, 1].map(|k| hit.centroid[k] + PIXEL_CENTRE_OFFSET - t[k]);
+            Some((
+                0.5 * (d[0] * d[0] + d[1] * d[1]),
+                hit.sigma_px * hit.sigma_px,
+            ))
+        })
+        .collect();
+    if found.is_empty() {
+        return Err(SigmaCheckError::NoFrames);
+    }
+    let n = found.len() as f64;
+    Ok(DiskCheck {
+        frames: spec.frames,
+        found: found.len(),
+        rms_error_px: (found.iter().map(|f| f.0).sum::<f64>() / n).sqrt(),
+        rms_sigma_px: (found.iter().map(|f| f.1).sum::<f64>() / n).sqrt(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,6 +215,21 @@ mod tests {
             assert!((0.5..=2.0).contains(&c.ratio), "noise {noise}: {c:?}");
             assert!(c.mean_sigma_px > last, "noise {noise}: {c:?}");
             last = c.mean_sigma_px;
+        }
+    }
+
+    /// On the independent disk renders (8 and 30 px, blurred, shaded,
+    /// gamma, motion blur, noise 1) the object is found in every frame and
+    /// the centroid is within 0.03 px RMS of the truth; plain difference
+    /// weights are too, which coverage weights must not do worse than.
+    #[test]
+    fn centroid_holds_on_independent_disk_renders() {
+        for d in [8.0, 30.0] {
+            let spec = DiskSpec::typical(d, 1.0, 1.0, 24);
+            let c = check_centroid_on_disks(&spec, &ObjectOptions::default()).unwrap();
+            eprintln!("{d} px: {c:?}");
+            assert_eq!(c.found, c.frames, "{c:?}");
+            assert!(c.rms_error_px < 0.03, "{d} px: {c:?}");
         }
     }
 }

@@ -1,17 +1,28 @@
 //! Sub-pixel weighted centroid of a detected blob: hole fill, the blob's
 //! interior and rim (square erosion / dilation by
-//! [`super::ObjectOptions::dilate`], `imageproc::morphology`), robust
+//! [`super::ObjectOptions::dilate`], `imageproc::morphology`), coverage
 //! weights (see [`super::ObjectOptions::fill_core`]), and the centroid's
 //! sensitivity to pixel noise. No thesis equation: the study read object
 //! positions by hand; the caller picks the blob and supplies the noise.
 //!
+//! The weights are linear in the pixel values (each pixel's coverage
+//! `α = (f − b') / (o − b')` against its own background), so whatever
+//! spreads the object's light without moving its centre (optical blur,
+//! motion blur, a blurred or supersampled anti-aliased edge, gamma on an
+//! edge that is symmetric about the centre) leaves the centroid where the
+//! silhouette's area centroid is. Only pixels whose background is nearly as
+//! dark as the object (a grid dot under it) fall back to the hole-filled
+//! mask. What the weights do not undo: shading of the object's own face
+//! that is not symmetric about its centre pulls the centroid towards the
+//! darker side, as with any intensity weighting.
+//!
 //! Noise model of the sensitivity: for `u = Σ w_i x_i / Σ w_i`, with each
 //! weight responding to its pixel's difference by `g_i = ∂w_i/∂d_i` and
 //! independent pixel noise σ_n, `var(u) = σ_n² Σ g_i² (x_i − u)² / (Σ w)²`
-//! (first order). `g_i` is 1 for plain differences; with robust weights it is
-//! 0 in the interior (median contrast) and `C / (o − b')` on the rim where
-//! the coverage is not clamped. The noise of the medians `C` and `o` (shared
-//! by many pixels) and of the mask's shape is left out.
+//! (first order). `g_i` is 1 for plain differences; with coverage weights
+//! it is `C / (o − b')` where the coverage is not clamped, and 0 for the
+//! mask-weighted pixels. The noise of the medians `C` and `o` (shared by
+//! many pixels) and of the mask's shape is left out.
 
 use super::object::{ObjectOptions, Polarity};
 use super::runs::Run;
@@ -20,6 +31,17 @@ use crate::stats::median;
 use image::{GrayImage, Luma};
 use imageproc::distance_transform::Norm;
 use imageproc::morphology::{dilate, erode};
+
+/// Least coverage a pixel's weight is given (noise may push a pixel's
+/// coverage a little below 0; a deeper value is an outlier).
+const MIN_COVERAGE: f64 = -0.5;
+/// Largest coverage a pixel's weight is given (above 1 by noise, or where
+/// the object is darker than its median level; beyond this, an outlier).
+const MAX_COVERAGE: f64 = 1.5;
+/// A pixel whose background differs from the object's level by less than
+/// this share of the blob's contrast (a grid dot under the object) is
+/// weighted by the hole-filled mask instead of its coverage.
+const MASK_FALLBACK_SHARE: f64 = 0.5;
 
 /// A blob's weighted centroid (see [`centroid`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -164,18 +186,17 @@ pub(super) fn centroid(
             let d = s * diff(gx, gy);
             // (weight, its derivative with respect to the pixel's difference)
             let (wgt, g) = match obj_level {
-                Some(_) if core[i] => (contrast, 0.0),
                 Some(o) => {
                     let b = f64::from(bg[gy * stride + gx]) + m;
                     let full = s * (o - b);
-                    if full > 0.5 * contrast {
+                    if full > MASK_FALLBACK_SHARE * contrast {
                         let alpha = d / full;
-                        let g = if (-0.5..=1.5).contains(&alpha) {
+                        let g = if (MIN_COVERAGE..=MAX_COVERAGE).contains(&alpha) {
                             contrast / full
                         } else {
                             0.0
                         };
-                        (alpha.clamp(-0.5, 1.5) * contrast, g)
+                        (alpha.clamp(MIN_COVERAGE, MAX_COVERAGE) * contrast, g)
                     } else if filled[i] {
                         // Background about as dark/light as the object
                         // (e.g. a grid dot): coverage from the mask.

@@ -94,16 +94,18 @@ pub struct ObjectOptions {
     /// weighted centroid is taken, to include the anti-aliased rim below the
     /// threshold. Default 2.
     pub dilate: u32,
-    /// Robust weights (default `true`): the blob's interior (hole-filled mask
-    /// eroded by `dilate`) gets the blob's median contrast `C` instead of its
-    /// measured difference, and each rim pixel gets `C × α`, with the
-    /// coverage `α = (f − b') / (o − b')` from its own expected background
-    /// `b'` and the object's gray level `o` (median of the frame over the
-    /// interior); where the background is nearly as dark/light as the object
-    /// (`|o − b'| < C/2`, e.g. a grid dot) `α` is 1 inside the hole-filled
-    /// mask and 0 outside. Background features under the object, texture and
-    /// uneven lighting then do not bias the centroid. With `false` the
-    /// weights are the plain differences `±(d − m)` over the dilated mask.
+    /// Coverage weights (default `true`): each pixel of the dilated blob
+    /// weighs `C × α`, `C` the blob's median contrast over its interior (the
+    /// hole-filled mask eroded by `dilate`), with the coverage
+    /// `α = (f − b') / (o − b')` (clamped to `[-0.5, 1.5]`) from the pixel's
+    /// own expected background `b'` and the object's gray level `o` (median
+    /// of the frame over the interior); where the background is nearly as
+    /// dark/light as the object (`|o − b'| < C/2`, e.g. a grid dot) `α` is
+    /// 1 inside the hole-filled mask and 0 outside. Background features
+    /// under the object, texture and uneven lighting then do not bias the
+    /// centroid, and since `α` is linear in the pixel, blur and motion blur
+    /// do not either (see [`super::centroid`]). With `false` the weights
+    /// are the plain differences `±(d − m)` over the dilated mask.
     pub fill_core: bool,
     /// A frame whose mean gray level (inside the ROI) is below this is
     /// reported [`NoObject::TooDark`]. Default 20.

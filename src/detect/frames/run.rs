@@ -1,4 +1,6 @@
-//! Object detection over a whole frame sequence, in parallel.
+//! Object detection over a whole frame sequence, in parallel; the run's
+//! pixel sigmas then get the track's scatter ([`super::track_sigma`]).
+//! No thesis equation.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -8,6 +10,7 @@ use rayon::prelude::*;
 
 use super::listing::decode_frame;
 use super::object::{detect_object, NoObject, ObjectOptions};
+use super::track_sigma::{apply_track_scatter, TrackSigma};
 use super::{FrameFile, FramesError, Roi};
 
 /// Added to [`super::ObjectHit::centroid`] (pixel centres at integers) to
@@ -28,9 +31,12 @@ pub struct ObjectPoint {
     /// Centroid `[u, v]` in the pixel-log convention (pixel centres at
     /// half-integers; see `PIXEL_CENTRE_OFFSET`), px.
     pub uv_px: [f64; 2],
-    /// Standard uncertainty of `u` and of `v` from image noise, px
-    /// ([`super::ObjectHit::sigma_px`]).
+    /// Standard uncertainty of `u` and of `v`, px: the image-noise term
+    /// `noise_sigma_px` and, once the whole run is detected, the track's
+    /// excess scatter in quadrature ([`super::apply_track_scatter`]).
     pub sigma_px: f64,
+    /// The image-noise term alone ([`super::ObjectHit::sigma_px`]), px.
+    pub noise_sigma_px: f64,
 }
 
 /// An object detection (pixel-log convention) as a pixel-log row with its
@@ -55,6 +61,9 @@ pub struct ObjectRun {
     /// `(file, decoder message)` for unreadable / truncated images (only when
     /// not `strict`), in frame order.
     pub bad_files: Vec<(PathBuf, String)>,
+    /// The track scatter added to the hits' `sigma_px`; `None` when the run
+    /// is too short for it (see [`super::apply_track_scatter`]).
+    pub track_sigma: Option<TrackSigma>,
 }
 
 /// What one frame gave.
@@ -94,6 +103,7 @@ pub(crate) fn judge_frame(
             frame,
             uv_px: to_log_convention(hit.centroid),
             sigma_px: hit.sigma_px,
+            noise_sigma_px: hit.sigma_px,
         })),
         Err(NoObject::SizeMismatch { width, height, .. }) => Err(FramesError::SizeMismatch {
             path: path.to_path_buf(),
@@ -138,6 +148,7 @@ pub(crate) fn collect(outcomes: Vec<Outcome>) -> ObjectRun {
     }
     run.hits.sort_by_key(|h| h.frame);
     run.skipped.sort_by_key(|s| s.0);
+    run.track_sigma = apply_track_scatter(&mut run.hits);
     run
 }
 

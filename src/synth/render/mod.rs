@@ -33,7 +33,9 @@
 //! coordinates are `s` times the full-resolution ones.
 //!
 //! Writing a scene's images is [`write::write_rendered`]; pictures of an
-//! explicit list of dots, and composites of two, are [`dots`].
+//! explicit list of dots, and composites of two, are [`dots`]. A second,
+//! independent render path for checking the object centroid (point
+//! supersampling, shading, gamma, motion and optical blur) is [`disk`].
 //!
 //! The parts: [`spec`] (the settings, their defaults and checks, the scaled
 //! camera), [`outline`] (projected outline polygons), `shade` (illumination
@@ -42,6 +44,7 @@
 //! picture); [`raster`] is the pixel-level machinery under them.
 
 use crate::value_text::show_value;
+pub mod disk;
 pub mod dots;
 pub mod frame;
 pub mod grid;
