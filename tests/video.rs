@@ -200,3 +200,64 @@ fn unreadable_video_and_missing_ffmpeg_are_clear() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
 }
+
+/// H.264 at the default quality and lossy MJPEG.
+const LOSSY: [(&str, [&str; 6]); 2] = [
+    (
+        "c.mp4",
+        ["-c:v", "libx264", "-crf", "28", "-pix_fmt", "yuv420p"],
+    ),
+    (
+        "c.avi",
+        ["-c:v", "mjpeg", "-q:v", "10", "-pix_fmt", "yuvj420p"],
+    ),
+];
+
+/// On compressed video of a disk render with known truth, the stated
+/// sigma_px (image noise and the track's scatter) is within a factor of two
+/// of the actual centroid error, where the image-noise term alone is
+/// several times too small.
+#[test]
+fn data_driven_sigma_covers_compression() {
+    use debristrack::detect::frames::{FrameSource, ObjectOptions, DEFAULT_BACKGROUND_SAMPLES};
+    use debristrack::synth::render::disk::DiskSpec;
+    if !have_ffmpeg() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let spec = DiskSpec::typical(12.0, 1.0, 1.0, 120);
+    for f in 0..spec.frames {
+        let path = dir.path().join(format!("f_{f:05}.png"));
+        spec.render_frame(f, 77 + f as u64).save(path).unwrap();
+    }
+    let pattern = dir.path().join("f_%05d.png");
+    for (name, codec) in LOSSY {
+        let video = dir.path().join(name);
+        encode(&pattern, 0, &codec, &video);
+        let source = FrameSource::open(&video, 0).unwrap();
+        let bg = source
+            .median_background(DEFAULT_BACKGROUND_SAMPLES)
+            .unwrap();
+        let run = source
+            .detect_objects(&bg.image, &ObjectOptions::default(), false, &|_| {})
+            .unwrap();
+        assert_eq!(run.hits.len(), spec.frames, "{name}");
+        let n = run.hits.len() as f64;
+        let rms = |f: &dyn Fn(&debristrack::detect::frames::ObjectPoint) -> f64| {
+            (run.hits.iter().map(|h| f(h).powi(2)).sum::<f64>() / n).sqrt()
+        };
+        let err = rms(&|h| {
+            let t = spec.truth(h.frame as usize);
+            ((h.uv_px[0] - t[0]).powi(2) + (h.uv_px[1] - t[1]).powi(2)).sqrt()
+        }) / std::f64::consts::SQRT_2;
+        let sigma = rms(&|h| h.sigma_px);
+        let noise = rms(&|h| h.noise_sigma_px);
+        eprintln!("{name}: error {err:.4} px, sigma {sigma:.4} px, noise term {noise:.4} px");
+        assert!(
+            (0.5..=2.0).contains(&(err / sigma)),
+            "{name}: error {err} px per axis, sigma {sigma} px"
+        );
+        assert!(err / noise > 3.0, "{name}: noise term {noise} px");
+        assert!(run.track_sigma.is_some_and(|t| t.excess_px > 0.0), "{name}");
+    }
+}
