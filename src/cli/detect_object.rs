@@ -27,7 +27,9 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 /// sequence (all of them when there are fewer; the summary on stderr states
 /// the count). The object is
 /// the one blob that differs from the background; its centre is the
-/// intensity-weighted centroid of the difference. Frames with no object or
+/// coverage-weighted centroid: each pixel weighs its coverage
+/// (f - b')/(o - b') against its own background, linear in the pixel, so
+/// blur and motion blur do not move it. Frames with no object or
 /// with two candidates leave no row and are listed on stderr with the
 /// reason; an unreadable frame is reported and skipped unless --strict.
 /// Keep the sync light out of the search with --exclude (or --roi).

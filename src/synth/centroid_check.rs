@@ -219,17 +219,31 @@ mod tests {
     }
 
     /// On the independent disk renders (8 and 30 px, blurred, shaded,
-    /// gamma, motion blur, noise 1) the object is found in every frame and
-    /// the centroid is within 0.03 px RMS of the truth; plain difference
-    /// weights are too, which coverage weights must not do worse than.
+    /// gamma, motion blur, noise 1; the bundled kind blurred and smeared
+    /// over a whole frame) the object is found in every frame and the
+    /// centroid is within its bound of the truth. A constant weight over the
+    /// blob's interior (the old weighting) gave 0.016 px at 30 px and
+    /// 0.031 px on the smeared bundled kind.
     #[test]
     fn centroid_holds_on_independent_disk_renders() {
-        for d in [8.0, 30.0] {
-            let spec = DiskSpec::typical(d, 1.0, 1.0, 24);
+        let bundled = DiskSpec {
+            background: 215.0,
+            object_level: 20.0,
+            shading_gray: 0.0,
+            gamma: 1.0,
+            exposure: 1.0,
+            ..DiskSpec::typical(7.2, 0.8, 0.0, 40)
+        };
+        let cases = [
+            (DiskSpec::typical(8.0, 1.0, 1.0, 24), 0.03),
+            (DiskSpec::typical(30.0, 1.0, 1.0, 24), 0.01),
+            (bundled, 0.015),
+        ];
+        for (spec, bound) in cases {
             let c = check_centroid_on_disks(&spec, &ObjectOptions::default()).unwrap();
-            eprintln!("{d} px: {c:?}");
+            eprintln!("{} px: {c:?}", spec.diameter_px);
             assert_eq!(c.found, c.frames, "{c:?}");
-            assert!(c.rms_error_px < 0.03, "{d} px: {c:?}");
+            assert!(c.rms_error_px < bound, "{} px: {c:?}", spec.diameter_px);
         }
     }
 }

@@ -9,7 +9,9 @@
 //! σ_n of `frame − background` is 1.4826 × the MAD the robust threshold
 //! reads from its difference histogram, interpolated within the bin (not
 //! below [`QUANTISATION_SIGMA_GRAY`]). It covers pixel noise only, not the
-//! weighting's own bias, motion blur or a partly hidden object.
+//! weighting's own bias, compression, motion blur or a partly hidden
+//! object; a run of frames adds what its track's scatter shows beyond it
+//! ([`super::apply_track_scatter`]), a single frame cannot.
 
 use image::GrayImage;
 
