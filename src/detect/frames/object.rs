@@ -106,8 +106,8 @@ pub struct ObjectOptions {
     /// 1 inside the hole-filled mask and 0 outside. Background features
     /// under the object, texture and uneven lighting then do not bias the
     /// centroid, and since `α` is linear in the pixel, blur and motion blur
-    /// do not either (see [`super::centroid`]). With `false` the weights
-    /// are the plain differences `±(d − m)` over the dilated mask.
+    /// do not either. With `false` the weights are the plain differences
+    /// `±(d − m)` over the dilated mask.
     pub fill_core: bool,
     /// A frame whose mean gray level (inside the ROI) is below this is
     /// reported [`NoObject::TooDark`]. Default 20.
