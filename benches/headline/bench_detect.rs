@@ -94,7 +94,7 @@ fn print_disk_line(name: &str, spec: &DiskSpec) -> super::exit::Result<()> {
     };
     let p = check_centroid_on_disks(spec, &plain)?;
     outln!(
-        "    {name:<28} {:>3}/{:<3} {:>12.4} {:>14.4} {:>13.4}  {}",
+        "    {name:<31} {:>3}/{:<3} {:>12.4} {:>14.4} {:>13.4}  {}",
         got.found,
         got.frames,
         got.rms_error_px,
@@ -117,7 +117,7 @@ pub fn print_centroid_sizes() -> super::exit::Result<()> {
     outln!(
         "  centroid against independent disk renders ({CENTROID_FRAMES} frames each; goal <= {CENTROID_GOAL_PX} px RMS per axis):"
     )?;
-    outln!("    render                       found   rms_err_px  plain_err_px  rms_sigma_px")?;
+    outln!("    render                          found   rms_err_px  plain_err_px  rms_sigma_px")?;
     for d in CENTROID_SIZES_PX {
         let spec = DiskSpec::typical(d, CENTROID_BLUR_PX, CENTROID_NOISE_GRAY, CENTROID_FRAMES);
         print_disk_line(
@@ -125,6 +125,12 @@ pub fn print_centroid_sizes() -> super::exit::Result<()> {
             &spec,
         )?;
     }
+    // Harder: more blur, a whole-frame smear, more noise.
+    let hard = DiskSpec {
+        exposure: 1.0,
+        ..DiskSpec::typical(20.0, 1.5, 2.0, CENTROID_FRAMES)
+    };
+    print_disk_line("20 px, blur 1.5, smear, noise 2", &hard)?;
     // The bundled kind (samples/rendered/render.toml): sharp, flat, linear,
     // noise-free, texture 3, the object 20 on 215.
     let bundled = DiskSpec {
