@@ -25,6 +25,18 @@ use nalgebra::{DMatrix, DVector};
 /// of squared standard normals, divided by this, estimates their variance.
 pub const CHI2_1_MEDIAN: f64 = 0.454_936_423_119_572_7;
 
+/// Half-width, frames, of the local fit a camera's 2D track is observed
+/// about, for its scatter: each pixel is predicted from the two frames
+/// either side, the shortest window that fits a quadratic with a spare
+/// frame, so a fast, curving flight at a low frame rate adds little of its
+/// own curvature (on the bundled rendered spiral at 30 Hz the true
+/// centroids scatter 0.04 px about it, 0.32 px about a fit of 3 frames
+/// either side). Used by `detect-object`'s sigma_px and the rig-health
+/// check, so the two observe the same scatter.
+pub const TRACK_SCATTER_HALF_WIDTH_FRAMES: f64 = 2.0;
+/// Degree of that fit.
+pub const TRACK_SCATTER_DEGREE: usize = 2;
+
 /// Relative singular-value cut-off below which a window's design matrix
 /// is taken as singular (samples too few or too bunched for the degree).
 const RANK_TOLERANCE: f64 = 1e-10;

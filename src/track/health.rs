@@ -39,14 +39,10 @@ pub const SYNC_SIGMA_CHECK_FRAMES: f64 = 0.05;
 /// mostly on the lens model.
 pub const OUTSIDE_SHARE_CHECK: f64 = 0.25;
 /// Half-width of the local fit the pixel scatter is observed about,
-/// frames: each pixel is predicted from the two frames either side, so a
-/// fast, curving flight at a low frame rate adds little of its own
-/// curvature (on the bundled rendered spiral at 30 Hz, the true centroids
-/// scatter 0.04 px about this fit, 0.32 px about one of 3 frames either
-/// side).
-pub const SCATTER_HALF_WIDTH_FRAMES: f64 = 2.0;
+/// frames (the same as `detect-object`'s sigma_px).
+pub const SCATTER_HALF_WIDTH_FRAMES: f64 = crate::local_fit::TRACK_SCATTER_HALF_WIDTH_FRAMES;
 /// Degree of that fit.
-pub const SCATTER_DEGREE: usize = 2;
+pub const SCATTER_DEGREE: usize = crate::local_fit::TRACK_SCATTER_DEGREE;
 /// Observed / stated pixel scatter accepted as agreeing.
 pub const SCATTER_RATIO_OK: std::ops::RangeInclusive<f64> = 0.5..=2.0;
 

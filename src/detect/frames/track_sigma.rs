@@ -30,9 +30,9 @@ use crate::local_fit::{estimate_scatter, Sample};
 
 /// Half width of the local fit's window, frames (the fit uses the frames
 /// within this many of the predicted one, itself left out).
-pub const SCATTER_HALF_WIDTH_FRAMES: f64 = 2.0;
+pub const SCATTER_HALF_WIDTH_FRAMES: f64 = crate::local_fit::TRACK_SCATTER_HALF_WIDTH_FRAMES;
 /// Degree of the local polynomial.
-pub const SCATTER_DEGREE: usize = 2;
+pub const SCATTER_DEGREE: usize = crate::local_fit::TRACK_SCATTER_DEGREE;
 /// Fewest frames of a run whose scatter is used.
 pub const MIN_SCATTER_FRAMES: usize = 5;
 
