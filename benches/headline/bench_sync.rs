@@ -77,6 +77,11 @@ pub struct SyncFigures {
     pub refine_errors: Vec<f64>,
     /// Uncertainty the refinement stated per scene, frames.
     pub refine_sigmas: Vec<f64>,
+    /// The information bound of its rows per scene, frames.
+    pub refine_bounds: Vec<f64>,
+    /// The uncertainty it states with the pixel noise estimated from the
+    /// logs' scatter (no `--pixel-sigma`), per scene, frames.
+    pub refine_sigmas_estimated: Vec<f64>,
     /// `detect-sync` minus the true switch-off, per scene and camera with a
     /// partly lit frame, frames.
     pub detect_errors: Vec<f64>,
@@ -93,8 +98,9 @@ pub struct SyncFigures {
 struct Tracked {
     rms_mm: f64,
     rows: usize,
-    /// Refined sync2 and its sigma, frames.
-    refined: Option<[f64; 2]>,
+    /// Refined sync2, its sigma, the information bound and the sigma
+    /// with the pixel noise estimated, frames.
+    refined: Option<[f64; 4]>,
     /// Stated sigmas against truth, with and without the sync term
     /// (refined tracks with a pixel sigma only).
     sigmas: Option<[SigmaSums; 2]>,
@@ -120,8 +126,11 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Re
         sigmas: None,
     };
     if refine {
+        let given = run.config.pixel_sigma_px.take();
+        let estimated = run.refine()?.sigma_frames;
+        run.config.pixel_sigma_px = given;
         let r = run.apply_refined_sync()?;
-        tracked.refined = Some([r.sync2, r.sigma_frames]);
+        tracked.refined = Some([r.sync2, r.sigma_frames, r.bound_frames, estimated]);
         let mut sums = [SigmaSums::default(); 2];
         for (k, sync_sigma) in [0.0, r.sigma_frames].into_iter().enumerate() {
             run.config.sync_sigma_frames = Some(sync_sigma);
@@ -184,9 +193,11 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
             pooled[2].add(t.rms_mm, t.rows);
             let t = track_error(&dir, whole, true, noise)?;
             pooled[3].add(t.rms_mm, t.rows);
-            if let Some([s2, sigma]) = t.refined {
+            if let Some([s2, sigma, bound, estimated]) = t.refined {
+                fig.refine_sigmas_estimated.push(estimated);
                 fig.refine_errors.push(s2 - true_sync2(s));
                 fig.refine_sigmas.push(sigma);
+                fig.refine_bounds.push(bound);
             }
             if let Some(sums) = t.sigmas {
                 fig.sigma_sums[0].add(&sums[0]);
@@ -257,11 +268,13 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         fractional / genlocked
     )?;
     outln!(
-        "  --refine-sync from the whole-frame syncs: {refined:.2} mm = {:.2}x genlocked (acceptance <= 2x); refined sync2 error RMS {:.4} frame, max {:.4}; stated sigma RMS {:.4} frame",
+        "  --refine-sync from the whole-frame syncs: {refined:.2} mm = {:.2}x genlocked (acceptance <= 1.2x); refined sync2 error RMS {:.4} frame, max {:.4}; stated sigma RMS {:.4} frame ({:.4} with the pixel noise estimated from the logs); information bound of its rows RMS {:.4} frame",
         refined / genlocked,
         rms(&f.refine_errors),
         max_abs(&f.refine_errors),
-        rms(&f.refine_sigmas)
+        rms(&f.refine_sigmas),
+        rms(&f.refine_sigmas_estimated),
+        rms(&f.refine_bounds)
     )?;
     let [without, with] = f.sigma_sums.map(|s| s.scatter_over_sigma());
     outln!(

@@ -11,7 +11,8 @@
 //!
 //! With a fractional sync (not genlocked cameras, §13) camera 2's pixel is
 //! interpolated at camera 1's instants ([`interpolate`]); [`refine_sync`]
-//! estimates camera 2's fractional sync from the ray miss.
+//! estimates camera 2's fractional sync from the ray miss of both logs
+//! smoothed ([`smooth_track`]).
 //!
 //! Both logs are streamed: memory does not grow with the number of frames.
 //! [`miss_check`] sets a finished track's ray miss against its grids'
@@ -23,6 +24,8 @@ pub mod job;
 pub mod miss_check;
 pub mod pairing;
 pub mod refine_sync;
+pub mod smooth_track;
+mod sync_miss;
 pub mod track_csv;
 pub mod velocity;
 

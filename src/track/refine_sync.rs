@@ -3,33 +3,39 @@
 //!
 //! When camera 2's pixel is taken at the wrong instant, its ray misses camera
 //! 1's by the object's motion across the epipolar plane. The refined sync is
-//! the `sync2` that minimises `f(s) = mean_i miss_i(s)^2` over the track
-//! (camera 2 interpolated at camera 1's instants, [`super::interpolate`]):
+//! the `sync2` that minimises `f(s) = mean_i miss_i(s)^2` over the track,
+//! both cameras' logs smoothed by local fits ([`super::smooth_track`]) and
+//! camera 2's interpolated at camera 1's instants ([`super::sync_miss`]):
 //!
-//! 1. the rows are the camera-1 frames that can be paired at every `s` in
-//!    `sync2 ± SEARCH_HALF_WIDTH_FRAMES` (so `f` is continuous in `s`);
-//! 2. `f` on a grid of [`COARSE_STEP_FRAMES`], then a golden-section search
-//!    around the best grid point down to [`REFINE_TOLERANCE_FRAMES`];
-//! 3. the uncertainty from the curvature at the minimum `s*`. Near it
-//!    `miss_i = a_i (s - s_true) + n_i`, so `f'' = 2 mean a_i^2` and
-//!    `var(s*) = sigma_n^2 / sum a_i^2`, with `sigma_n^2 = N f(s*) / (N - 1)`:
-//!
-//!    `sigma_s = sqrt(2 f(s*) / ((N - 1) f''(s*)))`,
-//!
-//!    `f''` by a central difference of step [`CURVATURE_STEP_FRAMES`].
+//! 1. the rows of the search are the camera-1 frames that can be paired at
+//!    every `s` in `sync2 ± SEARCH_HALF_WIDTH_FRAMES` (so `f` is continuous
+//!    in `s`); `f` on a grid of [`COARSE_STEP_FRAMES`];
+//! 2. the rows of the estimate are those that pair over
+//!    [`FINE_HALF_WIDTH_FRAMES`] around the best grid point (near the ends
+//!    of the logs more rows than the whole search keeps), and a
+//!    golden-section search around it down to [`REFINE_TOLERANCE_FRAMES`]
+//!    gives `s*`;
+//! 3. its uncertainty is the pixel noise propagated linearly through the
+//!    smoothing and the minimum ([`super::sync_miss`]), with `f''(s*)` by a
+//!    central difference of step [`CURVATURE_STEP_FRAMES`]. The noise per
+//!    axis is `--pixel-sigma` when given, else each camera's scatter about
+//!    its smoothed log ([`super::smooth_track::estimate_log_noise`]).
+//!    Raw rows would give `sigma_n / sqrt(sum a_i^2)` from the curvature
+//!    (`miss_i = a_i (s - s_true) + n_i`), but smoothing shrinks the
+//!    residuals and correlates them, so that formula would understate it.
 //!
 //! It refuses a track with fewer than [`MIN_REFINE_ROWS`] rows, one whose
 //! camera-2 pixel moves less than [`MIN_IMAGE_SPEED_PX_PER_FRAME`] (median),
-//! one whose minimum sits at the edge of the search, and one whose `sigma_s`
-//! exceeds [`MAX_SYNC_SIGMA_FRAMES`] (motion along the epipolar lines leaves
-//! the miss blind to the offset). No thesis equation: the study's cameras
-//! were paired by whole frames. The logs are held in memory (bounded by the
-//! reader's input bounds); building the track with the result is the
-//! caller's.
+//! one whose minimum sits at the edge of the search, and one whose
+//! uncertainty exceeds [`MAX_SYNC_SIGMA_FRAMES`] (motion along the epipolar
+//! lines leaves the miss blind to the offset; also when no pixel noise can
+//! be estimated). No thesis equation: the study's cameras were paired by
+//! whole frames. The logs are held in memory (bounded by the reader's input
+//! bounds); building the track with the result is the caller's.
 
-use super::interpolate::interpolate_obs;
-use super::pairing::Pair;
-use super::{check_syncs, reconstruct, TrackConfig, TrackError, TrackSummary};
+use super::smooth_track::estimate_log_noise;
+use super::sync_miss::Miss;
+use super::{check_syncs, TrackConfig, TrackError, TrackSummary};
 use crate::gridmap::GridMapper;
 use crate::io::CsvError;
 use crate::pixel_log::{PixelLogReader, PixelObs};
@@ -44,6 +50,12 @@ use thiserror::Error;
 pub const SEARCH_HALF_WIDTH_FRAMES: f64 = 1.0;
 /// Step of the coarse grid of the search, frames.
 pub const COARSE_STEP_FRAMES: f64 = 0.05;
+/// Half-width of the syncs over which the rows of the estimate must pair,
+/// around the best grid point, frames (the golden-section bracket and the
+/// curvature's steps stay inside it).
+pub const FINE_HALF_WIDTH_FRAMES: f64 = 2.0 * COARSE_STEP_FRAMES;
+/// Steps over which those rows are checked, per half-width.
+const FINE_CHECK_STEPS: usize = 10;
 /// Width of the final golden-section bracket, frames.
 pub const REFINE_TOLERANCE_FRAMES: f64 = 0.001;
 /// Step of the central difference for the curvature, frames.
@@ -64,14 +76,26 @@ pub struct RefinedSync {
     pub start_sync2: f64,
     /// The refined `sync2`, frames.
     pub sync2: f64,
-    /// Its standard uncertainty, frames (curvature formula of the module).
+    /// Its standard uncertainty, frames (propagated pixel noise, see the
+    /// module).
     pub sigma_frames: f64,
-    /// RMS ray miss at the start, mm.
+    /// The per-axis pixel noise of each camera propagated, px.
+    pub pixel_sigma_px: [f64; 2],
+    /// Whether that noise was given (`--pixel-sigma`), not estimated from
+    /// the scatter about the smoothed logs.
+    pub pixel_sigma_given: bool,
+    /// RMS ray miss of the smoothed logs at the start, mm, over the rows
+    /// of the search.
     pub miss_before_mm: f64,
-    /// RMS ray miss at the refined sync, mm.
+    /// The same at the refined sync, mm.
     pub miss_after_mm: f64,
-    /// Rows the miss was taken over.
+    /// Rows of the search.
+    pub search_rows: usize,
+    /// Rows of the estimate.
     pub rows: usize,
+    /// The information bound on the sync from those rows and that pixel
+    /// noise, frames (no unbiased estimator from them does better).
+    pub bound_frames: f64,
 }
 
 /// Why the sync could not be refined.
@@ -145,44 +169,6 @@ fn median_image_speed(obs: &[PixelObs]) -> Option<f64> {
     median(&mut steps)
 }
 
-/// The miss function of the module over fixed rows.
-struct Miss<'a> {
-    rig: &'a Rig,
-    grids: [&'a GridMapper; 2],
-    cfg: &'a TrackConfig,
-    rows: Vec<PixelObs>,
-    log2: &'a [PixelObs],
-    paths: [&'a PathBuf; 2],
-}
-
-impl Miss<'_> {
-    /// Mean squared miss, mm^2, at `sync2`; `None` when a row cannot be
-    /// paired there (not for the rows chosen, inside the search).
-    fn mean_square(&self, sync2: f64) -> Result<Option<f64>, TrackError> {
-        let mut sum = 0.0;
-        for o in &self.rows {
-            let g = o.frame as f64 - self.cfg.sync1 + sync2;
-            let Some(found) = interpolate_obs(self.log2, g) else {
-                return Ok(None);
-            };
-            let pair = Pair {
-                key: o.frame,
-                obs1: *o,
-                obs2: found.obs,
-                kind: found.kind,
-                velocity2_px_per_frame: found.velocity_px_per_frame,
-            };
-            let (_, st) = reconstruct(self.rig, self.grids, self.cfg, &pair, false, self.paths)?;
-            sum += st.miss_mm * st.miss_mm;
-        }
-        Ok(Some(sum / self.rows.len() as f64))
-    }
-
-    fn at(&self, sync2: f64) -> Result<f64, TrackError> {
-        Ok(self.mean_square(sync2)?.unwrap_or(f64::INFINITY))
-    }
-}
-
 /// Refine camera 2's sync of `cfg` from in-memory logs (see the module).
 pub fn refine_sync2(
     rig: &Rig,
@@ -197,17 +183,11 @@ pub fn refine_sync2(
     let grid: Vec<f64> = (0..=steps)
         .map(|j| start - SEARCH_HALF_WIDTH_FRAMES + j as f64 * COARSE_STEP_FRAMES)
         .collect();
-    let rows: Vec<PixelObs> = logs[0]
-        .iter()
-        .filter(|o| {
-            grid.iter()
-                .all(|s| interpolate_obs(logs[1], o.frame as f64 - cfg.sync1 + s).is_some())
-        })
-        .copied()
-        .collect();
-    if rows.len() < MIN_REFINE_ROWS {
+    let mut miss = Miss::new(rig, grids, paths, cfg, logs);
+    let search_rows = miss.select_rows(&grid);
+    if search_rows < MIN_REFINE_ROWS {
         return Err(RefineSyncError::TooShort {
-            rows: rows.len(),
+            rows: search_rows,
             start,
         });
     }
@@ -215,18 +195,11 @@ pub fn refine_sync2(
     if speed < MIN_IMAGE_SPEED_PX_PER_FRAME {
         return Err(RefineSyncError::TooSlow { speed });
     }
-    let n = rows.len();
-    let miss = Miss {
-        rig,
-        grids,
-        cfg,
-        rows,
-        log2: logs[1],
-        paths,
-    };
     let mut best = (0usize, f64::INFINITY);
+    let mut values = Vec::with_capacity(grid.len());
     for (j, s) in grid.iter().enumerate() {
         let f = miss.at(*s)?;
+        values.push(f);
         if f < best.1 {
             best = (j, f);
         }
@@ -238,16 +211,31 @@ pub fn refine_sync2(
             miss_mm: best.1.sqrt(),
         });
     }
-    let s_best = golden_section(&miss, grid[best.0 - 1], grid[best.0 + 1])?;
+    let miss_before = values[grid.len() / 2];
+    let (lo, hi) = (grid[best.0 - 1], grid[best.0 + 1]);
+    let fine: Vec<f64> = (0..=2 * FINE_CHECK_STEPS)
+        .map(|j| {
+            grid[best.0] - FINE_HALF_WIDTH_FRAMES
+                + j as f64 * FINE_HALF_WIDTH_FRAMES / FINE_CHECK_STEPS as f64
+        })
+        .collect();
+    let search = miss.rows_snapshot();
+    let n = miss.select_rows(&fine);
+    let s_best = golden_section(&miss, lo, hi)?;
     let f_best = miss.at(s_best)?;
     let h = CURVATURE_STEP_FRAMES;
     let curvature = (miss.at(s_best + h)? - 2.0 * f_best + miss.at(s_best - h)?) / (h * h);
+    let pixel_sigma = [0, 1].map(|c| {
+        cfg.pixel_sigma_px
+            .or_else(|| estimate_log_noise(logs[c]))
+            .unwrap_or(f64::NAN)
+    });
     let sigma = if curvature > 0.0 {
-        (2.0 * f_best / ((n - 1) as f64 * curvature)).sqrt()
+        miss.propagate_sigma(s_best, curvature, pixel_sigma)?
     } else {
         f64::INFINITY
     };
-    // NaN (a flat curve with no miss) is refused as well.
+    // NaN (a flat curve with no miss, no noise estimate) is refused as well.
     if sigma.is_nan() || sigma > MAX_SYNC_SIGMA_FRAMES {
         return Err(RefineSyncError::Flat {
             at: s_best,
@@ -255,13 +243,19 @@ pub fn refine_sync2(
             rows: n,
         });
     }
+    let bound_frames = miss.information_bound(s_best, pixel_sigma)?;
+    miss.restore_rows(search);
     Ok(RefinedSync {
         start_sync2: start,
         sync2: s_best,
         sigma_frames: sigma,
-        miss_before_mm: miss.at(start)?.sqrt(),
-        miss_after_mm: f_best.sqrt(),
+        pixel_sigma_px: pixel_sigma,
+        pixel_sigma_given: cfg.pixel_sigma_px.is_some(),
+        miss_before_mm: miss_before.sqrt(),
+        miss_after_mm: miss.at(s_best)?.sqrt(),
+        search_rows,
         rows: n,
+        bound_frames,
     })
 }
 
@@ -291,15 +285,23 @@ impl RefinedSync {
     /// The line `track --refine-sync` prints, then the miss before and after.
     pub fn describe(&self) -> String {
         format!(
-            "refined sync2 {:.3} ± {:.3}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} ({} rows, search ± {} frame)",
+            "refined sync2 {:.3} ± {:.4}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} (smoothed logs, {} rows, search ± {} frame); estimate over {} rows, sigma from pixel noise {:.3}, {:.3} px ({})",
             self.sync2,
             self.sigma_frames,
             self.miss_before_mm,
             super::show_sync(self.start_sync2),
             self.miss_after_mm,
             self.sync2,
+            self.search_rows,
+            SEARCH_HALF_WIDTH_FRAMES,
             self.rows,
-            SEARCH_HALF_WIDTH_FRAMES
+            self.pixel_sigma_px[0],
+            self.pixel_sigma_px[1],
+            if self.pixel_sigma_given {
+                "--pixel-sigma"
+            } else {
+                "scatter about the smoothed logs"
+            }
         )
     }
 }

@@ -197,3 +197,48 @@ fn a_sync_sigma_with_whole_syncs_still_pairs_exactly_and_widens_the_sigmas() {
     }
     assert!(grew > plain.len() / 2, "{grew} of {}", plain.len());
 }
+
+#[test]
+fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
+    // Seeds and settings apart from `bench sync`'s: 0.3 px noise, camera 2
+    // half a frame early, the pixel noise estimated from the logs.
+    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
+    let (mut err2, mut sigma2, mut bound2, mut noise2) = (0.0, 0.0, 0.0, 0.0);
+    let seeds = 101..=116;
+    for seed in seeds.clone() {
+        let spec = SceneSpec {
+            path: PathSpec::spiral_default(),
+            camera2_offset_frames: 0.5,
+            noise_px: 0.3,
+            seed,
+            ..SceneSpec::default()
+        };
+        let scene = generate_scene(&spec).unwrap();
+        let grids = [
+            GridMapper::build(&scene.grids[0]).unwrap(),
+            GridMapper::build(&scene.grids[1]).unwrap(),
+        ];
+        let r = refine_sync2(
+            &spec.rig,
+            [&grids[0], &grids[1]],
+            [&scene.logs[0], &scene.logs[1]],
+            [&paths[0], &paths[1]],
+            &cfg(17.0, 42.0),
+        )
+        .unwrap();
+        assert!(!r.pixel_sigma_given);
+        noise2 += r.pixel_sigma_px.iter().map(|s| s * s).sum::<f64>() / 2.0;
+        err2 += (r.sync2 - true_sync2(&spec)).powi(2);
+        sigma2 += r.sigma_frames.powi(2);
+        bound2 += r.bound_frames.powi(2);
+    }
+    let n = seeds.count() as f64;
+    let [err, sigma, bound, noise] = [err2, sigma2, bound2, noise2].map(|v| (v / n).sqrt());
+    eprintln!("refined sync2 over {n} scenes: error RMS {err:.4} frame, stated sigma RMS {sigma:.4}, information bound RMS {bound:.4}; pixel noise estimated RMS {noise:.3} px");
+    // The logs' scatter reads the 0.3 px noise.
+    assert!((0.26..=0.34).contains(&noise), "{noise}");
+    // 16 scenes: the RMS error is within about 20% of its expectation.
+    assert!((0.65..=1.5).contains(&(err / sigma)), "{err} {sigma}");
+    // The smoothed estimate is as good as its rows allow.
+    assert!((0.85..=1.15).contains(&(sigma / bound)), "{sigma} {bound}");
+}

@@ -1,0 +1,194 @@
+//! A camera's pixel log smoothed by local polynomial fits
+//! ([`crate::local_fit`]), and its pixel noise estimated from the scatter
+//! about them, for the sync refinement ([`super::refine_sync`],
+//! docs/design.md §13).
+//!
+//! Each logged pixel is replaced by the value at its frame of the local fit
+//! of degree [`SMOOTH_DEGREE`] through the samples within
+//! [`SMOOTH_HALF_WIDTH_FRAMES`] of it; pixels whose window cannot fix the
+//! polynomial are dropped. The refinement then interpolates the smoothed
+//! camera-2 log at camera-1 instants as the raw one ([`super::interpolate`]):
+//! the interpolant through fixed smoothed values is continuous in the
+//! instant, where a local fit evaluated at a moving instant would jump as
+//! samples enter and leave its window.
+//!
+//! Why these constants:
+//!
+//! * **Degree 2, half-width 3 frames** (a 7-point Savitzky-Golay fit
+//!   inside the log, one-sided with 4 to 6 points at its ends). Centred,
+//!   the fitted pixel's variance is `1/3` of a raw pixel's (a cubic has
+//!   the same centre weights and is worse at the ends). The fit's bias
+//!   follows the image curvature over the window (about 0.7 px on the
+//!   spiral's 180 px swings at 20 frames a turn in u), but the same filter
+//!   on both cameras amounts to smoothing the 3D path, so the two smoothed
+//!   rays still meet and the bias mostly leaves the miss; what is left shows
+//!   in `bench sync --noise-px 0`. A 5-point fit (variance `0.49`) gives
+//!   away most of the gain; a wider one no longer fits a 12-frame flight
+//!   with a few points to spare at each end.
+//!
+//! The noise estimate is [`crate::local_fit::estimate_scatter`], the RMS
+//! leave-one-out scatter per axis, with its own window: **degree 4,
+//! half-width 4 frames** ([`NOISE_DEGREE`], [`NOISE_HALF_WIDTH_FRAMES`]).
+//! The smoothing's quadratic predicts a left-out pixel of the spiral about
+//! 1 px off from the curvature alone, so its scatter would read 0.3 px of
+//! noise as 0.7 px (the sync's sigma three times too wide); a quartic over
+//! 8 neighbours leaves a few hundredths of a pixel (0.30 px read as 0.29,
+//! 0.05 px as 0.054, on 20 to 30 spiral scenes of other seeds than `bench
+//! sync`'s), at about 25% scatter per camera on a 12-frame flight. No
+//! thesis equation. Which noise to use, and the refinement itself, are the
+//! caller's.
+
+use crate::local_fit::{estimate_scatter, fit_at, Sample};
+use crate::pixel_log::PixelObs;
+
+/// Degree of the local fits.
+pub const SMOOTH_DEGREE: usize = 2;
+/// Half-width of their window, frames.
+pub const SMOOTH_HALF_WIDTH_FRAMES: f64 = 3.0;
+/// Degree of the leave-one-out fits of the noise estimate.
+pub const NOISE_DEGREE: usize = 4;
+/// Half-width of their window, frames.
+pub const NOISE_HALF_WIDTH_FRAMES: f64 = 4.0;
+
+/// The samples of a log, time in frames.
+fn samples_of(obs: &[PixelObs]) -> Vec<Sample> {
+    obs.iter()
+        .map(|o| Sample {
+            t: o.frame as f64,
+            y: [o.u_px, o.v_px],
+        })
+        .collect()
+}
+
+/// `obs` (sorted by frame) with each pixel replaced by its local fit (see
+/// the module); the pixel sigma is cleared, frame and line kept.
+pub fn smooth_log(obs: &[PixelObs]) -> Vec<PixelObs> {
+    let samples = samples_of(obs);
+    obs.iter()
+        .zip(&samples)
+        .filter_map(|(o, s)| {
+            let f = fit_at(&samples, s.t, SMOOTH_HALF_WIDTH_FRAMES, SMOOTH_DEGREE)?;
+            Some(PixelObs {
+                u_px: f.value[0],
+                v_px: f.value[1],
+                sigma_px: None,
+                ..*o
+            })
+        })
+        .collect()
+}
+
+/// The weights of raw pixel `index` of `obs` (sorted by frame) in the
+/// smoothed pixels of [`smooth_log`]: `(frame, w)` for each smoothed pixel
+/// it enters, so nudging that pixel by `e` moves them by `w e` (the fits
+/// are linear in the pixels, the same for both axes).
+pub fn smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)> {
+    let Some(centre) = obs.get(index) else {
+        return Vec::new();
+    };
+    let t = centre.frame as f64;
+    // Only samples within two half-widths enter the fits that see it.
+    let reach = 2.0 * SMOOTH_HALF_WIDTH_FRAMES;
+    let lo = obs.partition_point(|o| (o.frame as f64) < t - reach);
+    let hi = obs.partition_point(|o| (o.frame as f64) <= t + reach);
+    let unit: Vec<Sample> = (lo..hi)
+        .map(|i| Sample {
+            t: obs[i].frame as f64,
+            y: [f64::from(u8::from(i == index)), 0.0],
+        })
+        .collect();
+    unit.iter()
+        .filter(|s| (s.t - t).abs() <= SMOOTH_HALF_WIDTH_FRAMES)
+        .filter_map(|s| {
+            let f = fit_at(&unit, s.t, SMOOTH_HALF_WIDTH_FRAMES, SMOOTH_DEGREE)?;
+            // Frames are whole numbers held exactly in f64.
+            Some((s.t as i64, f.value[0]))
+        })
+        .collect()
+}
+
+/// The per-axis pixel noise of `obs` (sorted by frame), px, from the
+/// leave-one-out scatter about local quartics (module docs); `None` when
+/// no pixel can be predicted from its neighbours.
+pub fn estimate_log_noise(obs: &[PixelObs]) -> Option<f64> {
+    estimate_scatter(&samples_of(obs), NOISE_HALF_WIDTH_FRAMES, NOISE_DEGREE).map(|s| s.rms_sigma)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+    use approx::assert_relative_eq;
+
+    fn log(frames: impl Iterator<Item = i64>, f: impl Fn(f64) -> [f64; 2]) -> Vec<PixelObs> {
+        frames
+            .map(|k| {
+                let [u, v] = f(k as f64);
+                PixelObs {
+                    frame: k,
+                    u_px: u,
+                    v_px: v,
+                    line: k as usize + 2,
+                    sigma_px: Some(0.2),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_quadratic_track_is_kept_and_a_lone_pixel_dropped() {
+        let quad = |x: f64| [5.0 + 3.0 * x - 0.2 * x * x, 1.0 + 0.1 * x * x];
+        let mut obs = log((0..20).chain([40]), quad);
+        let smooth = smooth_log(&obs);
+        assert_eq!(smooth.len(), 20);
+        for (s, o) in smooth.iter().zip(&obs) {
+            assert_relative_eq!(s.u_px, o.u_px, epsilon = 1e-9);
+            assert_relative_eq!(s.v_px, o.v_px, epsilon = 1e-9);
+            assert_eq!((s.frame, s.line, s.sigma_px), (o.frame, o.line, None));
+        }
+        // The weights of a pixel: the centre weight of the 7-point
+        // quadratic is 7/21, the one 3 frames away -2/21; a nudge moves the
+        // smoothed pixels by them.
+        let w = smoothing_weights(&obs, 10);
+        assert_eq!(w.len(), 7);
+        assert_eq!(w[3].0, 10);
+        assert_relative_eq!(w[3].1, 1.0 / 3.0, epsilon = 1e-9);
+        assert_relative_eq!(w[0].1, -2.0 / 21.0, epsilon = 1e-9);
+        obs[10].v_px += 1.0;
+        let moved = smooth_log(&obs);
+        for (frame, wk) in w {
+            let k = frame as usize;
+            assert_relative_eq!(moved[k].v_px - smooth[k].v_px, wk, epsilon = 1e-9);
+            assert_relative_eq!(moved[k].u_px, smooth[k].u_px, epsilon = 1e-9);
+        }
+        assert!(smoothing_weights(&obs, 99).is_empty());
+    }
+
+    #[test]
+    fn smoothing_cuts_the_noise_and_the_scatter_estimates_it() {
+        let mut rng = Rng::seed_from(11);
+        let truth = |x: f64| [300.0 + 40.0 * (0.2 * x).sin(), 200.0 + 0.5 * x * x];
+        let obs: Vec<PixelObs> = log(0..300, truth)
+            .into_iter()
+            .map(|o| PixelObs {
+                u_px: o.u_px + 0.3 * rng.normal(),
+                v_px: o.v_px + 0.3 * rng.normal(),
+                ..o
+            })
+            .collect();
+        let smooth = smooth_log(&obs);
+        let err2: f64 = smooth[3..297]
+            .iter()
+            .map(|o| {
+                let t = truth(o.frame as f64);
+                (o.u_px - t[0]).powi(2) + (o.v_px - t[1]).powi(2)
+            })
+            .sum::<f64>()
+            / (2.0 * 294.0);
+        // Variance 1/3 of the raw 0.09 px^2, give or take the sampling.
+        assert!((err2 / 0.09 - 1.0 / 3.0).abs() < 0.07, "{err2}");
+        let noise = estimate_log_noise(&obs).unwrap();
+        assert!((noise - 0.3).abs() < 0.03, "{noise}");
+        assert!(estimate_log_noise(&obs[..5]).is_none());
+    }
+}
