@@ -17,7 +17,7 @@ fn figure(out: &str, label: &str) -> f64 {
         + label.len();
     out[at..]
         .trim_start()
-        .split(|c: char| c.is_whitespace() || c == 'x' || c == ',')
+        .split(|c: char| c.is_whitespace() || "x,;)".contains(c))
         .next()
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no number after {label:?} in {out}"))
@@ -35,8 +35,18 @@ fn bench_sync_meets_the_acceptance_ratios() {
     let detect = figure(&out, "error max");
     assert!(whole > 10.0 * genlocked, "{out}");
     assert!(fractional <= 1.2 * genlocked, "{out}");
+    // The spiral's 12 frames do not hold the information for 1.2x (the
+    // refined error is at the bound; docs/design.md §13): 2x here, 1.2x on
+    // the long hanging flight below.
     assert!(refined <= 2.0 * genlocked, "{out}");
     assert!(detect <= 0.05, "{out}");
+    // The stated sigma neither understates the bound of its rows nor
+    // leaves information unused.
+    let sigma = figure(&out, "stated sigma RMS");
+    let estimated = figure(&out, "estimated from the logs:");
+    let bound = figure(&out, "information bound of its rows RMS");
+    assert!((0.9 * bound..=1.1 * bound).contains(&sigma), "{out}");
+    assert!((0.7 * bound..=1.4 * bound).contains(&estimated), "{out}");
     // The refined sync's uncertainty brings the stated sigmas to the
     // scatter in x (the axis the sync error moves most); without it they
     // understate it.
@@ -44,6 +54,16 @@ fn bench_sync_meets_the_acceptance_ratios() {
     let with = figure(&out, "with the refined sync's uncertainty");
     assert!(without > 1.3, "{out}");
     assert!((0.8..=1.25).contains(&with), "{out}");
+}
+
+#[test]
+fn bench_sync_refines_to_the_genlocked_floor_on_a_long_flight() {
+    let o = run(&["bench", "sync", "--path", "hanging", "--seeds", "4"]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let genlocked = figure(&out, "genlocked (no offset):");
+    let refined = figure(&out, "from the whole-frame syncs:");
+    assert!(refined <= 1.2 * genlocked, "{out}");
 }
 
 /// Synthesise a spiral scene with camera 2 `offset` frames early.

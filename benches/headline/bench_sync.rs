@@ -20,9 +20,21 @@ use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
 use debristrack::track::job::{TrackJob, TrackSettings};
 use std::path::Path;
 
+/// The flight of `bench sync`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SyncPath {
+    /// The spiral fall (12 frames in view).
+    Spiral,
+    /// The hung object's circles (3 revolutions, 108 frames).
+    Hanging,
+}
+
 /// Options of `bench sync`.
 #[derive(Debug, clap::Args)]
 pub struct SyncBenchArgs {
+    /// The flight.
+    #[arg(long, value_enum, default_value_t = SyncPath::Spiral)]
+    pub path: SyncPath,
     /// Seeded scenes to pool the errors over (seeds 1..=N).
     #[arg(long, default_value_t = 20)]
     pub seeds: u64,
@@ -160,14 +172,17 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<Fractional
     Ok(fractional_switch_off(&trace, &sync, exposure, roi.area())?)
 }
 
-/// Measure the figures of the module on `a.seeds` spiral flights.
+/// Measure the figures of the module on `a.seeds` flights.
 pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
     let mut pooled = [Pooled::default(); 4];
     let mut fig = SyncFigures::default();
     let root = tempfile::tempdir()?;
     for seed in 1..=a.seeds.max(1) {
         let spec = SceneSpec {
-            path: PathSpec::spiral_default(),
+            path: match a.path {
+                SyncPath::Spiral => PathSpec::spiral_default(),
+                SyncPath::Hanging => PathSpec::hanging_default(),
+            },
             noise_px: a.noise_px,
             seed,
             camera2_offset_frames: a.offset_frames,
@@ -258,8 +273,14 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
     let f = measure_sync(a)?;
     let [whole, genlocked, fractional, refined] = f.rms_mm;
     outln!(
-        "sync: spiral flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
-        a.noise_px, a.offset_frames, f.scenes
+        "sync: {} flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
+        match a.path {
+            SyncPath::Spiral => "spiral",
+            SyncPath::Hanging => "hanging",
+        },
+        a.noise_px,
+        a.offset_frames,
+        f.scenes
     )?;
     outln!("  whole-frame syncs (17, 42): {whole:.2} mm")?;
     outln!("  same scenes genlocked (no offset): {genlocked:.2} mm")?;
@@ -268,7 +289,7 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         fractional / genlocked
     )?;
     outln!(
-        "  --refine-sync from the whole-frame syncs: {refined:.2} mm = {:.2}x genlocked (acceptance <= 1.2x); refined sync2 error RMS {:.4} frame, max {:.4}; stated sigma RMS {:.4} frame ({:.4} with the pixel noise estimated from the logs); information bound of its rows RMS {:.4} frame",
+        "  --refine-sync from the whole-frame syncs: {refined:.2} mm = {:.2}x genlocked (acceptance <= 1.2x); refined sync2 error RMS {:.4} frame, max {:.4}; stated sigma RMS {:.4} frame (with the pixel noise estimated from the logs: {:.4}); information bound of its rows RMS {:.4} frame",
         refined / genlocked,
         rms(&f.refine_errors),
         max_abs(&f.refine_errors),

@@ -14,29 +14,29 @@
 //!
 //! Why these constants:
 //!
-//! * **Degree 2, half-width 3 frames** (a 7-point Savitzky-Golay fit
-//!   inside the log, one-sided with 4 to 6 points at its ends). Centred,
-//!   the fitted pixel's variance is `1/3` of a raw pixel's (a cubic has
-//!   the same centre weights and is worse at the ends). The fit's bias
-//!   follows the image curvature over the window (about 0.7 px on the
-//!   spiral's 180 px swings at 20 frames a turn in u), but the same filter
-//!   on both cameras amounts to smoothing the 3D path, so the two smoothed
-//!   rays still meet and the bias mostly leaves the miss; what is left shows
-//!   in `bench sync --noise-px 0`. A 5-point fit (variance `0.49`) gives
-//!   away most of the gain; a wider one no longer fits a 12-frame flight
-//!   with a few points to spare at each end.
+//! * **Smoothing: degree 2, half-width 3 frames** ([`SMOOTH_DEGREE`],
+//!   [`SMOOTH_HALF_WIDTH_FRAMES`]): a 7-point Savitzky-Golay fit inside the
+//!   log, one-sided with 4 to 6 points at its ends. Centred, the fitted
+//!   pixel's variance is `1/3` of a raw one's (a cubic has the same centre
+//!   weights and is noisier at the ends). The fit misses some of the image
+//!   curvature, but the same filter on both cameras amounts to smoothing
+//!   the 3D path, so the smoothed rays still meet and the bias mostly
+//!   leaves the miss: `bench sync --noise-px 0.001 --seeds 5` shows 0.0012
+//!   frame of sync error left. Chosen on `bench sync --offset-frames 0.6
+//!   --noise-px 0.5 --seeds 40` (not the default scenes), refined sync2
+//!   error RMS: 0.0159 frame here; a line over ±2 frames 0.0308 (biased);
+//!   a quadratic over ±4 0.0160; cubics over ±4 and ±5 0.0186 and 0.0185.
+//! * **Noise: degree 4, half-width 4 frames** ([`NOISE_DEGREE`],
+//!   [`NOISE_HALF_WIDTH_FRAMES`]) for [`crate::local_fit::estimate_scatter`]
+//!   (RMS leave-one-out scatter per axis). The smoothing's quadratic,
+//!   predicting a left-out pixel from its neighbours, would count the
+//!   spiral's curvature as noise (more than doubling it, and the sync's
+//!   sigma with it); a quartic over 8 neighbours reads it within a few
+//!   percent (`cargo test --lib track::tests_sync` prints both), at
+//!   about 25% scatter per camera on a 12-frame flight.
 //!
-//! The noise estimate is [`crate::local_fit::estimate_scatter`], the RMS
-//! leave-one-out scatter per axis, with its own window: **degree 4,
-//! half-width 4 frames** ([`NOISE_DEGREE`], [`NOISE_HALF_WIDTH_FRAMES`]).
-//! The smoothing's quadratic predicts a left-out pixel of the spiral about
-//! 1 px off from the curvature alone, so its scatter would read 0.3 px of
-//! noise as 0.7 px (the sync's sigma three times too wide); a quartic over
-//! 8 neighbours leaves a few hundredths of a pixel (0.30 px read as 0.29,
-//! 0.05 px as 0.054, on 20 to 30 spiral scenes of other seeds than `bench
-//! sync`'s), at about 25% scatter per camera on a 12-frame flight. No
-//! thesis equation. Which noise to use, and the refinement itself, are the
-//! caller's.
+//! No thesis equation. Which noise to use, and the refinement itself, are
+//! the caller's.
 
 use crate::local_fit::{estimate_scatter, fit_at, Sample};
 use crate::pixel_log::PixelObs;

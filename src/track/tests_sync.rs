@@ -3,7 +3,9 @@
 //! refined from the ray miss.
 
 use super::refine_sync::{refine_sync2, RefineSyncError};
+use super::smooth_track::{SMOOTH_DEGREE, SMOOTH_HALF_WIDTH_FRAMES};
 use super::*;
+use crate::local_fit::{estimate_scatter, Sample};
 use crate::pixel_log::PixelObs;
 use crate::synth::path::PathSpec;
 use crate::synth::score::score;
@@ -204,6 +206,7 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
     // half a frame early, the pixel noise estimated from the logs.
     let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
     let (mut err2, mut sigma2, mut bound2, mut noise2) = (0.0, 0.0, 0.0, 0.0);
+    let mut quadratic2 = 0.0;
     let seeds = 101..=116;
     for seed in seeds.clone() {
         let spec = SceneSpec {
@@ -228,15 +231,29 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
         .unwrap();
         assert!(!r.pixel_sigma_given);
         noise2 += r.pixel_sigma_px.iter().map(|s| s * s).sum::<f64>() / 2.0;
+        for log in &scene.logs {
+            let samples: Vec<Sample> = log
+                .iter()
+                .map(|o| Sample {
+                    t: o.frame as f64,
+                    y: [o.u_px, o.v_px],
+                })
+                .collect();
+            let s = estimate_scatter(&samples, SMOOTH_HALF_WIDTH_FRAMES, SMOOTH_DEGREE).unwrap();
+            quadratic2 += s.rms_sigma.powi(2) / 2.0;
+        }
         err2 += (r.sync2 - true_sync2(&spec)).powi(2);
         sigma2 += r.sigma_frames.powi(2);
         bound2 += r.bound_frames.powi(2);
     }
     let n = seeds.count() as f64;
-    let [err, sigma, bound, noise] = [err2, sigma2, bound2, noise2].map(|v| (v / n).sqrt());
-    eprintln!("refined sync2 over {n} scenes: error RMS {err:.4} frame, stated sigma RMS {sigma:.4}, information bound RMS {bound:.4}; pixel noise estimated RMS {noise:.3} px");
-    // The logs' scatter reads the 0.3 px noise.
+    let [err, sigma, bound, noise, quadratic] =
+        [err2, sigma2, bound2, noise2, quadratic2].map(|v| (v / n).sqrt());
+    eprintln!("refined sync2 over {n} scenes: error RMS {err:.4} frame, stated sigma RMS {sigma:.4}, information bound RMS {bound:.4}; pixel noise estimated RMS {noise:.3} px (the smoothing's quadratic would read {quadratic:.3})");
+    // The logs' quartic scatter reads the 0.3 px noise; the smoothing's
+    // quadratic would count the curvature as noise.
     assert!((0.26..=0.34).contains(&noise), "{noise}");
+    assert!(quadratic > 0.5, "{quadratic}");
     // 16 scenes: the RMS error is within about 20% of its expectation.
     assert!((0.65..=1.5).contains(&(err / sigma)), "{err} {sigma}");
     // The smoothed estimate is as good as its rows allow.
