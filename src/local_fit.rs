@@ -79,7 +79,7 @@ pub fn fit_at_skipping(
     });
     let svd = x.clone().svd(true, true);
     let top = svd.singular_values.max();
-    if !(top > 0.0) || svd.singular_values.min() <= RANK_TOLERANCE * top {
+    if top.is_nan() || top <= 0.0 || svd.singular_values.min() <= RANK_TOLERANCE * top {
         return None;
     }
     let mut value = [0.0; 2];

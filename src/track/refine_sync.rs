@@ -5,7 +5,7 @@
 //! 1's by the object's motion across the epipolar plane. The refined sync is
 //! the `sync2` that minimises `f(s) = mean_i miss_i(s)^2` over the track,
 //! both cameras' logs smoothed by local fits ([`super::smooth_track`]) and
-//! camera 2's interpolated at camera 1's instants ([`super::sync_miss`]):
+//! camera 2's interpolated at camera 1's instants (`track::sync_miss`):
 //!
 //! 1. the rows of the search are the camera-1 frames that can be paired at
 //!    every `s` in `sync2 ± SEARCH_HALF_WIDTH_FRAMES` (so `f` is continuous
@@ -16,10 +16,11 @@
 //!    golden-section search around it down to [`REFINE_TOLERANCE_FRAMES`]
 //!    gives `s*`;
 //! 3. its uncertainty is the pixel noise propagated linearly through the
-//!    smoothing and the minimum ([`super::sync_miss`]), with `f''(s*)` by a
+//!    smoothing and the minimum (`track::sync_miss`), with `f''(s*)` by a
 //!    central difference of step [`CURVATURE_STEP_FRAMES`]. The noise per
-//!    axis is `--pixel-sigma` when given, else each camera's scatter about
-//!    its smoothed log ([`super::smooth_track::estimate_log_noise`]).
+//!    axis is `--pixel-sigma` when given, else each camera's leave-one-out
+//!    scatter about local quartics
+//!    ([`super::smooth_track::estimate_log_noise`]).
 //!    Raw rows would give `sigma_n / sqrt(sum a_i^2)` from the curvature
 //!    (`miss_i = a_i (s - s_true) + n_i`), but smoothing shrinks the
 //!    residuals and correlates them, so that formula would understate it.
@@ -82,7 +83,7 @@ pub struct RefinedSync {
     /// The per-axis pixel noise of each camera propagated, px.
     pub pixel_sigma_px: [f64; 2],
     /// Whether that noise was given (`--pixel-sigma`), not estimated from
-    /// the scatter about the smoothed logs.
+    /// the logs' leave-one-out scatter about local quartics.
     pub pixel_sigma_given: bool,
     /// RMS ray miss of the smoothed logs at the start, mm, over the rows
     /// of the search.
@@ -219,7 +220,7 @@ pub fn refine_sync2(
                 + j as f64 * FINE_HALF_WIDTH_FRAMES / FINE_CHECK_STEPS as f64
         })
         .collect();
-    let search = miss.rows_snapshot();
+    let search = miss.snapshot_rows();
     let n = miss.select_rows(&fine);
     let s_best = golden_section(&miss, lo, hi)?;
     let f_best = miss.at(s_best)?;
@@ -243,7 +244,7 @@ pub fn refine_sync2(
             rows: n,
         });
     }
-    let bound_frames = miss.information_bound(s_best, pixel_sigma)?;
+    let bound_frames = miss.compute_information_bound(s_best, pixel_sigma)?;
     miss.restore_rows(search);
     Ok(RefinedSync {
         start_sync2: start,
@@ -300,7 +301,7 @@ impl RefinedSync {
             if self.pixel_sigma_given {
                 "--pixel-sigma"
             } else {
-                "scatter about the smoothed logs"
+                "the logs' scatter about local quartics"
             }
         )
     }

@@ -82,7 +82,7 @@ pub fn smooth_log(obs: &[PixelObs]) -> Vec<PixelObs> {
 /// smoothed pixels of [`smooth_log`]: `(frame, w)` for each smoothed pixel
 /// it enters, so nudging that pixel by `e` moves them by `w e` (the fits
 /// are linear in the pixels, the same for both axes).
-pub fn smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)> {
+pub fn find_smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)> {
     let Some(centre) = obs.get(index) else {
         return Vec::new();
     };
@@ -149,7 +149,7 @@ mod tests {
         // The weights of a pixel: the centre weight of the 7-point
         // quadratic is 7/21, the one 3 frames away -2/21; a nudge moves the
         // smoothed pixels by them.
-        let w = smoothing_weights(&obs, 10);
+        let w = find_smoothing_weights(&obs, 10);
         assert_eq!(w.len(), 7);
         assert_eq!(w[3].0, 10);
         assert_relative_eq!(w[3].1, 1.0 / 3.0, epsilon = 1e-9);
@@ -161,7 +161,7 @@ mod tests {
             assert_relative_eq!(moved[k].v_px - smooth[k].v_px, wk, epsilon = 1e-9);
             assert_relative_eq!(moved[k].u_px, smooth[k].u_px, epsilon = 1e-9);
         }
-        assert!(smoothing_weights(&obs, 99).is_empty());
+        assert!(find_smoothing_weights(&obs, 99).is_empty());
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! moves it by `ds*/dp_j = -(d f'/d p_j) / f''(s*)` (implicit function).
 //! `f'` is a central difference of step [`SLOPE_STEP_FRAMES`] and its
 //! change with `p_j` a central difference of [`NUDGE_PX`] through the
-//! smoothing weights ([`super::smooth_track::smoothing_weights`]), over the
+//! smoothing weights ([`super::smooth_track::find_smoothing_weights`]), over the
 //! rows the pixel reaches. With independent noise `sigma_c` per axis on
 //! camera `c`'s pixels, `var(s*) = sum_j sigma_c(j)^2 (ds*/dp_j)^2`: the
 //! correlation the smoothing puts between rows is in it, which the
@@ -24,7 +24,7 @@
 
 use super::interpolate::interpolate_obs;
 use super::pairing::Pair;
-use super::smooth_track::{smooth_log, smoothing_weights};
+use super::smooth_track::{find_smoothing_weights, smooth_log};
 use super::{reconstruct, TrackConfig, TrackError};
 use crate::gridmap::GridMapper;
 use crate::pixel_log::PixelObs;
@@ -37,7 +37,7 @@ pub const SLOPE_STEP_FRAMES: f64 = 0.02;
 /// Nudge of a raw pixel for the propagation, px (the miss is smooth in
 /// the pixels: any small step gives the same slope).
 pub const NUDGE_PX: f64 = 0.01;
-/// Pixel step of the second differences of [`Miss::information_bound`],
+/// Pixel step of the second differences of [`Miss::compute_information_bound`],
 /// px.
 pub const BOUND_STEP_PX: f64 = 0.1;
 /// Frames around an interpolated instant whose pixels the interpolant
@@ -104,28 +104,28 @@ impl<'a> Miss<'a> {
 
     /// The rows' camera-1 frames, to put back with
     /// [`Miss::restore_rows`].
-    pub(super) fn rows_snapshot(&self) -> Vec<i64> {
+    pub(super) fn snapshot_rows(&self) -> Vec<i64> {
         self.rows.clone()
     }
 
-    /// Put back rows taken by [`Miss::rows_snapshot`].
+    /// Put back rows taken by [`Miss::snapshot_rows`].
     pub(super) fn restore_rows(&mut self, rows: Vec<i64>) {
         self.rows = rows;
     }
 
     /// Squared miss, mm^2, of the row at camera-1 frame `frame` of `logs`
     /// at `sync2`; `None` when it cannot be paired there.
-    fn square(
+    fn square_miss(
         &self,
         logs: [&[PixelObs]; 2],
         frame: i64,
         sync2: f64,
     ) -> Result<Option<f64>, TrackError> {
-        self.square_moved(logs, frame, sync2, [[0.0; 2]; 2])
+        self.square_miss_moved(logs, frame, sync2, [[0.0; 2]; 2])
     }
 
-    /// [`Miss::square`] with the row's two pixels moved by `moves` px.
-    fn square_moved(
+    /// [`Miss::square_miss`] with the row's two pixels moved by `moves` px.
+    fn square_miss_moved(
         &self,
         logs: [&[PixelObs]; 2],
         frame: i64,
@@ -161,7 +161,7 @@ impl<'a> Miss<'a> {
     /// does better than `1 / sqrt(sum a_i^2 / (s1^2 |g1_i|^2 + s2^2
     /// |g2_i|^2))`. Each square is half a second difference of `miss^2`
     /// (exact for a miss linear in the step). NaN when a row does not pair.
-    pub(super) fn information_bound(
+    pub(super) fn compute_information_bound(
         &self,
         sync2: f64,
         pixel_sigma: [f64; 2],
@@ -172,7 +172,7 @@ impl<'a> Miss<'a> {
         for &frame in &self.rows {
             let at = |s: f64, moves| -> Result<f64, TrackError> {
                 Ok(self
-                    .square_moved(logs, frame, s, moves)?
+                    .square_miss_moved(logs, frame, s, moves)?
                     .unwrap_or(f64::NAN))
             };
             let centre = at(sync2, [[0.0; 2]; 2])?;
@@ -201,7 +201,7 @@ impl<'a> Miss<'a> {
         let logs = [&self.smooth[0][..], &self.smooth[1][..]];
         let mut sum = 0.0;
         for &frame in &self.rows {
-            match self.square(logs, frame, sync2)? {
+            match self.square_miss(logs, frame, sync2)? {
                 Some(m2) => sum += m2,
                 None => return Ok(f64::INFINITY),
             }
@@ -211,7 +211,7 @@ impl<'a> Miss<'a> {
 
     /// `sum over rows of d(miss^2)/ds` at `sync2` on `logs` (NaN when a
     /// row cannot be paired).
-    fn slope_sum(
+    fn sum_slopes(
         &self,
         logs: [&[PixelObs]; 2],
         rows: &[i64],
@@ -221,8 +221,8 @@ impl<'a> Miss<'a> {
         let mut sum = 0.0;
         for &frame in rows {
             match (
-                self.square(logs, frame, sync2 + h)?,
-                self.square(logs, frame, sync2 - h)?,
+                self.square_miss(logs, frame, sync2 + h)?,
+                self.square_miss(logs, frame, sync2 - h)?,
             ) {
                 (Some(up), Some(down)) => sum += (up - down) / (2.0 * h),
                 _ => return Ok(f64::NAN),
@@ -243,9 +243,9 @@ impl<'a> Miss<'a> {
     ) -> Result<f64, TrackError> {
         let n = self.rows.len().max(1) as f64;
         let mut var = 0.0;
-        for c in 0..2 {
+        for (c, sigma) in pixel_sigma.iter().enumerate() {
             for j in 0..self.raw[c].len() {
-                let weights = smoothing_weights(self.raw[c], j);
+                let weights = find_smoothing_weights(self.raw[c], j);
                 let (Some(lo), Some(hi)) = (weights.first(), weights.last()) else {
                     continue;
                 };
@@ -275,10 +275,10 @@ impl<'a> Miss<'a> {
                         } else {
                             [&self.smooth[0][..], &nudged[..]]
                         };
-                        *slope = self.slope_sum(logs, &reached, sync2)?;
+                        *slope = self.sum_slopes(logs, &reached, sync2)?;
                     }
                     let ds = -(slopes[0] - slopes[1]) / (2.0 * NUDGE_PX * n * curvature);
-                    var += (pixel_sigma[c] * ds).powi(2);
+                    var += (sigma * ds).powi(2);
                 }
             }
         }
