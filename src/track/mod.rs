@@ -11,12 +11,14 @@
 //!
 //! With a fractional sync (not genlocked cameras, §13) camera 2's pixel is
 //! interpolated at camera 1's instants ([`interpolate`]); [`refine_sync`]
-//! estimates camera 2's fractional sync from the ray miss.
+//! estimates camera 2's fractional sync from the ray miss of both logs
+//! smoothed ([`smooth_track`]).
 //!
 //! Both logs are streamed: memory does not grow with the number of frames.
 //! [`miss_check`] sets a finished track's ray miss against its grids'
-//! residuals.
-//! Rows go to a caller's sink; writing files is left to callers.
+//! residuals; [`rig_check`] sets each camera's resected centre against the
+//! rig file, and [`health`] gathers both, and more, into the rig-health
+//! block. Rows go to a caller's sink; writing files is left to callers.
 
 pub mod health;
 pub mod interpolate;
@@ -25,6 +27,8 @@ pub mod miss_check;
 pub mod pairing;
 pub mod refine_sync;
 pub mod rig_check;
+pub mod smooth_track;
+mod sync_miss;
 pub mod track_csv;
 pub mod velocity;
 
