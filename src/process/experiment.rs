@@ -199,8 +199,7 @@ pub struct Experiment {
     pub exposure: f64,
     /// How the track stage takes the syncs.
     pub sync: SyncMode,
-    /// Refuse to track when a camera's grid disagrees with the rig file
-    /// (`[track] strict_rig`, default false: a warning).
+    /// `[track] strict_rig`: refuse a rig its grids disagree with.
     pub strict_rig: bool,
     /// The two cameras.
     pub cameras: [Camera; 2],
