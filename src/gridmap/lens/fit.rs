@@ -25,7 +25,7 @@ use thiserror::Error;
 /// a 4 x 4 patch is the least that shows the distortion's curvature.
 pub const MIN_LENS_DOTS: usize = 16;
 /// Central-difference step of the (unit-scaled) parameters.
-pub(super) const FD_STEP: f64 = 1e-7;
+const FD_STEP: f64 = 1e-7;
 /// Residual, px, given to a dot that the trial model puts behind the camera.
 pub(super) const BEHIND_RESIDUAL_PX: f64 = 1e6;
 /// Levenberg-Marquardt evaluations per (parameter + 1).
@@ -86,10 +86,11 @@ pub fn fit_lens(
         return Err(LensError::TooFewDots { count: dots.len() });
     }
     let start = closed_form(global, centre_m, grid_distance_m)?;
-    let problem = Problem {
+    let problem = DotFit {
         dots,
         base: start,
         scale: start.f_px,
+        layout: lens_layout,
         p: DVector::from_vec(vec![
             1.0,
             start.cx_px / start.f_px,
@@ -103,22 +104,22 @@ pub fn fit_lens(
             0.0,
         ]),
     };
-    let (Lsq(done), _report) = minimize(problem);
+    let (done, _report) = minimize(problem);
     let model = done.model(&done.p);
     residuals_of(model, dots, global)
 }
 
 /// Levenberg-Marquardt on `problem` to the tightest tolerances, at most
 /// [`PATIENCE`] evaluations per (parameter + 1).
-pub(super) fn minimize<P: FitProblem>(
-    problem: P,
-) -> (Lsq<P>, levenberg_marquardt::MinimizationReport<f64>) {
+pub(super) fn minimize(
+    problem: DotFit<'_>,
+) -> (DotFit<'_>, levenberg_marquardt::MinimizationReport<f64>) {
     LevenbergMarquardt::new()
         .with_patience(PATIENCE)
         .with_ftol(1e-15)
         .with_xtol(1e-15)
         .with_gtol(1e-15)
-        .minimize(Lsq(problem))
+        .minimize(problem)
 }
 
 /// Reprojection and back-mapped residuals of `model` at the dots.
@@ -227,68 +228,53 @@ fn closed_form(
     })
 }
 
-/// The least-squares problem: unit-scaled parameters
-/// `[f, cx, cy] / scale, w, k1, k2, p1, p2`.
-struct Problem<'a> {
-    dots: &'a [GridDot],
-    base: LensModel,
-    scale: f64,
-    p: DVector<f64>,
-}
-
-impl Problem<'_> {
-    fn model(&self, p: &DVector<f64>) -> LensModel {
-        let w = Rotation3::from_scaled_axis(Vec3::new(p[3], p[4], p[5]));
-        LensModel {
-            rotation: w.matrix() * self.base.rotation,
-            f_px: p[0] * self.scale,
-            cx_px: p[1] * self.scale,
-            cy_px: p[2] * self.scale,
-            k1: p[6],
-            k2: p[7],
-            p1: p[8],
-            p2: p[9],
-            ..self.base
-        }
+/// The lens fit's parameter layout: unit-scaled
+/// `[f, cx, cy] / scale, w, k1, k2, p1, p2`, the rotation `exp(w) R0`.
+fn lens_layout(base: &LensModel, scale: f64, p: &DVector<f64>) -> LensModel {
+    let w = Rotation3::from_scaled_axis(Vec3::new(p[3], p[4], p[5]));
+    LensModel {
+        rotation: w.matrix() * base.rotation,
+        f_px: p[0] * scale,
+        cx_px: p[1] * scale,
+        cy_px: p[2] * scale,
+        k1: p[6],
+        k2: p[7],
+        p1: p[8],
+        p2: p[9],
+        ..*base
     }
 }
 
-impl FitProblem for Problem<'_> {
-    fn dots(&self) -> &[GridDot] {
-        self.dots
-    }
-    fn params_ref(&self) -> &DVector<f64> {
-        &self.p
-    }
-    fn params_mut(&mut self) -> &mut DVector<f64> {
-        &mut self.p
-    }
-    fn model_at(&self, p: &DVector<f64>) -> LensModel {
-        self.model(p)
-    }
-}
-
-/// A lens model fitted to grid dots by their pixel residuals: the
-/// parameters, and the model they make. The residuals and their
-/// central-difference Jacobian are the same for every such fit
-/// ([`fit_lens`], and the free-centre [`super::resection`]).
-pub(super) trait FitProblem {
+/// A lens model fitted to grid dots by their pixel residuals: the dots,
+/// the start, the parameters, and the layout that turns parameters into a
+/// model ([`lens_layout`] for [`fit_lens`]; the free-centre one of
+/// [`super::resection`]). Residuals and their central-difference Jacobian
+/// are the same for every layout.
+pub(super) struct DotFit<'a> {
     /// The dots fitted.
-    fn dots(&self) -> &[GridDot];
+    pub dots: &'a [GridDot],
+    /// The start model (what the layout leaves fixed).
+    pub base: LensModel,
+    /// Scale of the pixel-sized parameters (the start's `f`).
+    pub scale: f64,
     /// The current parameters.
-    fn params_ref(&self) -> &DVector<f64>;
-    /// The current parameters, to set.
-    fn params_mut(&mut self) -> &mut DVector<f64>;
+    pub p: DVector<f64>,
+    /// Parameters to model.
+    pub layout: fn(&LensModel, f64, &DVector<f64>) -> LensModel,
+}
+
+impl DotFit<'_> {
     /// The model of parameters `p`.
-    fn model_at(&self, p: &DVector<f64>) -> LensModel;
+    pub fn model(&self, p: &DVector<f64>) -> LensModel {
+        (self.layout)(&self.base, self.scale, p)
+    }
 
     /// Pixel residuals `(u, v)` per dot of the model of `p`
     /// ([`BEHIND_RESIDUAL_PX`] for a dot behind the camera).
-    fn residuals_at(&self, p: &DVector<f64>) -> DVector<f64> {
-        let model = self.model_at(p);
-        let dots = self.dots();
-        let mut r = DVector::zeros(2 * dots.len());
-        for (k, g) in dots.iter().enumerate() {
+    pub fn residuals_at(&self, p: &DVector<f64>) -> DVector<f64> {
+        let model = self.model(p);
+        let mut r = DVector::zeros(2 * self.dots.len());
+        for (k, g) in self.dots.iter().enumerate() {
             let (e0, e1) = match model.project([g.d_m, g.h_m]) {
                 Some((q, _)) => (q[0] - g.u_px, q[1] - g.v_px),
                 None => (BEHIND_RESIDUAL_PX, BEHIND_RESIDUAL_PX),
@@ -299,42 +285,39 @@ pub(super) trait FitProblem {
         r
     }
 
-    /// Central-difference Jacobian of the residuals at `p`, step `step`.
-    fn jacobian_at(&self, p: &DVector<f64>, step: f64) -> DMatrix<f64> {
+    /// Central-difference Jacobian of the residuals at `p`.
+    pub fn jacobian_at(&self, p: &DVector<f64>) -> DMatrix<f64> {
         let n = p.len();
-        let mut j = DMatrix::zeros(2 * self.dots().len(), n);
+        let mut j = DMatrix::zeros(2 * self.dots.len(), n);
         for c in 0..n {
             let (mut hi, mut lo) = (p.clone(), p.clone());
-            hi[c] += step;
-            lo[c] -= step;
-            let d = (self.residuals_at(&hi) - self.residuals_at(&lo)) / (2.0 * step);
+            hi[c] += FD_STEP;
+            lo[c] -= FD_STEP;
+            let d = (self.residuals_at(&hi) - self.residuals_at(&lo)) / (2.0 * FD_STEP);
             j.set_column(c, &d);
         }
         j
     }
 }
 
-/// A [`FitProblem`] as the `levenberg-marquardt` crate's problem.
-pub(super) struct Lsq<P>(pub P);
-
-impl<P: FitProblem> LeastSquaresProblem<f64, Dyn, Dyn> for Lsq<P> {
+impl LeastSquaresProblem<f64, Dyn, Dyn> for DotFit<'_> {
     type ResidualStorage = Owned<f64, Dyn>;
     type JacobianStorage = Owned<f64, Dyn, Dyn>;
     type ParameterStorage = Owned<f64, Dyn>;
 
     fn set_params(&mut self, p: &DVector<f64>) {
-        self.0.params_mut().copy_from(p);
+        self.p.copy_from(p);
     }
 
     fn params(&self) -> DVector<f64> {
-        self.0.params_ref().clone()
+        self.p.clone()
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        Some(self.0.residuals_at(self.0.params_ref()))
+        Some(self.residuals_at(&self.p))
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        Some(self.0.jacobian_at(self.0.params_ref(), FD_STEP))
+        Some(self.jacobian_at(&self.p))
     }
 }

@@ -26,7 +26,7 @@
 //! Left to callers: comparing the centre with the rig file, and what to do
 //! about a difference.
 
-use super::fit::{minimize, FitProblem, Lsq, BEHIND_RESIDUAL_PX, FD_STEP};
+use super::fit::{minimize, DotFit, BEHIND_RESIDUAL_PX};
 use super::{LensError, LensModel};
 use crate::gridmap::GridDot;
 use crate::Vec3;
@@ -68,44 +68,21 @@ impl Resection {
     }
 }
 
-/// The free-centre model of the module.
-struct Problem<'a> {
-    dots: &'a [GridDot],
-    base: LensModel,
-    scale: f64,
-    p: DVector<f64>,
-}
-
-impl Problem<'_> {
-    fn model(&self, p: &DVector<f64>) -> LensModel {
-        let w = Rotation3::from_scaled_axis(Vec3::new(p[3], p[4], p[5]));
-        LensModel {
-            centre_m: Vec3::new(p[0], p[1], p[2]),
-            rotation: w.matrix() * self.base.rotation,
-            f_px: p[6] * self.scale,
-            cx_px: p[7] * self.scale,
-            cy_px: p[8] * self.scale,
-            k1: p[9],
-            k2: p[10],
-            p1: 0.0,
-            p2: 0.0,
-            ..self.base
-        }
-    }
-}
-
-impl FitProblem for Problem<'_> {
-    fn dots(&self) -> &[GridDot] {
-        self.dots
-    }
-    fn params_ref(&self) -> &DVector<f64> {
-        &self.p
-    }
-    fn params_mut(&mut self) -> &mut DVector<f64> {
-        &mut self.p
-    }
-    fn model_at(&self, p: &DVector<f64>) -> LensModel {
-        self.model(p)
+/// The free-centre layout of the module: centre (m), rotation vector,
+/// `f`, `cx`, `cy` (scaled), `k1`, `k2`; no tangential distortion.
+fn free_centre_layout(base: &LensModel, scale: f64, p: &DVector<f64>) -> LensModel {
+    let w = Rotation3::from_scaled_axis(Vec3::new(p[3], p[4], p[5]));
+    LensModel {
+        centre_m: Vec3::new(p[0], p[1], p[2]),
+        rotation: w.matrix() * base.rotation,
+        f_px: p[6] * scale,
+        cx_px: p[7] * scale,
+        cy_px: p[8] * scale,
+        k1: p[9],
+        k2: p[10],
+        p1: 0.0,
+        p2: 0.0,
+        ..*base
     }
 }
 
@@ -122,10 +99,11 @@ pub fn resect_camera(dots: &[GridDot], start: &LensModel) -> Result<Resection, L
     }
     let scale = start.f_px;
     let c = start.centre_m;
-    let problem = Problem {
+    let problem = DotFit {
         dots,
         base: *start,
         scale,
+        layout: free_centre_layout,
         p: DVector::from_vec(vec![
             c[0],
             c[1],
@@ -140,7 +118,7 @@ pub fn resect_camera(dots: &[GridDot], start: &LensModel) -> Result<Resection, L
             start.k2,
         ]),
     };
-    let (Lsq(done), _report) = minimize(problem);
+    let (done, _report) = minimize(problem);
     let model = done.model(&done.p);
     let r = done.residuals_at(&done.p);
     if r.iter().any(|e| e.abs() >= BEHIND_RESIDUAL_PX) {
@@ -148,7 +126,7 @@ pub fn resect_camera(dots: &[GridDot], start: &LensModel) -> Result<Resection, L
     }
     let m = r.len();
     let ssr = r.norm_squared();
-    let j = done.jacobian_at(&done.p, FD_STEP);
+    let j = done.jacobian_at(&done.p);
     Ok(Resection {
         centre_m: model.centre_m,
         covariance_m2: centre_covariance(&j, ssr, m),
