@@ -138,6 +138,17 @@ fn calibrate_warns_on_shifted_grids_and_strict_rig_refuses() {
         out.contains("camera 1 resection: 254.0 mm from the rig file's centre"),
         "{out}"
     );
+    let mut csv = args.to_vec();
+    csv.extend(["--format", "csv"]);
+    let o = run_in(dir.path(), &csv);
+    let table = text(&o.stdout);
+    let mut lines = table.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = head.iter().position(|h| *h == "resection_mm").unwrap();
+    for line in lines {
+        let d: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        assert!((d - 254.0).abs() < 1.0, "{line}");
+    }
     let mut strict = args.to_vec();
     strict.push("--strict-rig");
     assert_refused(

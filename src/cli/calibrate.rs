@@ -8,7 +8,7 @@ use debristrack::gridmap::GridMapper;
 use debristrack::rig::read_rig_source;
 use debristrack::rig::Rig;
 use debristrack::track::job::load_grid;
-use debristrack::track::rig_check::{check_rig, ResectionCheck};
+use debristrack::track::rig_check::{check_rig, ResectionCheck, Verdict};
 use std::path::PathBuf;
 
 /// Report each camera's grid: dots, cells, and the residuals that measure it.
@@ -73,6 +73,7 @@ pub fn run(a: Args) -> Result<()> {
             path: path.clone(),
             lens_trusted: g.lens_trusted(),
             report: g.report(),
+            resection_mm: None,
         });
         grids.push(g);
     }
@@ -80,6 +81,11 @@ pub fn run(a: Args) -> Result<()> {
         [g1, g2, ..] => check_rig(&lens_rig, [g1, g2]).to_vec(),
         _ => Vec::new(),
     };
+    for (row, c) in rows.iter_mut().zip(&checks) {
+        if !matches!(c.verdict(), Verdict::CannotTell(_)) {
+            row.resection_mm = c.distance_and_limit_mm().map(|(d, l)| [d, l]);
+        }
+    }
     let warnings: Vec<String> = checks.iter().filter_map(ResectionCheck::warning).collect();
     if a.strict_rig && !warnings.is_empty() {
         return Err(usage(format!(

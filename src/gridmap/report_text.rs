@@ -20,10 +20,14 @@ pub struct CameraReport {
     pub report: CalibrationReport,
     /// Whether its lens model is trusted outside the grid.
     pub lens_trusted: bool,
+    /// The resected centre's distance from the rig file's and the limit it
+    /// is held to, mm (`track::rig_check`); `None` when not checked or the
+    /// check cannot tell.
+    pub resection_mm: Option<[f64; 2]>,
 }
 
 /// The CSV header of the calibration summary.
-pub const CSV_HEADER: &str = "camera,file,dots,cells,skipped_cells,spacing_m,loo_dots,local_loo_rms_mm,local_loo_max_mm,global_rms_mm,global_max_mm,f_px,cx_px,cy_px,k1,k2,p1,p2,lens_rms_px,lens_dot_rms_mm,lens_trusted";
+pub const CSV_HEADER: &str = "camera,file,dots,cells,skipped_cells,spacing_m,loo_dots,local_loo_rms_mm,local_loo_max_mm,global_rms_mm,global_max_mm,f_px,cx_px,cy_px,k1,k2,p1,p2,lens_rms_px,lens_dot_rms_mm,lens_trusted,resection_mm,resection_limit_mm";
 
 /// The lens columns of the CSV (empty without a lens model).
 fn lens_csv(l: Option<&LensFit>, trusted: bool) -> String {
@@ -98,7 +102,7 @@ pub fn calibration_csv(rows: &[CameraReport]) -> String {
         let r = &c.report;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{:.6},{},{:.4},{:.4},{:.4},{:.4},{}",
+            "{},{},{},{},{},{:.6},{},{:.4},{:.4},{:.4},{:.4},{},{}",
             c.camera,
             c.path.display(),
             r.dot_count,
@@ -110,7 +114,9 @@ pub fn calibration_csv(rows: &[CameraReport]) -> String {
             r.loo_max_mm,
             r.global_rms_mm,
             r.global_max_mm,
-            lens_csv(r.lens.as_ref().ok(), c.lens_trusted)
+            lens_csv(r.lens.as_ref().ok(), c.lens_trusted),
+            c.resection_mm
+                .map_or(",".to_string(), |[d, l]| format!("{d:.2},{l:.2}"))
         );
     }
     s
