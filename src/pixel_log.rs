@@ -46,6 +46,17 @@ pub struct PixelObs {
     pub sigma_px: Option<f64>,
 }
 
+/// A log's pixels as the samples of a 2D track, time in frames (for
+/// [`crate::local_fit`]).
+pub fn track_samples(obs: &[PixelObs]) -> Vec<crate::local_fit::Sample> {
+    obs.iter()
+        .map(|o| crate::local_fit::Sample {
+            t: o.frame as f64,
+            y: [o.u_px, o.v_px],
+        })
+        .collect()
+}
+
 /// Observations a pixel log cannot hold: what its reader would refuse in
 /// a row.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -28,6 +28,15 @@ fn write_shifted_grid(from: &Path, to: &Path, shift_m: f64) {
     std::fs::write(to, out).unwrap();
 }
 
+/// The hanging sample's two grids, anchored two dots off along the
+/// baseline, written as `grid1.csv` and `grid2.csv` in `dir`.
+fn write_shifted_grids(sample: &Path, dir: &Path) {
+    for k in 1..=2 {
+        let name = format!("grid{k}.csv");
+        write_shifted_grid(&sample.join(&name), &dir.join(&name), 2.0 * SPACING_M);
+    }
+}
+
 /// `track` on sample `name` with grids `g1`, `g2` (paths relative to
 /// `dir`), writing `out`; extra flags after.
 fn track(
@@ -71,13 +80,7 @@ fn true_grids_of_every_bundled_sample_raise_no_resection_warning() {
 fn grids_two_dots_off_along_the_baseline_are_caught_for_both_cameras() {
     let dir = tempfile::tempdir().unwrap();
     let s = root().join("samples/hanging");
-    for k in 1..=2 {
-        write_shifted_grid(
-            &s.join(format!("grid{k}.csv")),
-            &dir.path().join(format!("grid{k}.csv")),
-            2.0 * SPACING_M,
-        );
-    }
+    write_shifted_grids(&s, dir.path());
     let grids = ["grid1.csv", "grid2.csv"];
     let o = track(dir.path(), "hanging", grids, "t.csv", &[]);
     let e = text(&o.stderr);
@@ -112,13 +115,7 @@ fn grids_two_dots_off_along_the_baseline_are_caught_for_both_cameras() {
 fn calibrate_warns_on_shifted_grids_and_strict_rig_refuses() {
     let dir = tempfile::tempdir().unwrap();
     let s = root().join("samples/hanging");
-    for k in 1..=2 {
-        write_shifted_grid(
-            &s.join(format!("grid{k}.csv")),
-            &dir.path().join(format!("grid{k}.csv")),
-            2.0 * SPACING_M,
-        );
-    }
+    write_shifted_grids(&s, dir.path());
     let rig = s.join("rig.toml").to_string_lossy().into_owned();
     let args = [
         "calibrate",

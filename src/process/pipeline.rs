@@ -149,14 +149,13 @@ fn hash_source(source: &CalibrationSource) -> Result<String, HashError> {
 fn run_camera_stages<'a>(
     st: &mut Stages,
     exp: &'a Experiment,
+    (rig, rig_hash): (&crate::rig::Rig, &str),
     sources: &[FrameSource; 2],
 ) -> Result<(TrackInputs<'a>, Vec<StageKey>), ProcessError> {
     // The track's key takes the grids, then the logs, then the syncs.
     let (mut grid_keys, mut log_keys, mut sync_keys) = (Vec::new(), Vec::new(), Vec::new());
     let mut grid_paths = Vec::new();
     let mut syncs = Vec::new();
-    let rig = crate::rig::read_rig_source(&exp.rig)?;
-    let rig_hash = hash_source(&exp.rig)?;
     for (i, (cam, source)) in exp.cameras.iter().zip(sources).enumerate() {
         let n = i + 1;
         let mut key = StageKey::new(&format!("grid{n}"));
@@ -164,10 +163,10 @@ fn run_camera_stages<'a>(
             GridSource::Image { path, anchor } => {
                 key.text("image", &hash_file(path)?)
                     .text("anchor", &anchor.text)
-                    .text("rig", &rig_hash);
+                    .text("rig", rig_hash);
                 let name = grid_out(n);
                 st.run(&format!("grid{n}"), &key, &[&name], |s| {
-                    run_grid(path, anchor, &rig, &s.path(&name))
+                    run_grid(path, anchor, rig, &s.path(&name))
                 })?;
                 grid_paths.push(st.path(&name));
             }
@@ -222,14 +221,16 @@ fn run_camera_stages<'a>(
 /// user.
 fn run_stages(
     exp: &Experiment,
+    rig: &crate::rig::Rig,
     sources: &[FrameSource; 2],
     out: &Path,
 ) -> Result<(Stages, Vec<String>, Vec<String>), ProcessError> {
     let mut st = Stages::new(out);
-    let (inputs, upstream) = run_camera_stages(&mut st, exp, sources)?;
+    let rig_hash = hash_source(&exp.rig)?;
+    let (inputs, upstream) = run_camera_stages(&mut st, exp, (rig, &rig_hash), sources)?;
     let mut track_key = StageKey::new("track");
     track_key
-        .text("rig", &hash_source(&exp.rig)?)
+        .text("rig", &rig_hash)
         .text("stride", &exp.stride.to_string())
         .text("sync", exp.sync.name())
         .text("strict_rig", &exp.strict_rig.to_string());
@@ -303,13 +304,13 @@ pub fn process_experiment(path: &Path, out: Option<&Path>) -> Result<ProcessOutc
     let out = out.map_or_else(|| exp.output.clone(), Path::to_path_buf);
     let sources = [exp.cameras[0].open_frames()?, exp.cameras[1].open_frames()?];
     plan_inputs(&exp, &sources, &out)?;
-    crate::rig::read_rig_source(&exp.rig)?;
+    let rig = crate::rig::read_rig_source(&exp.rig)?;
     crate::object::case_toml::read_case(&exp.case)?;
     let dir = OutputDir::open(&out, OutputKind::Process)?;
     for sub in OUT_FOLDERS {
         create_dirs(&out.join(sub))?;
     }
-    let (st, warnings, health) = run_stages(&exp, &sources, &out)?;
+    let (st, warnings, health) = run_stages(&exp, &rig, &sources, &out)?;
     let mut o = Output::create(Some(&out.join(STAGE_MANIFEST)))?;
     o.writer().write_all(st.new.to_text().as_bytes())?;
     o.finish()?;

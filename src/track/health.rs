@@ -27,8 +27,8 @@
 use super::miss_check::check_ray_miss;
 use super::refine_sync::collect_obs;
 use super::TrackSummary;
-use crate::local_fit::{estimate_scatter, Sample};
-use crate::pixel_log::{PixelLogReader, PixelObs};
+use crate::local_fit::estimate_scatter;
+use crate::pixel_log::{track_samples, PixelLogReader, PixelObs};
 use std::path::Path;
 
 /// RMS grid leave-one-out residual above which a grid is in doubt, mm.
@@ -91,14 +91,12 @@ impl RigHealth {
 
 /// The observed per-axis scatter of a log about its local fit, px.
 fn observed_scatter(obs: &[PixelObs]) -> Option<f64> {
-    let samples: Vec<Sample> = obs
-        .iter()
-        .map(|o| Sample {
-            t: o.frame as f64,
-            y: [o.u_px, o.v_px],
-        })
-        .collect();
-    estimate_scatter(&samples, SCATTER_HALF_WIDTH_FRAMES, SCATTER_DEGREE).map(|s| s.robust_sigma)
+    estimate_scatter(
+        &track_samples(obs),
+        SCATTER_HALF_WIDTH_FRAMES,
+        SCATTER_DEGREE,
+    )
+    .map(|s| s.robust_sigma)
 }
 
 /// RMS of the stated pixel sigmas of a log (`given` overrides), px.

@@ -180,25 +180,14 @@ pub fn check_grid_placement(rig: &Rig, dots: &[crate::gridmap::GridDot]) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gridmap::GridDot;
+    use crate::gridmap::lens::resection::build_shifted_grids;
     use crate::synth::lens_check::decentred_spec;
-    use crate::synth::{generate_scene, SceneSpec};
+    use crate::synth::SceneSpec;
 
     /// Both cameras' verdicts on `spec`'s scene with each grid's `d`
     /// shifted by `shift_m`.
     fn verdicts(spec: &SceneSpec, shift_m: f64) -> [ResectionCheck; 2] {
-        let scene = generate_scene(spec).unwrap();
-        let centres = [spec.rig.camera1_rig_m, spec.rig.camera2_rig_m];
-        let grids = [0, 1].map(|k| {
-            let dots: Vec<GridDot> = scene.grids[k]
-                .iter()
-                .map(|g| GridDot {
-                    d_m: g.d_m + shift_m,
-                    ..*g
-                })
-                .collect();
-            GridMapper::build_for_camera(&dots, centres[k], spec.rig.grid_distance_m).unwrap()
-        });
+        let grids = build_shifted_grids(spec, shift_m);
         check_rig(&spec.rig, [&grids[0], &grids[1]])
     }
 

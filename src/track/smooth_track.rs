@@ -39,7 +39,7 @@
 //! the caller's.
 
 use crate::local_fit::{estimate_scatter, fit_at, Sample};
-use crate::pixel_log::PixelObs;
+use crate::pixel_log::{track_samples, PixelObs};
 
 /// Degree of the local fits.
 pub const SMOOTH_DEGREE: usize = 2;
@@ -50,20 +50,10 @@ pub const NOISE_DEGREE: usize = 4;
 /// Half-width of their window, frames.
 pub const NOISE_HALF_WIDTH_FRAMES: f64 = 4.0;
 
-/// The samples of a log, time in frames.
-fn samples_of(obs: &[PixelObs]) -> Vec<Sample> {
-    obs.iter()
-        .map(|o| Sample {
-            t: o.frame as f64,
-            y: [o.u_px, o.v_px],
-        })
-        .collect()
-}
-
 /// `obs` (sorted by frame) with each pixel replaced by its local fit (see
 /// the module); the pixel sigma is cleared, frame and line kept.
 pub fn smooth_log(obs: &[PixelObs]) -> Vec<PixelObs> {
-    let samples = samples_of(obs);
+    let samples = track_samples(obs);
     obs.iter()
         .zip(&samples)
         .filter_map(|(o, s)| {
@@ -111,7 +101,8 @@ pub fn find_smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)>
 /// leave-one-out scatter about local quartics (module docs); `None` when
 /// no pixel can be predicted from its neighbours.
 pub fn estimate_log_noise(obs: &[PixelObs]) -> Option<f64> {
-    estimate_scatter(&samples_of(obs), NOISE_HALF_WIDTH_FRAMES, NOISE_DEGREE).map(|s| s.rms_sigma)
+    estimate_scatter(&track_samples(obs), NOISE_HALF_WIDTH_FRAMES, NOISE_DEGREE)
+        .map(|s| s.rms_sigma)
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use super::refine_sync::{refine_sync2, RefineSyncError};
 use super::smooth_track::{SMOOTH_DEGREE, SMOOTH_HALF_WIDTH_FRAMES};
 use super::*;
-use crate::local_fit::{estimate_scatter, Sample};
+use crate::local_fit::estimate_scatter;
 use crate::pixel_log::PixelObs;
 use crate::synth::path::PathSpec;
 use crate::synth::score::score;
@@ -232,13 +232,7 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
         assert!(!r.pixel_sigma_given);
         noise2 += r.pixel_sigma_px.iter().map(|s| s * s).sum::<f64>() / 2.0;
         for log in &scene.logs {
-            let samples: Vec<Sample> = log
-                .iter()
-                .map(|o| Sample {
-                    t: o.frame as f64,
-                    y: [o.u_px, o.v_px],
-                })
-                .collect();
+            let samples = crate::pixel_log::track_samples(log);
             let s = estimate_scatter(&samples, SMOOTH_HALF_WIDTH_FRAMES, SMOOTH_DEGREE).unwrap();
             quadratic2 += s.rms_sigma.powi(2) / 2.0;
         }

@@ -154,30 +154,40 @@ fn centre_covariance(j: &DMatrix<f64>, ssr: f64, m: usize) -> nalgebra::Matrix3<
     }
 }
 
+/// Both cameras' maps of `spec`'s scene with every grid dot's `d` moved
+/// by `shift_m` (the grid anchored `shift_m` off), for tests.
+#[cfg(test)]
+pub(crate) fn build_shifted_grids(
+    spec: &crate::synth::SceneSpec,
+    shift_m: f64,
+) -> [crate::gridmap::GridMapper; 2] {
+    let scene = crate::synth::generate_scene(spec).unwrap();
+    let centres = [spec.rig.camera1_rig_m, spec.rig.camera2_rig_m];
+    [0, 1].map(|k| {
+        let dots: Vec<GridDot> = scene.grids[k]
+            .iter()
+            .map(|g| GridDot {
+                d_m: g.d_m + shift_m,
+                ..*g
+            })
+            .collect();
+        crate::gridmap::GridMapper::build_for_camera(&dots, centres[k], spec.rig.grid_distance_m)
+            .unwrap()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gridmap::GridMapper;
-    use crate::synth::{generate_scene, SceneSpec};
+    use crate::synth::SceneSpec;
     use approx::assert_relative_eq;
 
     /// Each camera of `spec`'s scene resected from its grid with `d`
     /// shifted by `shift_m`, against the rig's centres.
     fn resect_scene(spec: &SceneSpec, shift_m: f64) -> [(Resection, Vec3); 2] {
-        let scene = generate_scene(spec).unwrap();
         let centres = [spec.rig.camera1_rig_m, spec.rig.camera2_rig_m];
-        [0, 1].map(|k| {
-            let dots: Vec<GridDot> = scene.grids[k]
-                .iter()
-                .map(|g| GridDot {
-                    d_m: g.d_m + shift_m,
-                    ..*g
-                })
-                .collect();
-            let grid =
-                GridMapper::build_for_camera(&dots, centres[k], spec.rig.grid_distance_m).unwrap();
-            (grid.report().resection.unwrap(), centres[k])
-        })
+        let grids = build_shifted_grids(spec, shift_m);
+        [0, 1].map(|k| (grids[k].report().resection.unwrap(), centres[k]))
     }
 
     #[test]
