@@ -36,8 +36,8 @@ fn bench_sync_meets_the_acceptance_ratios() {
     assert!(whole > 10.0 * genlocked, "{out}");
     assert!(fractional <= 1.2 * genlocked, "{out}");
     // The spiral's 12 frames do not hold the information for 1.2x (the
-    // refined error is at the bound; docs/design.md §13): 2x here, 1.2x on
-    // the long hanging flight below.
+    // refined error is at the bound, see below; docs/design.md §13): 2x
+    // here, 1.2x on the long hanging flight below.
     assert!(refined <= 2.0 * genlocked, "{out}");
     assert!(detect <= 0.05, "{out}");
     // The stated sigma neither understates the bound of its rows nor
@@ -50,6 +50,14 @@ fn bench_sync_meets_the_acceptance_ratios() {
     // The refined sync's uncertainty brings the stated sigmas to the
     // scatter in x (the axis the sync error moves most); without it they
     // understate it.
+    // No estimator can reach 1.2x on these scenes: the idealised joint fit
+    // of a smooth path and the offset to all four pixel coordinates
+    // (true cameras) has a Cramer-Rao bound whose 3D error is above it,
+    // and the refinement's stated sigma is within 15 % of that bound.
+    let joint = figure(&out, "all four pixel coordinates of every frame): RMS");
+    let at_bound = figure(&out, "by the bound either way:");
+    assert!(at_bound > 1.2 * genlocked, "{out}");
+    assert!(sigma <= 1.15 * joint && joint <= sigma, "{out}");
     let without = figure(&out, "pixel term only");
     let with = figure(&out, "with the refined sync's uncertainty");
     assert!(without > 1.3, "{out}");

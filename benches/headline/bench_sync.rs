@@ -15,6 +15,7 @@ use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, 
 use debristrack::synth::score::{
     read_framed_positions, read_truth, score, score_sigmas, SigmaSums,
 };
+use debristrack::synth::sync_bound::{bound_unbiased_offset, MAX_BOUND_DEGREE};
 use debristrack::synth::write::write_scene;
 use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
 use debristrack::track::job::{TrackJob, TrackSettings};
@@ -83,8 +84,18 @@ pub struct SyncFigures {
     /// Scenes.
     pub scenes: usize,
     /// RMS 3D error, mm: whole-frame syncs, genlocked scene, true
-    /// fractional sync, refined sync.
-    pub rms_mm: [f64; 4],
+    /// fractional sync, refined sync, and sync2 off the truth by the joint
+    /// fit's bound either way.
+    pub rms_mm: [f64; 5],
+    /// The joint fit's bound per scene (`synth::sync_bound`), frames, with
+    /// its degree, and the idealised joint fit's error on the noisy logs.
+    pub joint_bounds: Vec<f64>,
+    /// Degree of each of those.
+    pub joint_degrees: Vec<usize>,
+    /// The joint fit's error on each scene's noisy logs, frames.
+    pub joint_errors: Vec<f64>,
+    /// Scenes no polynomial up to the largest degree holds.
+    pub joint_unheld: usize,
     /// Refined minus true sync2 per scene, frames.
     pub refine_errors: Vec<f64>,
     /// Uncertainty the refinement stated per scene, frames.
@@ -174,7 +185,7 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<Fractional
 
 /// Measure the figures of the module on `a.seeds` flights.
 pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
-    let mut pooled = [Pooled::default(); 4];
+    let mut pooled = [Pooled::default(); 5];
     let mut fig = SyncFigures::default();
     let root = tempfile::tempdir()?;
     for seed in 1..=a.seeds.max(1) {
@@ -195,7 +206,8 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
         let whole = [spec.sync1 as f64, spec.sync2 as f64];
         for (k, s) in [&spec, &genlocked].into_iter().enumerate() {
             let dir = root.path().join(format!("{seed}-{k}"));
-            write_scene(&dir, s, &generate_scene(s)?)?;
+            let scene = generate_scene(s)?;
+            write_scene(&dir, s, &scene)?;
             let noise = a.noise_px;
             if k == 1 {
                 let t = track_error(&dir, whole, false, noise)?;
@@ -208,6 +220,19 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
             pooled[2].add(t.rms_mm, t.rows);
             let t = track_error(&dir, whole, true, noise)?;
             pooled[3].add(t.rms_mm, t.rows);
+            match bound_unbiased_offset(s, &scene, noise) {
+                Some(b) => {
+                    for sign in [1.0, -1.0] {
+                        let off = true_sync2(s) + sign * b.bound_frames;
+                        let t = track_error(&dir, [whole[0], off], false, noise)?;
+                        pooled[4].add(t.rms_mm, t.rows);
+                    }
+                    fig.joint_bounds.push(b.bound_frames);
+                    fig.joint_degrees.push(b.degree);
+                    fig.joint_errors.push(b.error_frames);
+                }
+                None => fig.joint_unheld += 1,
+            }
             if let Some([s2, sigma, bound, estimated]) = t.refined {
                 fig.refine_sigmas_estimated.push(estimated);
                 fig.refine_errors.push(s2 - true_sync2(s));
@@ -271,7 +296,7 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         )));
     }
     let f = measure_sync(a)?;
-    let [whole, genlocked, fractional, refined] = f.rms_mm;
+    let [whole, genlocked, fractional, refined, at_bound] = f.rms_mm;
     outln!(
         "sync: {} flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
         match a.path {
@@ -297,6 +322,29 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
         rms(&f.refine_sigmas_estimated),
         rms(&f.refine_bounds)
     )?;
+    if f.joint_bounds.is_empty() {
+        outln!(
+            "  joint-fit bound (synth::sync_bound): no polynomial path of degree <= {MAX_BOUND_DEGREE} holds this flight in {} scenes; not computed",
+            f.joint_unheld
+        )?;
+    } else {
+        let (lo, hi) = f
+            .joint_degrees
+            .iter()
+            .fold((usize::MAX, 0), |(l, h), d| (l.min(*d), h.max(*d)));
+        outln!(
+            "  joint-fit bound (synth::sync_bound; idealised: the true cameras, the path a polynomial in time of the lowest degree that holds it, {lo}-{hi}, all four pixel coordinates of every frame): RMS {:.4} frame over {} scenes; that joint fit's own sync2 error on the logs RMS {:.4} frame; a sync2 off the truth by the bound either way: {at_bound:.2} mm = {:.2}x genlocked (no unbiased estimator from these pixels is expected to do better){}",
+            rms(&f.joint_bounds),
+            f.joint_bounds.len(),
+            rms(&f.joint_errors),
+            at_bound / genlocked,
+            if f.joint_unheld > 0 {
+                format!("; {} scenes not held by a polynomial, left out", f.joint_unheld)
+            } else {
+                String::new()
+            }
+        )?;
+    }
     let [without, with] = f.sigma_sums.map(|s| s.scatter_over_sigma());
     outln!(
         "  3D sigmas of the refined tracks (pixel sigma {} px), RMS error / RMS stated sigma x, y, z over {} rows: pixel term only {:.2}, {:.2}, {:.2}; with the refined sync's uncertainty {:.2}, {:.2}, {:.2} (1 = sigmas right)",

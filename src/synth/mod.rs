@@ -29,6 +29,7 @@ pub mod lens_check;
 pub mod path;
 pub mod render;
 pub mod score;
+pub mod sync_bound;
 pub mod write;
 
 use crate::gridmap::grid_csv::check_grid_dots;
