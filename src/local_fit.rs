@@ -26,16 +26,22 @@ use nalgebra::{DMatrix, DVector};
 pub const CHI2_1_MEDIAN: f64 = 0.454_936_423_119_572_7;
 
 /// Half-width, frames, of the local fit a camera's 2D track is observed
-/// about, for its scatter: each pixel is predicted from the two frames
-/// either side, the shortest window that fits a quadratic with a spare
-/// frame, so a fast, curving flight at a low frame rate adds little of its
-/// own curvature (on the bundled rendered spiral at 30 Hz the true
-/// centroids scatter 0.04 px about it, 0.32 px about a fit of 3 frames
-/// either side). Used by `detect-object`'s sigma_px and the rig-health
-/// check, so the two observe the same scatter.
-pub const TRACK_SCATTER_HALF_WIDTH_FRAMES: f64 = 2.0;
+/// about for its pixel noise ([`estimate_track_noise`]): each pixel is
+/// predicted from up to four frames either side by a quartic
+/// ([`TRACK_NOISE_DEGREE`]). A lower degree over fewer frames reads a
+/// fast, turning flight's curvature as noise: on `bench sync`'s noise-free
+/// 12-frame spiral at 30 Hz the scatter about a quartic over ±4 frames is
+/// 0.025 px (RMS), about a quadratic over ±2 0.075 px and over ±3 more; at
+/// 0.3 px of noise both read 0.30. One estimate serves `detect-object`'s
+/// sigma_px, the rig-health check and the sync refinement, so all three see
+/// the same scatter.
+pub const TRACK_NOISE_HALF_WIDTH_FRAMES: f64 = 4.0;
 /// Degree of that fit.
-pub const TRACK_SCATTER_DEGREE: usize = 2;
+pub const TRACK_NOISE_DEGREE: usize = 4;
+/// Scaled prediction errors beyond this many robust sigmas are left out
+/// of [`Scatter::sigma`] (a glitch frame; a Gaussian error is that far off
+/// once in about 16,000).
+pub const GLITCH_SIGMAS: f64 = 4.0;
 
 /// Relative singular-value cut-off below which a window's design matrix
 /// is taken as singular (samples too few or too bunched for the degree).
@@ -121,9 +127,15 @@ pub fn fit_at(samples: &[Sample], t: f64, half_width: f64, degree: usize) -> Opt
 /// The scatter of a track's samples about its local fit (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scatter {
-    /// RMS estimate of the per-axis sample noise.
+    /// The estimate to use: the RMS of the scaled prediction errors within
+    /// [`GLITCH_SIGMAS`] robust sigmas (unbiased for Gaussian noise, and a
+    /// glitch frame does not inflate it).
+    pub sigma: f64,
+    /// RMS estimate of the per-axis sample noise, every error counted.
     pub rms_sigma: f64,
-    /// Median-based estimate of the same (robust to a few glitches).
+    /// Median-based estimate of the same (robust to a few glitches; on a
+    /// short track the median of a few dozen squares reads high, by about
+    /// 4 % at 24 of them).
     pub robust_sigma: f64,
     /// Samples that could be predicted from their neighbours.
     pub samples: usize,
@@ -147,12 +159,23 @@ pub fn estimate_scatter(samples: &[Sample], half_width: f64, degree: usize) -> O
     }
     let n = scaled.len() as f64;
     let rms_sigma = (scaled.iter().sum::<f64>() / n).sqrt();
-    let median = crate::stats::median(&mut scaled)?;
+    let robust_var = crate::stats::median(&mut scaled)? / CHI2_1_MEDIAN;
+    let cut = GLITCH_SIGMAS * GLITCH_SIGMAS * robust_var;
+    let kept: Vec<f64> = scaled.iter().copied().filter(|v| *v <= cut).collect();
+    let sigma = (kept.iter().sum::<f64>() / kept.len().max(1) as f64).sqrt();
     Some(Scatter {
+        sigma,
         rms_sigma,
-        robust_sigma: (median / CHI2_1_MEDIAN).sqrt(),
+        robust_sigma: robust_var.sqrt(),
         samples: scaled.len() / 2,
     })
+}
+
+/// The per-axis pixel noise of a camera's 2D track, `samples` sorted by
+/// frame: [`estimate_scatter`] about quartics over
+/// [`TRACK_NOISE_HALF_WIDTH_FRAMES`] either side.
+pub fn estimate_track_noise(samples: &[Sample]) -> Option<Scatter> {
+    estimate_scatter(samples, TRACK_NOISE_HALF_WIDTH_FRAMES, TRACK_NOISE_DEGREE)
 }
 
 #[cfg(test)]
@@ -229,5 +252,27 @@ mod tests {
         assert_eq!(s.samples, 398);
         assert!((s.rms_sigma - 0.2).abs() < 0.02, "{s:?}");
         assert!((s.robust_sigma - 0.2).abs() < 0.03, "{s:?}");
+        assert!((s.sigma - 0.2).abs() < 0.02, "{s:?}");
+    }
+
+    #[test]
+    fn a_glitch_frame_does_not_inflate_the_track_noise() {
+        let mut rng = Rng::seed_from(8);
+        let mut samples: Vec<Sample> = (0..40)
+            .map(|i| {
+                let y = cubic(f64::from(i) * 0.1);
+                Sample {
+                    t: f64::from(i),
+                    y: [y[0] + 0.1 * rng.normal(), y[1] + 0.1 * rng.normal()],
+                }
+            })
+            .collect();
+        let clean = estimate_track_noise(&samples).unwrap();
+        samples[20].y[0] += 5.0;
+        let glitched = estimate_track_noise(&samples).unwrap();
+        assert!(glitched.rms_sigma > 3.0 * clean.rms_sigma, "{glitched:?}");
+        // Its neighbours' predictions still carry part of it.
+        assert!(glitched.sigma < 1.5 * clean.sigma, "{clean:?} {glitched:?}");
+        assert!((clean.sigma - 0.1).abs() < 0.03, "{clean:?}");
     }
 }

@@ -40,8 +40,9 @@ const MIN_MEDIAN_FRAMES: usize = 3;
 /// through the centroid weights, one value for u and v
 /// (sqrt((var_u + var_v)/2)). The track term, estimated from the data as
 /// DLTdv-style tools do: each frame's centroid is predicted from its
-/// neighbours within 2 frames by a local quadratic fitted without it, the
-/// per-axis scatter s of those predictions is taken robustly (median-based),
+/// neighbours within 4 frames by a local quartic fitted without it, the
+/// per-axis scatter s of those predictions is their RMS with glitch frames
+/// (beyond 4 robust sigmas) left out,
 /// and excess^2 = max(0, s^2 - mean(noise^2)) is added to every frame's
 /// noise term in quadrature; it covers what a real video adds
 /// (compression, blur, the silhouette's pixel edge). A run of fewer than 5
@@ -237,7 +238,7 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     );
     match run.track_sigma {
         Some(t) => errln!(
-            "  sigma_px: image-noise term {:.4} px RMS; track scatter {:.4} px about a local quadratic over {} frames, excess {:.4} px added in quadrature",
+            "  sigma_px: image-noise term {:.4} px RMS; track scatter {:.4} px about local quartics over {} frames, excess {:.4} px added in quadrature",
             t.noise_rms_px,
             t.scatter_px,
             t.frames,

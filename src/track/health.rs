@@ -17,9 +17,10 @@
 //!   the lens model);
 //! * **pixel scatter**, per camera: the stated `sigma_px` (RMS of the log's
 //!   column, or `--pixel-sigma`) against the observed scatter of the 2D
-//!   track about a local quadratic fit of [`SCATTER_HALF_WIDTH_FRAMES`]
-//!   frames either side ([`crate::local_fit::estimate_scatter`], its robust
-//!   estimate); a ratio outside [`SCATTER_RATIO_OK`] (or nothing stated).
+//!   track about local quartics over four frames either side
+//!   ([`crate::local_fit::estimate_track_noise`], the estimate
+//!   `detect-object`'s sigma_px is built from); a ratio outside
+//!   [`SCATTER_RATIO_OK`] (or nothing stated).
 //!
 //! No thesis equation. Left to callers: printing it, and acting on a
 //! `check`.
@@ -27,7 +28,7 @@
 use super::miss_check::check_ray_miss;
 use super::refine_sync::collect_obs;
 use super::TrackSummary;
-use crate::local_fit::estimate_scatter;
+use crate::local_fit::estimate_track_noise;
 use crate::pixel_log::{track_samples, PixelLogReader, PixelObs};
 use std::path::Path;
 
@@ -38,11 +39,6 @@ pub const SYNC_SIGMA_CHECK_FRAMES: f64 = 0.05;
 /// Share of rows outside the grid cells above which the track rests
 /// mostly on the lens model.
 pub const OUTSIDE_SHARE_CHECK: f64 = 0.25;
-/// Half-width of the local fit the pixel scatter is observed about,
-/// frames (the same as `detect-object`'s sigma_px).
-pub const SCATTER_HALF_WIDTH_FRAMES: f64 = crate::local_fit::TRACK_SCATTER_HALF_WIDTH_FRAMES;
-/// Degree of that fit.
-pub const SCATTER_DEGREE: usize = crate::local_fit::TRACK_SCATTER_DEGREE;
 /// Observed / stated pixel scatter accepted as agreeing.
 pub const SCATTER_RATIO_OK: std::ops::RangeInclusive<f64> = 0.5..=2.0;
 
@@ -91,12 +87,7 @@ impl RigHealth {
 
 /// The observed per-axis scatter of a log about its local fit, px.
 fn observed_scatter(obs: &[PixelObs]) -> Option<f64> {
-    estimate_scatter(
-        &track_samples(obs),
-        SCATTER_HALF_WIDTH_FRAMES,
-        SCATTER_DEGREE,
-    )
-    .map(|s| s.robust_sigma)
+    estimate_track_noise(&track_samples(obs)).map(|s| s.sigma)
 }
 
 /// RMS of the stated pixel sigmas of a log (`given` overrides), px.

@@ -26,29 +26,25 @@
 //!   --noise-px 0.5 --seeds 40` (not the default scenes), refined sync2
 //!   error RMS: 0.0159 frame here; a line over ±2 frames 0.0308 (biased);
 //!   a quadratic over ±4 0.0160; cubics over ±4 and ±5 0.0186 and 0.0185.
-//! * **Noise: degree 4, half-width 4 frames** ([`NOISE_DEGREE`],
-//!   [`NOISE_HALF_WIDTH_FRAMES`]) for [`crate::local_fit::estimate_scatter`]
-//!   (RMS leave-one-out scatter per axis). The smoothing's quadratic,
-//!   predicting a left-out pixel from its neighbours, would count the
-//!   spiral's curvature as noise (more than doubling it, and the sync's
-//!   sigma with it); a quartic over 8 neighbours reads it within a few
-//!   percent (`cargo test --lib track::tests_sync` prints both), at
-//!   about 25% scatter per camera on a 12-frame flight.
+//! * **Noise**: [`crate::local_fit::estimate_track_noise`] (leave-one-out
+//!   scatter about quartics over ±4 frames, per axis, glitches left out),
+//!   the estimate `detect-object` and the rig-health block use. The
+//!   smoothing's quadratic, predicting a left-out pixel from its
+//!   neighbours, would count the spiral's curvature as noise (more than
+//!   doubling it, and the sync's sigma with it); the quartic reads it
+//!   within a few percent (`cargo test --lib track::tests_sync` prints
+//!   both), at about 25% scatter per camera on a 12-frame flight.
 //!
 //! No thesis equation. Which noise to use, and the refinement itself, are
 //! the caller's.
 
-use crate::local_fit::{estimate_scatter, fit_at, Sample};
+use crate::local_fit::{estimate_track_noise, fit_at, Sample};
 use crate::pixel_log::{track_samples, PixelObs};
 
 /// Degree of the local fits.
 pub const SMOOTH_DEGREE: usize = 2;
 /// Half-width of their window, frames.
 pub const SMOOTH_HALF_WIDTH_FRAMES: f64 = 3.0;
-/// Degree of the leave-one-out fits of the noise estimate.
-pub const NOISE_DEGREE: usize = 4;
-/// Half-width of their window, frames.
-pub const NOISE_HALF_WIDTH_FRAMES: f64 = 4.0;
 
 /// `obs` (sorted by frame) with each pixel replaced by its local fit (see
 /// the module); the pixel sigma is cleared, frame and line kept.
@@ -101,8 +97,7 @@ pub fn find_smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)>
 /// leave-one-out scatter about local quartics (module docs); `None` when
 /// no pixel can be predicted from its neighbours.
 pub fn estimate_log_noise(obs: &[PixelObs]) -> Option<f64> {
-    estimate_scatter(&track_samples(obs), NOISE_HALF_WIDTH_FRAMES, NOISE_DEGREE)
-        .map(|s| s.rms_sigma)
+    estimate_track_noise(&track_samples(obs)).map(|s| s.sigma)
 }
 
 #[cfg(test)]

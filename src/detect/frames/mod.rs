@@ -66,10 +66,7 @@ pub use sync::{
 };
 pub use sync_fraction::{fractional_switch_off, FractionalSync};
 pub use trace_csv::{plan_frames, write_brightness_trace, TraceWriteError};
-pub use track_sigma::{
-    apply_track_scatter, ScatterEstimate, TrackSigma, MIN_SCATTER_FRAMES, SCATTER_DEGREE,
-    SCATTER_ESTIMATE, SCATTER_HALF_WIDTH_FRAMES,
-};
+pub use track_sigma::{apply_track_scatter, TrackSigma, MIN_SCATTER_FRAMES};
 pub use video::{
     is_video_file, probe_video, VideoError, VideoFrames, VideoInfo, FFMPEG_PACKAGE,
     VIDEO_EXTENSIONS,

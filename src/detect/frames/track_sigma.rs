@@ -4,11 +4,11 @@
 //!
 //! Method ([`apply_track_scatter`]): the hits of one camera run, sorted by
 //! frame, are the samples `(frame, [u, v])` of
-//! [`crate::local_fit::estimate_scatter`]; each is predicted from its
-//! neighbours within [`SCATTER_HALF_WIDTH_FRAMES`] frames by a polynomial
-//! of degree [`SCATTER_DEGREE`] fitted without it, and the per-axis
-//! scatter `s` is the [`SCATTER_ESTIMATE`] estimate of those prediction
-//! errors. What image noise already explains is taken off:
+//! [`crate::local_fit::estimate_track_noise`]; each is predicted from its
+//! neighbours within four frames by a quartic fitted without it, and the
+//! per-axis scatter `s` is the RMS of those prediction errors with glitch
+//! frames left out ([`crate::local_fit::Scatter::sigma`]). What image
+//! noise already explains is taken off:
 //! `excess² = max(0, s² − mean(noise_i²))`, and every frame's sigma becomes
 //! `sigma_i = sqrt(noise_i² + excess²)`, with `noise_i` the frame's
 //! image-noise term ([`super::ObjectHit::sigma_px`]). The excess is what a
@@ -16,37 +16,18 @@
 //! silhouette's pixel edge, a weighting bias that changes from frame to
 //! frame.
 //!
-//! A run with fewer than [`MIN_SCATTER_FRAMES`] predictable frames (a single
-//! frame has no track) keeps the noise term alone. The fit assumes the
-//! object moves smoothly over the window (a quadratic over 5 frames; the
-//! shortest window that fits one with a spare frame, so that a track
-//! sampled coarsely for its curvature adds the least):
-//! motion sharper than that counts as scatter (a larger, safe sigma); an
+//! A run with fewer than [`MIN_SCATTER_FRAMES`] predictable frames (a
+//! quartic needs six neighbours) keeps the noise term alone. The fit
+//! assumes the object moves smoothly over the window: motion sharper than
+//! a quartic over 9 frames counts as scatter (a larger, safe sigma); an
 //! error that stays the same from frame to frame (a constant bias) does not
 //! show as scatter and is not covered. No thesis equation.
 
 use super::run::ObjectPoint;
-use crate::local_fit::{estimate_scatter, Sample};
+use crate::local_fit::{estimate_track_noise, Sample};
 
-/// Half width of the local fit's window, frames (the fit uses the frames
-/// within this many of the predicted one, itself left out).
-pub const SCATTER_HALF_WIDTH_FRAMES: f64 = crate::local_fit::TRACK_SCATTER_HALF_WIDTH_FRAMES;
-/// Degree of the local polynomial.
-pub const SCATTER_DEGREE: usize = crate::local_fit::TRACK_SCATTER_DEGREE;
 /// Fewest frames of a run whose scatter is used.
 pub const MIN_SCATTER_FRAMES: usize = 5;
-
-/// Which estimate of the scatter is used.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ScatterEstimate {
-    /// The RMS of the scaled prediction errors.
-    Rms,
-    /// Their median over the chi-square median (robust to a glitch frame).
-    Robust,
-}
-
-/// The estimate [`apply_track_scatter`] uses.
-pub const SCATTER_ESTIMATE: ScatterEstimate = ScatterEstimate::Robust;
 
 /// What [`apply_track_scatter`] found for a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,14 +54,11 @@ pub fn apply_track_scatter(hits: &mut [ObjectPoint]) -> Option<TrackSigma> {
             y: h.uv_px,
         })
         .collect();
-    let s = estimate_scatter(&samples, SCATTER_HALF_WIDTH_FRAMES, SCATTER_DEGREE)?;
+    let s = estimate_track_noise(&samples)?;
     if s.samples < MIN_SCATTER_FRAMES {
         return None;
     }
-    let scatter_px = match SCATTER_ESTIMATE {
-        ScatterEstimate::Rms => s.rms_sigma,
-        ScatterEstimate::Robust => s.robust_sigma,
-    };
+    let scatter_px = s.sigma;
     let n = hits.len().max(1) as f64;
     let noise_var = hits.iter().map(|h| h.noise_sigma_px.powi(2)).sum::<f64>() / n;
     let excess_var = (scatter_px * scatter_px - noise_var).max(0.0);
