@@ -453,7 +453,10 @@ fn track_warns_when_the_ray_miss_is_far_above_the_grid_residual() {
         .unwrap();
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{e}");
-    assert!(e.contains("ray miss check:") && e.contains("): ok"), "{e}");
+    assert!(
+        e.contains("  ray miss: mean") && e.contains(" x grid residual ") && e.contains("))  ok"),
+        "{e}"
+    );
     assert!(!e.contains("warning"), "{e}");
     fs::remove_file(&out).unwrap();
     // Swapped grids: still written, but warned about.
@@ -468,8 +471,8 @@ fn track_warns_when_the_ray_miss_is_far_above_the_grid_residual() {
         .unwrap();
     let e = text(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{e}");
+    assert!(e.contains(" mm))  check"), "{e}");
     for n in [
-        "SUSPECT",
         "warning: the mean ray miss",
         "far above the grid residual",
         "swapped",

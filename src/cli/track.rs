@@ -209,7 +209,6 @@ pub fn run(a: Args) -> Result<()> {
     if !a.quiet {
         errln!("{}", job.describe());
         errln!("{}", summary.describe(job.config.stride));
-        errln!("{}", check.describe());
     }
     if let Some(w) = check.warning() {
         errln!("track: {w}");

@@ -25,7 +25,7 @@
 //! No thesis equation. Left to callers: printing it, and acting on a
 //! `check`.
 
-use super::miss_check::check_ray_miss;
+use super::miss_check::{check_ray_miss, MISS_WARN_FLOOR_MM, MISS_WARN_RATIO};
 use super::refine_sync::collect_obs;
 use super::TrackSummary;
 use crate::local_fit::estimate_track_noise;
@@ -145,8 +145,8 @@ impl super::job::TrackJob {
         );
         h.push(
             format!(
-                "ray miss: mean {:.3} mm, max {:.3} mm (limit {:.2} mm)",
-                summary.miss_mean_mm, summary.miss_max_mm, check.limit_mm
+                "ray miss: mean {:.3} mm, max {:.3} mm (mean limit {:.2} mm = max({MISS_WARN_RATIO} x grid residual {:.3} mm, {MISS_WARN_FLOOR_MM} mm))",
+                summary.miss_mean_mm, summary.miss_max_mm, check.limit_mm, check.grid_residual_mm
             ),
             !check.is_suspect(),
         );

@@ -48,17 +48,6 @@ impl MissCheck {
         self.miss_mean_mm.is_finite() && self.miss_mean_mm > self.limit_mm
     }
 
-    /// The summary line: the miss against its limit.
-    pub fn describe(&self) -> String {
-        format!(
-            "  ray miss check: mean {:.3} mm against grid residual {:.3} mm (suspect above {:.3} mm = max({MISS_WARN_RATIO} x residual, {MISS_WARN_FLOOR_MM} mm)): {}",
-            self.miss_mean_mm,
-            self.grid_residual_mm,
-            self.limit_mm,
-            if self.is_suspect() { "SUSPECT" } else { "ok" }
-        )
-    }
-
     /// The warning for a suspect track, or None.
     pub fn warning(&self) -> Option<String> {
         self.is_suspect().then(|| {
