@@ -8,7 +8,8 @@
 //! to `[-1, 1]` over the exposures; camera 1's frame `k` sees `X(k / fps)`,
 //! camera 2's sees `X((k - o) / fps)` ([`super::camera2_time_s`]). The
 //! parameters `a` (`3 (d + 1)`) and the offset `o` are fitted by
-//! Gauss-Newton to the pixels, every coordinate with the same noise.
+//! Levenberg-Marquardt (the `levenberg-marquardt` crate) to the pixels,
+//! every coordinate with the same noise.
 //!
 //! **What it gives, per degree.**
 //! * The *bound*: `sigma sqrt([(J^T J)^-1]_oo)` at the noise-free fit, the
@@ -30,12 +31,12 @@
 use super::{camera2_time_s, scene_frame, Scene, SceneSpec};
 use crate::pixel_log::PixelObs;
 use crate::Vec3;
-use nalgebra::{DMatrix, DVector};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
-/// Gauss-Newton steps of the joint fit (it converges in 3 or 4).
-const MAX_STEPS: usize = 12;
-/// The fit has converged when the offset moves by less than this, frames.
-const CONVERGED_FRAMES: f64 = 1e-9;
+/// Levenberg-Marquardt evaluations per (parameter + 1) of the joint fit
+/// (it converges in a few: the start is the truth's polynomial).
+const PATIENCE: usize = 100;
 /// Step of the central differences of the Jacobian, m (coefficients) and
 /// frames (offset).
 const STEP_M: f64 = 1e-6;
@@ -194,8 +195,9 @@ impl PathModel {
 }
 
 /// Fit the path and camera 2's offset to `logs` through the scene's true
-/// cameras (see the module), starting from the true offset and the
-/// polynomial through the true path. `None` as [`bound_offset`].
+/// cameras (see the module) by Levenberg-Marquardt, starting from the true
+/// offset and the polynomial through the true path. `None` as
+/// [`bound_offset`].
 pub fn fit_joint_offset(
     spec: &SceneSpec,
     scene: &Scene,
@@ -232,57 +234,101 @@ pub fn fit_joint_offset(
         half_span: (0.5 * (hi - lo)).max(f64::EPSILON),
         fps: spec.rig.frame_rate_hz,
     };
-    let mut theta = start_parameters(spec, &model, &times)?;
-    let predict = |theta: &DVector<f64>| -> Option<DVector<f64>> {
-        let a = theta.rows(0, n_params - 1).into_owned();
-        let o = theta[n_params - 1];
-        let mut out = DVector::zeros(2 * obs.len());
-        for (r, ob) in obs.iter().enumerate() {
-            let p = model.position(&a, model.time_s(ob.camera, ob.k, o));
-            let px = scene.cameras[ob.camera].project(spec.rig.vortex_to_rig(p))?;
-            out[2 * r] = px[0] - ob.px[0];
-            out[2 * r + 1] = px[1] - ob.px[1];
-        }
-        Some(out)
+    let theta = start_parameters(spec, &model, &times)?;
+    let problem = JointFit {
+        spec,
+        scene,
+        obs: &obs,
+        model,
+        theta,
     };
-    let mut jtj = DMatrix::zeros(n_params, n_params);
-    let mut residual = predict(&theta)?;
-    for _ in 0..MAX_STEPS {
-        let mut jac = DMatrix::zeros(residual.len(), n_params);
-        for p in 0..n_params {
-            let h = if p == n_params - 1 {
-                STEP_FRAMES
-            } else {
-                STEP_M
-            };
-            let mut up = theta.clone();
-            up[p] += h;
-            let mut down = theta.clone();
-            down[p] -= h;
-            let col = (predict(&up)? - predict(&down)?) / (2.0 * h);
-            jac.set_column(p, &col);
-        }
-        jtj = jac.transpose() * &jac;
-        let step = jtj
-            .clone()
-            .cholesky()?
-            .solve(&(jac.transpose() * &residual));
-        theta -= &step;
-        residual = predict(&theta)?;
-        if step[n_params - 1].abs() < CONVERGED_FRAMES {
-            break;
-        }
-    }
-    let inverse = jtj.cholesky()?.inverse();
+    let (done, _) = LevenbergMarquardt::new()
+        .with_patience(PATIENCE)
+        .with_ftol(1e-15)
+        .with_xtol(1e-15)
+        .with_gtol(1e-15)
+        .minimize(problem);
+    let residual = done.predict(&done.theta)?;
+    let jac = done.jacobian_at(&done.theta)?;
+    let inverse = (jac.transpose() * &jac).cholesky()?.inverse();
     let sigma_per_px = inverse[(n_params - 1, n_params - 1)].sqrt();
     let rms_px = (residual.norm_squared() / residual.len() as f64).sqrt();
-    let offset_frames = theta[n_params - 1];
+    let offset_frames = done.theta[n_params - 1];
     (offset_frames.is_finite() && sigma_per_px.is_finite()).then_some(JointOffset {
         degree,
         offset_frames,
         sigma_per_px,
         rms_px,
     })
+}
+
+/// The least-squares problem of [`fit_joint_offset`]: parameters the path's
+/// coefficients (m) then the offset (frames); residuals predicted minus
+/// logged pixels.
+struct JointFit<'a> {
+    spec: &'a SceneSpec,
+    scene: &'a Scene,
+    obs: &'a [Obs],
+    model: PathModel,
+    theta: DVector<f64>,
+}
+
+impl JointFit<'_> {
+    /// Predicted minus logged pixels at `theta`; `None` when a point falls
+    /// behind a camera.
+    fn predict(&self, theta: &DVector<f64>) -> Option<DVector<f64>> {
+        let n = theta.len();
+        let a = theta.rows(0, n - 1).into_owned();
+        let o = theta[n - 1];
+        let mut out = DVector::zeros(2 * self.obs.len());
+        for (r, ob) in self.obs.iter().enumerate() {
+            let p = self
+                .model
+                .position(&a, self.model.time_s(ob.camera, ob.k, o));
+            let px = self.scene.cameras[ob.camera].project(self.spec.rig.vortex_to_rig(p))?;
+            out[2 * r] = px[0] - ob.px[0];
+            out[2 * r + 1] = px[1] - ob.px[1];
+        }
+        Some(out)
+    }
+
+    /// The Jacobian of [`JointFit::predict`] by central differences.
+    fn jacobian_at(&self, theta: &DVector<f64>) -> Option<DMatrix<f64>> {
+        let n = theta.len();
+        let mut jac = DMatrix::zeros(2 * self.obs.len(), n);
+        for p in 0..n {
+            let h = if p == n - 1 { STEP_FRAMES } else { STEP_M };
+            let mut up = theta.clone();
+            up[p] += h;
+            let mut down = theta.clone();
+            down[p] -= h;
+            let col = (self.predict(&up)? - self.predict(&down)?) / (2.0 * h);
+            jac.set_column(p, &col);
+        }
+        Some(jac)
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, Dyn> for JointFit<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, p: &DVector<f64>) {
+        self.theta.copy_from(p);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.theta.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.predict(&self.theta)
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        self.jacobian_at(&self.theta)
+    }
 }
 
 /// The least-squares polynomial through the true path at `times`, then the
