@@ -141,9 +141,12 @@ pub fn find_builtin(name: &str) -> Option<&'static BuiltinFile> {
     BUILTIN_FILES.iter().find(|f| f.name == name)
 }
 
-/// The built-in file named `name`, which must exist (a shipped name used in
-/// code; a test checks every one).
+/// The built-in file named `name` (with or without the `built-in:` prefix),
+/// which must exist: a shipped name used in code, such as a command's
+/// default (a test checks every one; a name that is not shipped reads as
+/// a path, so it fails as a missing file, never as a panic).
 pub fn builtin(name: &'static str) -> CalibrationSource {
+    let name = name.strip_prefix(BUILTIN_PREFIX).unwrap_or(name);
     match find_builtin(name) {
         Some(f) => CalibrationSource::Builtin(f),
         None => CalibrationSource::File(PathBuf::from(name)),

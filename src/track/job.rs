@@ -18,7 +18,7 @@ use super::{
 use crate::gridmap::grid_csv::GridDotsError;
 use crate::gridmap::{read_grid_dots, GridError, GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
 use crate::io::pixel_convention::PixelConvention;
-use crate::io::{parse_source, CalibrationSource, CsvError, Output, OutputError, PathPlan};
+use crate::io::{CalibrationSource, CsvError, Output, OutputError, PathPlan};
 use crate::pixel_log::PixelLogReader;
 use crate::rig::{read_rig_source, Rig, RigFileError};
 use crate::triangulate::Method;
@@ -66,8 +66,7 @@ impl TrackSettings {
     /// `output`.
     pub fn new(grids: [PathBuf; 2], logs: [PathBuf; 2], sync: [f64; 2], output: &Path) -> Self {
         TrackSettings {
-            rig: parse_source(DEFAULT_RIG)
-                .unwrap_or_else(|_| CalibrationSource::File(DEFAULT_RIG.into())),
+            rig: crate::io::builtin::builtin(DEFAULT_RIG),
             grids,
             logs,
             sync,

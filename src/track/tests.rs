@@ -7,6 +7,7 @@ use crate::synth::score::{score, TruthScore};
 use crate::synth::write::write_scene;
 use crate::synth::{generate_scene, SceneSpec};
 use crate::track::{write_track_row, TrackRow};
+use std::path::{Path, PathBuf};
 
 struct Run {
     rows: Vec<TrackRow>,
@@ -173,4 +174,19 @@ fn wrong_sync_pairs_nothing() {
         Err(TrackError::NoPairs { .. }) => {}
         other => panic!("expected NoPairs, got {:?}", other.map(|r| r.summary)),
     }
+}
+
+#[test]
+fn track_settings_default_to_the_shipped_rig_as_the_command_does() {
+    let s = super::job::TrackSettings::new(
+        [PathBuf::from("g1.csv"), PathBuf::from("g2.csv")],
+        [PathBuf::from("l1.csv"), PathBuf::from("l2.csv")],
+        [17.0, 42.0],
+        Path::new("t.csv"),
+    );
+    assert!(matches!(s.rig, crate::io::CalibrationSource::Builtin(_)));
+    assert_eq!(
+        s.rig,
+        crate::io::parse_source(super::job::DEFAULT_RIG).unwrap()
+    );
 }

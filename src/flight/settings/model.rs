@@ -7,7 +7,7 @@ use crate::aero::{
     read_cylinder_table, read_drag_table, AeroError, CylinderCoefficients, DragCurve,
     StandardDragCurve,
 };
-use crate::io::{parse_source, CalibrationSource, PathPlan};
+use crate::io::{CalibrationSource, PathPlan};
 use crate::sim::integrate::{DEFAULT_DT_MAX_S, DEFAULT_RTOL};
 use crate::sim::{Integrator, DEFAULT_MAX_STEPS};
 use crate::wind::{PressureModel, VortexConfig, WindError};
@@ -132,7 +132,7 @@ impl Default for ModelSettings {
 
 /// [`DEFAULT_VORTEX`] as a source.
 pub fn default_vortex() -> CalibrationSource {
-    parse_source(DEFAULT_VORTEX).unwrap_or_else(|_| CalibrationSource::File(DEFAULT_VORTEX.into()))
+    crate::io::builtin::builtin(DEFAULT_VORTEX)
 }
 
 impl ModelSettings {

@@ -8,6 +8,10 @@ use crate::sim::Integrator;
 fn the_defaults_are_the_commands_defaults() {
     let s = FlightSettings::default();
     assert_eq!(s.model.vortex, parse_source(DEFAULT_VORTEX).unwrap());
+    assert!(matches!(
+        s.model.vortex,
+        crate::io::CalibrationSource::Builtin(_)
+    ));
     assert_eq!(s.model.t_max_s, DEFAULT_FLIGHT_T_MAX_S);
     assert_eq!(s.ensemble.seed, 1);
     assert!(s.ensemble.turbulence().unwrap().is_none());
