@@ -2,6 +2,8 @@
 //! input of the contract (exit code 2, file:line:column, no output file), and
 //! a closed pipe.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -31,24 +33,7 @@ fn scene() -> tempfile::TempDir {
 }
 
 fn track_args(d: &Path) -> Vec<String> {
-    let p = |f: &str| d.join(f).display().to_string();
-    vec![
-        "track".into(),
-        "--rig".into(),
-        p("rig.toml"),
-        "--grid1".into(),
-        p("grid1.csv"),
-        "--grid2".into(),
-        p("grid2.csv"),
-        "--log1".into(),
-        p("log1.csv"),
-        "--log2".into(),
-        p("log2.csv"),
-        "--sync1".into(),
-        "17".into(),
-        "--sync2".into(),
-        "42".into(),
-    ]
+    common::track_folder(d, ["17", "42"])
 }
 
 fn run(args: &[String]) -> Output {

@@ -77,26 +77,13 @@ fn turbulence_flags_take_the_documented_in_out_form() {
 /// The hanging sample's track flags, with the files of `s` (`g1`, `g2`
 /// name its grid files for cameras 1 and 2).
 fn track_args(s: &Scratch, g1: &str, g2: &str, log1: &str) -> Vec<String> {
-    [
-        "track",
-        "--rig",
-        &s.path("rig.toml"),
-        "--grid1",
-        &s.path(g1),
-        "--grid2",
-        &s.path(g2),
-        "--log1",
-        &s.path(log1),
-        "--log2",
-        &s.path("log2.csv"),
-        "--sync1",
-        "17",
-        "--sync2",
-        "42",
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect()
+    let [rig, g1, g2, log1, log2] = ["rig.toml", g1, g2, log1, "log2.csv"].map(|f| s.path(f));
+    let files = common::TrackFiles {
+        rig: &rig,
+        grids: [&g1, &g2],
+        logs: [&log1, &log2],
+    };
+    common::track_command(&files, ["17", "42"])
 }
 
 /// The hanging sample's files.

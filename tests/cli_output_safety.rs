@@ -64,19 +64,15 @@ fn report_force(out: &Path) -> Output {
 
 /// The hanging sample's track arguments (logs as given), output to stdout.
 fn track_args(log1: &str, log2: &str) -> Vec<String> {
-    let h = |f: &str| sample(&format!("hanging/{f}"));
-    let mut v: Vec<String> = vec!["track".into()];
-    for (flag, f) in [
-        ("--rig", h("rig.toml")),
-        ("--grid1", h("grid1.csv")),
-        ("--grid2", h("grid2.csv")),
-        ("--log1", log1.to_string()),
-        ("--log2", log2.to_string()),
-    ] {
-        v.push(flag.into());
-        v.push(f);
-    }
-    v.extend(["--sync1", "17", "--sync2", "42", "--quiet"].map(String::from));
+    let [rig, g1, g2] =
+        ["rig.toml", "grid1.csv", "grid2.csv"].map(|f| sample(&format!("hanging/{f}")));
+    let files = common::TrackFiles {
+        rig: &rig,
+        grids: [&g1, &g2],
+        logs: [log1, log2],
+    };
+    let mut v = common::track_command(&files, ["17", "42"]);
+    v.push("--quiet".into());
     v
 }
 

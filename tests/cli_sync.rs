@@ -93,27 +93,7 @@ fn spiral(s: &Scratch, offset: &str) -> String {
 }
 
 fn track_args(dir: &str, sync2: &str) -> Vec<String> {
-    let f = |n: &str| format!("{dir}/{n}");
-    [
-        "track",
-        "--rig",
-        &f("rig.toml"),
-        "--grid1",
-        &f("grid1.csv"),
-        "--grid2",
-        &f("grid2.csv"),
-        "--log1",
-        &f("log1.csv"),
-        "--log2",
-        &f("log2.csv"),
-        "--sync1",
-        "17",
-        "--sync2",
-        sync2,
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect()
+    common::track_folder(std::path::Path::new(dir), ["17", sync2])
 }
 
 /// The `pairing` field of every row of a track CSV.

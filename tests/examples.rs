@@ -76,26 +76,10 @@ fn the_track_example_writes_what_the_command_writes() {
     let s = track_example::run(&scene, [17.0, 42.0], &lib).unwrap();
     assert!(s.rows > 100, "{s:?}");
     let cli = tmp.path().join("cli.csv");
-    let f = |n: &str| scene.join(n).display().to_string();
-    let o = run(&[
-        "track",
-        "--rig",
-        &f("rig.toml"),
-        "--grid1",
-        &f("grid1.csv"),
-        "--grid2",
-        &f("grid2.csv"),
-        "--log1",
-        &f("log1.csv"),
-        "--log2",
-        &f("log2.csv"),
-        "--sync1",
-        "17",
-        "--sync2",
-        "42",
-        "-o",
-        &cli.display().to_string(),
-    ]);
+    let mut args = common::track_folder(&scene, ["17", "42"]);
+    args.extend(["-o".into(), cli.display().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = run(&args);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     assert_eq!(fs::read(&lib).unwrap(), fs::read(&cli).unwrap());
 }

@@ -18,6 +18,41 @@ pub fn assert_refused(o: &Output, needles: &[&str]) {
     }
 }
 
+/// The files of a `track` run: rig, the two grids, the two logs.
+pub struct TrackFiles<'a> {
+    /// Rig file.
+    pub rig: &'a str,
+    /// Camera 1's and camera 2's grid files.
+    pub grids: [&'a str; 2],
+    /// Camera 1's and camera 2's pixel logs.
+    pub logs: [&'a str; 2],
+}
+
+/// `track` with `files` and the syncs `sync1`, `sync2`: the one place the
+/// tests spell out its flags.
+pub fn track_command(files: &TrackFiles, syncs: [&str; 2]) -> Vec<String> {
+    let TrackFiles { rig, grids, logs } = files;
+    [
+        "track", "--rig", rig, "--grid1", grids[0], "--grid2", grids[1], "--log1", logs[0],
+        "--log2", logs[1], "--sync1", syncs[0], "--sync2", syncs[1],
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// [`track_command`] on a folder holding `rig.toml`, `grid1.csv`,
+/// `grid2.csv`, `log1.csv` and `log2.csv` (a sample, or what `synth` writes).
+pub fn track_folder(dir: &Path, syncs: [&str; 2]) -> Vec<String> {
+    let f = |n: &str| dir.join(n).display().to_string();
+    let names = ["rig.toml", "grid1.csv", "grid2.csv", "log1.csv", "log2.csv"].map(f);
+    let files = TrackFiles {
+        rig: &names[0],
+        grids: [&names[1], &names[2]],
+        logs: [&names[3], &names[4]],
+    };
+    track_command(&files, syncs)
+}
+
 /// The repository root.
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
