@@ -2,9 +2,9 @@
 
 use super::exit::usage;
 use super::exit::Result;
+use super::format::ReportFormat;
 use super::model_args::FlightArgs;
 use super::predictive_args::warn_if_unconverged;
-use clap::ValueEnum;
 use debristrack::compare::experiment::{MAX_FINAL_VELOCITY_MPS, MAX_TIME_S};
 use debristrack::compare::format::{csv, json, markdown};
 use debristrack::compare::job::build_comparison;
@@ -13,17 +13,6 @@ use debristrack::flight::settings::FlightSettings;
 use debristrack::io::{Output, PathPlan};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-/// Output format of `compare`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// Markdown tables with notes (default on a terminal).
-    Md,
-    /// CSV, one row per experimental time (default otherwise).
-    Csv,
-    /// JSON with the rows, final figures, summary and models.
-    Json,
-}
 
 /// Compare a measured trajectory with the simulator's, in the layout of the
 /// study's Tables 4.1-4.6.
@@ -59,9 +48,11 @@ pub struct Args {
     pub experiment: PathBuf,
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Output format (default: md on a terminal, csv otherwise).
+    /// Output format (default: md on a terminal, csv otherwise): md, the
+    /// tables with notes; csv, one row per experimental time; json, the
+    /// rows, final figures, summary and models.
     #[arg(long, value_enum)]
-    pub format: Option<Format>,
+    pub format: Option<ReportFormat>,
     /// Output file (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
@@ -140,14 +131,14 @@ pub fn run(a: Args) -> Result<()> {
         },
     )?;
     let format = a.format.unwrap_or(if std::io::stdout().is_terminal() {
-        Format::Md
+        ReportFormat::Md
     } else {
-        Format::Csv
+        ReportFormat::Csv
     });
     let text = match format {
-        Format::Md => markdown(&run),
-        Format::Csv => csv(&run),
-        Format::Json => json(&run),
+        ReportFormat::Md => markdown(&run),
+        ReportFormat::Csv => csv(&run),
+        ReportFormat::Json => json(&run),
     };
     let mut out = Output::create(a.output.as_deref())?;
     out.writer().write_all(text.as_bytes())?;

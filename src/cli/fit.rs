@@ -12,6 +12,7 @@ use super::exit::usage;
 use super::exit::Result;
 use super::fit_inputs::{build_problem, check_numbers, read_inputs};
 use super::fit_output::{header_lines, print_basins, print_summary, write_vortices};
+use super::format::ReportFormat;
 use super::model_args::{ForceArgs, HangVortexArgs, PRINTED_VORTEX};
 use clap::ValueEnum;
 use debristrack::fit::density::Noise;
@@ -25,17 +26,6 @@ use std::path::PathBuf;
 /// Most starts of one fit: each is a whole Levenberg-Marquardt run, so
 /// the run time grows with it.
 pub const MAX_STARTS: usize = 1000;
-
-/// Output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FitFormat {
-    /// Markdown: parameters, correlations, warnings, residual tables.
-    Md,
-    /// CSV: the residual table (one row per frame quantity or hanging row).
-    Csv,
-    /// JSON: everything.
-    Json,
-}
 
 /// The likelihood's noise model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -171,9 +161,11 @@ pub struct Args {
     /// Write the fitted vortex file here (a folder when fitting per swirl).
     #[arg(long, value_name = "OUT.toml")]
     pub write_vortex: Option<PathBuf>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = FitFormat::Md)]
-    pub format: FitFormat,
+    /// Output format: md, the parameters, correlations, warnings and
+    /// residual tables; csv, the residual table (one row per frame quantity
+    /// or hanging row); json, everything.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+    pub format: ReportFormat,
     /// Output file (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
@@ -211,9 +203,9 @@ pub fn run(a: Args) -> Result<()> {
     print_summary(&report);
     print_basins(&report);
     let text = match a.format {
-        FitFormat::Md => markdown(&report, &header),
-        FitFormat::Csv => csv(&report).map_err(usage)?,
-        FitFormat::Json => json(&report, &header),
+        ReportFormat::Md => markdown(&report, &header),
+        ReportFormat::Csv => csv(&report).map_err(usage)?,
+        ReportFormat::Json => json(&report, &header),
     };
     if let Some(dest) = &a.write_vortex {
         write_vortices(

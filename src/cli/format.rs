@@ -10,3 +10,15 @@ pub enum TableFormat {
     /// CSV with unit-suffixed headers.
     Csv,
 }
+
+/// How a report with tables and figures is printed (`compare`, `fit`);
+/// what each format holds is said at the command's `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    /// Markdown tables with notes.
+    Md,
+    /// CSV with unit-suffixed headers: the command's main table.
+    Csv,
+    /// JSON: everything the report holds.
+    Json,
+}
