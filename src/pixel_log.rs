@@ -57,6 +57,13 @@ pub fn track_samples(obs: &[PixelObs]) -> Vec<crate::local_fit::Sample> {
         .collect()
 }
 
+/// RMS of a log's stated `sigma_px`, px, over the observations that state
+/// one; `None` when none does.
+pub fn stated_sigma_rms(obs: &[PixelObs]) -> Option<f64> {
+    let s: Vec<f64> = obs.iter().filter_map(|o| o.sigma_px).collect();
+    (!s.is_empty()).then(|| (s.iter().map(|v| v * v).sum::<f64>() / s.len() as f64).sqrt())
+}
+
 /// Observations a pixel log cannot hold: what its reader would refuse in
 /// a row.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

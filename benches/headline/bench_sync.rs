@@ -10,6 +10,7 @@ use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };
 use debristrack::gridmap::MapMode;
+use debristrack::pixel_log::{PixelLogReader, PixelObs};
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
 use debristrack::synth::score::{
@@ -19,6 +20,8 @@ use debristrack::synth::sync_bound::{bound_unbiased_offset, MAX_BOUND_DEGREE};
 use debristrack::synth::write::write_scene;
 use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
 use debristrack::track::job::{TrackJob, TrackSettings};
+use debristrack::track::refine_sync::{collect_obs, refine_sync2};
+use debristrack::track::TrackConfig;
 use std::path::Path;
 
 /// The flight of `bench sync`.
@@ -149,9 +152,7 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Re
         sigmas: None,
     };
     if refine {
-        let given = run.config.pixel_sigma_px.take();
-        let estimated = run.refine()?.sigma_frames;
-        run.config.pixel_sigma_px = given;
+        let estimated = refine_estimating_noise(&run)?;
         let r = run.apply_refined_sync()?;
         tracked.refined = Some([r.sync2, r.sigma_frames, r.bound_frames, estimated]);
         let mut sums = [SigmaSums::default(); 2];
@@ -168,6 +169,32 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Re
     tracked.rms_mm = s.rms_mm;
     tracked.rows = s.matched;
     Ok(tracked)
+}
+
+/// The refined sync's sigma of `run` with the pixel noise estimated from
+/// the logs' scatter: no `--pixel-sigma`, and the logs' `sigma_px` column
+/// (the scene's true noise) left out.
+fn refine_estimating_noise(run: &TrackJob) -> Result<f64> {
+    let read = |c: usize| -> Result<Vec<PixelObs>> {
+        let mut obs = collect_obs(PixelLogReader::open(&run.logs[c])?)?;
+        for o in &mut obs {
+            o.sigma_px = None;
+        }
+        Ok(obs)
+    };
+    let logs = [read(0)?, read(1)?];
+    let config = TrackConfig {
+        pixel_sigma_px: None,
+        ..run.config
+    };
+    let r = refine_sync2(
+        &run.rig,
+        [&run.grids[0], &run.grids[1]],
+        [&logs[0], &logs[1]],
+        [&run.logs[0], &run.logs[1]],
+        &config,
+    )?;
+    Ok(r.sigma_frames)
 }
 
 /// The fractional switch-off `detect-sync` reads in `frames`.

@@ -101,10 +101,12 @@ pub struct Args {
     #[arg(long, value_name = "N2", allow_negative_numbers = true)]
     pub sync2: f64,
     /// Estimate camera 2's fractional sync from the data: the sync2 within
-    /// ±1 frame of --sync2 that minimises the RMS ray miss, to 0.001 frame,
-    /// with its uncertainty from the curvature of the miss; printed on
-    /// stderr as `refined sync2 N ± S` with the miss before and after, then
-    /// used for the track. Refuses (exit 2) a track too short or too slow
+    /// ±1 frame of --sync2 that minimises the RMS ray miss of both logs
+    /// smoothed, to 0.001 frame, with its uncertainty the pixel noise
+    /// (--pixel-sigma, else the logs' sigma_px column, else their scatter
+    /// about local quartics) propagated through the smoothing and the
+    /// minimum; printed on stderr as `refined sync2 N ± S` with the miss
+    /// before and after, then used for the track. Refuses (exit 2) a track too short or too slow
     /// to tell. Off by default. Holds both logs in memory.
     #[arg(long)]
     pub refine_sync: bool,

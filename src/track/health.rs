@@ -29,7 +29,7 @@ use super::miss_check::{check_ray_miss, MISS_WARN_FLOOR_MM, MISS_WARN_RATIO};
 use super::refine_sync::collect_obs;
 use super::TrackSummary;
 use crate::local_fit::estimate_track_noise;
-use crate::pixel_log::{track_samples, PixelLogReader, PixelObs};
+use crate::pixel_log::{stated_sigma_rms, track_samples, PixelLogReader, PixelObs};
 use std::path::Path;
 
 /// RMS grid leave-one-out residual above which a grid is in doubt, mm.
@@ -92,11 +92,7 @@ fn observed_scatter(obs: &[PixelObs]) -> Option<f64> {
 
 /// RMS of the stated pixel sigmas of a log (`given` overrides), px.
 fn stated_sigma(obs: &[PixelObs], given: Option<f64>) -> Option<f64> {
-    if given.is_some() {
-        return given;
-    }
-    let s: Vec<f64> = obs.iter().filter_map(|o| o.sigma_px).collect();
-    (!s.is_empty()).then(|| (s.iter().map(|v| v * v).sum::<f64>() / s.len() as f64).sqrt())
+    given.or_else(|| stated_sigma_rms(obs))
 }
 
 /// The pixel-scatter line of one camera.

@@ -18,8 +18,9 @@
 //! 3. its uncertainty is the pixel noise propagated linearly through the
 //!    smoothing and the minimum (`track::sync_miss`), with `f''(s*)` by a
 //!    central difference of step [`CURVATURE_STEP_FRAMES`]. The noise per
-//!    axis is `--pixel-sigma` when given, else each camera's leave-one-out
-//!    scatter about local quartics
+//!    axis is the track's own pixel sigma ([`PixelSigmaSource`]):
+//!    `--pixel-sigma` when given, else the RMS of the log's `sigma_px`
+//!    column, else the camera's leave-one-out scatter about local quartics
 //!    ([`super::smooth_track::estimate_log_noise`]).
 //!    Raw rows would give `sigma_n / sqrt(sum a_i^2)` from the curvature
 //!    (`miss_i = a_i (s - s_true) + n_i`), but smoothing shrinks the
@@ -39,7 +40,7 @@ use super::sync_miss::Miss;
 use super::{check_syncs, TrackConfig, TrackError, TrackSummary};
 use crate::gridmap::GridMapper;
 use crate::io::CsvError;
-use crate::pixel_log::{PixelLogReader, PixelObs};
+use crate::pixel_log::{stated_sigma_rms, PixelLogReader, PixelObs};
 use crate::rig::Rig;
 use crate::stats::median;
 use crate::track::PairKind;
@@ -82,9 +83,8 @@ pub struct RefinedSync {
     pub sigma_frames: f64,
     /// The per-axis pixel noise of each camera propagated, px.
     pub pixel_sigma_px: [f64; 2],
-    /// Whether that noise was given (`--pixel-sigma`), not estimated from
-    /// the logs' leave-one-out scatter about local quartics.
-    pub pixel_sigma_given: bool,
+    /// Where each camera's noise came from.
+    pub pixel_sigma_source: [PixelSigmaSource; 2],
     /// RMS ray miss of the smoothed logs at the start, mm, over the rows
     /// of the search.
     pub miss_before_mm: f64,
@@ -97,6 +97,45 @@ pub struct RefinedSync {
     /// The information bound on the sync from those rows and that pixel
     /// noise, frames (no unbiased estimator from them does better).
     pub bound_frames: f64,
+}
+
+/// Where the refinement's pixel noise for a camera came from: the first
+/// of these that the run has, as the track's own 3D sigmas take it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PixelSigmaSource {
+    /// `--pixel-sigma`.
+    Given,
+    /// The RMS of the log's `sigma_px` column.
+    LogColumn,
+    /// The log's leave-one-out scatter about local quartics.
+    Scatter,
+}
+
+impl PixelSigmaSource {
+    /// Its words in the refinement's line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            PixelSigmaSource::Given => "--pixel-sigma",
+            PixelSigmaSource::LogColumn => "the sigma_px column",
+            PixelSigmaSource::Scatter => "scatter about local quartics",
+        }
+    }
+}
+
+/// The pixel noise of camera log `obs` for the refinement, px, and its
+/// source; NaN when the log neither states one nor has the frames to
+/// estimate it.
+fn find_pixel_sigma(obs: &[PixelObs], given: Option<f64>) -> (f64, PixelSigmaSource) {
+    if let Some(s) = given {
+        return (s, PixelSigmaSource::Given);
+    }
+    if let Some(s) = stated_sigma_rms(obs) {
+        return (s, PixelSigmaSource::LogColumn);
+    }
+    (
+        estimate_log_noise(obs).unwrap_or(f64::NAN),
+        PixelSigmaSource::Scatter,
+    )
 }
 
 /// Why the sync could not be refined.
@@ -226,11 +265,8 @@ pub fn refine_sync2(
     let f_best = miss.at(s_best)?;
     let h = CURVATURE_STEP_FRAMES;
     let curvature = (miss.at(s_best + h)? - 2.0 * f_best + miss.at(s_best - h)?) / (h * h);
-    let pixel_sigma = [0, 1].map(|c| {
-        cfg.pixel_sigma_px
-            .or_else(|| estimate_log_noise(logs[c]))
-            .unwrap_or(f64::NAN)
-    });
+    let found = [0, 1].map(|c| find_pixel_sigma(logs[c], cfg.pixel_sigma_px));
+    let pixel_sigma = found.map(|f| f.0);
     let sigma = if curvature > 0.0 {
         miss.propagate_sigma(s_best, curvature, pixel_sigma)?
     } else {
@@ -251,7 +287,7 @@ pub fn refine_sync2(
         sync2: s_best,
         sigma_frames: sigma,
         pixel_sigma_px: pixel_sigma,
-        pixel_sigma_given: cfg.pixel_sigma_px.is_some(),
+        pixel_sigma_source: found.map(|f| f.1),
         miss_before_mm: miss_before.sqrt(),
         miss_after_mm: miss.at(s_best)?.sqrt(),
         search_rows,
@@ -286,7 +322,7 @@ impl RefinedSync {
     /// The line `track --refine-sync` prints, then the miss before and after.
     pub fn describe(&self) -> String {
         format!(
-            "refined sync2 {:.3} ± {:.4}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} (smoothed logs, {} rows, search ± {} frame); estimate over {} rows, sigma from pixel noise {:.3}, {:.3} px ({})",
+            "refined sync2 {:.3} ± {:.4}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} (smoothed logs, {} rows, search ± {} frame); estimate over {} rows, sigma from pixel noise {}",
             self.sync2,
             self.sigma_frames,
             self.miss_before_mm,
@@ -296,14 +332,26 @@ impl RefinedSync {
             self.search_rows,
             SEARCH_HALF_WIDTH_FRAMES,
             self.rows,
-            self.pixel_sigma_px[0],
-            self.pixel_sigma_px[1],
-            if self.pixel_sigma_given {
-                "--pixel-sigma"
-            } else {
-                "the logs' scatter about local quartics"
-            }
+            self.describe_pixel_sigma()
         )
+    }
+}
+
+impl RefinedSync {
+    /// `0.200, 0.200 px (--pixel-sigma)`, or each camera's source apart
+    /// when they differ.
+    fn describe_pixel_sigma(&self) -> String {
+        let [s1, s2] = self.pixel_sigma_px;
+        let [k1, k2] = self.pixel_sigma_source;
+        if k1 == k2 {
+            format!("{s1:.3}, {s2:.3} px ({})", k1.describe())
+        } else {
+            format!(
+                "{s1:.3} px ({}), {s2:.3} px ({})",
+                k1.describe(),
+                k2.describe()
+            )
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 //! early, tracked with whole-frame and true fractional syncs, and the sync
 //! refined from the ray miss.
 
-use super::refine_sync::{refine_sync2, RefineSyncError};
+use super::refine_sync::{refine_sync2, PixelSigmaSource, RefineSyncError};
 use super::smooth_track::{SMOOTH_DEGREE, SMOOTH_HALF_WIDTH_FRAMES};
 use super::*;
 use crate::local_fit::estimate_scatter;
@@ -216,7 +216,11 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
             seed,
             ..SceneSpec::default()
         };
-        let scene = generate_scene(&spec).unwrap();
+        let mut scene = generate_scene(&spec).unwrap();
+        // The logs state the true noise: leave it out, so it is estimated.
+        for o in scene.logs.iter_mut().flatten() {
+            o.sigma_px = None;
+        }
         let grids = [
             GridMapper::build(&scene.grids[0]).unwrap(),
             GridMapper::build(&scene.grids[1]).unwrap(),
@@ -229,7 +233,7 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
             &cfg(17.0, 42.0),
         )
         .unwrap();
-        assert!(!r.pixel_sigma_given);
+        assert_eq!(r.pixel_sigma_source, [PixelSigmaSource::Scatter; 2]);
         noise2 += r.pixel_sigma_px.iter().map(|s| s * s).sum::<f64>() / 2.0;
         for log in &scene.logs {
             let samples = crate::pixel_log::track_samples(log);
@@ -252,4 +256,56 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
     assert!((0.65..=1.5).contains(&(err / sigma)), "{err} {sigma}");
     // The smoothed estimate is as good as its rows allow.
     assert!((0.85..=1.15).contains(&(sigma / bound)), "{sigma} {bound}");
+}
+
+#[test]
+fn refined_sync_takes_its_pixel_noise_as_the_track_does() {
+    // --pixel-sigma, else the logs' sigma_px column, else their scatter.
+    let spec = SceneSpec {
+        path: PathSpec::spiral_default(),
+        camera2_offset_frames: 0.4,
+        noise_px: 0.25,
+        seed: 7,
+        ..SceneSpec::default()
+    };
+    let mut scene = generate_scene(&spec).unwrap();
+    let grids = [
+        GridMapper::build(&scene.grids[0]).unwrap(),
+        GridMapper::build(&scene.grids[1]).unwrap(),
+    ];
+    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
+    let refine = |scene: &Scene, given: Option<f64>| {
+        let config = TrackConfig {
+            pixel_sigma_px: given,
+            ..cfg(17.0, 42.0)
+        };
+        refine_sync2(
+            &spec.rig,
+            [&grids[0], &grids[1]],
+            [&scene.logs[0], &scene.logs[1]],
+            [&paths[0], &paths[1]],
+            &config,
+        )
+        .unwrap()
+    };
+    let column = refine(&scene, None);
+    assert_eq!(column.pixel_sigma_source, [PixelSigmaSource::LogColumn; 2]);
+    assert_eq!(column.pixel_sigma_px, [0.25, 0.25]);
+    let given = refine(&scene, Some(0.5));
+    assert_eq!(given.pixel_sigma_source, [PixelSigmaSource::Given; 2]);
+    // Twice the noise, twice the sigma (it is linear in the noise).
+    approx::assert_relative_eq!(
+        given.sigma_frames,
+        2.0 * column.sigma_frames,
+        max_relative = 1e-9
+    );
+    for o in &mut scene.logs[1] {
+        o.sigma_px = None;
+    }
+    let mixed = refine(&scene, None);
+    assert_eq!(
+        mixed.pixel_sigma_source,
+        [PixelSigmaSource::LogColumn, PixelSigmaSource::Scatter]
+    );
+    assert!(mixed.describe().contains("(the sigma_px column), "));
 }
