@@ -1,5 +1,5 @@
-//! Small robust statistics shared by the detectors: one [`median`] with one
-//! convention.
+//! Small statistics shared across the crate: one [`median`] with one
+//! convention, and one [`percent_difference`].
 //!
 //! No thesis equation lives here; the study took medians by hand. The
 //! convention, used everywhere in the crate:
@@ -17,6 +17,13 @@
 /// Scale from a median absolute deviation to the standard deviation of a
 /// normal distribution (1 / Φ⁻¹(3/4)).
 pub const MAD_TO_SIGMA: f64 = 1.4826;
+
+/// `value`'s difference from `reference` as a percentage of `reference`
+/// (the study's "% difference" of simulated from measured); infinite or NaN
+/// when `reference` is zero.
+pub fn percent_difference(value: f64, reference: f64) -> f64 {
+    100.0 * (value - reference) / reference
+}
 
 /// Median of `values` (see the module docs for the convention). Runs in
 /// O(n) by selection; `values` is reordered.

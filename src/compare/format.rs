@@ -8,8 +8,21 @@ use crate::io::csv_write::{write_rows, Fixed};
 use serde::Serialize;
 use std::fmt::Write as _;
 
-fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+/// A value with `digits` decimals, or `-` (none, or not finite): the one
+/// cell form of the comparison's Markdown and HTML tables.
+pub(crate) fn opt(v: Option<f64>, digits: usize) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:.digits$}"),
+        _ => "-".into(),
+    }
+}
+
+/// A signed percentage with one decimal, or `-`.
+pub(crate) fn opt_pct(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => format!("{v:+.1}"),
+        _ => "-".into(),
+    }
 }
 
 /// Fewest decimals of a value shown with its uncertainty (a millimetre).

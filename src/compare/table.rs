@@ -15,6 +15,7 @@
 use super::{CompareError, Experiment};
 use crate::interp::{eval_hermite_basis, find_bracket, interpolate_hermite};
 use crate::sim::{EnsembleSummary, Sample};
+use crate::stats::percent_difference;
 use crate::Vec3;
 
 /// How many standard uncertainties of the measurement a simulated radial
@@ -135,7 +136,7 @@ impl FinalFigure {
             measured,
             experimental,
             numerical,
-            percent: pct(numerical, experimental),
+            percent: percent_difference(numerical, experimental),
         }
     }
 }
@@ -185,10 +186,6 @@ pub struct SigmaAgreement {
     pub within: usize,
     /// Rows with a measurement sigma.
     pub rows: usize,
-}
-
-fn pct(numerical: f64, experimental: f64) -> f64 {
-    100.0 * (numerical - experimental) / experimental
 }
 
 /// The bands a comparison is set against, each run on the experimental
@@ -280,9 +277,9 @@ pub fn compare_bands(
             time_s: t,
             experimental_m: e,
             numerical_m: n,
-            percent: pct(n, e),
+            percent: percent_difference(n, e),
             thesis_m,
-            thesis_percent: thesis_m.map(|v| pct(v, e)),
+            thesis_percent: thesis_m.map(|v| percent_difference(v, e)),
             band_m: level(band, k),
             predictive_m,
             sigma_m,

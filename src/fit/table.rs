@@ -13,6 +13,7 @@
 use super::cross::HeldOut;
 use super::problem::{Item, ItemEval, ObsKind};
 use super::run::{FitGroup, FitReport};
+use crate::stats::percent_difference;
 
 /// One table row: an observation of interest with its values.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,11 +38,6 @@ pub struct TableRow {
     pub fitted: f64,
     /// Leave-one-out prediction.
     pub loo: Option<f64>,
-}
-
-/// `v`'s difference from the measured `m`, as a percentage of `m`.
-pub(super) fn pct(v: f64, m: f64) -> f64 {
-    100.0 * (v - m) / m
 }
 
 /// `(time, measured, predicted)` of the comparable quantities of an eval:
@@ -133,7 +129,7 @@ pub fn mean_abs_percent(
 ) -> Option<f64> {
     let v: Vec<f64> = rows
         .iter()
-        .filter_map(|r| pick(r).map(|x| pct(x, r.measured).abs()))
+        .filter_map(|r| pick(r).map(|x| percent_difference(x, r.measured).abs()))
         .filter(|x| x.is_finite())
         .collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -150,7 +146,7 @@ pub fn mean_abs_percent_of(
     let v: Vec<f64> = subset
         .iter()
         .flat_map(|&i| problem.eval_item(i, p).radial)
-        .map(|(_, measured, predicted)| pct(predicted, measured).abs())
+        .map(|(_, measured, predicted)| percent_difference(predicted, measured).abs())
         .filter(|x| x.is_finite())
         .collect();
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)

@@ -9,8 +9,8 @@
 
 use super::problem::Item;
 use super::run::FitReport;
-use super::table::pct;
 pub use super::table::{mean_abs_percent, table_rows, TableRow};
+use crate::stats::percent_difference;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -122,11 +122,14 @@ pub fn markdown(report: &FitReport, header: &[String]) -> String {
                 opt(t.time_s, |x| format!("{x:.3}")),
                 num(t.measured),
                 num(t.default),
-                pct(t.default, t.measured),
+                percent_difference(t.default, t.measured),
                 num(t.fitted),
-                pct(t.fitted, t.measured),
+                percent_difference(t.fitted, t.measured),
                 opt(t.loo, num),
-                opt(t.loo, |x| format!("{:.1}", pct(x, t.measured)))
+                opt(t.loo, |x| format!(
+                    "{:.1}",
+                    percent_difference(x, t.measured)
+                ))
             );
         }
     }
@@ -249,11 +252,11 @@ pub fn csv(report: &FitReport) -> Result<String, String> {
                 v_theta_max_mps: h.row.v_theta_max_mps,
                 measured_r_mm: mm(r.measured),
                 default_r_mm: mm(r.default),
-                default_percent_difference: pct(r.default, r.measured),
+                default_percent_difference: percent_difference(r.default, r.measured),
                 fitted_r_mm: mm(r.fitted),
-                fitted_percent_difference: pct(r.fitted, r.measured),
+                fitted_percent_difference: percent_difference(r.fitted, r.measured),
                 loo_r_mm: r.loo.map(mm),
-                loo_percent_difference: r.loo.map(|x| pct(x, r.measured)),
+                loo_percent_difference: r.loo.map(|x| percent_difference(x, r.measured)),
             })
         } else {
             w.serialize(FlightCsvRow {
@@ -264,11 +267,11 @@ pub fn csv(report: &FitReport) -> Result<String, String> {
                 time_s: r.time_s,
                 measured: r.measured,
                 default: r.default,
-                default_percent_difference: pct(r.default, r.measured),
+                default_percent_difference: percent_difference(r.default, r.measured),
                 fitted: r.fitted,
-                fitted_percent_difference: pct(r.fitted, r.measured),
+                fitted_percent_difference: percent_difference(r.fitted, r.measured),
                 loo: r.loo,
-                loo_percent_difference: r.loo.map(|x| pct(x, r.measured)),
+                loo_percent_difference: r.loo.map(|x| percent_difference(x, r.measured)),
             })
         };
         if let Err(e) = out {

@@ -3,10 +3,10 @@
 //! as attributes of `<body>` (so a headless browser's DOM dump can prove the
 //! page rendered cleanly). Nothing is fetched from anywhere.
 
-use super::markdown::{opt, opt_pct};
 use super::plots::Figure;
 use super::{ReportItem, MARKDOWN_FILE, SUMMARY_FILE};
 use crate::compare::format::{agreement_mark, describe_agreement, format_with_sigma, SIGMA_NOTE};
+use crate::compare::format::{opt, opt_pct};
 use crate::compare::{FinalFigure, AGREEMENT_SIGMAS};
 use std::fmt::Write as _;
 
@@ -82,7 +82,7 @@ fn num(v: f64, digits: usize) -> String {
     format!("<td class=\"num\">{}</td>", opt(Some(v), digits))
 }
 
-fn pct(v: Option<f64>) -> String {
+fn pct_cell(v: Option<f64>) -> String {
     format!("<td class=\"num\">{}</td>", opt_pct(v))
 }
 
@@ -168,7 +168,7 @@ fn final_row(label: &str, f: &FinalFigure) -> String {
         escape(label),
         num(f.experimental, 3),
         num(f.numerical, 3),
-        pct(Some(f.percent))
+        pct_cell(Some(f.percent))
     )
 }
 
@@ -219,7 +219,7 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
                 s,
                 "<td class=\"num\">{}</td>{}",
                 opt(r.thesis_m, 3),
-                pct(r.thesis_percent)
+                pct_cell(r.thesis_percent)
             );
         }
         if r.simulated_landed {
@@ -227,10 +227,10 @@ fn comparison(it: &ReportItem, slug: &str) -> String {
                 s,
                 "<td class=\"num landed\" title=\"simulation landed: impact point\">{:.3} (landed)</td>{}",
                 r.numerical_m,
-                pct(Some(r.percent))
+                pct_cell(Some(r.percent))
             );
         } else {
-            let _ = write!(s, "{}{}", num(r.numerical_m, 3), pct(Some(r.percent)));
+            let _ = write!(s, "{}{}", num(r.numerical_m, 3), pct_cell(Some(r.percent)));
         }
         if sigma {
             let _ = write!(s, "<td>{}</td>", agreement_mark(r.within_sigmas));

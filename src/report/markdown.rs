@@ -5,22 +5,6 @@ use super::csv::{BAND_CSV, COMPARISON_CSV, EXPERIMENT_CSV, SIMULATION_CSV};
 use super::{ReportItem, INDEX_FILE, SUMMARY_FILE};
 use std::fmt::Write as _;
 
-/// A value with `digits` decimals, or `-`.
-pub(crate) fn opt(v: Option<f64>, digits: usize) -> String {
-    match v {
-        Some(v) if v.is_finite() => format!("{v:.digits$}"),
-        _ => "-".into(),
-    }
-}
-
-/// A signed percentage with one decimal, or `-`.
-pub(crate) fn opt_pct(v: Option<f64>) -> String {
-    match v {
-        Some(v) if v.is_finite() => format!("{v:+.1}"),
-        _ => "-".into(),
-    }
-}
-
 /// The results table across experiments, one row each (Markdown).
 pub fn summary_table(items: &[ReportItem]) -> String {
     super::summary::summary_markdown(&super::summary::summary_rows(items))

@@ -41,7 +41,7 @@ fn hermite_is_exact_for_cubics_and_rows_hold_the_impact_point() {
     );
     assert_relative_eq!(
         c.rows[3].percent,
-        pct((1.25f64).sqrt(), 1.3),
+        percent_difference((1.25f64).sqrt(), 1.3),
         epsilon = 1e-12
     );
     // A simulation cut by its time limit compares nothing after its end.
