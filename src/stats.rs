@@ -45,8 +45,15 @@ pub fn median(values: &mut [f64]) -> Option<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::median;
+    use super::{median, percent_difference};
     use approx::assert_relative_eq;
+
+    #[test]
+    fn percent_difference_is_of_the_reference() {
+        assert_relative_eq!(percent_difference(1.1, 1.0), 10.0, epsilon = 1e-12);
+        assert_relative_eq!(percent_difference(0.9, 1.2), -25.0, epsilon = 1e-12);
+        assert!(!percent_difference(1.0, 0.0).is_finite());
+    }
 
     #[test]
     fn odd_count_gives_the_middle_value() {
