@@ -70,8 +70,8 @@ fn point_08_producers_refuse_what_their_readers_reject() {
         &[
             "synth",
             "--render",
-            "--object-diameter-mm",
-            "1e6",
+            "--object-diameter",
+            "1km",
             "--out",
             "s",
         ],

@@ -60,7 +60,7 @@ fn num(r: &HashMap<String, String>, c: &str) -> f64 {
 #[test]
 fn a_fall_below_the_grid_keeps_its_accuracy_outside() {
     let d = tempfile::tempdir().unwrap();
-    synth(d.path(), &["--grid-bottom", "0.16"]);
+    synth(d.path(), &["--grid-bottom", "160mm"]);
     let truth: HashMap<String, [f64; 3]> =
         rows(&fs::read_to_string(d.path().join("scene/truth.csv")).unwrap())
             .iter()

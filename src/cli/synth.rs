@@ -12,6 +12,7 @@ use debristrack::synth::render::{
 };
 use debristrack::synth::write::{track_command, write_scene};
 use debristrack::synth::{generate_scene, SceneSpec};
+use debristrack::units::parse_length_m;
 use std::path::PathBuf;
 
 /// Which known path the object follows.
@@ -56,10 +57,11 @@ pub struct Args {
     /// Rig file (default: the study's rig, d = 1.5 m, l = 4.2 m, 30 Hz).
     #[arg(long, value_name = "R.toml")]
     pub rig: Option<PathBuf>,
-    /// Height of the grid's lowest dots above the floor, m (0: the grid
-    /// stands on the floor). A raised grid makes a fall end below its
-    /// lowest dot row, where `track` maps through the lens model.
-    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    /// Height of the grid's lowest dots above the floor (e.g. 160mm; a bare
+    /// number is in metres; 0: the grid stands on the floor). A raised grid
+    /// makes a fall end below its lowest dot row, where `track` maps
+    /// through the lens model.
+    #[arg(long, value_name = "LENGTH", default_value = "0m", value_parser = parse_length_m)]
     pub grid_bottom: f64,
     /// Centre of both lenses' radial distortion, normalised image
     /// coordinates X0,Y0 (default 0,0: the principal point). A decentred lens
@@ -146,12 +148,14 @@ pub struct Args {
         requires = "render"
     )]
     pub uneven_light: f64,
-    /// With --render: diameter of the grid dots, mm.
-    #[arg(long, value_name = "MM", default_value_t = DEFAULT_DOT_DIAMETER_M * 1e3, requires = "render")]
-    pub dot_diameter_mm: f64,
-    /// With --render: diameter of the object (a sphere), mm.
-    #[arg(long, value_name = "MM", default_value_t = DEFAULT_OBJECT_DIAMETER_M * 1e3, requires = "render")]
-    pub object_diameter_mm: f64,
+    /// With --render: diameter of the grid dots (e.g. 25mm; a bare number
+    /// is in metres).
+    #[arg(long, value_name = "LENGTH", default_value_t = DEFAULT_DOT_DIAMETER_M, value_parser = parse_length_m, requires = "render")]
+    pub dot_diameter: f64,
+    /// With --render: diameter of the object, a sphere (e.g. 25.4mm; a bare
+    /// number is in metres).
+    #[arg(long, value_name = "LENGTH", default_value_t = DEFAULT_OBJECT_DIAMETER_M, value_parser = parse_length_m, requires = "render")]
+    pub object_diameter: f64,
     /// With --render: render at this share of the resolution (0.5 -> 960x540;
     /// focal length and principal point scale with it).
     #[arg(long, value_name = "F", default_value_t = 1.0, requires = "render")]
@@ -174,8 +178,8 @@ pub struct Args {
 /// The render settings of the arguments.
 pub fn render_spec_from_args(a: &Args) -> Result<RenderSpec> {
     let spec = RenderSpec {
-        dot_diameter_m: a.dot_diameter_mm / 1e3,
-        object_diameter_m: a.object_diameter_mm / 1e3,
+        dot_diameter_m: a.dot_diameter,
+        object_diameter_m: a.object_diameter,
         noise_sigma: a.render_noise,
         blur_sigma_px: a.render_blur,
         uneven_light: a.uneven_light,
