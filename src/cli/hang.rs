@@ -56,7 +56,7 @@ pub struct Args {
     #[arg(long)]
     pub swirl: Option<f64>,
     /// Single case: maximum tangential speed, m/s.
-    #[arg(long)]
+    #[arg(long, value_name = "M/S")]
     pub vmax: Option<f64>,
     #[command(flatten)]
     pub vortices: HangVortexArgs,

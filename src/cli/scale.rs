@@ -34,7 +34,7 @@ pub struct ScaleArgs {
     #[arg(long)]
     pub velocity_scale: String,
     /// Model wind speed at which to quote K, m/s (default: the study vortex's Vmax).
-    #[arg(long, default_value_t = 9.7)]
+    #[arg(long, value_name = "M/S", default_value_t = 9.7)]
     pub speed: f64,
 }
 
@@ -48,10 +48,10 @@ pub struct SwirlArgs {
     #[arg(long, value_parser = parse_length_m)]
     pub core_radius: f64,
     /// Maximum tangential speed, m/s.
-    #[arg(long)]
+    #[arg(long, value_name = "M/S")]
     pub vmax: f64,
     /// Volume inflow rate Q, m^3/s.
-    #[arg(long)]
+    #[arg(long, value_name = "M3/S")]
     pub flow_rate: f64,
 }
 
