@@ -56,6 +56,10 @@ pub struct Args {
     /// Output file (default: standard output).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
+    /// Draw no progress bar on stderr (one is drawn only when stderr is a
+    /// terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
     /// Measured landing time on the experiment's clock, s, when it was
     /// recorded apart from the frames (the study's finals table; default:
     /// the last frame's time).
@@ -89,15 +93,16 @@ fn parse_final_velocity(s: &str) -> Result<f64, String> {
 }
 
 /// Fly and compare one experiment with `settings`, warning on stderr when
-/// the posterior draws are not converged (a progress bar when stderr is a
-/// terminal).
+/// the posterior draws are not converged (a progress bar when `bar` and
+/// stderr is a terminal).
 pub fn build_run(
+    bar: bool,
     name: &str,
     exp_path: &Path,
     settings: &FlightSettings,
     finals: MeasuredFinals,
 ) -> Result<CompareRun> {
-    let bar = super::progress::MemberBar::new(true);
+    let bar = super::progress::MemberBar::new(bar);
     let run = build_comparison(name, exp_path, settings, finals, &|d, n| bar.advance(d, n))?;
     warn_if_unconverged(run.predictive.as_ref().map(|p| p.converged));
     Ok(run)
@@ -122,6 +127,7 @@ pub fn run(a: Args) -> Result<()> {
             s.to_string_lossy().into_owned()
         });
     let run = build_run(
+        !a.quiet,
         &name,
         &a.experiment,
         &settings,

@@ -78,6 +78,10 @@ pub struct ObjectArgs {
     /// Fail on the first unreadable frame instead of skipping it.
     #[arg(long)]
     pub strict: bool,
+    /// Draw no progress bar on stderr (one is drawn only when stderr is a
+    /// terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
     /// Write a check picture per detected frame (a cross on the centroid).
     #[arg(long, value_name = "DIR")]
     pub overlays: Option<PathBuf>,
@@ -191,7 +195,11 @@ pub fn run_object(a: ObjectArgs) -> Result<()> {
     if opts.min_area > opts.max_area {
         return Err(usage("--min-area is larger than --max-area"));
     }
-    let bar = super::progress::frame_bar(frames.len(), "detect-object");
+    let bar = if a.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        super::progress::frame_bar(frames.len(), "detect-object")
+    };
     let run = frames.detect_objects(&background, &opts, a.strict, &|n| {
         bar.set_position(n as u64)
     })?;

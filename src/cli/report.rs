@@ -57,6 +57,10 @@ pub struct Args {
     /// Replace an existing report folder.
     #[arg(long)]
     pub force: bool,
+    /// Draw no progress bar on stderr (one is drawn only when stderr is a
+    /// terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
     /// Page title (default: the batch file's title, or the experiment's name).
     #[arg(long)]
     pub title: Option<String>,
@@ -96,7 +100,7 @@ pub fn run(a: Args) -> Result<()> {
     request.add_inputs(&mut plan);
     plan.check()?;
     check_output_dir(&a.out, a.force).map_err(report_err)?;
-    let bar = super::progress::MemberBar::new(true);
+    let bar = super::progress::MemberBar::new(!a.quiet);
     let (items, warnings) = request.fly(&|d, n| bar.advance(d, n))?;
     for w in warnings {
         errln!("{w}");
