@@ -1,7 +1,10 @@
-//! Test-only pinhole camera with radial distortion, and a tiny RNG, for
-//! synthetic grids with known truth.
+//! Test-only pinhole camera with radial distortion, for synthetic grids
+//! with known truth (its rotation is nalgebra's; the random draws of the
+//! tests come from [`crate::rng::Rng`] through [`uniform_in`]).
 
 use super::GridDot;
+use crate::rng::Rng;
+use nalgebra::{Rotation3, Vector3};
 
 /// Image width, px.
 pub const WIDTH: f64 = 1920.0;
@@ -20,67 +23,28 @@ pub struct Camera {
     pub cy: f64,
     pub k1: f64,
     pub depth: f64,
-    /// World-to-camera rotation, row-major, applied to `(x, -z, y)`.
-    pub r: [f64; 9],
+    /// World-to-camera rotation, applied to `(x, -z, y)`.
+    pub r: Rotation3<f64>,
 }
 
 impl Camera {
     /// The study-like camera: f = 1700 px, 1920 x 1080, 4.2 m away, rotated
-    /// by a few degrees about each axis.
+    /// by a few degrees about each axis (`Rz(roll) Ry(yaw) Rx(pitch)`).
     pub fn new(k1: f64) -> Self {
         let (yaw, pitch, roll) = (0.04_f64, -0.03_f64, 0.02_f64);
-        let rz = [
-            roll.cos(),
-            -roll.sin(),
-            0.0,
-            roll.sin(),
-            roll.cos(),
-            0.0,
-            0.0,
-            0.0,
-            1.0,
-        ];
-        let ry = [
-            yaw.cos(),
-            0.0,
-            yaw.sin(),
-            0.0,
-            1.0,
-            0.0,
-            -yaw.sin(),
-            0.0,
-            yaw.cos(),
-        ];
-        let rx = [
-            1.0,
-            0.0,
-            0.0,
-            0.0,
-            pitch.cos(),
-            -pitch.sin(),
-            0.0,
-            pitch.sin(),
-            pitch.cos(),
-        ];
         Camera {
             f: 1700.0,
             cx: 960.0,
             cy: 540.0,
             k1,
             depth: 4.2,
-            r: mul(&rz, &mul(&ry, &rx)),
+            r: Rotation3::from_euler_angles(pitch, yaw, roll),
         }
     }
 
     /// Pixel of grid point `(d, h)`, `None` behind the camera.
     pub fn project(&self, d: f64, h: f64) -> Option<[f64; 2]> {
-        let v = [d, -h, self.depth];
-        let r = &self.r;
-        let c = [
-            r[0] * v[0] + r[1] * v[1] + r[2] * v[2],
-            r[3] * v[0] + r[4] * v[1] + r[5] * v[2],
-            r[6] * v[0] + r[7] * v[1] + r[8] * v[2],
-        ];
+        let c = self.r * Vector3::new(d, -h, self.depth);
         if c[2] <= 0.0 {
             return None;
         }
@@ -122,30 +86,7 @@ impl Camera {
     }
 }
 
-fn mul(a: &[f64; 9], b: &[f64; 9]) -> [f64; 9] {
-    let mut c = [0.0; 9];
-    for r in 0..3 {
-        for k in 0..3 {
-            c[3 * r + k] = (0..3).map(|m| a[3 * r + m] * b[3 * m + k]).sum();
-        }
-    }
-    c
-}
-
-/// SplitMix64.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
+/// A draw uniform in `[lo, hi)` from `rng`.
+pub fn uniform_in(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * rng.uniform()
 }

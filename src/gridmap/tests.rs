@@ -1,7 +1,8 @@
 //! Tests of the whole grid map on synthetic cameras with known truth.
 
-use super::testcam::{Camera, Rng, HEIGHT, SPACING, WIDTH};
+use super::testcam::{uniform_in, Camera, HEIGHT, SPACING, WIDTH};
 use super::*;
+use crate::rng::Rng;
 
 /// Errors (m) of `mapper` in `mode` at `n` random plane points whose pixels
 /// fall inside a cell; also returns how many points were extrapolated.
@@ -12,11 +13,14 @@ fn errors(
     n: usize,
     seed: u64,
 ) -> (Vec<f64>, usize) {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::seed_from(seed);
     let mut errs = Vec::new();
     let mut outside = 0;
     for _ in 0..n {
-        let (d, h) = (rng.uniform(-2.2, 3.2), rng.uniform(-0.5, 2.5));
+        let (d, h) = (
+            uniform_in(&mut rng, -2.2, 3.2),
+            uniform_in(&mut rng, -0.5, 2.5),
+        );
         let Some(p) = cam.pixel_of(d, h) else {
             continue;
         };
@@ -163,10 +167,13 @@ fn l_shaped_and_composited_grids_build() {
         .filter(|g| g.d_m < mid_d + 1e-9 || g.h_m < mid_h + 1e-9)
         .collect();
     let m = GridMapper::build(&l).unwrap();
-    let mut rng = Rng(5);
+    let mut rng = Rng::seed_from(5);
     let (mut inside, mut out) = (0, 0);
     for _ in 0..5000 {
-        let (d, h) = (rng.uniform(-2.0, 3.0), rng.uniform(-0.5, 2.5));
+        let (d, h) = (
+            uniform_in(&mut rng, -2.0, 3.0),
+            uniform_in(&mut rng, -0.5, 2.5),
+        );
         let Some(p) = cam.pixel_of(d, h) else {
             continue;
         };
@@ -329,7 +336,7 @@ fn point_location_agrees_with_brute_force() {
         .filter(|g| g.d_m < 0.9 || g.h_m < 1.3)
         .filter(|g| !((g.d_m + 0.5).abs() < 0.2 && (g.h_m - 0.6).abs() < 0.2))
         .collect();
-    let mut rng = Rng(17);
+    let mut rng = Rng::seed_from(17);
     for m in [
         GridMapper::build(&all).unwrap(),
         GridMapper::build(&dots).unwrap(),
@@ -337,8 +344,8 @@ fn point_location_agrees_with_brute_force() {
         let mut inside = 0;
         for _ in 0..20_000 {
             let (u, v) = (
-                rng.uniform(-100.0, WIDTH + 100.0),
-                rng.uniform(-100.0, HEIGHT + 100.0),
+                uniform_in(&mut rng, -100.0, WIDTH + 100.0),
+                uniform_in(&mut rng, -100.0, HEIGHT + 100.0),
             );
             let p = m.map(MapMode::Local, u, v).unwrap();
             assert_eq!(p.outside_grid, !m.in_any_cell(u, v), "({u}, {v})");
