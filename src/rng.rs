@@ -20,6 +20,20 @@ const UNIFORM_SCALE: f64 = 1.0 / (1u64 << 53) as f64;
 /// Bits dropped from a raw output to keep the 53 a uniform needs.
 const UNIFORM_SHIFT: u32 = 11;
 
+/// Golden-ratio increment that spreads stream indices before mixing.
+const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// The seed of stream `index` of a run seeded with `seed` (an ensemble's
+/// member, a sampler's walker): the SplitMix64 finaliser of
+/// `seed ^ (index + 1) * golden`. Fixed, so the streams do not depend on
+/// the thread count or the order they run in.
+pub fn stream_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed ^ index.wrapping_add(1).wrapping_mul(GOLDEN);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
 /// Seeded xoshiro256** generator with a cached second normal deviate.
 #[derive(Debug, Clone)]
 pub struct Rng {
@@ -45,6 +59,11 @@ impl Rng {
     /// Uniform in `[0, 1)` with 53 random bits.
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> UNIFORM_SHIFT) as f64 * UNIFORM_SCALE
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform_in(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
     }
 
     /// Standard normal deviate (Box-Muller, polar-free form; the second

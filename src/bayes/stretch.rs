@@ -111,7 +111,7 @@ where
     }
     let mut pos: Vec<f64> = start.concat();
     let mut rngs: Vec<Rng> = (0..walkers)
-        .map(|w| Rng::seed_from(mix_seed(opts.seed, w as u64)))
+        .map(|w| Rng::seed_from(crate::rng::stream_seed(opts.seed, w as u64)))
         .collect();
     let half = walkers / 2;
     let mut chain = Chain {
@@ -220,15 +220,6 @@ impl Stretch {
             (0, 0)
         }
     }
-}
-
-/// SplitMix64 finaliser of `seed` and `index`: the seed of walker `index`'s
-/// stream (fixed, so streams do not depend on thread count).
-fn mix_seed(seed: u64, index: u64) -> u64 {
-    let mut z = seed ^ index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 #[cfg(test)]

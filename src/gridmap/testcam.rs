@@ -1,9 +1,8 @@
 //! Test-only pinhole camera with radial distortion, for synthetic grids
-//! with known truth (its rotation is nalgebra's; the random draws of the
-//! tests come from [`crate::rng::Rng`] through [`uniform_in`]).
+//! with known truth (its rotation is nalgebra's; the tests draw from
+//! [`crate::rng::Rng`]).
 
 use super::GridDot;
-use crate::rng::Rng;
 use nalgebra::{Rotation3, Vector3};
 
 /// Image width, px.
@@ -84,9 +83,4 @@ impl Camera {
     pub fn pixel_of(&self, d_m: f64, h_m: f64) -> Option<[f64; 2]> {
         self.project(d_m - 0.5, h_m - 1.0)
     }
-}
-
-/// A draw uniform in `[lo, hi)` from `rng`.
-pub fn uniform_in(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
-    lo + (hi - lo) * rng.uniform()
 }

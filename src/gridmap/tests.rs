@@ -1,6 +1,6 @@
 //! Tests of the whole grid map on synthetic cameras with known truth.
 
-use super::testcam::{uniform_in, Camera, HEIGHT, SPACING, WIDTH};
+use super::testcam::{Camera, HEIGHT, SPACING, WIDTH};
 use super::*;
 use crate::rng::Rng;
 
@@ -17,10 +17,7 @@ fn errors(
     let mut errs = Vec::new();
     let mut outside = 0;
     for _ in 0..n {
-        let (d, h) = (
-            uniform_in(&mut rng, -2.2, 3.2),
-            uniform_in(&mut rng, -0.5, 2.5),
-        );
+        let (d, h) = (rng.uniform_in(-2.2, 3.2), rng.uniform_in(-0.5, 2.5));
         let Some(p) = cam.pixel_of(d, h) else {
             continue;
         };
@@ -170,10 +167,7 @@ fn l_shaped_and_composited_grids_build() {
     let mut rng = Rng::seed_from(5);
     let (mut inside, mut out) = (0, 0);
     for _ in 0..5000 {
-        let (d, h) = (
-            uniform_in(&mut rng, -2.0, 3.0),
-            uniform_in(&mut rng, -0.5, 2.5),
-        );
+        let (d, h) = (rng.uniform_in(-2.0, 3.0), rng.uniform_in(-0.5, 2.5));
         let Some(p) = cam.pixel_of(d, h) else {
             continue;
         };
@@ -344,8 +338,8 @@ fn point_location_agrees_with_brute_force() {
         let mut inside = 0;
         for _ in 0..20_000 {
             let (u, v) = (
-                uniform_in(&mut rng, -100.0, WIDTH + 100.0),
-                uniform_in(&mut rng, -100.0, HEIGHT + 100.0),
+                rng.uniform_in(-100.0, WIDTH + 100.0),
+                rng.uniform_in(-100.0, HEIGHT + 100.0),
             );
             let p = m.map(MapMode::Local, u, v).unwrap();
             assert_eq!(p.outside_grid, !m.in_any_cell(u, v), "({u}, {v})");

@@ -42,16 +42,10 @@ pub const MAX_ACCUMULATOR_BYTES: usize = 1 << 30;
 /// study-style bands need (1000 members resolve the 5 % and 95 % quantiles
 /// to about 0.7 %); about two minutes on two cores at the default step.
 pub const DEFAULT_MAX_MEMBERS: usize = 100_000;
-/// Golden-ratio increment used to spread member indices before mixing.
-const GOLDEN: u64 = 0x9E37_79B9_7F4A_7C15;
-
-/// The seed of member `index` of an ensemble seeded with `seed`: SplitMix64
-/// finaliser of `seed ^ (index + 1) * golden`.
+/// The seed of member `index` of an ensemble seeded with `seed`
+/// ([`crate::rng::stream_seed`]).
 pub fn member_seed(seed: u64, index: usize) -> u64 {
-    let mut z = seed ^ (index as u64).wrapping_add(1).wrapping_mul(GOLDEN);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    crate::rng::stream_seed(seed, index as u64)
 }
 
 /// Histogram ranges of the three quantities.

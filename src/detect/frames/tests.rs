@@ -4,29 +4,8 @@ use image::GrayImage;
 
 use super::*;
 
-/// SplitMix64 random numbers with a Box-Muller normal.
-pub(super) struct Rng(pub(super) u64);
-
-impl Rng {
-    pub(super) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub(super) fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub(super) fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.uniform()
-    }
-    pub(super) fn normal(&mut self) -> f64 {
-        let u1 = self.uniform().max(1e-300);
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-}
+/// The crate's seeded generator, for the synthetic frames.
+pub(super) use crate::rng::Rng;
 
 /// Fraction of pixel `(px, py)` (centre at integers) covered by a disk.
 fn coverage(px: usize, py: usize, cx: f64, cy: f64, r: f64) -> f64 {
@@ -116,7 +95,7 @@ impl Scene {
     }
 
     pub(super) fn background(&self) -> GrayImage {
-        self.image(&self.bg, 0.0, &mut Rng(0))
+        self.image(&self.bg, 0.0, &mut Rng::seed_from(0))
     }
 
     pub(super) fn frame(&self, disks: &[([f64; 2], f64, f64)], rng: &mut Rng) -> GrayImage {
@@ -134,14 +113,14 @@ pub(super) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 fn centroid_accuracy_random_positions() {
     let scene = Scene::new(320, 240, true);
     let bg = scene.background();
-    let mut rng = Rng(42);
+    let mut rng = Rng::seed_from(42);
     let opts = ObjectOptions::default();
     let n = 150;
     let mut sq = 0.0;
     let mut worst: f64 = 0.0;
     for _ in 0..n {
-        let r = rng.range(4.0, 20.0);
-        let c = [rng.range(30.0, 290.0), rng.range(30.0, 210.0)];
+        let r = rng.uniform_in(4.0, 20.0);
+        let c = [rng.uniform_in(30.0, 290.0), rng.uniform_in(30.0, 210.0)];
         let frame = scene.frame(&[(c, r, OBJ)], &mut rng);
         let hit = detect_object(&frame, &bg, &opts).expect("one object");
         let e = dist(hit.centroid, c);
@@ -158,7 +137,7 @@ fn centroid_accuracy_plain_weights() {
     // fill_core = false: plain difference weights, background without dots.
     let scene = Scene::new(320, 240, false);
     let bg = scene.background();
-    let mut rng = Rng(43);
+    let mut rng = Rng::seed_from(43);
     let opts = ObjectOptions {
         fill_core: false,
         ..Default::default()
@@ -166,8 +145,8 @@ fn centroid_accuracy_plain_weights() {
     let n = 60;
     let mut sq = 0.0;
     for _ in 0..n {
-        let r = rng.range(4.0, 20.0);
-        let c = [rng.range(30.0, 290.0), rng.range(30.0, 210.0)];
+        let r = rng.uniform_in(4.0, 20.0);
+        let c = [rng.uniform_in(30.0, 290.0), rng.uniform_in(30.0, 210.0)];
         let frame = scene.frame(&[(c, r, OBJ)], &mut rng);
         let hit = detect_object(&frame, &bg, &opts).expect("one object");
         sq += dist(hit.centroid, c).powi(2);
@@ -182,7 +161,7 @@ fn centroid_accuracy_median_background_and_polarity() {
     // Background from the median of frames with the object moving; also a
     // lighter object with Polarity::Lighter and Either.
     let scene = Scene::new(320, 240, false);
-    let mut rng = Rng(7);
+    let mut rng = Rng::seed_from(7);
     let imgs: Vec<GrayImage> = (0..9)
         .map(|i| scene.frame(&[([30.0 + 30.0 * i as f64, 120.0], 8.0, OBJ)], &mut rng))
         .collect();
@@ -214,7 +193,7 @@ fn centroid_accuracy_median_background_and_polarity() {
 fn object_over_grid_dot() {
     let scene = Scene::new(320, 240, true);
     let bg = scene.background();
-    let mut rng = Rng(3);
+    let mut rng = Rng::seed_from(3);
     let opts = ObjectOptions::default();
     let dot = [100.3, 99.8]; // a grid dot centre
     for (off, r) in [
@@ -236,7 +215,7 @@ fn object_over_grid_dot() {
 fn missing_ambiguous_dark_overexposed() {
     let scene = Scene::new(320, 240, true);
     let bg = scene.background();
-    let mut rng = Rng(5);
+    let mut rng = Rng::seed_from(5);
     let opts = ObjectOptions::default();
     let empty = scene.frame(&[], &mut rng);
     assert_eq!(detect_object(&empty, &bg, &opts), Err(NoObject::Missing));
@@ -306,7 +285,7 @@ fn non_convex_blob_is_one_component() {
     // at the bottom, which exercises run merging in the labelling.
     let scene = Scene::new(320, 240, false);
     let bg = scene.background();
-    let mut rng = Rng(21);
+    let mut rng = Rng::seed_from(21);
     let mut disks = Vec::new();
     for i in 0..30 {
         let t = i as f64;
@@ -338,7 +317,7 @@ fn interpolated_mad_reads_a_small_noise() {
     assert_relative_eq!(interpolated_median(&[10, 0], 10), 0.25);
     assert_relative_eq!(interpolated_median(&[10, 20, 10], 40), 1.0);
     let sigma = 2.0;
-    let mut rng = Rng(9);
+    let mut rng = Rng::seed_from(9);
     let mut dev = vec![0u32; 64];
     let n = 200_000u64;
     for _ in 0..n {

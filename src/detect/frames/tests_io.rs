@@ -82,7 +82,7 @@ fn listing() {
 /// Writes frames with a moving object as PNG; returns the background.
 fn write_sequence(dir: &Path, n: usize, first: i64) -> (GrayImage, Vec<[f64; 2]>) {
     let scene = Scene::new(320, 240, true);
-    let mut rng = Rng(11);
+    let mut rng = Rng::seed_from(11);
     let mut truth = Vec::new();
     // Written in reverse order on purpose.
     for i in (0..n).rev() {
@@ -165,7 +165,7 @@ fn median_background_from_files() {
 
 #[test]
 fn sync_switch_off() {
-    let mut rng = Rng(9);
+    let mut rng = Rng::seed_from(9);
     let trace: Vec<(i64, f64)> = (0..120)
         .map(|i| {
             let f = 1000 + i;
@@ -254,7 +254,7 @@ fn jpeg_frames_decode_and_detect() {
     save_jpeg(&scene.background(), &bg_path);
     let bg = load_background(&bg_path).unwrap();
     let c = [161.3, 117.6];
-    let img = scene.frame(&[(c, 10.0, OBJ)], &mut Rng(4));
+    let img = scene.frame(&[(c, 10.0, OBJ)], &mut Rng::seed_from(4));
     let p = dir.path().join("cam2-000077.JPG");
     save_jpeg(&img, &p);
     let frames = list_frames(dir.path()).unwrap();
@@ -290,7 +290,7 @@ mod prop {
             start in -50i64..5000,
             seed in any::<u64>(),
         ) {
-            let mut rng = super::Rng(seed);
+            let mut rng = super::Rng::seed_from(seed);
             let trace: Vec<(i64, f64)> = (0..100)
                 .map(|i| {
                     let lvl = if i < switch { 180.0 } else { 25.0 };
