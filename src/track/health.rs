@@ -26,11 +26,9 @@
 //! `check`.
 
 use super::miss_check::{check_ray_miss, MISS_WARN_FLOOR_MM, MISS_WARN_RATIO};
-use super::refine_sync::collect_obs;
 use super::TrackSummary;
 use crate::local_fit::estimate_track_noise;
-use crate::pixel_log::{stated_sigma_rms, track_samples, PixelLogReader, PixelObs};
-use std::path::Path;
+use crate::pixel_log::{stated_sigma_rms, track_samples, PixelObs};
 
 /// RMS grid leave-one-out residual above which a grid is in doubt, mm.
 pub const GRID_LOO_CHECK_MM: f64 = 1.0;
@@ -119,7 +117,8 @@ fn scatter_line(camera: usize, obs: &[PixelObs], given: Option<f64>) -> HealthLi
 
 impl super::job::TrackJob {
     /// The rig-health block of this job after its run gave `summary`
-    /// (re-reads both pixel logs for the scatter).
+    /// (both pixel logs for the scatter, read once with the refinement:
+    /// [`super::job::TrackJob::read_logs`]).
     ///
     /// # Errors
     /// A pixel log that cannot be read again.
@@ -165,21 +164,13 @@ impl super::job::TrackJob {
             ),
             share <= OUTSIDE_SHARE_CHECK,
         );
-        for k in 0..2 {
-            let obs = read_log(&self.logs[k], self.log_convention)?;
-            let line = scatter_line(k + 1, &obs, self.config.pixel_sigma_px);
-            h.lines.push(line);
+        let logs = self.read_logs()?;
+        for (k, obs) in logs.iter().enumerate() {
+            h.lines
+                .push(scatter_line(k + 1, obs, self.config.pixel_sigma_px));
         }
         Ok(h)
     }
-}
-
-/// A whole pixel log, in `convention` (None: its own).
-fn read_log(
-    path: &Path,
-    convention: Option<crate::io::pixel_convention::PixelConvention>,
-) -> Result<Vec<PixelObs>, crate::io::CsvError> {
-    collect_obs(PixelLogReader::open(path)?.with_convention(convention)?)
 }
 
 #[cfg(test)]

@@ -19,7 +19,7 @@ use crate::gridmap::grid_csv::GridDotsError;
 use crate::gridmap::{read_grid_dots, GridError, GridMapper, MapMode, UNTRUSTED_LENS_RATIO};
 use crate::io::pixel_convention::PixelConvention;
 use crate::io::{CalibrationSource, CsvError, Output, OutputError, PathPlan};
-use crate::pixel_log::PixelLogReader;
+use crate::pixel_log::{PixelLogReader, PixelObs};
 use crate::rig::{read_rig_source, Rig, RigFileError};
 use crate::triangulate::Method;
 use std::path::{Path, PathBuf};
@@ -200,6 +200,9 @@ pub struct TrackJob {
     pub refine_sync: bool,
     /// Each camera's resection against the rig file.
     pub resections: [ResectionCheck; 2],
+    /// Both pixel logs in memory, once the refinement or the health block
+    /// has read them ([`TrackJob::read_logs`]); the track itself streams.
+    held_logs: std::cell::OnceCell<[Vec<PixelObs>; 2]>,
 }
 
 /// Load and check a camera's grid file, and fit the lens model of camera
@@ -304,6 +307,7 @@ impl TrackJob {
             grid_paths: s.grids.clone(),
             output: s.output.clone(),
             refine_sync: s.refine_sync,
+            held_logs: std::cell::OnceCell::new(),
         })
     }
 
@@ -312,12 +316,25 @@ impl TrackJob {
         PixelLogReader::open(&self.logs[k])?.with_convention(self.log_convention)
     }
 
-    /// Camera 2's sync refined from both logs (read into memory).
-    pub fn refine(&self) -> Result<RefinedSync, TrackJobError> {
+    /// Both pixel logs in memory, read on the first call (in the logs'
+    /// convention) and held for the next.
+    ///
+    /// # Errors
+    /// A pixel log that cannot be read.
+    pub fn read_logs(&self) -> Result<&[Vec<PixelObs>; 2], CsvError> {
+        if let Some(logs) = self.held_logs.get() {
+            return Ok(logs);
+        }
         let logs = [
             collect_obs(self.open_log(0)?)?,
             collect_obs(self.open_log(1)?)?,
         ];
+        Ok(self.held_logs.get_or_init(|| logs))
+    }
+
+    /// Camera 2's sync refined from both logs ([`TrackJob::read_logs`]).
+    pub fn refine(&self) -> Result<RefinedSync, TrackJobError> {
+        let logs = self.read_logs()?;
         Ok(refine_sync2(
             &self.rig,
             [&self.grids[0], &self.grids[1]],
