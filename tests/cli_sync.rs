@@ -74,6 +74,25 @@ fn bench_sync_refines_to_the_genlocked_floor_on_a_long_flight() {
     assert!(refined <= 1.2 * genlocked, "{out}");
 }
 
+#[test]
+fn bench_sync_refines_within_the_acceptance_on_a_longer_spiral() {
+    // Started at 0.5 m the fall is 16 frames in view, not 12: there the
+    // refinement (and the joint-fit bound) is within 1.2x genlocked.
+    let o = run(&["bench", "sync", "--h0", "500mm", "--seeds", "4"]);
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(out.contains("spiral from h0 0.5 m"), "{out}");
+    let genlocked = figure(&out, "genlocked (no offset):");
+    let refined = figure(&out, "from the whole-frame syncs:");
+    let at_bound = figure(&out, "by the bound either way:");
+    assert!(refined <= 1.2 * genlocked, "{out}");
+    assert!(at_bound <= 1.2 * genlocked, "{out}");
+    expect_2(
+        &["bench", "sync", "--path", "hanging", "--h0", "1m"],
+        "does not go with --path hanging",
+    );
+}
+
 /// Synthesise a spiral scene with camera 2 `offset` frames early.
 fn spiral(s: &Scratch, offset: &str) -> String {
     let dir = s.path("scene");

@@ -53,6 +53,11 @@ pub struct SyncBenchArgs {
     /// Gaussian noise on the object's pixels, px.
     #[arg(long, value_name = "PX", default_value_t = 0.2)]
     pub noise_px: f64,
+    /// Start height of the spiral fall (default the study's Test-1-like
+    /// 0.2795 m, 12 frames in view; a higher start is a longer flight),
+    /// e.g. 600mm; a bare number is in metres.
+    #[arg(long, value_name = "LENGTH", value_parser = debristrack::units::parse_length_m)]
+    pub h0: Option<f64>,
     /// Exposure of the rendered frames, share of a frame, in (0, 1].
     #[arg(long, value_name = "FRACTION_OF_FRAME", default_value_t = 1.0)]
     pub exposure: f64,
@@ -210,6 +215,30 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<Fractional
     Ok(fractional_switch_off(&trace, &sync, exposure, roi.area())?)
 }
 
+/// The default spiral fall started at height `h0_m`.
+fn spiral_from(h0_m: f64) -> PathSpec {
+    match PathSpec::spiral_default() {
+        PathSpec::Spiral {
+            r0_m,
+            theta0_rad,
+            omega_radps,
+            radial_accel_mps2,
+            fall_share_of_g,
+            floor_m,
+            ..
+        } => PathSpec::Spiral {
+            r0_m,
+            h0_m,
+            theta0_rad,
+            omega_radps,
+            radial_accel_mps2,
+            fall_share_of_g,
+            floor_m,
+        },
+        other => other,
+    }
+}
+
 /// Measure the figures of the module on `a.seeds` flights.
 pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
     let mut pooled = [Pooled::default(); 5];
@@ -218,7 +247,7 @@ pub fn measure_sync(a: &SyncBenchArgs) -> Result<SyncFigures> {
     for seed in 1..=a.seeds.max(1) {
         let spec = SceneSpec {
             path: match a.path {
-                SyncPath::Spiral => PathSpec::spiral_default(),
+                SyncPath::Spiral => a.h0.map_or_else(PathSpec::spiral_default, spiral_from),
                 SyncPath::Hanging => PathSpec::hanging_default(),
             },
             noise_px: a.noise_px,
@@ -322,13 +351,19 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
             a.exposure
         )));
     }
+    if a.h0.is_some() && a.path == SyncPath::Hanging {
+        return Err(super::exit::usage(
+            "--h0 is the spiral's start height: it does not go with --path hanging",
+        ));
+    }
     let f = measure_sync(a)?;
     let [whole, genlocked, fractional, refined, at_bound] = f.rms_mm;
     outln!(
         "sync: {} flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
-        match a.path {
-            SyncPath::Spiral => "spiral",
-            SyncPath::Hanging => "hanging",
+        match (a.path, a.h0) {
+            (SyncPath::Spiral, None) => "spiral".to_string(),
+            (SyncPath::Spiral, Some(h)) => format!("spiral from h0 {h} m"),
+            (SyncPath::Hanging, _) => "hanging".to_string(),
         },
         a.noise_px,
         a.offset_frames,
