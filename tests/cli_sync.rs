@@ -81,7 +81,7 @@ fn bench_sync_refines_within_the_acceptance_on_a_longer_spiral() {
     let o = run(&["bench", "sync", "--h0", "500mm", "--seeds", "4"]);
     let out = text(&o.stdout);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    assert!(out.contains("spiral from h0 0.5 m"), "{out}");
+    assert!(out.contains("spiral flight from h0 0.5 m,"), "{out}");
     let genlocked = figure(&out, "genlocked (no offset):");
     let refined = figure(&out, "from the whole-frame syncs:");
     let at_bound = figure(&out, "by the bound either way:");

@@ -359,12 +359,12 @@ pub fn run(a: &SyncBenchArgs) -> Result<()> {
     let f = measure_sync(a)?;
     let [whole, genlocked, fractional, refined, at_bound] = f.rms_mm;
     outln!(
-        "sync: {} flight, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
-        match (a.path, a.h0) {
-            (SyncPath::Spiral, None) => "spiral".to_string(),
-            (SyncPath::Spiral, Some(h)) => format!("spiral from h0 {h} m"),
-            (SyncPath::Hanging, _) => "hanging".to_string(),
+        "sync: {} flight{}, k1 -0.08, {} px noise, camera 2 {} frame early, {} seeded scenes; 3D RMS error pooled over them",
+        match a.path {
+            SyncPath::Spiral => "spiral",
+            SyncPath::Hanging => "hanging",
         },
+        a.h0.map_or(String::new(), |h| format!(" from h0 {h} m")),
         a.noise_px,
         a.offset_frames,
         f.scenes
