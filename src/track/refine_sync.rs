@@ -322,7 +322,7 @@ impl RefinedSync {
     /// The line `track --refine-sync` prints, then the miss before and after.
     pub fn describe(&self) -> String {
         format!(
-            "refined sync2 {:.3} ± {:.4}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} (smoothed logs, {} rows, search ± {} frame); estimate over {} rows, sigma from pixel noise {}",
+            "refined sync2 {:.3} ± {:.4}\n  ray miss RMS {:.3} mm at sync2 {} -> {:.3} mm at {:.3} (smoothed logs, {} rows, search ± {} frame); estimate over {} rows, sigma from pixel noise {} (the smoothing's bias is not in it: docs/design.md §13)",
             self.sync2,
             self.sigma_frames,
             self.miss_before_mm,
