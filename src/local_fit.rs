@@ -161,8 +161,11 @@ pub fn estimate_scatter(samples: &[Sample], half_width: f64, degree: usize) -> O
     let rms_sigma = (scaled.iter().sum::<f64>() / n).sqrt();
     let robust_var = crate::stats::median(&mut scaled)? / CHI2_1_MEDIAN;
     let cut = GLITCH_SIGMAS * GLITCH_SIGMAS * robust_var;
-    let kept: Vec<f64> = scaled.iter().copied().filter(|v| *v <= cut).collect();
-    let sigma = (kept.iter().sum::<f64>() / kept.len().max(1) as f64).sqrt();
+    let (kept_sum, kept) = scaled
+        .iter()
+        .filter(|v| **v <= cut)
+        .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+    let sigma = (kept_sum / kept.max(1) as f64).sqrt();
     Some(Scatter {
         sigma,
         rms_sigma,

@@ -57,6 +57,14 @@ pub fn track_samples(obs: &[PixelObs]) -> Vec<crate::local_fit::Sample> {
         .collect()
 }
 
+/// The per-axis pixel noise of `obs` (sorted by frame), px: the
+/// leave-one-out scatter of its 2D track about local quartics
+/// ([`crate::local_fit::estimate_track_noise`]); `None` when no pixel can
+/// be predicted from its neighbours.
+pub fn estimate_pixel_noise(obs: &[PixelObs]) -> Option<f64> {
+    crate::local_fit::estimate_track_noise(&track_samples(obs)).map(|s| s.sigma)
+}
+
 /// RMS of a log's stated `sigma_px`, px, over the observations that state
 /// one; `None` when none does.
 pub fn stated_sigma_rms(obs: &[PixelObs]) -> Option<f64> {

@@ -10,7 +10,6 @@ use debristrack::detect::frames::{
     brightness_trace, find_switch_off, fractional_switch_off, list_frames, FractionalSync, Roi,
 };
 use debristrack::gridmap::MapMode;
-use debristrack::pixel_log::{PixelLogReader, PixelObs};
 use debristrack::synth::path::PathSpec;
 use debristrack::synth::render::{default_sync_roi, write_rendered, FrameFormat, RenderSpec};
 use debristrack::synth::score::{
@@ -20,7 +19,7 @@ use debristrack::synth::sync_bound::{bound_unbiased_offset, MAX_BOUND_DEGREE};
 use debristrack::synth::write::write_scene;
 use debristrack::synth::{generate_scene, true_sync2, SceneSpec};
 use debristrack::track::job::{TrackJob, TrackSettings};
-use debristrack::track::refine_sync::{collect_obs, refine_sync2};
+use debristrack::track::refine_sync::refine_sync2;
 use debristrack::track::TrackConfig;
 use std::path::Path;
 
@@ -180,14 +179,10 @@ fn track_error(dir: &Path, sync: [f64; 2], refine: bool, pixel_sigma: f64) -> Re
 /// the logs' scatter: no `--pixel-sigma`, and the logs' `sigma_px` column
 /// (the scene's true noise) left out.
 fn refine_estimating_noise(run: &TrackJob) -> Result<f64> {
-    let read = |c: usize| -> Result<Vec<PixelObs>> {
-        let mut obs = collect_obs(PixelLogReader::open(&run.logs[c])?)?;
-        for o in &mut obs {
-            o.sigma_px = None;
-        }
-        Ok(obs)
-    };
-    let logs = [read(0)?, read(1)?];
+    let mut logs = run.read_logs()?.clone();
+    for o in logs.iter_mut().flatten() {
+        o.sigma_px = None;
+    }
     let config = TrackConfig {
         pixel_sigma_px: None,
         ..run.config
@@ -215,28 +210,13 @@ fn detect_sync(frames: &Path, roi: [u32; 4], exposure: f64) -> Result<Fractional
     Ok(fractional_switch_off(&trace, &sync, exposure, roi.area())?)
 }
 
-/// The default spiral fall started at height `h0_m`.
-fn spiral_from(h0_m: f64) -> PathSpec {
-    match PathSpec::spiral_default() {
-        PathSpec::Spiral {
-            r0_m,
-            theta0_rad,
-            omega_radps,
-            radial_accel_mps2,
-            fall_share_of_g,
-            floor_m,
-            ..
-        } => PathSpec::Spiral {
-            r0_m,
-            h0_m,
-            theta0_rad,
-            omega_radps,
-            radial_accel_mps2,
-            fall_share_of_g,
-            floor_m,
-        },
-        other => other,
+/// The default spiral fall started at height `h0`, m.
+fn spiral_from(h0: f64) -> PathSpec {
+    let mut path = PathSpec::spiral_default();
+    if let PathSpec::Spiral { h0_m, .. } = &mut path {
+        *h0_m = h0;
     }
+    path
 }
 
 /// Measure the figures of the module on `a.seeds` flights.

@@ -93,16 +93,16 @@ fn parse_final_velocity(s: &str) -> Result<f64, String> {
 }
 
 /// Fly and compare one experiment with `settings`, warning on stderr when
-/// the posterior draws are not converged (a progress bar when `bar` and
-/// stderr is a terminal).
+/// the posterior draws are not converged (a progress bar when
+/// `show_progress` and stderr is a terminal).
 pub fn build_run(
-    bar: bool,
+    show_progress: bool,
     name: &str,
     exp_path: &Path,
     settings: &FlightSettings,
     finals: MeasuredFinals,
 ) -> Result<CompareRun> {
-    let bar = super::progress::MemberBar::new(bar);
+    let bar = super::progress::MemberBar::new(show_progress);
     let run = build_comparison(name, exp_path, settings, finals, &|d, n| bar.advance(d, n))?;
     warn_if_unconverged(run.predictive.as_ref().map(|p| p.converged));
     Ok(run)

@@ -92,8 +92,9 @@ pub fn bound_unbiased_offset(
     scene: &Scene,
     noise_px: f64,
 ) -> Option<OffsetBound> {
+    let truth = true_pixel_logs(spec, scene);
     (1..=MAX_BOUND_DEGREE).find_map(|degree| {
-        let [bound_frames, bias_frames] = bound_offset(spec, scene, degree, noise_px)?;
+        let [bound_frames, bias_frames] = bound_from(spec, scene, &truth, degree, noise_px)?;
         if bias_frames.abs() >= UNBIASED_SHARE * bound_frames {
             return None;
         }
@@ -117,7 +118,17 @@ pub fn bound_offset(
     degree: usize,
     noise_px: f64,
 ) -> Option<[f64; 2]> {
-    let truth = true_pixel_logs(spec, scene);
+    bound_from(spec, scene, &true_pixel_logs(spec, scene), degree, noise_px)
+}
+
+/// [`bound_offset`] with the scene's noise-free logs `truth` given.
+fn bound_from(
+    spec: &SceneSpec,
+    scene: &Scene,
+    truth: &[Vec<PixelObs>; 2],
+    degree: usize,
+    noise_px: f64,
+) -> Option<[f64; 2]> {
     let fit = fit_joint_offset(spec, scene, [&truth[0], &truth[1]], degree)?;
     Some([
         noise_px * fit.sigma_per_px,

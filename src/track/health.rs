@@ -18,7 +18,7 @@
 //! * **pixel scatter**, per camera: the stated `sigma_px` (RMS of the log's
 //!   column, or `--pixel-sigma`) against the observed scatter of the 2D
 //!   track about local quartics over four frames either side
-//!   ([`crate::local_fit::estimate_track_noise`], the estimate
+//!   ([`crate::pixel_log::estimate_pixel_noise`], the estimate
 //!   `detect-object`'s sigma_px is built from); a ratio outside
 //!   [`SCATTER_RATIO_OK`] (or nothing stated).
 //!
@@ -27,8 +27,7 @@
 
 use super::miss_check::{check_ray_miss, MISS_WARN_FLOOR_MM, MISS_WARN_RATIO};
 use super::TrackSummary;
-use crate::local_fit::estimate_track_noise;
-use crate::pixel_log::{stated_sigma_rms, track_samples, PixelObs};
+use crate::pixel_log::{estimate_pixel_noise, stated_sigma_rms, PixelObs};
 
 /// RMS grid leave-one-out residual above which a grid is in doubt, mm.
 pub const GRID_LOO_CHECK_MM: f64 = 1.0;
@@ -83,11 +82,6 @@ impl RigHealth {
     }
 }
 
-/// The observed per-axis scatter of a log about its local fit, px.
-fn observed_scatter(obs: &[PixelObs]) -> Option<f64> {
-    estimate_track_noise(&track_samples(obs)).map(|s| s.sigma)
-}
-
 /// RMS of the stated pixel sigmas of a log (`given` overrides), px.
 fn stated_sigma(obs: &[PixelObs], given: Option<f64>) -> Option<f64> {
     given.or_else(|| stated_sigma_rms(obs))
@@ -96,7 +90,7 @@ fn stated_sigma(obs: &[PixelObs], given: Option<f64>) -> Option<f64> {
 /// The pixel-scatter line of one camera.
 fn scatter_line(camera: usize, obs: &[PixelObs], given: Option<f64>) -> HealthLine {
     let head = format!("camera {camera} pixel scatter");
-    match (stated_sigma(obs, given), observed_scatter(obs)) {
+    match (stated_sigma(obs, given), estimate_pixel_noise(obs)) {
         (Some(st), Some(ob)) => HealthLine {
             text: format!(
                 "{head}: stated {st:.3} px, observed {ob:.3} px about a local fit (ratio {:.2})",
@@ -121,7 +115,7 @@ impl super::job::TrackJob {
     /// [`super::job::TrackJob::read_logs`]).
     ///
     /// # Errors
-    /// A pixel log that cannot be read again.
+    /// A pixel log that cannot be read.
     pub fn assess_health(&self, summary: &TrackSummary) -> Result<RigHealth, crate::io::CsvError> {
         let mut h = RigHealth::default();
         for (k, g) in self.grids.iter().enumerate() {

@@ -21,7 +21,7 @@
 //!    axis is the track's own pixel sigma ([`PixelSigmaSource`]):
 //!    `--pixel-sigma` when given, else the RMS of the log's `sigma_px`
 //!    column, else the camera's leave-one-out scatter about local quartics
-//!    ([`super::smooth_track::estimate_log_noise`]).
+//!    ([`crate::pixel_log::estimate_pixel_noise`]).
 //!    Raw rows would give `sigma_n / sqrt(sum a_i^2)` from the curvature
 //!    (`miss_i = a_i (s - s_true) + n_i`), but smoothing shrinks the
 //!    residuals and correlates them, so that formula would understate it.
@@ -35,12 +35,11 @@
 //! whole frames. The logs are held in memory (bounded by the reader's input
 //! bounds); building the track with the result is the caller's.
 
-use super::smooth_track::estimate_log_noise;
 use super::sync_miss::Miss;
 use super::{check_syncs, TrackConfig, TrackError, TrackSummary};
 use crate::gridmap::GridMapper;
 use crate::io::CsvError;
-use crate::pixel_log::{stated_sigma_rms, PixelLogReader, PixelObs};
+use crate::pixel_log::{estimate_pixel_noise, stated_sigma_rms, PixelLogReader, PixelObs};
 use crate::rig::Rig;
 use crate::stats::median;
 use crate::track::PairKind;
@@ -133,7 +132,7 @@ fn find_pixel_sigma(obs: &[PixelObs], given: Option<f64>) -> (f64, PixelSigmaSou
         return (s, PixelSigmaSource::LogColumn);
     }
     (
-        estimate_log_noise(obs).unwrap_or(f64::NAN),
+        estimate_pixel_noise(obs).unwrap_or(f64::NAN),
         PixelSigmaSource::Scatter,
     )
 }
@@ -335,9 +334,7 @@ impl RefinedSync {
             self.describe_pixel_sigma()
         )
     }
-}
 
-impl RefinedSync {
     /// `0.200, 0.200 px (--pixel-sigma)`, or each camera's source apart
     /// when they differ.
     fn describe_pixel_sigma(&self) -> String {

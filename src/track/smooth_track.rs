@@ -26,7 +26,7 @@
 //!   --noise-px 0.5 --seeds 40` (not the default scenes), refined sync2
 //!   error RMS: 0.0159 frame here; a line over ±2 frames 0.0308 (biased);
 //!   a quadratic over ±4 0.0160; cubics over ±4 and ±5 0.0186 and 0.0185.
-//! * **Noise**: [`crate::local_fit::estimate_track_noise`] (leave-one-out
+//! * **Noise**: [`crate::pixel_log::estimate_pixel_noise`] (leave-one-out
 //!   scatter about quartics over ±4 frames, per axis, glitches left out),
 //!   the estimate `detect-object` and the rig-health block use. The
 //!   smoothing's quadratic, predicting a left-out pixel from its
@@ -38,7 +38,7 @@
 //! No thesis equation. Which noise to use, and the refinement itself, are
 //! the caller's.
 
-use crate::local_fit::{estimate_track_noise, fit_at, Sample};
+use crate::local_fit::{fit_at, Sample};
 use crate::pixel_log::{track_samples, PixelObs};
 
 /// Degree of the local fits.
@@ -91,13 +91,6 @@ pub fn find_smoothing_weights(obs: &[PixelObs], index: usize) -> Vec<(i64, f64)>
             Some((s.t as i64, f.value[0]))
         })
         .collect()
-}
-
-/// The per-axis pixel noise of `obs` (sorted by frame), px, from the
-/// leave-one-out scatter about local quartics (module docs); `None` when
-/// no pixel can be predicted from its neighbours.
-pub fn estimate_log_noise(obs: &[PixelObs]) -> Option<f64> {
-    estimate_track_noise(&track_samples(obs)).map(|s| s.sigma)
 }
 
 #[cfg(test)]
@@ -173,8 +166,8 @@ mod tests {
             / (2.0 * 294.0);
         // Variance 1/3 of the raw 0.09 px^2, give or take the sampling.
         assert!((err2 / 0.09 - 1.0 / 3.0).abs() < 0.07, "{err2}");
-        let noise = estimate_log_noise(&obs).unwrap();
+        let noise = crate::pixel_log::estimate_pixel_noise(&obs).unwrap();
         assert!((noise - 0.3).abs() < 0.03, "{noise}");
-        assert!(estimate_log_noise(&obs[..5]).is_none());
+        assert!(crate::pixel_log::estimate_pixel_noise(&obs[..5]).is_none());
     }
 }

@@ -19,11 +19,34 @@ fn spiral(offset: f64) -> (SceneSpec, Scene, [GridMapper; 2]) {
         ..SceneSpec::default()
     };
     let scene = generate_scene(&spec).unwrap();
-    let grids = [
-        GridMapper::build(&scene.grids[0]).unwrap(),
-        GridMapper::build(&scene.grids[1]).unwrap(),
-    ];
+    let grids = maps(&scene);
     (spec, scene, grids)
+}
+
+/// Both cameras' maps of `scene`.
+fn maps(scene: &Scene) -> [GridMapper; 2] {
+    scene
+        .grids
+        .each_ref()
+        .map(|g| GridMapper::build(g).unwrap())
+}
+
+/// [`refine_sync2`] on `logs` with `c` (the logs named `log1.csv`,
+/// `log2.csv`).
+fn refine(
+    spec: &SceneSpec,
+    grids: &[GridMapper; 2],
+    logs: [&[PixelObs]; 2],
+    c: &TrackConfig,
+) -> Result<super::refine_sync::RefinedSync, RefineSyncError> {
+    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
+    refine_sync2(
+        &spec.rig,
+        [&grids[0], &grids[1]],
+        logs,
+        [&paths[0], &paths[1]],
+        c,
+    )
 }
 
 fn cfg(sync1: f64, sync2: f64) -> TrackConfig {
@@ -86,15 +109,8 @@ fn true_fractional_sync_removes_the_offset_error() {
 #[test]
 fn refined_sync_finds_the_offset_and_refuses_a_still_object() {
     let (spec, scene, grids) = spiral(0.37);
-    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
-    let r = refine_sync2(
-        &spec.rig,
-        [&grids[0], &grids[1]],
-        [&scene.logs[0], &scene.logs[1]],
-        [&paths[0], &paths[1]],
-        &cfg(17.0, 42.0),
-    )
-    .unwrap();
+    let logs = [&scene.logs[0][..], &scene.logs[1][..]];
+    let r = refine(&spec, &grids, logs, &cfg(17.0, 42.0)).unwrap();
     eprintln!("{}", r.describe());
     assert!((r.sync2 - 42.37).abs() < 0.01, "{r:?}");
     assert!(r.sigma_frames > 0.0 && r.sigma_frames < 0.01, "{r:?}");
@@ -109,13 +125,7 @@ fn refined_sync_finds_the_offset_and_refuses_a_still_object() {
         })
         .collect();
     let logs = [0, 1].map(|c| still.iter().map(|p| p[c]).collect::<Vec<_>>());
-    let e = refine_sync2(
-        &spec.rig,
-        [&grids[0], &grids[1]],
-        [&logs[0], &logs[1]],
-        [&paths[0], &paths[1]],
-        &cfg(17.0, 42.0),
-    );
+    let e = refine(&spec, &grids, [&logs[0], &logs[1]], &cfg(17.0, 42.0));
     assert!(matches!(e, Err(RefineSyncError::TooSlow { .. })), "{e:?}");
 }
 
@@ -204,7 +214,6 @@ fn a_sync_sigma_with_whole_syncs_still_pairs_exactly_and_widens_the_sigmas() {
 fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
     // Seeds and settings apart from `bench sync`'s: 0.3 px noise, camera 2
     // half a frame early, the pixel noise estimated from the logs.
-    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
     let (mut err2, mut sigma2, mut bound2, mut noise2) = (0.0, 0.0, 0.0, 0.0);
     let mut quadratic2 = 0.0;
     let seeds = 101..=116;
@@ -221,18 +230,9 @@ fn refined_sync_states_an_honest_sigma_at_the_information_bound() {
         for o in scene.logs.iter_mut().flatten() {
             o.sigma_px = None;
         }
-        let grids = [
-            GridMapper::build(&scene.grids[0]).unwrap(),
-            GridMapper::build(&scene.grids[1]).unwrap(),
-        ];
-        let r = refine_sync2(
-            &spec.rig,
-            [&grids[0], &grids[1]],
-            [&scene.logs[0], &scene.logs[1]],
-            [&paths[0], &paths[1]],
-            &cfg(17.0, 42.0),
-        )
-        .unwrap();
+        let grids = maps(&scene);
+        let logs = [&scene.logs[0][..], &scene.logs[1][..]];
+        let r = refine(&spec, &grids, logs, &cfg(17.0, 42.0)).unwrap();
         assert_eq!(r.pixel_sigma_source, [PixelSigmaSource::Scatter; 2]);
         noise2 += r.pixel_sigma_px.iter().map(|s| s * s).sum::<f64>() / 2.0;
         for log in &scene.logs {
@@ -269,29 +269,19 @@ fn refined_sync_takes_its_pixel_noise_as_the_track_does() {
         ..SceneSpec::default()
     };
     let mut scene = generate_scene(&spec).unwrap();
-    let grids = [
-        GridMapper::build(&scene.grids[0]).unwrap(),
-        GridMapper::build(&scene.grids[1]).unwrap(),
-    ];
-    let paths = [PathBuf::from("log1.csv"), PathBuf::from("log2.csv")];
-    let refine = |scene: &Scene, given: Option<f64>| {
+    let grids = maps(&scene);
+    let refine_given = |scene: &Scene, given: Option<f64>| {
         let config = TrackConfig {
             pixel_sigma_px: given,
             ..cfg(17.0, 42.0)
         };
-        refine_sync2(
-            &spec.rig,
-            [&grids[0], &grids[1]],
-            [&scene.logs[0], &scene.logs[1]],
-            [&paths[0], &paths[1]],
-            &config,
-        )
-        .unwrap()
+        let logs = [&scene.logs[0][..], &scene.logs[1][..]];
+        refine(&spec, &grids, logs, &config).unwrap()
     };
-    let column = refine(&scene, None);
+    let column = refine_given(&scene, None);
     assert_eq!(column.pixel_sigma_source, [PixelSigmaSource::LogColumn; 2]);
     assert_eq!(column.pixel_sigma_px, [0.25, 0.25]);
-    let given = refine(&scene, Some(0.5));
+    let given = refine_given(&scene, Some(0.5));
     assert_eq!(given.pixel_sigma_source, [PixelSigmaSource::Given; 2]);
     // Twice the noise, twice the sigma (it is linear in the noise).
     approx::assert_relative_eq!(
@@ -302,7 +292,7 @@ fn refined_sync_takes_its_pixel_noise_as_the_track_does() {
     for o in &mut scene.logs[1] {
         o.sigma_px = None;
     }
-    let mixed = refine(&scene, None);
+    let mixed = refine_given(&scene, None);
     assert_eq!(
         mixed.pixel_sigma_source,
         [PixelSigmaSource::LogColumn, PixelSigmaSource::Scatter]
